@@ -1,0 +1,362 @@
+"""``BipedBatch``: N bipeds in kernel layout, the one stepping API everything uses.
+
+The single env, the vector env, the pair env and the batched analyses all hold a
+``BipedBatch``; N = 1 is the same code. Arrays are ``(n_blocks, rows, LANES)``; the
+accessors below return ``(N,)`` / ``(N, k)`` views or copies with named fields.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+from . import kernel
+from .layout import (
+    AUX_ACTIVE,
+    AUX_CONTACT_L,
+    AUX_CONTACT_R,
+    AUX_REST_X_L,
+    AUX_REST_X_R,
+    AUX_REST_Y_L,
+    AUX_REST_Y_R,
+    LANES,
+    N_AUX,
+    N_NEURONS,
+    N_OBS,
+    N_PARAM,
+    N_PUSH,
+    N_RAMP,
+    N_STATE,
+    P_A,
+    P_B1,
+    P_B2,
+    P_BETA,
+    P_BG,
+    P_BK,
+    P_EXTRA,
+    P_FALL_HEIGHT,
+    P_FREEZE_ON_FALL,
+    P_G,
+    P_JA,
+    P_JB,
+    P_KA,
+    P_KB,
+    P_KC,
+    P_KG,
+    P_KK,
+    P_L1,
+    P_L2,
+    P_M,
+    P_M1,
+    P_M2,
+    P_MT,
+    P_PAE,
+    P_PAF,
+    P_PHE,
+    P_PHF,
+    P_PKE,
+    P_PKF,
+    P_PUSH,
+    P_RAMP_DS,
+    P_RAMP_X,
+    P_TABLE_INV_DX,
+    P_TABLE_N,
+    P_TABLE_OFFSET,
+    P_TABLE_X0,
+    P_INV_TAU_DISTAL,
+    P_INV_TAU_HIP,
+    P_INV_TAUP_DISTAL,
+    P_INV_TAUP_HIP,
+    P_TERRAIN_H0,
+    P_TERRAIN_S0,
+    P_U0,
+    P_U0_HIP_L,
+    P_U0_HIP_R,
+    P_W_FE,
+    P_W_HD,
+    P_W_LR,
+    STATE_HIP_X,
+    STATE_HIP_Y,
+    STATE_SHANK_L,
+    STATE_SHANK_R,
+    STATE_THIGH_L,
+    STATE_THIGH_R,
+)
+from .params import BipedParams, validate_dt
+from .terrain import Flat, Terrain
+
+PARALLEL_MIN_BIPEDS = 4 * LANES
+"""Batches at least this large are spread over the numba threads."""
+
+INITIAL_HIP_HEIGHT = 1.09
+"""Hip height (m) above the terrain at x = 0 at the start (spec section 5)."""
+INITIAL_RIGHT_ANGLE = 0.45 * math.pi
+INITIAL_LEFT_ANGLE = 0.57 * math.pi
+
+
+@dataclass(frozen=True)
+class Push:
+    """External force on the hip/head mass: ``force_x`` (N, + forward) and ``force_y``
+    (N, + up) from ``start`` (s) for ``duration`` (s)."""
+
+    force_x: float
+    duration: float
+    start: float
+    force_y: float = 0.0
+
+    def __post_init__(self) -> None:
+        for name in ("force_x", "force_y", "duration", "start"):
+            value = getattr(self, name)
+            if not isinstance(value, (int, float)) or not math.isfinite(value):
+                raise ValueError(f"Push.{name} must be a finite number, got {value!r}")
+        if self.duration <= 0.0:
+            raise ValueError(f"Push.duration = {self.duration!r} must be > 0 s")
+        if self.start < 0.0:
+            raise ValueError(f"Push.start = {self.start!r} must be >= 0 s")
+
+    @classmethod
+    def parse(cls, text: str) -> Push:
+        """``FX:DUR@T0`` of the CLI, e.g. ``280:0.2@8.3``."""
+        try:
+            force, rest = text.split(":")
+            duration, start = rest.split("@")
+            return cls(float(force), float(duration), float(start))
+        except ValueError as err:
+            if "Push." in str(err):
+                raise
+            raise ValueError(f"push {text!r} must look like FX:DUR@T0, e.g. 280:0.2@8.3") from None
+
+
+def _body_rows(p: BipedParams) -> dict[int, float]:
+    b = p.body
+    m1, m2, l1, l2 = b.thigh_mass, b.shank_mass, b.thigh_length, b.shank_length
+    return {
+        P_M: b.hip_mass, P_M1: m1, P_M2: m2, P_L1: l1, P_L2: l2, P_G: b.gravity,
+        P_MT: b.hip_mass + 2.0 * m1 + 2.0 * m2,
+        P_KA: l1 * (0.5 * m1 + m2), P_KB: 0.5 * m2 * l2,
+        P_JA: m1 * l1 * l1 / 3.0 + m2 * l1 * l1, P_JB: m2 * l2 * l2 / 3.0,
+        P_KC: 0.5 * m2 * l1 * l2,
+        P_B1: p.joints.hip_damping, P_B2: p.joints.knee_damping,
+        P_KK: p.joints.knee_stop_stiffness, P_BK: p.joints.knee_stop_damping,
+        P_KG: p.ground.stiffness, P_BG: p.ground.damping,
+        P_INV_TAU_HIP: 1.0 / p.neural.tau_hip, P_INV_TAUP_HIP: 1.0 / p.neural.tau_adapt_hip,
+        P_INV_TAU_DISTAL: 1.0 / p.neural.tau_distal,
+        P_INV_TAUP_DISTAL: 1.0 / p.neural.tau_adapt_distal,
+        P_BETA: p.neural.beta, P_W_FE: p.neural.w_flexor_extensor,
+        P_W_LR: p.neural.w_left_right, P_W_HD: p.neural.w_hip_to_distal,
+        P_PHF: p.torque.hip_flexor, P_PHE: p.torque.hip_extensor,
+        P_PKF: p.torque.knee_flexor, P_PKE: p.torque.knee_extensor,
+        P_PAF: p.torque.ankle_flexor, P_PAE: p.torque.ankle_extensor,
+        P_U0: p.u0, P_FALL_HEIGHT: p.fall_height,
+        **{P_A + i: g for i, g in enumerate(p.feedback.as_tuple())},
+    }
+
+
+def _finite_array(name: str, value: np.ndarray | float, shape: tuple[int, ...]) -> np.ndarray:
+    arr = np.asarray(value, dtype=np.float64)
+    try:
+        arr = np.broadcast_to(arr, shape)
+    except ValueError:
+        raise ValueError(f"{name} must broadcast to shape {shape}, got {arr.shape}") from None
+    if not np.all(np.isfinite(arr)):
+        raise ValueError(f"{name} must be finite")
+    return arr
+
+
+class BipedBatch:
+    """N independent bipeds integrated together by the kernel.
+
+    Args:
+        params: one ``BipedParams`` per biped (or one for all with ``n``).
+        terrains: one ``Terrain`` per biped (or one for all); default flat.
+        dt: RK4 step (s), 0 < dt <= ``params.DT_MAX``.
+        n: number of bipeds when ``params``/``terrains`` are single objects.
+        freeze_on_fall: stop integrating a biped once it fell (it stays where it is).
+    """
+
+    def __init__(self, params: BipedParams | Sequence[BipedParams],
+                 terrains: Terrain | Sequence[Terrain] | None = None, *, dt: float = 1e-4,
+                 n: int | None = None, freeze_on_fall: bool = True) -> None:
+        self.dt = validate_dt(dt)
+        params_list = [params] * (n or 1) if isinstance(params, BipedParams) else list(params)
+        if not params_list or not all(isinstance(p, BipedParams) for p in params_list):
+            raise ValueError("params must be a BipedParams or a non-empty sequence of them")
+        self.n = len(params_list)
+        if terrains is None:
+            terrains = Flat()
+        terrain_list = [terrains] * self.n if isinstance(terrains, Terrain) else list(terrains)
+        if len(terrain_list) != self.n or not all(isinstance(t, Terrain) for t in terrain_list):
+            raise ValueError(f"terrains must be a Terrain or a sequence of {self.n} Terrain")
+        self.params_list = params_list
+        self.terrains = terrain_list
+        self.n_blocks = (self.n + LANES - 1) // LANES
+        self.state = np.zeros((self.n_blocks, N_STATE, LANES))
+        self.aux = np.zeros((self.n_blocks, N_AUX, LANES))
+        self.params = np.zeros((self.n_blocks, N_PARAM, LANES))
+        self._pushes: list[list[Push]] = [[] for _ in range(self.n)]
+        for i, p in enumerate(params_list):
+            self._set_rows(i, _body_rows(p))
+        self.params[:, P_FREEZE_ON_FALL, :] = 1.0 if freeze_on_fall else 0.0
+        self._build_terrain_tables()
+        # Padding lanes copy lane 0's parameters so they stay numerically harmless.
+        self._pad_lanes()
+        self.reset()
+
+    # --- layout helpers ------------------------------------------------------------
+    def _get(self, arr: np.ndarray, row: int) -> np.ndarray:
+        return arr[:, row, :].reshape(-1)[: self.n].copy()
+
+    def _put(self, arr: np.ndarray, row: int, values: np.ndarray) -> None:
+        flat = arr[:, row, :].reshape(-1).copy()
+        flat[: self.n] = values
+        arr[:, row, :] = flat.reshape(self.n_blocks, LANES)
+
+    def _set_rows(self, i: int, rows: dict[int, float]) -> None:
+        b, lane = divmod(i, LANES)
+        for row, value in rows.items():
+            self.params[b, row, lane] = value
+
+    def _pad_lanes(self) -> None:
+        last = self.n_blocks - 1
+        used = self.n - last * LANES
+        if used < LANES:
+            self.params[last, :, used:] = self.params[last, :, :1]
+
+    def _build_terrain_tables(self) -> None:
+        tables = [np.zeros(2)]  # offset 0: a zero table for terrains without one
+        offset = 2
+        cache: dict[int, tuple[int, int, float, float]] = {}
+        for i, terrain in enumerate(self.terrains):
+            key = id(terrain)
+            spec = terrain.spec()
+            if len(spec.ramp_x) > N_RAMP:
+                raise ValueError(f"terrain {i} has {len(spec.ramp_x)} slope changes; at most {N_RAMP}")
+            rows = {P_TERRAIN_H0: spec.h0, P_TERRAIN_S0: spec.s0}
+            for k in range(N_RAMP):
+                rows[P_RAMP_X + k] = spec.ramp_x[k] if k < len(spec.ramp_x) else 0.0
+                rows[P_RAMP_DS + k] = spec.ramp_ds[k] if k < len(spec.ramp_ds) else 0.0
+            if spec.table is None:
+                table_rows = (0, 2, 0.0, 1.0)
+            elif key in cache:
+                table_rows = cache[key]
+            else:
+                values = spec.table_array()
+                if not np.all(np.isfinite(values)):
+                    raise ValueError(f"terrain {i}: table heights must be finite")
+                tables.append(values)
+                table_rows = (offset, len(values), spec.table_x0, 1.0 / spec.table_dx)
+                cache[key] = table_rows
+                offset += len(values)
+            rows[P_TABLE_OFFSET], rows[P_TABLE_N], rows[P_TABLE_X0], rows[P_TABLE_INV_DX] = table_rows
+            self._set_rows(i, rows)
+        self.tables = np.concatenate(tables)
+
+    # --- state ----------------------------------------------------------------------
+    def reset(self, indices: Sequence[int] | np.ndarray | None = None,
+              state: np.ndarray | None = None) -> None:
+        """Put bipeds ``indices`` (default all) at the initial condition of spec
+        section 5 (or at ``state``, shape ``(len(indices), 36)``), time 0, counters 0."""
+        idx = np.arange(self.n) if indices is None else np.asarray(indices, dtype=np.int64)
+        if idx.size and (idx.min() < 0 or idx.max() >= self.n):
+            raise ValueError(f"indices must be in [0, {self.n})")
+        if state is not None:
+            state = _finite_array("state", state, (len(idx), N_STATE))
+        for j, i in enumerate(idx):
+            b, lane = divmod(int(i), LANES)
+            if state is None:
+                s = np.zeros(N_STATE)
+                hip_y = INITIAL_HIP_HEIGHT + float(self.terrains[i].height(0.0))
+                s[STATE_HIP_X], s[STATE_HIP_Y] = 0.0, hip_y
+                s[STATE_THIGH_R] = s[STATE_SHANK_R] = INITIAL_RIGHT_ANGLE
+                s[STATE_THIGH_L] = s[STATE_SHANK_L] = INITIAL_LEFT_ANGLE
+            else:
+                s = state[j]
+            self.state[b, :, lane] = s
+            self.aux[b, :, lane] = 0.0
+            self.aux[b, AUX_ACTIVE, lane] = 1.0
+            p = self.params_list[i].body
+            for side, (rx, ry, rc, th, sh) in enumerate((
+                    (AUX_REST_X_R, AUX_REST_Y_R, AUX_CONTACT_R, STATE_THIGH_R, STATE_SHANK_R),
+                    (AUX_REST_X_L, AUX_REST_Y_L, AUX_CONTACT_L, STATE_THIGH_L, STATE_SHANK_L))):
+                del side
+                ax = s[STATE_HIP_X] + p.thigh_length * math.cos(s[th]) + p.shank_length * math.cos(s[sh])
+                ay = s[STATE_HIP_Y] - p.thigh_length * math.sin(s[th]) - p.shank_length * math.sin(s[sh])
+                self.aux[b, rx, lane], self.aux[b, ry, lane] = ax, ay
+                below = ay < float(self.terrains[i].height(ax))
+                self.aux[b, rc, lane] = 1.0 if below else 0.0
+        for i in idx:
+            self.set_pushes(int(i), [])
+
+    def step(self, n_steps: int) -> None:
+        """Advance every biped by ``n_steps`` RK4 steps of ``dt``."""
+        if n_steps <= 0:
+            return
+        fn = kernel.step_blocks_parallel if self.n >= PARALLEL_MIN_BIPEDS else kernel.step_blocks
+        fn(self.state.reshape(-1), self.params.reshape(-1), self.aux.reshape(-1),
+           self.tables, self.n, int(n_steps), self.dt)
+
+    def probe(self) -> np.ndarray:
+        """Observables ``(N_OBS, N)`` at the current state (see ``layout.OBS_*``)."""
+        out = np.zeros((N_OBS, self.n))
+        kernel.probe_blocks(self.state.reshape(-1), self.params.reshape(-1),
+                            self.aux.reshape(-1), self.tables, self.n, out)
+        return out
+
+    # --- drives and inputs -------------------------------------------------------------
+    def set_pushes(self, i: int, pushes: Sequence[Push]) -> None:
+        """Replace biped ``i``'s external-force windows (at most ``N_PUSH``)."""
+        pushes = list(pushes)
+        if len(pushes) > N_PUSH:
+            raise ValueError(f"at most {N_PUSH} pushes per biped, got {len(pushes)}")
+        rows: dict[int, float] = {}
+        for w in range(N_PUSH):
+            base = P_PUSH + 4 * w
+            if w < len(pushes):
+                push = pushes[w]
+                rows.update({base: push.force_x, base + 1: push.force_y,
+                             base + 2: push.start, base + 3: push.start + push.duration})
+            else:
+                rows.update({base: 0.0, base + 1: 0.0, base + 2: math.inf, base + 3: math.inf})
+        self._set_rows(i, rows)
+        self._pushes[i] = pushes
+
+    def set_drive(self, *, u0: np.ndarray | float | None = None,
+                  u0_hip_right: np.ndarray | float | None = None,
+                  u0_hip_left: np.ndarray | float | None = None,
+                  extra: np.ndarray | None = None,
+                  feedback: np.ndarray | None = None) -> None:
+        """Set the higher center's inputs for every biped (values broadcast to N):
+        tonic drive ``u0`` (all 12 neurons), hip-only drives (neurons 1-2 right, 3-4
+        left), ``extra`` input per neuron ``(N, 12)``, feedback gains ``(N, 8)``."""
+        if u0 is not None:
+            self._put(self.params, P_U0, _finite_array("u0", u0, (self.n,)))
+        if u0_hip_right is not None:
+            self._put(self.params, P_U0_HIP_R, _finite_array("u0_hip_right", u0_hip_right, (self.n,)))
+        if u0_hip_left is not None:
+            self._put(self.params, P_U0_HIP_L, _finite_array("u0_hip_left", u0_hip_left, (self.n,)))
+        if extra is not None:
+            arr = _finite_array("extra", extra, (self.n, N_NEURONS))
+            for k in range(N_NEURONS):
+                self._put(self.params, P_EXTRA + k, arr[:, k])
+        if feedback is not None:
+            arr = _finite_array("feedback", feedback, (self.n, 8))
+            for k in range(8):
+                self._put(self.params, P_A + k, arr[:, k])
+
+    def param_row(self, row: int) -> np.ndarray:
+        """(N,) copy of a parameter row (``layout.P_*``)."""
+        return self._get(self.params, row)
+
+    # --- reading ----------------------------------------------------------------------
+    def state_matrix(self) -> np.ndarray:
+        """(N, 36) copy of the state (rows of ``layout``)."""
+        return self.state.transpose(0, 2, 1).reshape(-1, N_STATE)[: self.n].copy()
+
+    def aux_row(self, row: int) -> np.ndarray:
+        return self._get(self.aux, row)
+
+    def state_row(self, row: int) -> np.ndarray:
+        return self._get(self.state, row)

@@ -1,0 +1,673 @@
+"""The batched Taga biped kernel: derivative, RK4 step, ground and events (numba).
+
+This is the only hot code of the project. It integrates N independent bipeds in the
+6-generalized-coordinate form of the spec's appendix (hip x, hip y, four link angles:
+joints hold by construction), plus the 12-neuron rhythm generator, with classic RK4 at
+a fixed step.
+
+Inside this module the paper's names are used; the table maps them:
+
+==========  =========================  ==========================================
+kernel      paper                      meaning
+==========  =========================  ==========================================
+X, Y        x1, x2                     hip position (m)
+aR, aL      x5, x8                     thigh angles right / left (rad)
+bR, bL      x11, x14                   shank angles right / left (rad)
+y0..y11     y1..y12                    neuron outputs (0-based here)
+FxR, FyR    Fg1, Fg2                   right ground force (N)
+FxL, FyL    Fg3, Fg4                   left ground force (N)
+sR, sL      h(Fg2), h(Fg4)             ankle load gates
+==========  =========================  ==========================================
+
+Why the code looks the way it does:
+
+* Bipeds are stored in blocks of ``LANES`` lanes (see ``layout``); each block is copied
+  into a private workspace so every lane loop touches one array at constant offsets.
+  LLVM can then prove the loads and stores do not alias and vectorizes the loop.
+* No branches in the lane loop: contact, knee stop and the gates are selects, and
+  sin/cos are a range-reduced polynomial (fdlibm's kernels) that vectorizes, accurate
+  to about 1e-16 over the angles that occur.
+* No fast-math: the vectorized lanes and the scalar remainder perform the same IEEE
+  operations, so a biped gives bit-identical results alone or in any batch, and the
+  pure-Python path (NUMBA_DISABLE_JIT=1) gives the same numbers.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit, prange
+
+from ._noalias import NoAliasCompiler
+
+from .layout import (
+    AUX_ACTIVE,
+    AUX_CONTACT_L,
+    AUX_CONTACT_R,
+    AUX_DIVERGE_TIME,
+    AUX_DIVERGED,
+    AUX_DOUBLE_SUPPORT,
+    AUX_FALL_TIME,
+    AUX_FELL,
+    AUX_REST_X_L,
+    AUX_REST_X_R,
+    AUX_REST_Y_L,
+    AUX_REST_Y_R,
+    AUX_TD_COUNT_L,
+    AUX_TD_COUNT_R,
+    AUX_TD_TIME_L,
+    AUX_TD_TIME_R,
+    AUX_TD_X_L,
+    AUX_TD_X_R,
+    AUX_TIME,
+    AUX_WORK,
+    LANES,
+    N_AUX,
+    N_OBS,
+    N_PARAM,
+    N_PUSH,
+    N_RAMP,
+    N_STATE,
+    OBS_ANKLE,
+    OBS_CONTACT_L,
+    OBS_CONTACT_R,
+    OBS_GATE_L,
+    OBS_GATE_R,
+    OBS_GROUND,
+    OBS_TORQUE,
+    P_A,
+    P_B1,
+    P_B2,
+    P_BETA,
+    P_BG,
+    P_BK,
+    P_EXTRA,
+    P_FALL_HEIGHT,
+    P_FREEZE_ON_FALL,
+    P_G,
+    P_JA,
+    P_JB,
+    P_KA,
+    P_KB,
+    P_KC,
+    P_KG,
+    P_KK,
+    P_L1,
+    P_L2,
+    P_MT,
+    P_PAE,
+    P_PAF,
+    P_PHE,
+    P_PHF,
+    P_PKE,
+    P_PKF,
+    P_PUSH,
+    P_RAMP_DS,
+    P_RAMP_X,
+    P_TABLE_INV_DX,
+    P_TABLE_N,
+    P_TABLE_OFFSET,
+    P_TABLE_X0,
+    P_INV_TAU_DISTAL,
+    P_INV_TAU_HIP,
+    P_INV_TAUP_DISTAL,
+    P_INV_TAUP_HIP,
+    P_TERRAIN_H0,
+    P_TERRAIN_S0,
+    P_U0,
+    P_U0_HIP_L,
+    P_U0_HIP_R,
+    P_W_FE,
+    P_W_HD,
+    P_W_LR,
+)
+
+L = LANES
+HALF_PI = 0.5 * math.pi
+DIVERGENCE_BOUND = 1.0e6
+"""Any state component beyond this magnitude counts as diverged (SI units)."""
+
+# Workspace rows (units of LANES values): state at step start, stage input, stage
+# derivative, RK4 accumulator, external force, parameters, auxiliaries, observables.
+W_S = 0
+W_Y = W_S + N_STATE
+W_K = W_Y + N_STATE
+W_ACC = W_K + N_STATE
+W_F = W_ACC + N_STATE
+W_P = W_F + 2
+W_A = W_P + N_PARAM
+W_O = W_A + N_AUX
+W_ROWS = W_O + N_OBS
+
+# The ramp and push sums below are written out for these counts.
+assert N_RAMP == 8 and N_PUSH == 4
+
+_JIT = dict(cache=True, nogil=True, error_model="numpy", boundscheck=False)
+
+# fdlibm __kernel_sin / __kernel_cos coefficients on [-pi/4, pi/4].
+_S1 = -1.66666666666666324348e-01
+_S2 = 8.33333333332248946124e-03
+_S3 = -1.98412698298579493134e-04
+_S4 = 2.75573137070700676789e-06
+_S5 = -2.50507602534068634195e-08
+_S6 = 1.58969099521155010221e-10
+_C1 = 4.16666666666666019037e-02
+_C2 = -1.38888888888741095749e-03
+_C3 = 2.48015872894767294178e-05
+_C4 = -2.75573143513906633035e-07
+_C5 = 2.08757232129817482790e-09
+_C6 = -1.13596475577881948265e-11
+_TWO_OVER_PI = 6.36619772367581382433e-01
+_PIO2_HI = 1.57079632673412561417e00  # first 33 bits of pi/2
+_PIO2_LO = 6.07710050650619224932e-11  # pi/2 - _PIO2_HI
+
+
+@njit(inline="always", **_JIT)
+def sincos(x: float) -> tuple[float, float]:
+    """sin(x), cos(x) without a libm call, so that loops over it vectorize.
+
+    Cody-Waite reduction by pi/2 then fdlibm's polynomials; error about 1 ulp for
+    |x| < 1e5 rad (the kernel flags divergence long before angles grow that far).
+    """
+    k = math.floor(x * _TWO_OVER_PI + 0.5)
+    r = (x - k * _PIO2_HI) - k * _PIO2_LO
+    z = r * r
+    s = r + z * r * (_S1 + z * (_S2 + z * (_S3 + z * (_S4 + z * (_S5 + z * _S6)))))
+    c = 1.0 - 0.5 * z + z * z * (_C1 + z * (_C2 + z * (_C3 + z * (_C4 + z * (_C5 + z * _C6)))))
+    q = np.int64(k) & 3
+    swap = (q & 1) == 1
+    sv = c if swap else s
+    cv = s if swap else c
+    sin_neg = (q & 2) == 2
+    cos_neg = ((q + 1) & 2) == 2
+    return (-sv if sin_neg else sv), (-cv if cos_neg else cv)
+
+
+@njit(inline="always", **_JIT)
+def _relu(x: float) -> float:
+    return x if x > 0.0 else 0.0
+
+
+@njit(inline="always", **_JIT)
+def _step(x: float) -> float:
+    return 1.0 if x > 0.0 else 0.0
+
+
+@njit(inline="always", **_JIT)
+def _ramp(ws: np.ndarray, p: int, k: int, x: float) -> tuple[float, float]:
+    ds = ws[p + (P_RAMP_DS + k) * L]
+    d = x - ws[p + (P_RAMP_X + k) * L]
+    return ds * _relu(d), ds * _step(d)
+
+
+@njit(inline="always", **_JIT)
+def terrain_lane(ws: np.ndarray, l: int, x: float, tables: np.ndarray) -> tuple[float, float]:
+    """Terrain height (m) and slope (dy/dx) at ``x`` for lane ``l`` of a workspace.
+
+    Height = h0 + s0 x + sum_k ds_k max(0, x - x_k) + table(x): a continuous
+    piecewise-linear profile (flat, slopes, hills, composites) plus a linearly
+    interpolated sampled profile (sinusoid, irregular), clamped at the table's ends.
+    """
+    p = W_P * L + l
+    height = ws[p + P_TERRAIN_H0 * L] + ws[p + P_TERRAIN_S0 * L] * x
+    slope = ws[p + P_TERRAIN_S0 * L]
+    # Written out: an inner loop here would stop LLVM vectorizing the lane loop.
+    h0, s0 = _ramp(ws, p, 0, x)
+    h1, s1 = _ramp(ws, p, 1, x)
+    h2, s2 = _ramp(ws, p, 2, x)
+    h3, s3 = _ramp(ws, p, 3, x)
+    h4, s4 = _ramp(ws, p, 4, x)
+    h5, s5 = _ramp(ws, p, 5, x)
+    h6, s6 = _ramp(ws, p, 6, x)
+    h7, s7 = _ramp(ws, p, 7, x)
+    height += ((h0 + h1) + (h2 + h3)) + ((h4 + h5) + (h6 + h7))
+    slope += ((s0 + s1) + (s2 + s3)) + ((s4 + s5) + (s6 + s7))
+    n = ws[p + P_TABLE_N * L]
+    raw = (x - ws[p + P_TABLE_X0 * L]) * ws[p + P_TABLE_INV_DX * L]
+    top = n - 1.0
+    inside = 1.0 if (raw > 0.0) & (raw < top) else 0.0
+    s = raw if raw > 0.0 else 0.0
+    s = s if s < top else top
+    i = math.floor(s)
+    i = i if i < top - 1.0 else top - 1.0
+    f = s - i
+    j = np.int64(ws[p + P_TABLE_OFFSET * L]) + np.int64(i)
+    h0 = tables[j]
+    h1 = tables[j + 1]
+    height += h0 + f * (h1 - h0)
+    slope += (h1 - h0) * ws[p + P_TABLE_INV_DX * L] * inside
+    return height, slope
+
+
+@njit(inline="always", **_JIT)
+def _eval_lane(ws: np.ndarray, l: int, yo: int, ko: int, tables: np.ndarray,
+               begin: bool, dt: float):
+    """Derivative of lane ``l``'s state at workspace rows ``yo`` into rows ``ko``.
+
+    With ``begin`` (a constant at every call site, so the branch folds away) this is
+    the first evaluation of a step: it first does the once-per-step work of
+    ``_begin_step`` with the ankle positions it has computed anyway.
+
+    Returns the observables (torques, ground forces, gates, ankles, contacts) so a
+    caller can record them; inlined, unused values cost nothing.
+    """
+    y = yo * L + l
+    p = W_P * L + l
+    a = W_A * L + l
+    X = ws[y]
+    Y = ws[y + 1 * L]
+    aR = ws[y + 2 * L]
+    bR = ws[y + 3 * L]
+    aL = ws[y + 4 * L]
+    bL = ws[y + 5 * L]
+    Xd = ws[y + 6 * L]
+    Yd = ws[y + 7 * L]
+    aRd = ws[y + 8 * L]
+    bRd = ws[y + 9 * L]
+    aLd = ws[y + 10 * L]
+    bLd = ws[y + 11 * L]
+
+    l1 = ws[p + P_L1 * L]
+    l2 = ws[p + P_L2 * L]
+    g = ws[p + P_G * L]
+    MT = ws[p + P_MT * L]
+    KA = ws[p + P_KA * L]
+    KB = ws[p + P_KB * L]
+    JA = ws[p + P_JA * L]
+    JB = ws[p + P_JB * L]
+    KC = ws[p + P_KC * L]
+    b1 = ws[p + P_B1 * L]
+    b2 = ws[p + P_B2 * L]
+    kk = ws[p + P_KK * L]
+    bk = ws[p + P_BK * L]
+    kg = ws[p + P_KG * L]
+    bg = ws[p + P_BG * L]
+
+    saR, caR = sincos(aR)
+    sbR, cbR = sincos(bR)
+    saL, caL = sincos(aL)
+    sbL, cbL = sincos(bL)
+
+    # Ankles and their velocities.
+    xR = X + l1 * caR + l2 * cbR
+    yR = Y - l1 * saR - l2 * sbR
+    xL = X + l1 * caL + l2 * cbL
+    yL = Y - l1 * saL - l2 * sbL
+    xRd = Xd - l1 * saR * aRd - l2 * sbR * bRd
+    yRd = Yd - l1 * caR * aRd - l2 * cbR * bRd
+    xLd = Xd - l1 * saL * aLd - l2 * sbL * bLd
+    yLd = Yd - l1 * caL * aLd - l2 * cbL * bLd
+
+    # Ground: spring-damper to the rest point while the ankle is below the terrain.
+    gR, _ = terrain_lane(ws, l, xR, tables)
+    gL, _ = terrain_lane(ws, l, xL, tables)
+    cR = 1.0 if yR < gR else 0.0
+    cL = 1.0 if yL < gL else 0.0
+    if begin:
+        _begin_step(ws, l, tables, dt, X, Y, xR, yR, xL, yL, cR, cL)
+    FxR = cR * (-kg * (xR - ws[a + AUX_REST_X_R * L]) - bg * xRd)
+    FyR = cR * (-kg * (yR - ws[a + AUX_REST_Y_R * L]) + bg * _relu(-yRd))
+    FxL = cL * (-kg * (xL - ws[a + AUX_REST_X_L * L]) - bg * xLd)
+    FyL = cL * (-kg * (yL - ws[a + AUX_REST_Y_L * L]) + bg * _relu(-yLd))
+    sR = _step(FyR)
+    sL = _step(FyL)
+
+    # Neural rhythm generator.
+    n = y + 12 * L
+    v = y + 24 * L
+    y0 = _relu(ws[n])
+    y1 = _relu(ws[n + 1 * L])
+    y2 = _relu(ws[n + 2 * L])
+    y3 = _relu(ws[n + 3 * L])
+    y4 = _relu(ws[n + 4 * L])
+    y5 = _relu(ws[n + 5 * L])
+    y6 = _relu(ws[n + 6 * L])
+    y7 = _relu(ws[n + 7 * L])
+    y8 = _relu(ws[n + 8 * L])
+    y9 = _relu(ws[n + 9 * L])
+    y10 = _relu(ws[n + 10 * L])
+    y11 = _relu(ws[n + 11 * L])
+
+    a1 = ws[p + (P_A + 0) * L]
+    a2 = ws[p + (P_A + 1) * L]
+    a3 = ws[p + (P_A + 2) * L]
+    a4 = ws[p + (P_A + 3) * L]
+    a5 = ws[p + (P_A + 4) * L]
+    a6 = ws[p + (P_A + 5) * L]
+    a7 = ws[p + (P_A + 6) * L]
+    a8 = ws[p + (P_A + 7) * L]
+    feed_hip_r = a1 * (aR - HALF_PI) - a2 * (aL - HALF_PI) + a3 * (bR - HALF_PI) * sR + a4 * sL
+    feed_hip_l = a1 * (aL - HALF_PI) - a2 * (aR - HALF_PI) + a3 * (bL - HALF_PI) * sL + a4 * sR
+    feed_knee_r = a5 * (HALF_PI - bL) * sL
+    feed_knee_l = a5 * (HALF_PI - bR) * sR
+    feed_ankle_r = a6 * (HALF_PI - bR) * sR + a7 * (HALF_PI - bL) * sL - a8 * bRd * sR
+    feed_ankle_l = a6 * (HALF_PI - bL) * sL + a7 * (HALF_PI - bR) * sR - a8 * bLd * sL
+
+    w_fe = ws[p + P_W_FE * L]
+    w_lr = ws[p + P_W_LR * L]
+    w_hd = ws[p + P_W_HD * L]
+    beta = ws[p + P_BETA * L]
+    u0 = ws[p + P_U0 * L]
+    hip_r = u0 + ws[p + P_U0_HIP_R * L]
+    hip_l = u0 + ws[p + P_U0_HIP_L * L]
+    e = p + P_EXTRA * L
+    syn0 = w_fe * y1 + w_lr * y2 + hip_r + feed_hip_r
+    syn1 = w_fe * y0 + w_lr * y3 + hip_r - feed_hip_r
+    syn2 = w_fe * y3 + w_lr * y0 + hip_l + feed_hip_l
+    syn3 = w_fe * y2 + w_lr * y1 + hip_l - feed_hip_l
+    syn4 = w_fe * y5 + u0 + feed_knee_r
+    syn5 = w_fe * y4 + w_hd * (y0 + y1) + u0 - feed_knee_r
+    syn6 = w_fe * y7 + u0 + feed_knee_l
+    syn7 = w_fe * y6 + w_hd * (y2 + y3) + u0 - feed_knee_l
+    syn8 = w_fe * y9 + u0 + feed_ankle_r
+    syn9 = w_fe * y8 + w_hd * (y0 + y1) + u0 - feed_ankle_r
+    syn10 = w_fe * y11 + u0 + feed_ankle_l
+    syn11 = w_fe * y10 + w_hd * (y2 + y3) + u0 - feed_ankle_l
+
+    k = ko * L + l
+    inv_tau_h = ws[p + P_INV_TAU_HIP * L]
+    inv_taup_h = ws[p + P_INV_TAUP_HIP * L]
+    inv_tau_d = ws[p + P_INV_TAU_DISTAL * L]
+    inv_taup_d = ws[p + P_INV_TAUP_DISTAL * L]
+    ku = k + 12 * L
+    kv = k + 24 * L
+    ws[ku] = (-ws[n] + syn0 - beta * ws[v] + ws[e]) * inv_tau_h
+    ws[ku + 1 * L] = (-ws[n + 1 * L] + syn1 - beta * ws[v + 1 * L] + ws[e + 1 * L]) * inv_tau_h
+    ws[ku + 2 * L] = (-ws[n + 2 * L] + syn2 - beta * ws[v + 2 * L] + ws[e + 2 * L]) * inv_tau_h
+    ws[ku + 3 * L] = (-ws[n + 3 * L] + syn3 - beta * ws[v + 3 * L] + ws[e + 3 * L]) * inv_tau_h
+    ws[ku + 4 * L] = (-ws[n + 4 * L] + syn4 - beta * ws[v + 4 * L] + ws[e + 4 * L]) * inv_tau_d
+    ws[ku + 5 * L] = (-ws[n + 5 * L] + syn5 - beta * ws[v + 5 * L] + ws[e + 5 * L]) * inv_tau_d
+    ws[ku + 6 * L] = (-ws[n + 6 * L] + syn6 - beta * ws[v + 6 * L] + ws[e + 6 * L]) * inv_tau_d
+    ws[ku + 7 * L] = (-ws[n + 7 * L] + syn7 - beta * ws[v + 7 * L] + ws[e + 7 * L]) * inv_tau_d
+    ws[ku + 8 * L] = (-ws[n + 8 * L] + syn8 - beta * ws[v + 8 * L] + ws[e + 8 * L]) * inv_tau_d
+    ws[ku + 9 * L] = (-ws[n + 9 * L] + syn9 - beta * ws[v + 9 * L] + ws[e + 9 * L]) * inv_tau_d
+    ws[ku + 10 * L] = (-ws[n + 10 * L] + syn10 - beta * ws[v + 10 * L] + ws[e + 10 * L]) * inv_tau_d
+    ws[ku + 11 * L] = (-ws[n + 11 * L] + syn11 - beta * ws[v + 11 * L] + ws[e + 11 * L]) * inv_tau_d
+    ws[kv] = (y0 - ws[v]) * inv_taup_h
+    ws[kv + 1 * L] = (y1 - ws[v + 1 * L]) * inv_taup_h
+    ws[kv + 2 * L] = (y2 - ws[v + 2 * L]) * inv_taup_h
+    ws[kv + 3 * L] = (y3 - ws[v + 3 * L]) * inv_taup_h
+    ws[kv + 4 * L] = (y4 - ws[v + 4 * L]) * inv_taup_d
+    ws[kv + 5 * L] = (y5 - ws[v + 5 * L]) * inv_taup_d
+    ws[kv + 6 * L] = (y6 - ws[v + 6 * L]) * inv_taup_d
+    ws[kv + 7 * L] = (y7 - ws[v + 7 * L]) * inv_taup_d
+    ws[kv + 8 * L] = (y8 - ws[v + 8 * L]) * inv_taup_d
+    ws[kv + 9 * L] = (y9 - ws[v + 9 * L]) * inv_taup_d
+    ws[kv + 10 * L] = (y10 - ws[v + 10 * L]) * inv_taup_d
+    ws[kv + 11 * L] = (y11 - ws[v + 11 * L]) * inv_taup_d
+
+    # Joint torques: active (rhythm generator) and passive (friction, knee stop).
+    phf = ws[p + P_PHF * L]
+    phe = ws[p + P_PHE * L]
+    pkf = ws[p + P_PKF * L]
+    pke = ws[p + P_PKE * L]
+    paf = ws[p + P_PAF * L]
+    pae = ws[p + P_PAE * L]
+    TrhR = phe * y1 - phf * y0
+    TrhL = phe * y3 - phf * y2
+    TrkR = pke * y5 - pkf * y4
+    TrkL = pke * y7 - pkf * y6
+    TraR = (pae * y9 - paf * y8) * sR
+    TraL = (pae * y11 - paf * y10) * sL
+    ThR = b1 * abs(aR - HALF_PI) * aRd
+    ThL = b1 * abs(aL - HALF_PI) * aLd
+    kneeR = aR - bR
+    kneeL = aL - bL
+    TkR = b2 * (aRd - bRd) + _step(kneeR) * (kk * kneeR + bk * (aRd - bRd))
+    TkL = b2 * (aLd - bLd) + _step(kneeL) * (kk * kneeL + bk * (aLd - bLd))
+
+    # Generalized forces (appendix), velocity-product terms included.
+    fo = W_F * L + l
+    rVx = ws[fo] + FxR + FxL + KA * (caR * aRd * aRd + caL * aLd * aLd)
+    rVx += KB * (cbR * bRd * bRd + cbL * bLd * bLd)
+    rVy = ws[fo + L] + FyR + FyL - MT * g - KA * (saR * aRd * aRd + saL * aLd * aLd)
+    rVy -= KB * (sbR * bRd * bRd + sbL * bLd * bLd)
+    # sin(a - b), cos(a - b) from the angle-difference identities (no extra trig).
+    sdR = saR * cbR - caR * sbR
+    cdR = caR * cbR + saR * sbR
+    sdL = saL * cbL - caL * sbL
+    cdL = caL * cbL + saL * sbL
+    raR = TrhR + TrkR - ThR - TkR + g * KA * caR + l1 * (-saR * FxR - caR * FyR) - KC * sdR * bRd * bRd
+    rbR = -TrkR - TraR + TkR + g * KB * cbR + l2 * (-sbR * FxR - cbR * FyR) + KC * sdR * aRd * aRd
+    raL = TrhL + TrkL - ThL - TkL + g * KA * caL + l1 * (-saL * FxL - caL * FyL) - KC * sdL * bLd * bLd
+    rbL = -TrkL - TraL + TkL + g * KB * cbL + l2 * (-sbL * FxL - cbL * FyL) + KC * sdL * aLd * aLd
+
+    # Schur complement on the hip: per leg D^-1 (2x2) and G = [KA u'(a), KB u'(b)].
+    cR_ = KC * cdR
+    cL_ = KC * cdL
+    idR = 1.0 / (JA * JB - cR_ * cR_)
+    idL = 1.0 / (JA * JB - cL_ * cL_)
+    d00R = JB * idR
+    d11R = JA * idR
+    d01R = -cR_ * idR
+    d00L = JB * idL
+    d11L = JA * idL
+    d01L = -cL_ * idL
+    gaxR = -KA * saR
+    gayR = -KA * caR
+    gbxR = -KB * sbR
+    gbyR = -KB * cbR
+    gaxL = -KA * saL
+    gayL = -KA * caL
+    gbxL = -KB * sbL
+    gbyL = -KB * cbL
+    waR = d00R * raR + d01R * rbR
+    wbR = d01R * raR + d11R * rbR
+    waL = d00L * raL + d01L * rbL
+    wbL = d01L * raL + d11L * rbL
+    Sxx = MT - (d00R * gaxR * gaxR + 2.0 * d01R * gaxR * gbxR + d11R * gbxR * gbxR)
+    Sxx -= d00L * gaxL * gaxL + 2.0 * d01L * gaxL * gbxL + d11L * gbxL * gbxL
+    Syy = MT - (d00R * gayR * gayR + 2.0 * d01R * gayR * gbyR + d11R * gbyR * gbyR)
+    Syy -= d00L * gayL * gayL + 2.0 * d01L * gayL * gbyL + d11L * gbyL * gbyL
+    Sxy = -(d00R * gaxR * gayR + d01R * (gaxR * gbyR + gbxR * gayR) + d11R * gbxR * gbyR)
+    Sxy -= d00L * gaxL * gayL + d01L * (gaxL * gbyL + gbxL * gayL) + d11L * gbxL * gbyL
+    bx = rVx - (gaxR * waR + gbxR * wbR) - (gaxL * waL + gbxL * wbL)
+    by = rVy - (gayR * waR + gbyR * wbR) - (gayL * waL + gbyL * wbL)
+    idS = 1.0 / (Sxx * Syy - Sxy * Sxy)
+    Ax = (Syy * bx - Sxy * by) * idS
+    Ay = (Sxx * by - Sxy * bx) * idS
+    taR = raR - (gaxR * Ax + gayR * Ay)
+    tbR = rbR - (gbxR * Ax + gbyR * Ay)
+    taL = raL - (gaxL * Ax + gayL * Ay)
+    tbL = rbL - (gbxL * Ax + gbyL * Ay)
+
+    ws[k] = Xd
+    ws[k + 1 * L] = Yd
+    ws[k + 2 * L] = aRd
+    ws[k + 3 * L] = bRd
+    ws[k + 4 * L] = aLd
+    ws[k + 5 * L] = bLd
+    ws[k + 6 * L] = Ax
+    ws[k + 7 * L] = Ay
+    ws[k + 8 * L] = d00R * taR + d01R * tbR
+    ws[k + 9 * L] = d01R * taR + d11R * tbR
+    ws[k + 10 * L] = d00L * taL + d01L * tbL
+    ws[k + 11 * L] = d01L * taL + d11L * tbL
+    return (TrhR, TrhL, TrkR, TrkL, TraR, TraL, FxR, FyR, FxL, FyL, sR, sL,
+            xR, yR, xL, yL, cR, cL, aRd, bRd, aLd, bLd)
+
+
+@njit(**_JIT)
+def _load_block(ws, state, params, aux, b):
+    """Copy block ``b`` of the global arrays into a workspace."""
+    s0 = b * N_STATE * L
+    for i in range(N_STATE * L):
+        ws[W_S * L + i] = state[s0 + i]
+    p0 = b * N_PARAM * L
+    for i in range(N_PARAM * L):
+        ws[W_P * L + i] = params[p0 + i]
+    a0 = b * N_AUX * L
+    for i in range(N_AUX * L):
+        ws[W_A * L + i] = aux[a0 + i]
+
+
+@njit(**_JIT)
+def _store_block(ws, state, aux, b):
+    s0 = b * N_STATE * L
+    for i in range(N_STATE * L):
+        state[s0 + i] = ws[W_S * L + i]
+    a0 = b * N_AUX * L
+    for i in range(N_AUX * L):
+        aux[a0 + i] = ws[W_A * L + i]
+
+
+@njit(inline="always", **_JIT)
+def _push(ws: np.ndarray, p: int, w: int, t: float) -> tuple[float, float]:
+    q = p + (P_PUSH + 4 * w) * L
+    on = 1.0 if (t >= ws[q + 2 * L]) & (t < ws[q + 3 * L]) else 0.0
+    return on * ws[q], on * ws[q + L]
+
+
+@njit(inline="always", **_JIT)
+def _begin_step(ws, l, tables, dt, X, Y, xR, yR, xL, yL, cR, cL):
+    """Once per step, from the state at its start (hip X, Y, ankles, contact flags):
+    rest points, touchdown events, double support, push force, fall flag."""
+    a = W_A * L + l
+    p = W_P * L + l
+    t = ws[a + AUX_TIME * L]
+    # An ankle above the terrain drags its rest point along; at touchdown it freezes.
+    ws[a + AUX_REST_X_R * L] = ws[a + AUX_REST_X_R * L] if cR > 0.0 else xR
+    ws[a + AUX_REST_Y_R * L] = ws[a + AUX_REST_Y_R * L] if cR > 0.0 else yR
+    ws[a + AUX_REST_X_L * L] = ws[a + AUX_REST_X_L * L] if cL > 0.0 else xL
+    ws[a + AUX_REST_Y_L * L] = ws[a + AUX_REST_Y_L * L] if cL > 0.0 else yL
+    tdR = (cR > 0.0) & (ws[a + AUX_CONTACT_R * L] == 0.0)
+    tdL = (cL > 0.0) & (ws[a + AUX_CONTACT_L * L] == 0.0)
+    ws[a + AUX_TD_COUNT_R * L] += 1.0 if tdR else 0.0
+    ws[a + AUX_TD_COUNT_L * L] += 1.0 if tdL else 0.0
+    ws[a + AUX_TD_TIME_R * L] = t if tdR else ws[a + AUX_TD_TIME_R * L]
+    ws[a + AUX_TD_TIME_L * L] = t if tdL else ws[a + AUX_TD_TIME_L * L]
+    ws[a + AUX_TD_X_R * L] = xR if tdR else ws[a + AUX_TD_X_R * L]
+    ws[a + AUX_TD_X_L * L] = xL if tdL else ws[a + AUX_TD_X_L * L]
+    ws[a + AUX_CONTACT_R * L] = cR
+    ws[a + AUX_CONTACT_L * L] = cL
+    live = ws[a + AUX_ACTIVE * L]
+    ws[a + AUX_DOUBLE_SUPPORT * L] += dt * cR * cL * live
+
+    fx0, fy0 = _push(ws, p, 0, t)
+    fx1, fy1 = _push(ws, p, 1, t)
+    fx2, fy2 = _push(ws, p, 2, t)
+    fx3, fy3 = _push(ws, p, 3, t)
+    fx = (fx0 + fx1) + (fx2 + fx3)
+    fy = (fy0 + fy1) + (fy2 + fy3)
+    ws[W_F * L + l] = fx
+    ws[W_F * L + L + l] = fy
+
+    hip_ground, _ = terrain_lane(ws, l, X, tables)
+    fell_now = (Y - hip_ground) < ws[p + P_FALL_HEIGHT * L]
+    first = fell_now & (ws[a + AUX_FELL * L] == 0.0)
+    ws[a + AUX_FALL_TIME * L] = t if first else ws[a + AUX_FALL_TIME * L]
+    ws[a + AUX_FELL * L] = 1.0 if fell_now else ws[a + AUX_FELL * L]
+    frozen = fell_now & (ws[p + P_FREEZE_ON_FALL * L] > 0.0)
+    ws[a + AUX_ACTIVE * L] = 0.0 if frozen else ws[a + AUX_ACTIVE * L]
+
+
+@njit(pipeline_class=NoAliasCompiler, **_JIT)
+def _run_block(ws, nl, n_steps, dt, tables):
+    """Integrate the ``nl`` live lanes of a loaded workspace for ``n_steps`` RK4 steps."""
+    half = 0.5 * dt
+    sixth = dt / 6.0
+    for _ in range(n_steps):
+        # Stage 1..4 of classic RK4; ACC collects k1 + 2 k2 + 2 k3 + k4.
+        for l in range(nl):
+            obs = _eval_lane(ws, l, W_S, W_K, tables, True, dt)
+            # Metabolic work: sum |torque x joint speed| at the step start.
+            power = (abs(obs[0] * obs[18]) + abs(obs[1] * obs[20])
+                     + abs(obs[2] * (obs[18] - obs[19])) + abs(obs[3] * (obs[20] - obs[21]))
+                     + abs(obs[4] * obs[19]) + abs(obs[5] * obs[21]))
+            ws[(W_A + AUX_WORK) * L + l] += dt * power * ws[(W_A + AUX_ACTIVE) * L + l]
+        for i in range(N_STATE):
+            for l in range(nl):
+                kv = ws[(W_K + i) * L + l]
+                ws[(W_ACC + i) * L + l] = kv
+                ws[(W_Y + i) * L + l] = ws[(W_S + i) * L + l] + half * kv
+        for l in range(nl):
+            _eval_lane(ws, l, W_Y, W_K, tables, False, dt)
+        for i in range(N_STATE):
+            for l in range(nl):
+                kv = ws[(W_K + i) * L + l]
+                ws[(W_ACC + i) * L + l] += 2.0 * kv
+                ws[(W_Y + i) * L + l] = ws[(W_S + i) * L + l] + half * kv
+        for l in range(nl):
+            _eval_lane(ws, l, W_Y, W_K, tables, False, dt)
+        for i in range(N_STATE):
+            for l in range(nl):
+                kv = ws[(W_K + i) * L + l]
+                ws[(W_ACC + i) * L + l] += 2.0 * kv
+                ws[(W_Y + i) * L + l] = ws[(W_S + i) * L + l] + dt * kv
+        for l in range(nl):
+            _eval_lane(ws, l, W_Y, W_K, tables, False, dt)
+        # Accept the step per lane only if it is finite and bounded; else freeze.
+        for l in range(nl):
+            ws[W_O * L + l] = 1.0
+        for i in range(N_STATE):
+            for l in range(nl):
+                new = ws[(W_S + i) * L + l] + sixth * (ws[(W_ACC + i) * L + l] + ws[(W_K + i) * L + l])
+                ws[(W_Y + i) * L + l] = new
+                ok = abs(new) < DIVERGENCE_BOUND  # False for NaN too
+                ws[W_O * L + l] = ws[W_O * L + l] if ok else 0.0
+        for l in range(nl):
+            a = W_A * L + l
+            ok = ws[W_O * L + l] > 0.0
+            live = ws[a + AUX_ACTIVE * L] > 0.0
+            t = ws[a + AUX_TIME * L]
+            first_bad = live & (not ok)
+            ws[a + AUX_DIVERGED * L] = 1.0 if first_bad else ws[a + AUX_DIVERGED * L]
+            ws[a + AUX_DIVERGE_TIME * L] = t if first_bad else ws[a + AUX_DIVERGE_TIME * L]
+            accept = live & ok
+            ws[a + AUX_ACTIVE * L] = 1.0 if accept else 0.0
+            ws[W_O * L + l] = 1.0 if accept else 0.0
+            ws[a + AUX_TIME * L] = t + dt if accept else t
+        for i in range(N_STATE):
+            for l in range(nl):
+                accept = ws[W_O * L + l] > 0.0
+                ws[(W_S + i) * L + l] = ws[(W_Y + i) * L + l] if accept else ws[(W_S + i) * L + l]
+
+
+@njit(**_JIT)
+def step_blocks(state, params, aux, tables, n_lanes, n_steps, dt):
+    """Advance every biped of a batch by ``n_steps`` RK4 steps of ``dt`` seconds.
+
+    ``state``, ``params``, ``aux`` are the flat block arrays of ``layout`` (modified in
+    place: state and aux). ``n_lanes`` is the number of real bipeds; padding lanes of
+    the last block are not integrated. Serial over blocks.
+    """
+    n_blocks = (n_lanes + L - 1) // L
+    ws = np.empty(W_ROWS * L)
+    for b in range(n_blocks):
+        nl = min(L, n_lanes - b * L)
+        _load_block(ws, state, params, aux, b)
+        _run_block(ws, nl, n_steps, dt, tables)
+        _store_block(ws, state, aux, b)
+
+
+@njit(parallel=True, **_JIT)
+def step_blocks_parallel(state, params, aux, tables, n_lanes, n_steps, dt):
+    """``step_blocks`` with the blocks spread over the numba threads."""
+    n_blocks = (n_lanes + L - 1) // L
+    for b in prange(n_blocks):
+        ws = np.empty(W_ROWS * L)
+        nl = min(L, n_lanes - b * L)
+        _load_block(ws, state, params, aux, b)
+        _run_block(ws, nl, n_steps, dt, tables)
+        _store_block(ws, state, aux, b)
+
+
+@njit(**_JIT)
+def probe_blocks(state, params, aux, tables, n_lanes, out):
+    """Observables at the current state, as the next step would see them.
+
+    ``out`` has shape ``(N_OBS, n_lanes)``: torques, ground forces, gates, ankles,
+    contact flags (see ``layout.OBS_*``). Rest points are updated as the next step
+    would (idempotent), in the workspace only.
+    """
+    n_blocks = (n_lanes + L - 1) // L
+    ws = np.empty(W_ROWS * L)
+    for b in range(n_blocks):
+        nl = min(L, n_lanes - b * L)
+        _load_block(ws, state, params, aux, b)
+        for l in range(nl):
+            obs = _eval_lane(ws, l, W_S, W_K, tables, True, 0.0)
+            lane = b * L + l
+            for i in range(N_OBS):
+                out[i, lane] = obs[i]

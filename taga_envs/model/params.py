@@ -1,0 +1,227 @@
+"""Model parameters: frozen, validated dataclasses and the named presets.
+
+Every value is in SI units (kg, m, s, N, N m, rad). Constructing a dataclass with a
+non-physical value raises ``ValueError`` naming the field and the allowed range, so a
+bad parameter never reaches the kernel.
+
+Presets (spec section 6):
+
+* ``PAPER_1991``: the published values (ankle gains p_af = 100, p_ae = 75), with the
+  spec's reference drive u0 = 5.74. With the consistent physics it does not walk
+  steadily (spec section 6); it is kept for comparison.
+* ``CORRECTED_1991``: published values with the ankle gains that walk under the
+  consistent physics (p_af = 73.5, p_ae = 52.2) and u0 = 5.74. Never changes.
+* ``NOMINAL``: the project default (equal to ``CORRECTED_1991`` until a calibration
+  replaces it).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import asdict, dataclass, field, fields, replace
+from typing import Any
+
+DT_MAX = 2.0e-4
+"""Largest stable RK4 step with the knee stop of spec section 2 (s)."""
+
+
+def _check(obj: Any, name: str, low: float, high: float, *, low_open: bool = True) -> None:
+    value = getattr(obj, name)
+    cls = type(obj).__name__
+    if not isinstance(value, (int, float)) or isinstance(value, bool):
+        raise ValueError(f"{cls}.{name} must be a real number, got {value!r}")
+    if not math.isfinite(value):
+        raise ValueError(f"{cls}.{name} must be finite, got {value!r}")
+    below = value <= low if low_open else value < low
+    if below or value > high:
+        bracket = "(" if low_open else "["
+        raise ValueError(f"{cls}.{name} = {value!r} is outside the allowed range {bracket}{low}, {high}]")
+
+
+def _check_all(obj: Any, ranges: dict[str, tuple[float, float, bool]]) -> None:
+    for name, (low, high, low_open) in ranges.items():
+        _check(obj, name, low, high, low_open=low_open)
+
+
+POS = (0.0, math.inf, True)  # strictly positive
+NONNEG = (0.0, math.inf, False)
+ANY = (-math.inf, math.inf, False)
+
+
+@dataclass(frozen=True)
+class BodyParams:
+    """Masses (kg), lengths (m) and gravity (m/s^2) of spec section 1."""
+
+    hip_mass: float = 48.0  # M
+    thigh_mass: float = 7.0  # m1
+    shank_mass: float = 4.0  # m2
+    thigh_length: float = 0.5  # l1
+    shank_length: float = 0.6  # l2
+    gravity: float = 9.8  # g
+
+    def __post_init__(self) -> None:
+        _check_all(self, {f.name: POS for f in fields(self)})
+
+
+@dataclass(frozen=True)
+class JointParams:
+    """Passive joint torques (spec section 2): hip/knee friction and the knee stop."""
+
+    hip_damping: float = 10.0  # b1, N m s (times |x5 - pi/2|)
+    knee_damping: float = 10.0  # b2, N m s
+    knee_stop_stiffness: float = 10000.0  # kk, N m / rad
+    knee_stop_damping: float = 1000.0  # bk, N m s / rad
+
+    def __post_init__(self) -> None:
+        _check_all(self, {f.name: NONNEG for f in fields(self)})
+
+
+@dataclass(frozen=True)
+class GroundParams:
+    """Ground spring-damper (spec section 3)."""
+
+    stiffness: float = 10000.0  # kg, N/m
+    damping: float = 1000.0  # bg, N s/m
+
+    def __post_init__(self) -> None:
+        _check_all(self, {f.name: NONNEG for f in fields(self)})
+
+
+@dataclass(frozen=True)
+class NeuralParams:
+    """Matsuoka oscillator constants (spec section 4). Time constants in s."""
+
+    tau_hip: float = 0.05  # tau, neurons 1-4
+    tau_adapt_hip: float = 0.6  # tau', neurons 1-4
+    tau_distal: float = 0.025  # tau, neurons 5-12
+    tau_adapt_distal: float = 0.3  # tau', neurons 5-12
+    beta: float = 2.5
+    w_flexor_extensor: float = -2.0  # within every oscillator
+    w_left_right: float = -1.0  # right hip <-> left hip
+    w_hip_to_distal: float = -1.0  # hip neurons -> same-side knee/ankle extensors
+
+    def __post_init__(self) -> None:
+        _check_all(self, {
+            "tau_hip": POS, "tau_adapt_hip": POS, "tau_distal": POS,
+            "tau_adapt_distal": POS, "beta": NONNEG,
+            "w_flexor_extensor": ANY, "w_left_right": ANY, "w_hip_to_distal": ANY,
+        })
+
+
+@dataclass(frozen=True)
+class TorqueGains:
+    """Torque per unit neuron output (N m): flexor / extensor of hip, knee, ankle."""
+
+    hip_flexor: float = 15.0  # p_hf
+    hip_extensor: float = 85.0  # p_he
+    knee_flexor: float = 15.0  # p_kf
+    knee_extensor: float = 15.0  # p_ke
+    ankle_flexor: float = 100.0  # p_af
+    ankle_extensor: float = 75.0  # p_ae
+
+    def __post_init__(self) -> None:
+        _check_all(self, {f.name: NONNEG for f in fields(self)})
+
+
+@dataclass(frozen=True)
+class FeedbackGains:
+    """Sensory feedback gains a1..a8 (spec section 4), dimensionless per rad."""
+
+    a1: float = 1.5
+    a2: float = 1.0
+    a3: float = 1.5
+    a4: float = 1.5
+    a5: float = 3.0
+    a6: float = 1.5
+    a7: float = 3.0
+    a8: float = 1.5
+
+    def __post_init__(self) -> None:
+        _check_all(self, {f.name: (-100.0, 100.0, False) for f in fields(self)})
+
+    def as_tuple(self) -> tuple[float, ...]:
+        return tuple(getattr(self, f.name) for f in fields(self))
+
+    def scaled(self, factors: Any) -> FeedbackGains:
+        """Gains multiplied element-wise by 8 factors."""
+        values = [g * float(f) for g, f in zip(self.as_tuple(), factors, strict=True)]
+        return FeedbackGains(*values)
+
+
+@dataclass(frozen=True)
+class BipedParams:
+    """Everything that defines one biped, plus the tonic drive u0 of the higher center."""
+
+    body: BodyParams = field(default_factory=BodyParams)
+    joints: JointParams = field(default_factory=JointParams)
+    ground: GroundParams = field(default_factory=GroundParams)
+    neural: NeuralParams = field(default_factory=NeuralParams)
+    torque: TorqueGains = field(default_factory=TorqueGains)
+    feedback: FeedbackGains = field(default_factory=FeedbackGains)
+    u0: float = 5.74
+    fall_height: float = 0.6  # hip height above terrain (m) below which it fell
+
+    def __post_init__(self) -> None:
+        for name, cls in (("body", BodyParams), ("joints", JointParams), ("ground", GroundParams),
+                          ("neural", NeuralParams), ("torque", TorqueGains),
+                          ("feedback", FeedbackGains)):
+            if not isinstance(getattr(self, name), cls):
+                raise ValueError(f"BipedParams.{name} must be a {cls.__name__}")
+        _check(self, "u0", -50.0, 50.0, low_open=False)
+        _check(self, "fall_height", 0.0, 10.0, low_open=False)
+
+    def with_(self, **changes: Any) -> BipedParams:
+        """Copy with top-level fields replaced (``u0=5.0``, ``torque=...``)."""
+        return replace(self, **changes)
+
+    def to_dict(self) -> dict[str, Any]:
+        return asdict(self)
+
+    @classmethod
+    def from_dict(cls, data: dict[str, Any]) -> BipedParams:
+        """Inverse of ``to_dict``; unknown keys raise ``ValueError`` naming them."""
+        parts = {"body": BodyParams, "joints": JointParams, "ground": GroundParams,
+                 "neural": NeuralParams, "torque": TorqueGains, "feedback": FeedbackGains}
+        kwargs: dict[str, Any] = {}
+        for key, value in data.items():
+            if key in parts:
+                sub = parts[key]
+                names = {f.name for f in fields(sub)}
+                unknown = set(value) - names
+                if unknown:
+                    raise ValueError(f"unknown field(s) {sorted(unknown)} in BipedParams.{key}")
+                kwargs[key] = sub(**value)
+            elif key in ("u0", "fall_height"):
+                kwargs[key] = value
+            else:
+                raise ValueError(f"unknown field {key!r} in BipedParams")
+        return cls(**kwargs)
+
+
+def validate_dt(dt: float) -> float:
+    """Return ``dt`` as float if 0 < dt <= DT_MAX, else raise ``ValueError``."""
+    if not isinstance(dt, (int, float)) or isinstance(dt, bool) or not math.isfinite(dt):
+        raise ValueError(f"dt must be a finite number of seconds, got {dt!r}")
+    if not 0.0 < dt <= DT_MAX:
+        raise ValueError(f"dt = {dt!r} is outside the allowed range (0, {DT_MAX}] s "
+                         "(RK4 with the knee stop is unstable above it)")
+    return float(dt)
+
+
+PAPER_1991 = BipedParams()
+CORRECTED_1991 = BipedParams(torque=TorqueGains(ankle_flexor=73.5, ankle_extensor=52.2), u0=5.74)
+NOMINAL = CORRECTED_1991
+
+PRESETS: dict[str, BipedParams] = {
+    "nominal": NOMINAL,
+    "corrected1991": CORRECTED_1991,
+    "paper1991": PAPER_1991,
+}
+
+
+def preset(name: str) -> BipedParams:
+    """Preset by CLI name: ``nominal``, ``corrected1991`` or ``paper1991``."""
+    try:
+        return PRESETS[name]
+    except KeyError:
+        raise ValueError(f"params must be one of {sorted(PRESETS)}, got {name!r}") from None
