@@ -1,0 +1,27 @@
+"""The Taga biped simulator: parameters, terrain, the batched kernel, ``simulate``."""
+
+from .batch import BipedBatch, Push
+from .params import (
+    CORRECTED_1991,
+    DT_MAX,
+    NOMINAL,
+    PAPER_1991,
+    BipedParams,
+    BodyParams,
+    FeedbackGains,
+    GroundParams,
+    JointParams,
+    NeuralParams,
+    TorqueGains,
+    preset,
+    validate_dt,
+)
+from .simulate import GaitMetrics, Trajectory, simulate, simulate_batch
+from .terrain import Composite, Flat, Hill, Irregular, Sinusoid, Slope, Terrain, parse_terrain
+
+__all__ = [
+    "CORRECTED_1991", "DT_MAX", "NOMINAL", "PAPER_1991", "BipedBatch", "BipedParams", "BodyParams",
+    "Composite", "FeedbackGains", "Flat", "GaitMetrics", "GroundParams", "Hill", "Irregular",
+    "JointParams", "NeuralParams", "Push", "Sinusoid", "Slope", "Terrain", "TorqueGains",
+    "Trajectory", "parse_terrain", "preset", "simulate", "simulate_batch", "validate_dt",
+]

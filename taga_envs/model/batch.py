@@ -181,6 +181,9 @@ class BipedBatch:
                  terrains: Terrain | Sequence[Terrain] | None = None, *, dt: float = 1e-4,
                  n: int | None = None, freeze_on_fall: bool = True) -> None:
         self.dt = validate_dt(dt)
+        if n is None and isinstance(params, BipedParams) and terrains is not None \
+                and not isinstance(terrains, Terrain):
+            n = len(terrains)
         params_list = [params] * (n or 1) if isinstance(params, BipedParams) else list(params)
         if not params_list or not all(isinstance(p, BipedParams) for p in params_list):
             raise ValueError("params must be a BipedParams or a non-empty sequence of them")
@@ -302,8 +305,19 @@ class BipedBatch:
         """Observables ``(N_OBS, N)`` at the current state (see ``layout.OBS_*``)."""
         out = np.zeros((N_OBS, self.n))
         kernel.probe_blocks(self.state.reshape(-1), self.params.reshape(-1),
-                            self.aux.reshape(-1), self.tables, self.n, out)
+                            self.aux.reshape(-1), self.tables, self.n, self.dt, out)
         return out
+
+    def terrain_at(self, x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Terrain height (m) and slope under each biped at ``x`` ``(N, k)`` (m),
+        evaluated by the kernel's own terrain code."""
+        x = _finite_array("x", x, np.shape(x))
+        if x.ndim != 2 or x.shape[0] != self.n:
+            raise ValueError(f"x must have shape ({self.n}, k), got {x.shape}")
+        x = np.ascontiguousarray(x)
+        height, slope = np.zeros_like(x), np.zeros_like(x)
+        kernel.terrain_blocks(self.params.reshape(-1), self.tables, self.n, x, height, slope)
+        return height, slope
 
     # --- drives and inputs -------------------------------------------------------------
     def set_pushes(self, i: int, pushes: Sequence[Push]) -> None:

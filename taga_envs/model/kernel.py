@@ -60,7 +60,7 @@ from .layout import (
     AUX_TD_TIME_R,
     AUX_TD_X_L,
     AUX_TD_X_R,
-    AUX_TIME,
+    AUX_STEPS,
     AUX_WORK,
     LANES,
     N_AUX,
@@ -126,7 +126,10 @@ from .layout import (
 L = LANES
 HALF_PI = 0.5 * math.pi
 DIVERGENCE_BOUND = 1.0e6
-"""Any state component beyond this magnitude counts as diverged (SI units)."""
+"""A position, angle or neural state beyond this magnitude counts as diverged."""
+VELOCITY_BOUND = 1.0e3
+"""A velocity beyond this (m/s or rad/s) counts as diverged: a walking biped stays
+below about 30; an integration that blew up passes it within a few steps."""
 
 # Workspace rows (units of LANES values): state at step start, stage input, stage
 # derivative, RK4 accumulator, external force, parameters, auxiliaries, observables.
@@ -242,7 +245,7 @@ def terrain_lane(ws: np.ndarray, l: int, x: float, tables: np.ndarray) -> tuple[
 
 @njit(inline="always", **_JIT)
 def _eval_lane(ws: np.ndarray, l: int, yo: int, ko: int, tables: np.ndarray,
-               begin: bool, dt: float):
+               begin: bool, dt: float, accumulate: float):
     """Derivative of lane ``l``'s state at workspace rows ``yo`` into rows ``ko``.
 
     With ``begin`` (a constant at every call site, so the branch folds away) this is
@@ -305,7 +308,7 @@ def _eval_lane(ws: np.ndarray, l: int, yo: int, ko: int, tables: np.ndarray,
     cR = 1.0 if yR < gR else 0.0
     cL = 1.0 if yL < gL else 0.0
     if begin:
-        _begin_step(ws, l, tables, dt, X, Y, xR, yR, xL, yL, cR, cL)
+        _begin_step(ws, l, tables, dt, accumulate, X, Y, xR, yR, xL, yL, cR, cL)
     FxR = cR * (-kg * (xR - ws[a + AUX_REST_X_R * L]) - bg * xRd)
     FyR = cR * (-kg * (yR - ws[a + AUX_REST_Y_R * L]) + bg * _relu(-yRd))
     FxL = cL * (-kg * (xL - ws[a + AUX_REST_X_L * L]) - bg * xLd)
@@ -520,12 +523,13 @@ def _push(ws: np.ndarray, p: int, w: int, t: float) -> tuple[float, float]:
 
 
 @njit(inline="always", **_JIT)
-def _begin_step(ws, l, tables, dt, X, Y, xR, yR, xL, yL, cR, cL):
+def _begin_step(ws, l, tables, dt, accumulate, X, Y, xR, yR, xL, yL, cR, cL):
     """Once per step, from the state at its start (hip X, Y, ankles, contact flags):
-    rest points, touchdown events, double support, push force, fall flag."""
+    rest points, touchdown events, double support, push force, fall flag.
+    ``accumulate`` (1 or 0) weighs the double-support increment (0 for a probe)."""
     a = W_A * L + l
     p = W_P * L + l
-    t = ws[a + AUX_TIME * L]
+    t = ws[a + AUX_STEPS * L] * dt
     # An ankle above the terrain drags its rest point along; at touchdown it freezes.
     ws[a + AUX_REST_X_R * L] = ws[a + AUX_REST_X_R * L] if cR > 0.0 else xR
     ws[a + AUX_REST_Y_R * L] = ws[a + AUX_REST_Y_R * L] if cR > 0.0 else yR
@@ -542,7 +546,7 @@ def _begin_step(ws, l, tables, dt, X, Y, xR, yR, xL, yL, cR, cL):
     ws[a + AUX_CONTACT_R * L] = cR
     ws[a + AUX_CONTACT_L * L] = cL
     live = ws[a + AUX_ACTIVE * L]
-    ws[a + AUX_DOUBLE_SUPPORT * L] += dt * cR * cL * live
+    ws[a + AUX_DOUBLE_SUPPORT * L] += accumulate * dt * cR * cL * live
 
     fx0, fy0 = _push(ws, p, 0, t)
     fx1, fy1 = _push(ws, p, 1, t)
@@ -570,7 +574,7 @@ def _run_block(ws, nl, n_steps, dt, tables):
     for _ in range(n_steps):
         # Stage 1..4 of classic RK4; ACC collects k1 + 2 k2 + 2 k3 + k4.
         for l in range(nl):
-            obs = _eval_lane(ws, l, W_S, W_K, tables, True, dt)
+            obs = _eval_lane(ws, l, W_S, W_K, tables, True, dt, 1.0)
             # Metabolic work: sum |torque x joint speed| at the step start.
             power = (abs(obs[0] * obs[18]) + abs(obs[1] * obs[20])
                      + abs(obs[2] * (obs[18] - obs[19])) + abs(obs[3] * (obs[20] - obs[21]))
@@ -582,42 +586,43 @@ def _run_block(ws, nl, n_steps, dt, tables):
                 ws[(W_ACC + i) * L + l] = kv
                 ws[(W_Y + i) * L + l] = ws[(W_S + i) * L + l] + half * kv
         for l in range(nl):
-            _eval_lane(ws, l, W_Y, W_K, tables, False, dt)
+            _eval_lane(ws, l, W_Y, W_K, tables, False, dt, 1.0)
         for i in range(N_STATE):
             for l in range(nl):
                 kv = ws[(W_K + i) * L + l]
                 ws[(W_ACC + i) * L + l] += 2.0 * kv
                 ws[(W_Y + i) * L + l] = ws[(W_S + i) * L + l] + half * kv
         for l in range(nl):
-            _eval_lane(ws, l, W_Y, W_K, tables, False, dt)
+            _eval_lane(ws, l, W_Y, W_K, tables, False, dt, 1.0)
         for i in range(N_STATE):
             for l in range(nl):
                 kv = ws[(W_K + i) * L + l]
                 ws[(W_ACC + i) * L + l] += 2.0 * kv
                 ws[(W_Y + i) * L + l] = ws[(W_S + i) * L + l] + dt * kv
         for l in range(nl):
-            _eval_lane(ws, l, W_Y, W_K, tables, False, dt)
+            _eval_lane(ws, l, W_Y, W_K, tables, False, dt, 1.0)
         # Accept the step per lane only if it is finite and bounded; else freeze.
         for l in range(nl):
             ws[W_O * L + l] = 1.0
         for i in range(N_STATE):
+            bound = VELOCITY_BOUND if (i >= 6) & (i < 12) else DIVERGENCE_BOUND
             for l in range(nl):
                 new = ws[(W_S + i) * L + l] + sixth * (ws[(W_ACC + i) * L + l] + ws[(W_K + i) * L + l])
                 ws[(W_Y + i) * L + l] = new
-                ok = abs(new) < DIVERGENCE_BOUND  # False for NaN too
+                ok = abs(new) < bound  # False for NaN too
                 ws[W_O * L + l] = ws[W_O * L + l] if ok else 0.0
         for l in range(nl):
             a = W_A * L + l
             ok = ws[W_O * L + l] > 0.0
             live = ws[a + AUX_ACTIVE * L] > 0.0
-            t = ws[a + AUX_TIME * L]
+            t = ws[a + AUX_STEPS * L] * dt
             first_bad = live & (not ok)
             ws[a + AUX_DIVERGED * L] = 1.0 if first_bad else ws[a + AUX_DIVERGED * L]
             ws[a + AUX_DIVERGE_TIME * L] = t if first_bad else ws[a + AUX_DIVERGE_TIME * L]
             accept = live & ok
             ws[a + AUX_ACTIVE * L] = 1.0 if accept else 0.0
             ws[W_O * L + l] = 1.0 if accept else 0.0
-            ws[a + AUX_TIME * L] = t + dt if accept else t
+            ws[a + AUX_STEPS * L] += 1.0 if accept else 0.0
         for i in range(N_STATE):
             for l in range(nl):
                 accept = ws[W_O * L + l] > 0.0
@@ -654,7 +659,7 @@ def step_blocks_parallel(state, params, aux, tables, n_lanes, n_steps, dt):
 
 
 @njit(**_JIT)
-def probe_blocks(state, params, aux, tables, n_lanes, out):
+def probe_blocks(state, params, aux, tables, n_lanes, dt, out):
     """Observables at the current state, as the next step would see them.
 
     ``out`` has shape ``(N_OBS, n_lanes)``: torques, ground forces, gates, ankles,
@@ -667,7 +672,25 @@ def probe_blocks(state, params, aux, tables, n_lanes, out):
         nl = min(L, n_lanes - b * L)
         _load_block(ws, state, params, aux, b)
         for l in range(nl):
-            obs = _eval_lane(ws, l, W_S, W_K, tables, True, 0.0)
+            obs = _eval_lane(ws, l, W_S, W_K, tables, True, dt, 0.0)
             lane = b * L + l
             for i in range(N_OBS):
                 out[i, lane] = obs[i]
+
+
+@njit(**_JIT)
+def terrain_blocks(params, tables, n_lanes, x, height, slope):
+    """Terrain height and slope under each biped at points ``x`` (shape ``(n_lanes, k)``),
+    with the kernel's own evaluation (for observations and tests)."""
+    n_blocks = (n_lanes + L - 1) // L
+    ws = np.zeros(W_ROWS * L)
+    for b in range(n_blocks):
+        p0 = b * N_PARAM * L
+        for i in range(N_PARAM * L):
+            ws[W_P * L + i] = params[p0 + i]
+        for l in range(min(L, n_lanes - b * L)):
+            lane = b * L + l
+            for j in range(x.shape[1]):
+                h, s = terrain_lane(ws, l, x[lane, j], tables)
+                height[lane, j] = h
+                slope[lane, j] = s

@@ -1,0 +1,99 @@
+"""``taga-envs``: the command line.
+
+    taga-envs simulate [--duration S] [--dt S] [--u0 X] [--params nominal|corrected1991|paper1991]
+                       [--terrain SPEC] [--push FX:DUR@T0 ...] [--json] [--plot FILE]
+
+Errors go to stderr with exit status 2.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import sys
+import time
+from collections.abc import Sequence
+
+from .model import Push, parse_terrain, preset, simulate
+
+
+def _round(value: float | None, digits: int = 4) -> float | None:
+    if value is None or not math.isfinite(value):
+        return None
+    return round(float(value), digits)
+
+
+def simulate_summary(args: argparse.Namespace) -> tuple[dict, object]:
+    """Run the ``simulate`` command; return the JSON summary and the trajectory."""
+    params = preset(args.params)
+    if args.u0 is not None:
+        params = params.with_(u0=args.u0)
+    terrain = parse_terrain(args.terrain)
+    pushes = [Push.parse(p) for p in args.push]
+    wall = time.perf_counter()
+    trajectory = simulate(params, terrain, duration=args.duration, dt=args.dt, pushes=pushes)
+    wall = time.perf_counter() - wall
+    m = trajectory.metrics()
+    summary = {
+        "fell": trajectory.fell,
+        "fall_time": _round(trajectory.fall_time),
+        "diverged": trajectory.diverged,
+        "period": _round(m.period),
+        "stride_length": _round(m.stride_length),
+        "speed": _round(m.speed),
+        "double_support": _round(m.double_support),
+        "distance": _round(float(trajectory.hip_x[-1] - trajectory.hip_x[0])),
+        "realtime_factor": _round(trajectory.duration / wall if wall > 0 else None, 1),
+    }
+    return summary, trajectory
+
+
+def _cmd_simulate(args: argparse.Namespace) -> int:
+    summary, trajectory = simulate_summary(args)
+    if args.plot:
+        from .render.figures import plot_walk
+
+        plot_walk(trajectory, args.plot)
+    if args.json:
+        print(json.dumps(summary))
+    else:
+        for key, value in summary.items():
+            print(f"{key:>16}: {value}")
+        if args.plot:
+            print(f"{'plot':>16}: {args.plot}")
+    return 0
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(prog="taga-envs", description=__doc__.split("\n")[0])
+    sub = parser.add_subparsers(dest="command", required=True)
+    sim = sub.add_parser("simulate", help="walk one biped and report its gait")
+    sim.add_argument("--duration", type=float, default=20.0, help="simulated time (s), default 20")
+    sim.add_argument("--dt", type=float, default=1e-4, help="RK4 step (s), default 1e-4")
+    sim.add_argument("--u0", type=float, default=None, help="tonic drive (default: the preset's)")
+    sim.add_argument("--params", default="nominal", help="nominal | corrected1991 | paper1991")
+    sim.add_argument("--terrain", default="flat",
+                     help="flat | slope:GRADE[@START] | hill:UP,DOWN[@START] | "
+                          "sine:WAVELENGTH,AMPLITUDE[@START] | irregular:SEED[,ROUGHNESS]")
+    sim.add_argument("--push", action="append", default=[], metavar="FX:DUR@T0",
+                     help="forward push on the hip, e.g. 280:0.2@8.3 (repeatable)")
+    sim.add_argument("--json", action="store_true", help="print one JSON object")
+    sim.add_argument("--plot", default=None, metavar="FILE",
+                     help="write a PNG: stick figure every 0.1 s, stride length and duration")
+    sim.set_defaults(func=_cmd_simulate)
+    return parser
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    try:
+        return int(args.func(args))
+    except ValueError as err:
+        print(f"taga-envs {args.command}: error: {err}", file=sys.stderr)
+        return 2
+
+
+if __name__ == "__main__":
+    sys.exit(main())
