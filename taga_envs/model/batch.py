@@ -40,6 +40,10 @@ from .layout import (
     P_FALL_HEIGHT,
     P_FREEZE_ON_FALL,
     P_G,
+    P_INV_TAU_DISTAL,
+    P_INV_TAU_HIP,
+    P_INV_TAUP_DISTAL,
+    P_INV_TAUP_HIP,
     P_JA,
     P_JB,
     P_KA,
@@ -66,10 +70,6 @@ from .layout import (
     P_TABLE_N,
     P_TABLE_OFFSET,
     P_TABLE_X0,
-    P_INV_TAU_DISTAL,
-    P_INV_TAU_HIP,
-    P_INV_TAUP_DISTAL,
-    P_INV_TAUP_HIP,
     P_TERRAIN_H0,
     P_TERRAIN_S0,
     P_U0,
@@ -300,6 +300,23 @@ class BipedBatch:
         fn = kernel.step_blocks_parallel if self.n >= PARALLEL_MIN_BIPEDS else kernel.step_blocks
         fn(self.state.reshape(-1), self.params.reshape(-1), self.aux.reshape(-1),
            self.tables, self.n, int(n_steps), self.dt)
+
+    def record(self, steps_per_record: int, n_records: int, *, stop_when_done: bool = True
+               ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Step and sample ``n_records`` times in one kernel call.
+
+        Returns ``state (R, N, 36)``, ``obs (R, N_OBS, N)``, ``aux (R, N_AUX, N)`` with
+        sample 0 the state on entry; R < n_records + 1 if every biped stopped early.
+        """
+        shape = n_records + 1
+        out_state = np.zeros((shape, self.n, N_STATE))
+        out_obs = np.zeros((shape, N_OBS, self.n))
+        out_aux = np.zeros((shape, N_AUX, self.n))
+        done = kernel.record_blocks(
+            self.state.reshape(-1), self.params.reshape(-1), self.aux.reshape(-1), self.tables,
+            self.n, int(steps_per_record), int(n_records), self.dt, self.n >= PARALLEL_MIN_BIPEDS,
+            stop_when_done, out_state, out_obs, out_aux)
+        return out_state[:done], out_obs[:done], out_aux[:done]
 
     def probe(self) -> np.ndarray:
         """Observables ``(N_OBS, N)`` at the current state (see ``layout.OBS_*``)."""

@@ -40,7 +40,6 @@ import numpy as np
 from numba import njit, prange
 
 from ._noalias import NoAliasCompiler
-
 from .layout import (
     AUX_ACTIVE,
     AUX_CONTACT_L,
@@ -54,13 +53,13 @@ from .layout import (
     AUX_REST_X_R,
     AUX_REST_Y_L,
     AUX_REST_Y_R,
+    AUX_STEPS,
     AUX_TD_COUNT_L,
     AUX_TD_COUNT_R,
     AUX_TD_TIME_L,
     AUX_TD_TIME_R,
     AUX_TD_X_L,
     AUX_TD_X_R,
-    AUX_STEPS,
     AUX_WORK,
     LANES,
     N_AUX,
@@ -69,13 +68,6 @@ from .layout import (
     N_PUSH,
     N_RAMP,
     N_STATE,
-    OBS_ANKLE,
-    OBS_CONTACT_L,
-    OBS_CONTACT_R,
-    OBS_GATE_L,
-    OBS_GATE_R,
-    OBS_GROUND,
-    OBS_TORQUE,
     P_A,
     P_B1,
     P_B2,
@@ -86,6 +78,10 @@ from .layout import (
     P_FALL_HEIGHT,
     P_FREEZE_ON_FALL,
     P_G,
+    P_INV_TAU_DISTAL,
+    P_INV_TAU_HIP,
+    P_INV_TAUP_DISTAL,
+    P_INV_TAUP_HIP,
     P_JA,
     P_JB,
     P_KA,
@@ -109,10 +105,6 @@ from .layout import (
     P_TABLE_N,
     P_TABLE_OFFSET,
     P_TABLE_X0,
-    P_INV_TAU_DISTAL,
-    P_INV_TAU_HIP,
-    P_INV_TAUP_DISTAL,
-    P_INV_TAUP_HIP,
     P_TERRAIN_H0,
     P_TERRAIN_S0,
     P_U0,
@@ -568,7 +560,12 @@ def _begin_step(ws, l, tables, dt, accumulate, X, Y, xR, yR, xL, yL, cR, cL):
 
 @njit(pipeline_class=NoAliasCompiler, **_JIT)
 def _run_block(ws, nl, n_steps, dt, tables):
-    """Integrate the ``nl`` live lanes of a loaded workspace for ``n_steps`` RK4 steps."""
+    """Integrate the ``nl`` live lanes of a loaded workspace for ``n_steps`` RK4 steps.
+
+    The derivative loops run over the ``nl`` live lanes; the RK4 updates run over all
+    ``LANES`` (a constant trip count vectorizes without a remainder loop). Padding
+    lanes are inactive, so their state is never accepted.
+    """
     half = 0.5 * dt
     sixth = dt / 6.0
     for _ in range(n_steps):
@@ -581,37 +578,37 @@ def _run_block(ws, nl, n_steps, dt, tables):
                      + abs(obs[4] * obs[19]) + abs(obs[5] * obs[21]))
             ws[(W_A + AUX_WORK) * L + l] += dt * power * ws[(W_A + AUX_ACTIVE) * L + l]
         for i in range(N_STATE):
-            for l in range(nl):
+            for l in range(L):
                 kv = ws[(W_K + i) * L + l]
                 ws[(W_ACC + i) * L + l] = kv
                 ws[(W_Y + i) * L + l] = ws[(W_S + i) * L + l] + half * kv
         for l in range(nl):
             _eval_lane(ws, l, W_Y, W_K, tables, False, dt, 1.0)
         for i in range(N_STATE):
-            for l in range(nl):
+            for l in range(L):
                 kv = ws[(W_K + i) * L + l]
                 ws[(W_ACC + i) * L + l] += 2.0 * kv
                 ws[(W_Y + i) * L + l] = ws[(W_S + i) * L + l] + half * kv
         for l in range(nl):
             _eval_lane(ws, l, W_Y, W_K, tables, False, dt, 1.0)
         for i in range(N_STATE):
-            for l in range(nl):
+            for l in range(L):
                 kv = ws[(W_K + i) * L + l]
                 ws[(W_ACC + i) * L + l] += 2.0 * kv
                 ws[(W_Y + i) * L + l] = ws[(W_S + i) * L + l] + dt * kv
         for l in range(nl):
             _eval_lane(ws, l, W_Y, W_K, tables, False, dt, 1.0)
         # Accept the step per lane only if it is finite and bounded; else freeze.
-        for l in range(nl):
+        for l in range(L):
             ws[W_O * L + l] = 1.0
         for i in range(N_STATE):
             bound = VELOCITY_BOUND if (i >= 6) & (i < 12) else DIVERGENCE_BOUND
-            for l in range(nl):
+            for l in range(L):
                 new = ws[(W_S + i) * L + l] + sixth * (ws[(W_ACC + i) * L + l] + ws[(W_K + i) * L + l])
                 ws[(W_Y + i) * L + l] = new
                 ok = abs(new) < bound  # False for NaN too
                 ws[W_O * L + l] = ws[W_O * L + l] if ok else 0.0
-        for l in range(nl):
+        for l in range(L):
             a = W_A * L + l
             ok = ws[W_O * L + l] > 0.0
             live = ws[a + AUX_ACTIVE * L] > 0.0
@@ -624,7 +621,7 @@ def _run_block(ws, nl, n_steps, dt, tables):
             ws[W_O * L + l] = 1.0 if accept else 0.0
             ws[a + AUX_STEPS * L] += 1.0 if accept else 0.0
         for i in range(N_STATE):
-            for l in range(nl):
+            for l in range(L):
                 accept = ws[W_O * L + l] > 0.0
                 ws[(W_S + i) * L + l] = ws[(W_Y + i) * L + l] if accept else ws[(W_S + i) * L + l]
 
@@ -638,7 +635,7 @@ def step_blocks(state, params, aux, tables, n_lanes, n_steps, dt):
     the last block are not integrated. Serial over blocks.
     """
     n_blocks = (n_lanes + L - 1) // L
-    ws = np.empty(W_ROWS * L)
+    ws = np.zeros(W_ROWS * L)
     for b in range(n_blocks):
         nl = min(L, n_lanes - b * L)
         _load_block(ws, state, params, aux, b)
@@ -651,7 +648,7 @@ def step_blocks_parallel(state, params, aux, tables, n_lanes, n_steps, dt):
     """``step_blocks`` with the blocks spread over the numba threads."""
     n_blocks = (n_lanes + L - 1) // L
     for b in prange(n_blocks):
-        ws = np.empty(W_ROWS * L)
+        ws = np.zeros(W_ROWS * L)
         nl = min(L, n_lanes - b * L)
         _load_block(ws, state, params, aux, b)
         _run_block(ws, nl, n_steps, dt, tables)
@@ -667,7 +664,7 @@ def probe_blocks(state, params, aux, tables, n_lanes, dt, out):
     would (idempotent), in the workspace only.
     """
     n_blocks = (n_lanes + L - 1) // L
-    ws = np.empty(W_ROWS * L)
+    ws = np.zeros(W_ROWS * L)
     for b in range(n_blocks):
         nl = min(L, n_lanes - b * L)
         _load_block(ws, state, params, aux, b)
@@ -694,3 +691,40 @@ def terrain_blocks(params, tables, n_lanes, x, height, slope):
                 h, s = terrain_lane(ws, l, x[lane, j], tables)
                 height[lane, j] = h
                 slope[lane, j] = s
+
+
+@njit(**_JIT)
+def _snapshot(state, params, aux, tables, n_lanes, dt, r, out_state, out_obs, out_aux):
+    for lane in range(n_lanes):
+        b = lane // L
+        l = lane - b * L
+        for k in range(N_STATE):
+            out_state[r, lane, k] = state[(b * N_STATE + k) * L + l]
+        for k in range(N_AUX):
+            out_aux[r, k, lane] = aux[(b * N_AUX + k) * L + l]
+    probe_blocks(state, params, aux, tables, n_lanes, dt, out_obs[r])
+
+
+@njit(**_JIT)
+def record_blocks(state, params, aux, tables, n_lanes, steps_per_record, n_records, dt,
+                  parallel, stop_when_done, out_state, out_obs, out_aux):
+    """Step a batch and record it ``n_records`` times, every ``steps_per_record`` steps.
+
+    Sample 0 is the state on entry. Outputs: ``out_state (R+1, N, 36)``,
+    ``out_obs (R+1, N_OBS, N)``, ``out_aux (R+1, N_AUX, N)``. With ``stop_when_done``
+    the run ends once no biped is active. Returns the number of samples written.
+    """
+    _snapshot(state, params, aux, tables, n_lanes, dt, 0, out_state, out_obs, out_aux)
+    for r in range(1, n_records + 1):
+        if parallel:
+            step_blocks_parallel(state, params, aux, tables, n_lanes, steps_per_record, dt)
+        else:
+            step_blocks(state, params, aux, tables, n_lanes, steps_per_record, dt)
+        _snapshot(state, params, aux, tables, n_lanes, dt, r, out_state, out_obs, out_aux)
+        if stop_when_done:
+            live = 0.0
+            for lane in range(n_lanes):
+                live += out_aux[r, AUX_ACTIVE, lane]
+            if live == 0.0:
+                return r + 1
+    return n_records + 1

@@ -17,7 +17,6 @@ import numpy as np
 
 from .batch import BipedBatch, Push
 from .layout import (
-    AUX_ACTIVE,
     AUX_DIVERGE_TIME,
     AUX_DIVERGED,
     AUX_DOUBLE_SUPPORT,
@@ -30,7 +29,6 @@ from .layout import (
     AUX_TD_X_L,
     AUX_TD_X_R,
     AUX_WORK,
-    N_STATE,
     OBS_ANKLE,
     OBS_CONTACT_L,
     OBS_CONTACT_R,
@@ -167,6 +165,14 @@ def _check_duration(duration: float, record_interval: float, dt: float) -> tuple
     return steps_per_record, n_records
 
 
+def _events(count: np.ndarray, value: np.ndarray) -> np.ndarray:
+    """Values of the last event at each sample where the event count went up.
+
+    Samples are much shorter than a step cycle, so each rise is one touchdown."""
+    rises = np.nonzero(np.diff(count) > 0)[0] + 1
+    return value[rises].copy()
+
+
 def simulate_batch(params: Sequence[BipedParams] | BipedParams = NOMINAL,
                    terrains: Sequence[Terrain] | Terrain | None = None, *,
                    duration: float = 20.0, dt: float = 1e-4,
@@ -194,45 +200,18 @@ def simulate_batch(params: Sequence[BipedParams] | BipedParams = NOMINAL,
         for i, biped_pushes in enumerate(pushes):
             batch.set_pushes(i, biped_pushes)
     steps_per_record, n_records = _check_duration(duration, record_interval, batch.dt)
-    N = batch.n
-    times = [0.0]
-    states = [batch.state_matrix()]
-    probes = [batch.probe()]
-    ds = [batch.aux_row(AUX_DOUBLE_SUPPORT)]
-    work = [batch.aux_row(AUX_WORK)]
-    events: dict[str, list[list[float]]] = {k: [[] for _ in range(N)] for k in ("rt", "rx", "lt", "lx")}
-    counts = np.zeros((2, N))
+    batch.record(steps_per_record, 0)  # loads the compiled kernel, so wall_time is the run alone
     wall = time.perf_counter()
-    for k in range(n_records):
-        batch.step(steps_per_record)
-        for side, (cnt, tt, xx, kt, kx) in enumerate((
-                (AUX_TD_COUNT_R, AUX_TD_TIME_R, AUX_TD_X_R, "rt", "rx"),
-                (AUX_TD_COUNT_L, AUX_TD_TIME_L, AUX_TD_X_L, "lt", "lx"))):
-            c = batch.aux_row(cnt)
-            new = np.nonzero(c != counts[side])[0]
-            if new.size:
-                t_td, x_td = batch.aux_row(tt), batch.aux_row(xx)
-                for i in new:
-                    events[kt][i].append(float(t_td[i]))
-                    events[kx][i].append(float(x_td[i]))
-                counts[side] = c
-        times.append((k + 1) * steps_per_record * batch.dt)
-        states.append(batch.state_matrix())
-        probes.append(batch.probe())
-        ds.append(batch.aux_row(AUX_DOUBLE_SUPPORT))
-        work.append(batch.aux_row(AUX_WORK))
-        if stop_when_all_done and not batch.aux_row(AUX_ACTIVE).any():
-            break
+    S, P, A = batch.record(steps_per_record, n_records, stop_when_done=stop_when_all_done)
     wall = time.perf_counter() - wall
-    t_arr = np.asarray(times)
-    S = np.stack(states, axis=1)  # (N, T, 36)
-    P = np.stack(probes, axis=2)  # (N_OBS, N, T)
-    DS = np.stack(ds, axis=1)
-    W = np.stack(work, axis=1)
-    fell, fall_t = batch.aux_row(AUX_FELL), batch.aux_row(AUX_FALL_TIME)
-    div, div_t = batch.aux_row(AUX_DIVERGED), batch.aux_row(AUX_DIVERGE_TIME)
+    t_arr = np.arange(len(S)) * (steps_per_record * batch.dt)
+    S = S.transpose(1, 0, 2)  # (N, T, 36)
+    P = P.transpose(1, 2, 0)  # (N_OBS, N, T)
+    last = A[-1]
+    fell, fall_t = last[AUX_FELL], last[AUX_FALL_TIME]
+    div, div_t = last[AUX_DIVERGED], last[AUX_DIVERGE_TIME]
     trajectories = []
-    for i in range(N):
+    for i in range(batch.n):
         if div[i]:
             warnings.warn(f"biped {i} diverged at t = {div_t[i]:.4f} s (non-finite or unbounded state); "
                           "it was stopped there", RuntimeWarning, stacklevel=2)
@@ -242,16 +221,15 @@ def simulate_batch(params: Sequence[BipedParams] | BipedParams = NOMINAL,
             contacts=P[[OBS_CONTACT_R, OBS_CONTACT_L], i].T > 0.5,
             torques=P[OBS_TORQUE:OBS_TORQUE + 6, i].T.copy(),
             ground_forces=P[OBS_GROUND:OBS_GROUND + 4, i].T.copy(),
-            double_support_time=DS[i], work=W[i],
-            right_touchdown_times=np.asarray(events["rt"][i]),
-            right_touchdown_x=np.asarray(events["rx"][i]),
-            left_touchdown_times=np.asarray(events["lt"][i]),
-            left_touchdown_x=np.asarray(events["lx"][i]),
+            double_support_time=A[:, AUX_DOUBLE_SUPPORT, i].copy(), work=A[:, AUX_WORK, i].copy(),
+            right_touchdown_times=_events(A[:, AUX_TD_COUNT_R, i], A[:, AUX_TD_TIME_R, i]),
+            right_touchdown_x=_events(A[:, AUX_TD_COUNT_R, i], A[:, AUX_TD_X_R, i]),
+            left_touchdown_times=_events(A[:, AUX_TD_COUNT_L, i], A[:, AUX_TD_TIME_L, i]),
+            left_touchdown_x=_events(A[:, AUX_TD_COUNT_L, i], A[:, AUX_TD_X_L, i]),
             fell=bool(fell[i]), fall_time=float(fall_t[i]) if fell[i] else None,
             diverged=bool(div[i]), diverge_time=float(div_t[i]) if div[i] else None,
             params=batch.params_list[i], terrain=batch.terrains[i], dt=batch.dt,
             pushes=tuple(pushes[i]) if pushes is not None else (), wall_time=wall))
-    assert S.shape[2] == N_STATE
     return trajectories
 
 

@@ -104,7 +104,9 @@ def _new_figure(figsize: tuple[float, float], dpi: float):
 
 
 def _default_title(trajectory: Trajectory) -> str:
-    parts = [f"Taga biped, {trajectory.duration:.1f} s on {type(trajectory.terrain).__name__}"]
+    terrain = repr(trajectory.terrain)
+    terrain = terrain if len(terrain) <= 60 else terrain[:57] + "..."
+    parts = [f"Taga biped, {trajectory.duration:.1f} s on {terrain}"]
     for p in trajectory.pushes:
         parts.append(f"push {p.force_x:+.0f} N for {p.duration:g} s at {p.start:g} s")
     m = trajectory.metrics()
@@ -121,8 +123,8 @@ def _sample_at(trajectory: Trajectory, t: float) -> int:
 
 # --------------------------------------------------------------------------- panels
 
-def _draw_walk_rows(axes: Sequence[Axes], trajectory: Trajectory, sticks: np.ndarray,
-                    stick_times: np.ndarray, x_edges: np.ndarray, y_ranges: list[tuple[float, float]]) -> None:
+def _draw_walk_rows(axes: Sequence[Axes], trajectory: Trajectory, sticks: np.ndarray, stick_times: np.ndarray,
+                    x_edges: np.ndarray, y_ranges: list[tuple[float, float]]) -> None:
     from matplotlib.collections import LineCollection
 
     pushes = trajectory.pushes
@@ -169,12 +171,13 @@ def _draw_walk_rows(axes: Sequence[Axes], trajectory: Trajectory, sticks: np.nda
         direction = 1.0 if p.force_x >= 0 else -1.0
         k = int(np.clip(np.searchsorted(x_edges, hx) - 1, 0, len(axes) - 1))
         ax = axes[k]
-        tip = (hx, hy + 0.12)
-        tail = (hx - direction * 0.7, hy + 0.12)
+        tip = (hx, hy + 0.13)
+        tail = (hx - direction * 0.6, hy + 0.13)
         ax.annotate("", xy=tip, xytext=tail, zorder=6,
-                    arrowprops=dict(arrowstyle="-|>", color=PUSH_COLOR, lw=1.8, mutation_scale=14))
-        ax.text(tail[0], tail[1] + 0.06, f"{p.force_x:+.0f} N, {p.duration:g} s @ {p.start:g} s",
-                color=PUSH_COLOR, fontsize=8, ha="center", va="bottom", zorder=6)
+                    arrowprops=dict(arrowstyle="-|>", color=PUSH_COLOR, lw=1.8, mutation_scale=12))
+        ax.text(tail[0] - direction * 0.05, tail[1], f"{p.force_x:+.0f} N, {p.duration:g} s @ {p.start:g} s",
+                color=PUSH_COLOR, fontsize=8, ha="right" if direction > 0 else "left", va="center", zorder=6,
+                bbox=dict(boxstyle="round,pad=0.15", fc="white", ec="none", alpha=0.8))
 
     if trajectory.fell:
         t_fall = trajectory.fall_time if trajectory.fall_time is not None else trajectory.duration
@@ -185,10 +188,12 @@ def _draw_walk_rows(axes: Sequence[Axes], trajectory: Trajectory, sticks: np.nda
         ax.plot(pts[:3, 0], pts[:3, 1], color=FALL_COLOR, lw=2.2, zorder=7)
         ax.plot(pts[2:, 0], pts[2:, 1], color=FALL_COLOR, lw=1.6, ls="--", zorder=7)
         ax.plot(pts[2, 0], pts[2, 1], "X", color=FALL_COLOR, ms=11, mec="white", mew=0.8, zorder=8)
-        ax.annotate(f"fell at {t_fall:.2f} s", xy=(pts[2, 0], pts[2, 1]), xytext=(8, 8),
-                    textcoords="offset points", color=FALL_COLOR, fontsize=9, fontweight="bold", zorder=8)
+        ax.annotate(f"fell at {t_fall:.2f} s", xy=(pts[2, 0], pts[2, 1]), xytext=(-10, 6),
+                    textcoords="offset points", ha="right", color=FALL_COLOR, fontsize=9,
+                    fontweight="bold", zorder=8,
+                    bbox=dict(boxstyle="round,pad=0.15", fc="white", ec="none", alpha=0.85))
 
-    axes[-1].set_xlabel("x (m)", fontsize=8)
+    axes[-1].set_xlabel("x (m)", fontsize=8, labelpad=1)
 
 
 def _mark_events(ax: Axes, trajectory: Trajectory) -> None:
@@ -201,8 +206,8 @@ def _mark_events(ax: Axes, trajectory: Trajectory) -> None:
 
 def _draw_strides(ax_len: Axes, ax_dur: Axes, trajectory: Trajectory) -> None:
     ends, durations, lengths = trajectory.strides()
-    for ax, values, label, color in ((ax_len, lengths, "stride length (m)", RIGHT_COLOR),
-                                     (ax_dur, durations, "stride duration (s)", "#2c7f3f")):
+    for ax, values, label, color in ((ax_len, lengths, "stride\nlength (m)", RIGHT_COLOR),
+                                     (ax_dur, durations, "stride\nduration (s)", "#2c7f3f")):
         _mark_events(ax, trajectory)
         if len(values):
             ax.plot(ends, values, "o-", color=color, ms=4, lw=1.2)
@@ -245,6 +250,22 @@ def plot_neurons(trajectory: Trajectory, ax: Axes, *, spacing: float | None = No
 
 # --------------------------------------------------------------------------- main figure
 
+def _strip_ranges(trajectory: Trajectory, sticks: np.ndarray, x_min: float, x_max: float, n: int,
+                  head_room: float) -> tuple[np.ndarray, list[tuple[float, float]], float]:
+    """x edges of ``n`` equal strips, each strip's y range (m), and their common height."""
+    edges = np.linspace(x_min, x_max, n + 1)
+    lows, highs = [], []
+    for k in range(n):
+        gx = np.linspace(edges[k], edges[k + 1], 400)
+        gy = np.asarray(trajectory.terrain.height(gx), dtype=np.float64)
+        pts = sticks[(sticks[:, :, 0] >= edges[k]) & (sticks[:, :, 0] <= edges[k + 1])]
+        ys = np.concatenate([gy, pts[:, 1]]) if len(pts) else gy
+        lows.append(float(ys.min()) - 0.07)
+        highs.append(float(ys.max()) + head_room)
+    height = max(h - lo for lo, h in zip(lows, highs, strict=True))
+    return edges, [(lo, lo + height) for lo in lows], height
+
+
 def plot_walk(trajectory: Trajectory, path: str | Path, *, every: float = 0.1, title: str | None = None,
               figsize: tuple[float, float] = (14.0, 7.0), dpi: float = 100.0,
               rows: int | None = None) -> Path:
@@ -262,7 +283,7 @@ def plot_walk(trajectory: Trajectory, path: str | Path, *, every: float = 0.1, t
         path: output PNG path (parent folders are created).
         every: time between traced stick figures (s).
         title: figure title; ``None`` gives a summary line, ``""`` none.
-        figsize: figure size (in); the PNG is ``figsize * dpi`` pixels.
+        figsize: figure size (in); the PNG is ``round(figsize * dpi)`` pixels.
         dpi: dots per inch.
         rows: number of walk strips (``None``: automatic).
 
@@ -271,59 +292,59 @@ def plot_walk(trajectory: Trajectory, path: str | Path, *, every: float = 0.1, t
     """
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
+    if rows is not None and not (isinstance(rows, int) and rows >= 1):
+        raise ValueError(f"rows must be a positive integer, got {rows!r}")
     idx = trace_indices(trajectory.time, every)
     body = trajectory.params.body
     sticks = stick_points_from_state(trajectory.state[idx], body.thigh_length, body.shank_length)
     stick_times = trajectory.time[idx]
 
-    margin = 0.3
-    x_min = float(sticks[:, :, 0].min()) - margin
-    x_max = float(sticks[:, :, 0].max()) + margin
-    head_room = 0.35 if (trajectory.pushes or trajectory.fell) else 0.12
+    x_min = float(sticks[:, :, 0].min()) - 0.3
+    x_max = float(sticks[:, :, 0].max()) + 0.3
+    head_room = 0.25 if trajectory.pushes else 0.1
 
+    # Layout in inches, top to bottom.
     fig_w, fig_h = figsize
-    left_in, right_in = 0.75, 0.25
-    walk_h_in = 0.6 * fig_h - 0.45  # inches available to the strips
-    width_in = fig_w - left_in - right_in
+    left, right = 0.7, 0.2
+    top = (0.32 if title != "" else 0.05) + 0.25  # title, legend
+    strip_gap = 0.32  # x tick labels between strips
+    walk_label = 0.45  # ticks and "x (m)" under the last strip
+    panel_gap, bottom = 0.1, 0.5
+    min_panel = 0.9
+    width = fig_w - left - right
+    avail = fig_h - top - walk_label - 2 * min_panel - panel_gap - bottom
 
-    def row_ranges(n: int) -> tuple[np.ndarray, list[tuple[float, float]], float]:
-        edges = np.linspace(x_min, x_max, n + 1)
-        lows, highs = [], []
-        for k in range(n):
-            gx = np.linspace(edges[k], edges[k + 1], 400)
-            gy = np.asarray(trajectory.terrain.height(gx), dtype=np.float64)
-            pts = sticks[(sticks[:, :, 0] >= edges[k]) & (sticks[:, :, 0] <= edges[k + 1])]
-            ys = np.concatenate([gy, pts[:, 1]]) if len(pts) else gy
-            lows.append(float(ys.min()) - 0.08)
-            highs.append(float(ys.max()) + head_room)
-        height = max(h - lo for lo, h in zip(lows, highs, strict=True))
-        ranges = [(lo, lo + height) for lo in lows]
-        return edges, ranges, height
+    def scale_for(n: int) -> tuple[float, float]:
+        _, _, span_y = _strip_ranges(trajectory, sticks, x_min, x_max, n, head_room)
+        return min(width * n / (x_max - x_min), (avail - strip_gap * (n - 1)) / (n * span_y)), span_y
 
     if rows is None:
-        gap = 0.35  # inches of tick labels between strips, in the same units below
-        n_best, scale_best = 1, 0.0
-        for n in range(1, 7):
-            _, _, span_y = row_ranges(n)
-            scale = min(width_in / ((x_max - x_min) / n), (walk_h_in - gap * (n - 1)) / (n * span_y))
-            if scale > scale_best * 1.02:
-                n_best, scale_best = n, scale
-        rows = n_best
-    if not (isinstance(rows, int) and rows >= 1):
-        raise ValueError(f"rows must be a positive integer, got {rows!r}")
-    edges, ranges, span_y = row_ranges(rows)
+        rows, best = 1, scale_for(1)[0]
+        for n in range(2, 7):
+            scale = scale_for(n)[0]
+            if scale > best * 1.03:  # fewer strips unless clearly larger
+                rows, best = n, scale
+    scale, _ = scale_for(rows)
+    scale = max(scale, 1e-3)
+    edges, ranges, span_y = _strip_ranges(trajectory, sticks, x_min, x_max, rows, head_room)
+    strip_w = scale * (x_max - x_min) / rows
+    strip_h = scale * span_y
+    walk_h = rows * strip_h + (rows - 1) * strip_gap
+    panel_h = (fig_h - top - walk_h - walk_label - panel_gap - bottom) / 2
 
     fig = _new_figure(figsize, dpi)
-    gs = fig.add_gridspec(2, 1, height_ratios=[0.6, 0.4], left=left_in / fig_w, right=1 - right_in / fig_w,
-                          top=1 - (0.45 if title != "" else 0.15) / fig_h, bottom=0.55 / fig_h, hspace=0.12)
-    walk_gs = gs[0].subgridspec(rows, 1, hspace=0.35)
-    walk_axes = [fig.add_subplot(walk_gs[k]) for k in range(rows)]
-    stride_gs = gs[1].subgridspec(2, 1, hspace=0.08)
-    ax_len = fig.add_subplot(stride_gs[0])
-    ax_dur = fig.add_subplot(stride_gs[1], sharex=ax_len)
+
+    def axes_at(x_in: float, y_top_in: float, w_in: float, h_in: float, **kw):
+        return fig.add_axes((x_in / fig_w, 1 - (y_top_in + h_in) / fig_h, w_in / fig_w, h_in / fig_h), **kw)
+
+    walk_axes = [axes_at(left, top + k * (strip_h + strip_gap), strip_w, strip_h) for k in range(rows)]
+    y_panels = top + walk_h + walk_label
+    ax_len = axes_at(left, y_panels, width, panel_h)
+    ax_dur = axes_at(left, y_panels + panel_h + panel_gap, width, panel_h, sharex=ax_len)
 
     _draw_walk_rows(walk_axes, trajectory, sticks, stick_times, edges, ranges)
     _draw_strides(ax_len, ax_dur, trajectory)
+    fig.align_ylabels([*walk_axes, ax_len, ax_dur])
 
     from matplotlib.lines import Line2D
 
@@ -342,6 +363,6 @@ def plot_walk(trajectory: Trajectory, path: str | Path, *, every: float = 0.1, t
     if title is None:
         title = _default_title(trajectory)
     if title:
-        fig.suptitle(title, fontsize=10, y=1 - 0.12 / fig_h, va="top")
+        fig.text(left / fig_w, 1 - 0.08 / fig_h, title, fontsize=10, ha="left", va="top")
     fig.savefig(path, dpi=dpi, format="png")
     return path
