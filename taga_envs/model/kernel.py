@@ -136,7 +136,7 @@ W_O = W_A + N_AUX
 W_ROWS = W_O + N_OBS
 
 # The ramp and push sums below are written out for these counts.
-assert N_RAMP == 8 and N_PUSH == 4
+assert N_RAMP == 4 and N_PUSH == 4
 
 _JIT = dict(cache=True, nogil=True, error_model="numpy", boundscheck=False)
 
@@ -212,12 +212,8 @@ def terrain_lane(ws: np.ndarray, l: int, x: float, tables: np.ndarray) -> tuple[
     h1, s1 = _ramp(ws, p, 1, x)
     h2, s2 = _ramp(ws, p, 2, x)
     h3, s3 = _ramp(ws, p, 3, x)
-    h4, s4 = _ramp(ws, p, 4, x)
-    h5, s5 = _ramp(ws, p, 5, x)
-    h6, s6 = _ramp(ws, p, 6, x)
-    h7, s7 = _ramp(ws, p, 7, x)
-    height += ((h0 + h1) + (h2 + h3)) + ((h4 + h5) + (h6 + h7))
-    slope += ((s0 + s1) + (s2 + s3)) + ((s4 + s5) + (s6 + s7))
+    height += (h0 + h1) + (h2 + h3)
+    slope += (s0 + s1) + (s2 + s3)
     n = ws[p + P_TABLE_N * L]
     raw = (x - ws[p + P_TABLE_X0 * L]) * ws[p + P_TABLE_INV_DX * L]
     top = n - 1.0
@@ -558,18 +554,54 @@ def _begin_step(ws, l, tables, dt, accumulate, X, Y, xR, yR, xL, yL, cR, cL):
     ws[a + AUX_ACTIVE * L] = 0.0 if frozen else ws[a + AUX_ACTIVE * L]
 
 
-@njit(pipeline_class=NoAliasCompiler, **_JIT)
-def _run_block(ws, nl, n_steps, dt, tables):
-    """Integrate the ``nl`` live lanes of a loaded workspace for ``n_steps`` RK4 steps.
+@njit(inline="always", **_JIT)
+def _rk_stage_update(ws, width, h, first):
+    """ACC (+)= weight * K and Y = S + h * K over ``width`` lanes of every state row."""
+    for i in range(N_STATE):
+        for l in range(width):
+            kv = ws[(W_K + i) * L + l]
+            if first:
+                ws[(W_ACC + i) * L + l] = kv
+            else:
+                ws[(W_ACC + i) * L + l] += 2.0 * kv
+            ws[(W_Y + i) * L + l] = ws[(W_S + i) * L + l] + h * kv
 
-    The derivative loops run over the ``nl`` live lanes; the RK4 updates run over all
-    ``LANES`` (a constant trip count vectorizes without a remainder loop). Padding
-    lanes are inactive, so their state is never accepted.
-    """
-    half = 0.5 * dt
+
+@njit(inline="always", **_JIT)
+def _rk_finish(ws, width, dt):
+    """New state S + dt/6 (ACC + k4) where finite and bounded, per lane; else freeze."""
     sixth = dt / 6.0
+    for l in range(width):
+        ws[W_O * L + l] = 1.0
+    for i in range(N_STATE):
+        bound = VELOCITY_BOUND if (i >= 6) & (i < 12) else DIVERGENCE_BOUND
+        for l in range(width):
+            new = ws[(W_S + i) * L + l] + sixth * (ws[(W_ACC + i) * L + l] + ws[(W_K + i) * L + l])
+            ws[(W_Y + i) * L + l] = new
+            ok = abs(new) < bound  # False for NaN too
+            ws[W_O * L + l] = ws[W_O * L + l] if ok else 0.0
+    for l in range(width):
+        a = W_A * L + l
+        ok = ws[W_O * L + l] > 0.0
+        live = ws[a + AUX_ACTIVE * L] > 0.0
+        t = ws[a + AUX_STEPS * L] * dt
+        first_bad = live & (not ok)
+        ws[a + AUX_DIVERGED * L] = 1.0 if first_bad else ws[a + AUX_DIVERGED * L]
+        ws[a + AUX_DIVERGE_TIME * L] = t if first_bad else ws[a + AUX_DIVERGE_TIME * L]
+        accept = live & ok
+        ws[a + AUX_ACTIVE * L] = 1.0 if accept else 0.0
+        ws[W_O * L + l] = 1.0 if accept else 0.0
+        ws[a + AUX_STEPS * L] += 1.0 if accept else 0.0
+    for i in range(N_STATE):
+        for l in range(width):
+            accept = ws[W_O * L + l] > 0.0
+            ws[(W_S + i) * L + l] = ws[(W_Y + i) * L + l] if accept else ws[(W_S + i) * L + l]
+
+
+@njit(inline="always", **_JIT)
+def _rk_steps(ws, nl, width, n_steps, dt, tables):
+    half = 0.5 * dt
     for _ in range(n_steps):
-        # Stage 1..4 of classic RK4; ACC collects k1 + 2 k2 + 2 k3 + k4.
         for l in range(nl):
             obs = _eval_lane(ws, l, W_S, W_K, tables, True, dt, 1.0)
             # Metabolic work: sum |torque x joint speed| at the step start.
@@ -577,53 +609,30 @@ def _run_block(ws, nl, n_steps, dt, tables):
                      + abs(obs[2] * (obs[18] - obs[19])) + abs(obs[3] * (obs[20] - obs[21]))
                      + abs(obs[4] * obs[19]) + abs(obs[5] * obs[21]))
             ws[(W_A + AUX_WORK) * L + l] += dt * power * ws[(W_A + AUX_ACTIVE) * L + l]
-        for i in range(N_STATE):
-            for l in range(L):
-                kv = ws[(W_K + i) * L + l]
-                ws[(W_ACC + i) * L + l] = kv
-                ws[(W_Y + i) * L + l] = ws[(W_S + i) * L + l] + half * kv
+        _rk_stage_update(ws, width, half, True)
         for l in range(nl):
             _eval_lane(ws, l, W_Y, W_K, tables, False, dt, 1.0)
-        for i in range(N_STATE):
-            for l in range(L):
-                kv = ws[(W_K + i) * L + l]
-                ws[(W_ACC + i) * L + l] += 2.0 * kv
-                ws[(W_Y + i) * L + l] = ws[(W_S + i) * L + l] + half * kv
+        _rk_stage_update(ws, width, half, False)
         for l in range(nl):
             _eval_lane(ws, l, W_Y, W_K, tables, False, dt, 1.0)
-        for i in range(N_STATE):
-            for l in range(L):
-                kv = ws[(W_K + i) * L + l]
-                ws[(W_ACC + i) * L + l] += 2.0 * kv
-                ws[(W_Y + i) * L + l] = ws[(W_S + i) * L + l] + dt * kv
+        _rk_stage_update(ws, width, dt, False)
         for l in range(nl):
             _eval_lane(ws, l, W_Y, W_K, tables, False, dt, 1.0)
-        # Accept the step per lane only if it is finite and bounded; else freeze.
-        for l in range(L):
-            ws[W_O * L + l] = 1.0
-        for i in range(N_STATE):
-            bound = VELOCITY_BOUND if (i >= 6) & (i < 12) else DIVERGENCE_BOUND
-            for l in range(L):
-                new = ws[(W_S + i) * L + l] + sixth * (ws[(W_ACC + i) * L + l] + ws[(W_K + i) * L + l])
-                ws[(W_Y + i) * L + l] = new
-                ok = abs(new) < bound  # False for NaN too
-                ws[W_O * L + l] = ws[W_O * L + l] if ok else 0.0
-        for l in range(L):
-            a = W_A * L + l
-            ok = ws[W_O * L + l] > 0.0
-            live = ws[a + AUX_ACTIVE * L] > 0.0
-            t = ws[a + AUX_STEPS * L] * dt
-            first_bad = live & (not ok)
-            ws[a + AUX_DIVERGED * L] = 1.0 if first_bad else ws[a + AUX_DIVERGED * L]
-            ws[a + AUX_DIVERGE_TIME * L] = t if first_bad else ws[a + AUX_DIVERGE_TIME * L]
-            accept = live & ok
-            ws[a + AUX_ACTIVE * L] = 1.0 if accept else 0.0
-            ws[W_O * L + l] = 1.0 if accept else 0.0
-            ws[a + AUX_STEPS * L] += 1.0 if accept else 0.0
-        for i in range(N_STATE):
-            for l in range(L):
-                accept = ws[W_O * L + l] > 0.0
-                ws[(W_S + i) * L + l] = ws[(W_Y + i) * L + l] if accept else ws[(W_S + i) * L + l]
+        _rk_finish(ws, width, dt)
+
+
+@njit(pipeline_class=NoAliasCompiler, **_JIT)
+def _run_block(ws, nl, n_steps, dt, tables):
+    """Integrate the ``nl`` live lanes of a loaded workspace for ``n_steps`` RK4 steps
+    of classic RK4 (ACC collects k1 + 2 k2 + 2 k3 + k4).
+
+    A full block runs the RK4 updates with the constant trip count ``LANES`` (vectorized,
+    no remainder loop); a partial block only touches its live lanes.
+    """
+    if nl == L:
+        _rk_steps(ws, L, L, n_steps, dt, tables)
+    else:
+        _rk_steps(ws, nl, nl, n_steps, dt, tables)
 
 
 @njit(**_JIT)

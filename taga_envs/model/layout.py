@@ -106,16 +106,16 @@ N_PUSH = 4
 P_PUSH = 55  # N_PUSH windows of (force_x, force_y, t_on, t_off), rows 55..70
 P_TERRAIN_H0 = 71
 P_TERRAIN_S0 = 72
-N_RAMP = 8
-P_RAMP_X = 73  # rows 73..80
-P_RAMP_DS = 81  # rows 81..88
-P_TABLE_OFFSET = 89
-P_TABLE_N = 90
-P_TABLE_X0 = 91
-P_TABLE_INV_DX = 92
-P_FALL_HEIGHT = 93
-P_FREEZE_ON_FALL = 94
-N_PARAM = 95
+N_RAMP = 4  # slope changes per terrain: a hill takes 3
+P_RAMP_X = 73  # rows 73..76
+P_RAMP_DS = 77  # rows 77..80
+P_TABLE_OFFSET = 81
+P_TABLE_N = 82
+P_TABLE_X0 = 83
+P_TABLE_INV_DX = 84
+P_FALL_HEIGHT = 85
+P_FREEZE_ON_FALL = 86
+N_PARAM = 87
 
 # --- per-lane observables written by the kernel's probe ----------------------------
 OBS_TORQUE = 0  # hip R, hip L, knee R, knee L, ankle R, ankle L (N m), rows 0..5

@@ -203,7 +203,7 @@ class Irregular(Terrain):
 
 @dataclass(frozen=True)
 class Composite(Terrain):
-    """Sum of the heights of ``parts`` (at most 8 ramps in all, tables resampled)."""
+    """Sum of the heights of ``parts`` (at most 4 slope changes in all, tables resampled)."""
 
     parts: tuple[Terrain, ...]
 

@@ -1,0 +1,44 @@
+"""`taga-envs simulate`: the JSON of design.md, the plot, and errors on stderr."""
+
+from __future__ import annotations
+
+import json
+
+from taga_envs.cli import main
+
+DESIGN_FIELDS = {"fell", "fall_time", "diverged", "period", "stride_length", "speed",
+                 "double_support", "distance", "realtime_factor"}
+
+
+def test_simulate_json_has_every_design_field(capsys):
+    assert main(["simulate", "--duration", "6", "--params", "corrected1991", "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert set(out) == DESIGN_FIELDS
+    assert out["fell"] is False and out["fall_time"] is None and out["diverged"] is False
+    assert 1.0 < out["period"] < 1.2
+    assert out["distance"] > 5.0
+    assert out["realtime_factor"] > 0
+
+
+def test_simulate_reports_a_fall_and_its_time(capsys):
+    assert main(["simulate", "--duration", "6", "--push", "1500:0.2@2", "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert out["fell"] is True and 2.0 < out["fall_time"] < 6.0
+
+
+def test_simulate_plot_writes_a_png(tmp_path, capsys):
+    path = tmp_path / "walk.png"
+    assert main(["simulate", "--duration", "4", "--terrain", "slope:0.05@1", "--plot", str(path)]) == 0
+    assert path.stat().st_size > 10_000
+    assert "plot" in capsys.readouterr().out
+
+
+def test_bad_input_exits_2_with_the_field_on_stderr(capsys):
+    assert main(["simulate", "--dt", "0.01"]) == 2
+    assert "dt" in capsys.readouterr().err
+    assert main(["simulate", "--terrain", "slope:9"]) == 2
+    assert "Slope.grade" in capsys.readouterr().err
+    assert main(["simulate", "--push", "abc"]) == 2
+    assert "FX:DUR@T0" in capsys.readouterr().err
+    assert main(["simulate", "--params", "fast"]) == 2
+    assert "params" in capsys.readouterr().err
