@@ -12,7 +12,6 @@ import argparse
 import json
 import math
 import sys
-import time
 from collections.abc import Sequence
 
 from .model import Push, parse_terrain, preset, simulate
@@ -31,9 +30,8 @@ def simulate_summary(args: argparse.Namespace) -> tuple[dict, object]:
         params = params.with_(u0=args.u0)
     terrain = parse_terrain(args.terrain)
     pushes = [Push.parse(p) for p in args.push]
-    wall = time.perf_counter()
     trajectory = simulate(params, terrain, duration=args.duration, dt=args.dt, pushes=pushes)
-    wall = time.perf_counter() - wall
+    wall = trajectory.wall_time  # the run alone, without numba's first-call compile
     m = trajectory.metrics()
     summary = {
         "fell": trajectory.fell,

@@ -306,16 +306,20 @@ class BipedBatch:
         """Step and sample ``n_records`` times in one kernel call.
 
         Returns ``state (R, N, 36)``, ``obs (R, N_OBS, N)``, ``aux (R, N_AUX, N)`` with
-        sample 0 the state on entry; R < n_records + 1 if every biped stopped early.
+        sample 0 the state on entry. With ``stop_when_done`` the samples end at the
+        first one where no biped is active any more (fallen or diverged).
         """
         shape = n_records + 1
         out_state = np.zeros((shape, self.n, N_STATE))
         out_obs = np.zeros((shape, N_OBS, self.n))
         out_aux = np.zeros((shape, N_AUX, self.n))
-        done = kernel.record_blocks(
-            self.state.reshape(-1), self.params.reshape(-1), self.aux.reshape(-1), self.tables,
-            self.n, int(steps_per_record), int(n_records), self.dt, self.n >= PARALLEL_MIN_BIPEDS,
-            stop_when_done, out_state, out_obs, out_aux)
+        fn = kernel.record_blocks_parallel if self.n >= PARALLEL_MIN_BIPEDS else kernel.record_blocks
+        fn(self.state.reshape(-1), self.params.reshape(-1), self.aux.reshape(-1), self.tables,
+           self.n, int(steps_per_record), int(n_records), self.dt, out_state, out_obs, out_aux)
+        done = shape
+        if stop_when_done:
+            stopped = np.nonzero(~out_aux[:, AUX_ACTIVE, :].any(axis=1))[0]
+            done = int(stopped[0]) + 1 if stopped.size else shape
         return out_state[:done], out_obs[:done], out_aux[:done]
 
     def probe(self) -> np.ndarray:

@@ -40,80 +40,113 @@ import numpy as np
 from numba import njit, prange
 
 from ._noalias import NoAliasCompiler
-from .layout import (
-    AUX_ACTIVE,
-    AUX_CONTACT_L,
-    AUX_CONTACT_R,
-    AUX_DIVERGE_TIME,
-    AUX_DIVERGED,
-    AUX_DOUBLE_SUPPORT,
-    AUX_FALL_TIME,
-    AUX_FELL,
-    AUX_REST_X_L,
-    AUX_REST_X_R,
-    AUX_REST_Y_L,
-    AUX_REST_Y_R,
-    AUX_STEPS,
-    AUX_TD_COUNT_L,
-    AUX_TD_COUNT_R,
-    AUX_TD_TIME_L,
-    AUX_TD_TIME_R,
-    AUX_TD_X_L,
-    AUX_TD_X_R,
-    AUX_WORK,
-    LANES,
-    N_AUX,
-    N_OBS,
-    N_PARAM,
-    N_PUSH,
-    N_RAMP,
-    N_STATE,
-    P_A,
-    P_B1,
-    P_B2,
-    P_BETA,
-    P_BG,
-    P_BK,
-    P_EXTRA,
-    P_FALL_HEIGHT,
-    P_FREEZE_ON_FALL,
-    P_G,
-    P_INV_TAU_DISTAL,
-    P_INV_TAU_HIP,
-    P_INV_TAUP_DISTAL,
-    P_INV_TAUP_HIP,
-    P_JA,
-    P_JB,
-    P_KA,
-    P_KB,
-    P_KC,
-    P_KG,
-    P_KK,
-    P_L1,
-    P_L2,
-    P_MT,
-    P_PAE,
-    P_PAF,
-    P_PHE,
-    P_PHF,
-    P_PKE,
-    P_PKF,
-    P_PUSH,
-    P_RAMP_DS,
-    P_RAMP_X,
-    P_TABLE_INV_DX,
-    P_TABLE_N,
-    P_TABLE_OFFSET,
-    P_TABLE_X0,
-    P_TERRAIN_H0,
-    P_TERRAIN_S0,
-    P_U0,
-    P_U0_HIP_L,
-    P_U0_HIP_R,
-    P_W_FE,
-    P_W_HD,
-    P_W_LR,
-)
+
+# ---- memory layout (documented in ``layout``; defined here so that editing it
+# invalidates numba's on-disk cache of this file, which keys on this file alone) ----
+
+LANES = 8
+"""Bipeds per block (one AVX-512 vector of float64)."""
+
+# --- state -------------------------------------------------------------------------
+N_Q = 6
+N_NEURONS = 12
+STATE_HIP_X = 0
+STATE_HIP_Y = 1
+STATE_THIGH_R = 2
+STATE_SHANK_R = 3
+STATE_THIGH_L = 4
+STATE_SHANK_L = 5
+STATE_VEL = 6
+STATE_U = 12
+STATE_V = 24
+N_STATE = 36
+
+# --- auxiliary per-lane state (persistent between calls) ---------------------------
+AUX_REST_X_R = 0
+AUX_REST_Y_R = 1
+AUX_REST_X_L = 2
+AUX_REST_Y_L = 3
+AUX_CONTACT_R = 4  # contact flag at the start of the last step
+AUX_CONTACT_L = 5
+AUX_STEPS = 6  # steps integrated by this lane; its time is AUX_STEPS * dt (exact grid)
+AUX_TD_COUNT_R = 7  # number of touchdowns so far
+AUX_TD_COUNT_L = 8
+AUX_TD_TIME_R = 9  # time of the last touchdown (s)
+AUX_TD_TIME_L = 10
+AUX_TD_X_R = 11  # ankle x at the last touchdown (m)
+AUX_TD_X_L = 12
+AUX_DOUBLE_SUPPORT = 13  # accumulated time with both ankles in contact (s)
+AUX_WORK = 14  # accumulated sum |torque * joint speed| dt (J)
+AUX_FELL = 15
+AUX_FALL_TIME = 16
+AUX_DIVERGED = 17
+AUX_DIVERGE_TIME = 18
+AUX_ACTIVE = 19  # 1 while the lane integrates; 0 once it fell (if frozen) or diverged
+N_AUX = 20
+
+# --- parameters (per lane, read-only inside the kernel) ----------------------------
+P_M = 0
+P_M1 = 1
+P_M2 = 2
+P_L1 = 3
+P_L2 = 4
+P_G = 5
+P_MT = 6
+P_KA = 7
+P_KB = 8
+P_JA = 9
+P_JB = 10
+P_KC = 11
+P_B1 = 12
+P_B2 = 13
+P_KK = 14
+P_BK = 15
+P_KG = 16
+P_BG = 17
+# Inverse time constants (1/s): the kernel multiplies instead of dividing.
+P_INV_TAU_HIP = 18
+P_INV_TAUP_HIP = 19
+P_INV_TAU_DISTAL = 20
+P_INV_TAUP_DISTAL = 21
+P_BETA = 22
+P_W_FE = 23
+P_W_LR = 24
+P_W_HD = 25
+P_PHF = 26
+P_PHE = 27
+P_PKF = 28
+P_PKE = 29
+P_PAF = 30
+P_PAE = 31
+P_A = 32  # a1..a8 at rows 32..39
+P_U0 = 40
+P_U0_HIP_R = 41
+P_U0_HIP_L = 42
+P_EXTRA = 43  # extra input per neuron, rows 43..54
+N_PUSH = 4
+P_PUSH = 55  # N_PUSH windows of (force_x, force_y, t_on, t_off), rows 55..70
+P_TERRAIN_H0 = 71
+P_TERRAIN_S0 = 72
+N_RAMP = 4  # slope changes per terrain: a hill takes 3
+P_RAMP_X = 73  # rows 73..76
+P_RAMP_DS = 77  # rows 77..80
+P_TABLE_OFFSET = 81
+P_TABLE_N = 82
+P_TABLE_X0 = 83
+P_TABLE_INV_DX = 84
+P_FALL_HEIGHT = 85
+P_FREEZE_ON_FALL = 86
+N_PARAM = 87
+
+# --- per-lane observables written by the kernel's probe ----------------------------
+OBS_TORQUE = 0  # hip R, hip L, knee R, knee L, ankle R, ankle L (N m), rows 0..5
+OBS_GROUND = 6  # Fx R, Fy R, Fx L, Fy L (N), rows 6..9
+OBS_GATE_R = 10  # h(Fg2): right ankle load gate (0/1)
+OBS_GATE_L = 11
+OBS_ANKLE = 12  # x R, y R, x L, y L (m), rows 12..15
+OBS_CONTACT_R = 16  # y_ankle < terrain(x_ankle)
+OBS_CONTACT_L = 17
+N_OBS = 18
 
 L = LANES
 HALF_PI = 0.5 * math.pi
@@ -599,7 +632,7 @@ def _rk_finish(ws, width, dt):
 
 
 @njit(inline="always", **_JIT)
-def _rk_steps(ws, nl, width, n_steps, dt, tables):
+def _rk_steps(ws, nl, n_steps, dt, tables):
     half = 0.5 * dt
     for _ in range(n_steps):
         for l in range(nl):
@@ -609,16 +642,16 @@ def _rk_steps(ws, nl, width, n_steps, dt, tables):
                      + abs(obs[2] * (obs[18] - obs[19])) + abs(obs[3] * (obs[20] - obs[21]))
                      + abs(obs[4] * obs[19]) + abs(obs[5] * obs[21]))
             ws[(W_A + AUX_WORK) * L + l] += dt * power * ws[(W_A + AUX_ACTIVE) * L + l]
-        _rk_stage_update(ws, width, half, True)
+        _rk_stage_update(ws, nl, half, True)
         for l in range(nl):
             _eval_lane(ws, l, W_Y, W_K, tables, False, dt, 1.0)
-        _rk_stage_update(ws, width, half, False)
+        _rk_stage_update(ws, nl, half, False)
         for l in range(nl):
             _eval_lane(ws, l, W_Y, W_K, tables, False, dt, 1.0)
-        _rk_stage_update(ws, width, dt, False)
+        _rk_stage_update(ws, nl, dt, False)
         for l in range(nl):
             _eval_lane(ws, l, W_Y, W_K, tables, False, dt, 1.0)
-        _rk_finish(ws, width, dt)
+        _rk_finish(ws, nl, dt)
 
 
 @njit(pipeline_class=NoAliasCompiler, **_JIT)
@@ -626,42 +659,49 @@ def _run_block(ws, nl, n_steps, dt, tables):
     """Integrate the ``nl`` live lanes of a loaded workspace for ``n_steps`` RK4 steps
     of classic RK4 (ACC collects k1 + 2 k2 + 2 k3 + k4).
 
-    A full block runs the RK4 updates with the constant trip count ``LANES`` (vectorized,
-    no remainder loop); a partial block only touches its live lanes.
     """
-    if nl == L:
-        _rk_steps(ws, L, L, n_steps, dt, tables)
-    else:
-        _rk_steps(ws, nl, nl, n_steps, dt, tables)
+    _rk_steps(ws, nl, n_steps, dt, tables)
+
+
+@njit(**_JIT)
+def _step_block(state, params, aux, tables, b, n_lanes, n_steps, dt):
+    ws = np.zeros(W_ROWS * L)
+    _load_block(ws, state, params, aux, b)
+    _run_block(ws, min(L, n_lanes - b * L), n_steps, dt, tables)
+    _store_block(ws, state, aux, b)
 
 
 @njit(**_JIT)
 def step_blocks(state, params, aux, tables, n_lanes, n_steps, dt):
     """Advance every biped of a batch by ``n_steps`` RK4 steps of ``dt`` seconds.
 
-    ``state``, ``params``, ``aux`` are the flat block arrays of ``layout`` (modified in
-    place: state and aux). ``n_lanes`` is the number of real bipeds; padding lanes of
-    the last block are not integrated. Serial over blocks.
+    ``state``, ``params``, ``aux`` are the flat block arrays of the layout above
+    (``state`` and ``aux`` modified in place). ``n_lanes`` is the number of real
+    bipeds; padding lanes of the last block are not integrated. Serial over blocks.
     """
-    n_blocks = (n_lanes + L - 1) // L
-    ws = np.zeros(W_ROWS * L)
-    for b in range(n_blocks):
-        nl = min(L, n_lanes - b * L)
-        _load_block(ws, state, params, aux, b)
-        _run_block(ws, nl, n_steps, dt, tables)
-        _store_block(ws, state, aux, b)
+    for b in range((n_lanes + L - 1) // L):
+        _step_block(state, params, aux, tables, b, n_lanes, n_steps, dt)
 
 
 @njit(parallel=True, **_JIT)
 def step_blocks_parallel(state, params, aux, tables, n_lanes, n_steps, dt):
     """``step_blocks`` with the blocks spread over the numba threads."""
-    n_blocks = (n_lanes + L - 1) // L
-    for b in prange(n_blocks):
-        ws = np.zeros(W_ROWS * L)
-        nl = min(L, n_lanes - b * L)
-        _load_block(ws, state, params, aux, b)
-        _run_block(ws, nl, n_steps, dt, tables)
-        _store_block(ws, state, aux, b)
+    for b in prange((n_lanes + L - 1) // L):
+        _step_block(state, params, aux, tables, b, n_lanes, n_steps, dt)
+
+
+@njit(**_JIT)
+def _probe_block(ws, scratch, nl, tables, dt, out, lane0):
+    """Observables of a loaded workspace's lanes into ``out[:, lane0 + l]``.
+
+    Works on a copy so that the start-of-step bookkeeping the probe performs (rest
+    points, counters) leaves the live workspace untouched."""
+    for i in range(W_ROWS * L):
+        scratch[i] = ws[i]
+    for l in range(nl):
+        obs = _eval_lane(scratch, l, W_S, W_K, tables, True, dt, 0.0)
+        for i in range(N_OBS):
+            out[i, lane0 + l] = obs[i]
 
 
 @njit(**_JIT)
@@ -669,19 +709,63 @@ def probe_blocks(state, params, aux, tables, n_lanes, dt, out):
     """Observables at the current state, as the next step would see them.
 
     ``out`` has shape ``(N_OBS, n_lanes)``: torques, ground forces, gates, ankles,
-    contact flags (see ``layout.OBS_*``). Rest points are updated as the next step
-    would (idempotent), in the workspace only.
+    contact flags (rows ``OBS_*``).
     """
-    n_blocks = (n_lanes + L - 1) // L
     ws = np.zeros(W_ROWS * L)
-    for b in range(n_blocks):
-        nl = min(L, n_lanes - b * L)
+    scratch = np.zeros(W_ROWS * L)
+    for b in range((n_lanes + L - 1) // L):
         _load_block(ws, state, params, aux, b)
+        _probe_block(ws, scratch, min(L, n_lanes - b * L), tables, dt, out, b * L)
+
+
+@njit(**_JIT)
+def _snapshot(ws, scratch, nl, tables, dt, lane0, out_state, out_obs, out_aux):
+    for l in range(nl):
+        for k in range(N_STATE):
+            out_state[lane0 + l, k] = ws[(W_S + k) * L + l]
+        for k in range(N_AUX):
+            out_aux[k, lane0 + l] = ws[(W_A + k) * L + l]
+    _probe_block(ws, scratch, nl, tables, dt, out_obs, lane0)
+
+
+@njit(**_JIT)
+def _record_block(state, params, aux, tables, b, n_lanes, steps_per_record, n_records, dt,
+                  out_state, out_obs, out_aux):
+    ws = np.zeros(W_ROWS * L)
+    scratch = np.zeros(W_ROWS * L)
+    nl = min(L, n_lanes - b * L)
+    _load_block(ws, state, params, aux, b)
+    _snapshot(ws, scratch, nl, tables, dt, b * L, out_state[0], out_obs[0], out_aux[0])
+    for r in range(1, n_records + 1):
+        live = 0.0
         for l in range(nl):
-            obs = _eval_lane(ws, l, W_S, W_K, tables, True, dt, 0.0)
-            lane = b * L + l
-            for i in range(N_OBS):
-                out[i, lane] = obs[i]
+            live += ws[(W_A + AUX_ACTIVE) * L + l]
+        if live > 0.0:  # a block whose bipeds all stopped has nothing left to integrate
+            _run_block(ws, nl, steps_per_record, dt, tables)
+        _snapshot(ws, scratch, nl, tables, dt, b * L, out_state[r], out_obs[r], out_aux[r])
+    _store_block(ws, state, aux, b)
+
+
+@njit(**_JIT)
+def record_blocks(state, params, aux, tables, n_lanes, steps_per_record, n_records, dt,
+                  out_state, out_obs, out_aux):
+    """Step a batch and record it ``n_records`` times, every ``steps_per_record`` steps.
+
+    Sample 0 is the state on entry. Outputs: ``out_state (R+1, N, 36)``,
+    ``out_obs (R+1, N_OBS, N)``, ``out_aux (R+1, N_AUX, N)``. Serial over blocks.
+    """
+    for b in range((n_lanes + L - 1) // L):
+        _record_block(state, params, aux, tables, b, n_lanes, steps_per_record, n_records, dt,
+                      out_state, out_obs, out_aux)
+
+
+@njit(parallel=True, **_JIT)
+def record_blocks_parallel(state, params, aux, tables, n_lanes, steps_per_record, n_records, dt,
+                           out_state, out_obs, out_aux):
+    """``record_blocks`` with the blocks spread over the numba threads."""
+    for b in prange((n_lanes + L - 1) // L):
+        _record_block(state, params, aux, tables, b, n_lanes, steps_per_record, n_records, dt,
+                      out_state, out_obs, out_aux)
 
 
 @njit(**_JIT)
@@ -700,40 +784,3 @@ def terrain_blocks(params, tables, n_lanes, x, height, slope):
                 h, s = terrain_lane(ws, l, x[lane, j], tables)
                 height[lane, j] = h
                 slope[lane, j] = s
-
-
-@njit(**_JIT)
-def _snapshot(state, params, aux, tables, n_lanes, dt, r, out_state, out_obs, out_aux):
-    for lane in range(n_lanes):
-        b = lane // L
-        l = lane - b * L
-        for k in range(N_STATE):
-            out_state[r, lane, k] = state[(b * N_STATE + k) * L + l]
-        for k in range(N_AUX):
-            out_aux[r, k, lane] = aux[(b * N_AUX + k) * L + l]
-    probe_blocks(state, params, aux, tables, n_lanes, dt, out_obs[r])
-
-
-@njit(**_JIT)
-def record_blocks(state, params, aux, tables, n_lanes, steps_per_record, n_records, dt,
-                  parallel, stop_when_done, out_state, out_obs, out_aux):
-    """Step a batch and record it ``n_records`` times, every ``steps_per_record`` steps.
-
-    Sample 0 is the state on entry. Outputs: ``out_state (R+1, N, 36)``,
-    ``out_obs (R+1, N_OBS, N)``, ``out_aux (R+1, N_AUX, N)``. With ``stop_when_done``
-    the run ends once no biped is active. Returns the number of samples written.
-    """
-    _snapshot(state, params, aux, tables, n_lanes, dt, 0, out_state, out_obs, out_aux)
-    for r in range(1, n_records + 1):
-        if parallel:
-            step_blocks_parallel(state, params, aux, tables, n_lanes, steps_per_record, dt)
-        else:
-            step_blocks(state, params, aux, tables, n_lanes, steps_per_record, dt)
-        _snapshot(state, params, aux, tables, n_lanes, dt, r, out_state, out_obs, out_aux)
-        if stop_when_done:
-            live = 0.0
-            for lane in range(n_lanes):
-                live += out_aux[r, AUX_ACTIVE, lane]
-            if live == 0.0:
-                return r + 1
-    return n_records + 1
