@@ -1,6 +1,19 @@
-"""taga_envs: the Taga (1991) CPG-driven biped as fast, batched RL environments."""
+"""taga_envs: the Taga (1991) CPG-driven biped as fast, batched RL environments.
+
+Importing the package registers ``TagaBiped-v0`` with Gymnasium (single env and a
+native vector env for ``gym.make_vec(..., vectorization_mode="vector_entry_point")``).
+"""
+
+import gymnasium as _gym
 
 from .model import CORRECTED_1991, NOMINAL, PAPER_1991, BipedParams, simulate, simulate_batch
 
 __version__ = "0.1.0"
 __all__ = ["CORRECTED_1991", "NOMINAL", "PAPER_1991", "BipedParams", "simulate", "simulate_batch"]
+
+if "TagaBiped-v0" not in _gym.registry:
+    _gym.register(
+        id="TagaBiped-v0",
+        entry_point="taga_envs.envs.biped:TagaBipedEnv",
+        vector_entry_point="taga_envs.envs.vector:TagaBipedVectorEnv",
+    )

@@ -196,6 +196,7 @@ class BipedBatch:
         self.params_list = params_list
         self.terrains = terrain_list
         self.n_blocks = (self.n + LANES - 1) // LANES
+        self._index_cache: dict[tuple, np.ndarray] = {}
         self.state = np.zeros((self.n_blocks, N_STATE, LANES))
         self.aux = np.zeros((self.n_blocks, N_AUX, LANES))
         self.params = np.zeros((self.n_blocks, N_PARAM, LANES))
@@ -204,18 +205,31 @@ class BipedBatch:
             self._set_rows(i, _body_rows(p))
         self.params[:, P_FREEZE_ON_FALL, :] = 1.0 if freeze_on_fall else 0.0
         self._build_terrain_tables()
-        # Padding lanes copy lane 0's parameters so they stay numerically harmless.
-        self._pad_lanes()
+        self._state_index = self._index(self.state, np.arange(N_STATE))
         self.reset()
 
     # --- layout helpers ------------------------------------------------------------
+    def _index(self, arr: np.ndarray, rows: np.ndarray | int) -> np.ndarray:
+        """Flat indices of ``rows`` for every biped: (N,) for one row, (N, k) for k."""
+        key = (arr.shape[1], rows if np.ndim(rows) == 0 else tuple(np.asarray(rows).tolist()))
+        index = self._index_cache.get(key)
+        if index is None:
+            lanes = np.arange(self.n)
+            base = (lanes // LANES) * (arr.shape[1] * LANES) + lanes % LANES
+            index = base + int(rows) * LANES if np.ndim(rows) == 0 else \
+                base[:, None] + np.asarray(rows)[None, :] * LANES
+            self._index_cache[key] = index
+        return index
+
     def _get(self, arr: np.ndarray, row: int) -> np.ndarray:
-        return arr[:, row, :].reshape(-1)[: self.n].copy()
+        return arr.reshape(-1)[self._index(arr, row)]
 
     def _put(self, arr: np.ndarray, row: int, values: np.ndarray) -> None:
-        flat = arr[:, row, :].reshape(-1).copy()
-        flat[: self.n] = values
-        arr[:, row, :] = flat.reshape(self.n_blocks, LANES)
+        arr.reshape(-1)[self._index(arr, row)] = values
+
+    def put_rows(self, arr: np.ndarray, rows: np.ndarray, values: np.ndarray) -> None:
+        """Write ``values (N, len(rows))`` into several rows at once."""
+        arr.reshape(-1)[self._index(arr, rows)] = values
 
     def _set_rows(self, i: int, rows: dict[int, float]) -> None:
         b, lane = divmod(i, LANES)
@@ -223,39 +237,65 @@ class BipedBatch:
             self.params[b, row, lane] = value
 
     def _pad_lanes(self) -> None:
+        """Padding lanes copy the last block's lane 0 so they stay numerically harmless."""
         last = self.n_blocks - 1
         used = self.n - last * LANES
         if used < LANES:
             self.params[last, :, used:] = self.params[last, :, :1]
 
     def _build_terrain_tables(self) -> None:
-        tables = [np.zeros(2)]  # offset 0: a zero table for terrains without one
+        # Offset 0 holds a zero table for terrains without one; each biped with a table
+        # owns a slot (offset, capacity) that ``set_terrain`` reuses when it fits.
+        self.tables = np.zeros(2)
+        self._slots: list[tuple[int, int]] = [(0, 0)] * self.n
+        shared: dict[int, tuple[int, int]] = {}
+        pending: list[np.ndarray] = [self.tables]
         offset = 2
-        cache: dict[int, tuple[int, int, float, float]] = {}
         for i, terrain in enumerate(self.terrains):
-            key = id(terrain)
             spec = terrain.spec()
-            if len(spec.ramp_x) > N_RAMP:
-                raise ValueError(f"terrain {i} has {len(spec.ramp_x)} slope changes; at most {N_RAMP}")
-            rows = {P_TERRAIN_H0: spec.h0, P_TERRAIN_S0: spec.s0}
-            for k in range(N_RAMP):
-                rows[P_RAMP_X + k] = spec.ramp_x[k] if k < len(spec.ramp_x) else 0.0
-                rows[P_RAMP_DS + k] = spec.ramp_ds[k] if k < len(spec.ramp_ds) else 0.0
-            if spec.table is None:
-                table_rows = (0, 2, 0.0, 1.0)
-            elif key in cache:
-                table_rows = cache[key]
-            else:
+            if spec.table is not None and id(terrain) in shared:
+                self._slots[i] = shared[id(terrain)]
+            elif spec.table is not None:
                 values = spec.table_array()
-                if not np.all(np.isfinite(values)):
-                    raise ValueError(f"terrain {i}: table heights must be finite")
-                tables.append(values)
-                table_rows = (offset, len(values), spec.table_x0, 1.0 / spec.table_dx)
-                cache[key] = table_rows
+                pending.append(values)
+                self._slots[i] = shared[id(terrain)] = (offset, len(values))
                 offset += len(values)
-            rows[P_TABLE_OFFSET], rows[P_TABLE_N], rows[P_TABLE_X0], rows[P_TABLE_INV_DX] = table_rows
-            self._set_rows(i, rows)
-        self.tables = np.concatenate(tables)
+        self.tables = np.concatenate(pending)
+        for i, terrain in enumerate(self.terrains):
+            self._write_terrain_rows(i, terrain.spec(), self._slots[i][0])
+
+    def _write_terrain_rows(self, i: int, spec, offset: int) -> None:  # noqa: ANN001
+        if len(spec.ramp_x) > N_RAMP:
+            raise ValueError(f"terrain {i} has {len(spec.ramp_x)} slope changes; at most {N_RAMP}")
+        rows = {P_TERRAIN_H0: spec.h0, P_TERRAIN_S0: spec.s0}
+        for k in range(N_RAMP):
+            rows[P_RAMP_X + k] = spec.ramp_x[k] if k < len(spec.ramp_x) else 0.0
+            rows[P_RAMP_DS + k] = spec.ramp_ds[k] if k < len(spec.ramp_ds) else 0.0
+        if spec.table is None:
+            rows.update({P_TABLE_OFFSET: 0, P_TABLE_N: 2, P_TABLE_X0: 0.0, P_TABLE_INV_DX: 1.0})
+        else:
+            rows.update({P_TABLE_OFFSET: offset, P_TABLE_N: len(spec.table),
+                         P_TABLE_X0: spec.table_x0, P_TABLE_INV_DX: 1.0 / spec.table_dx})
+        self._set_rows(i, rows)
+        self._pad_lanes()
+
+    def set_terrain(self, i: int, terrain: Terrain) -> None:
+        """Give biped ``i`` a new terrain (takes effect at once; call before ``reset``)."""
+        if not isinstance(terrain, Terrain):
+            raise ValueError(f"terrain must be a Terrain, got {type(terrain).__name__}")
+        spec = terrain.spec()
+        offset, capacity = self._slots[i]
+        if spec.table is not None:
+            values = spec.table_array()
+            shared = sum(1 for slot in self._slots if slot[0] == offset) > 1
+            if len(values) > capacity or shared or offset == 0:
+                offset, capacity = len(self.tables), len(values)
+                self.tables = np.concatenate([self.tables, values])
+            else:
+                self.tables[offset:offset + len(values)] = values
+            self._slots[i] = (offset, capacity)
+        self.terrains[i] = terrain
+        self._write_terrain_rows(i, spec, offset)
 
     # --- state ----------------------------------------------------------------------
     def reset(self, indices: Sequence[int] | np.ndarray | None = None,
@@ -366,20 +406,20 @@ class BipedBatch:
         """Set the higher center's inputs for every biped (values broadcast to N):
         tonic drive ``u0`` (all 12 neurons), hip-only drives (neurons 1-2 right, 3-4
         left), ``extra`` input per neuron ``(N, 12)``, feedback gains ``(N, 8)``."""
-        if u0 is not None:
-            self._put(self.params, P_U0, _finite_array("u0", u0, (self.n,)))
-        if u0_hip_right is not None:
-            self._put(self.params, P_U0_HIP_R, _finite_array("u0_hip_right", u0_hip_right, (self.n,)))
-        if u0_hip_left is not None:
-            self._put(self.params, P_U0_HIP_L, _finite_array("u0_hip_left", u0_hip_left, (self.n,)))
-        if extra is not None:
-            arr = _finite_array("extra", extra, (self.n, N_NEURONS))
-            for k in range(N_NEURONS):
-                self._put(self.params, P_EXTRA + k, arr[:, k])
-        if feedback is not None:
-            arr = _finite_array("feedback", feedback, (self.n, 8))
-            for k in range(8):
-                self._put(self.params, P_A + k, arr[:, k])
+        rows: list[int] = []
+        columns: list[np.ndarray] = []
+        for name, value, first in (("u0", u0, P_U0), ("u0_hip_right", u0_hip_right, P_U0_HIP_R),
+                                   ("u0_hip_left", u0_hip_left, P_U0_HIP_L)):
+            if value is not None:
+                rows.append(first)
+                columns.append(_finite_array(name, value, (self.n,))[:, None])
+        for name, value, first, width in (("extra", extra, P_EXTRA, N_NEURONS),
+                                          ("feedback", feedback, P_A, 8)):
+            if value is not None:
+                rows.extend(range(first, first + width))
+                columns.append(_finite_array(name, value, (self.n, width)))
+        if rows:  # validated everything first: a rejected input changes nothing
+            self.put_rows(self.params, np.asarray(rows), np.concatenate(columns, axis=1))
 
     def param_row(self, row: int) -> np.ndarray:
         """(N,) copy of a parameter row (``layout.P_*``)."""
@@ -388,7 +428,15 @@ class BipedBatch:
     # --- reading ----------------------------------------------------------------------
     def state_matrix(self) -> np.ndarray:
         """(N, 36) copy of the state (rows of ``layout``)."""
-        return self.state.transpose(0, 2, 1).reshape(-1, N_STATE)[: self.n].copy()
+        return self.state.reshape(-1)[self._state_index]
+
+    def set_aux_row(self, row: int, values: np.ndarray) -> None:
+        """Overwrite one auxiliary row (``layout.AUX_*``) for all bipeds."""
+        self._put(self.aux, row, _finite_array("aux row", values, (self.n,)))
+
+    def aux_rows(self, rows: Sequence[int]) -> np.ndarray:
+        """(N, k) copy of several auxiliary rows."""
+        return self.aux.reshape(-1)[self._index(self.aux, np.asarray(rows))]
 
     def aux_row(self, row: int) -> np.ndarray:
         return self._get(self.aux, row)

@@ -13,6 +13,7 @@ beyond its ends. Composites add their parts. Heights in m, x in m, grades as fra
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass
 
@@ -29,7 +30,7 @@ DEFAULT_EXTENT = 200.0
 """Length (m) of tabulated profiles past their start."""
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class TerrainSpec:
     """Kernel form of a terrain (see module docstring)."""
 
@@ -39,12 +40,12 @@ class TerrainSpec:
     ramp_ds: tuple[float, ...]
     table_x0: float = 0.0
     table_dx: float = 1.0
-    table: tuple[float, ...] | None = None
+    table: np.ndarray | None = None  # read-only heights (m) every table_dx from table_x0
 
     def table_array(self) -> np.ndarray:
         if self.table is None:
             return np.zeros(2)
-        return np.asarray(self.table, dtype=np.float64)
+        return self.table
 
 
 def _check_number(cls: str, name: str, value: float, low: float, high: float) -> float:
@@ -56,10 +57,16 @@ def _check_number(cls: str, name: str, value: float, low: float, high: float) ->
 
 
 class Terrain:
-    """Base class: a terrain knows its kernel spec and evaluates itself in numpy."""
+    """Base class: a terrain knows its kernel spec and evaluates itself in numpy.
+
+    Subclasses are frozen dataclasses implementing ``_build_spec``; ``spec()`` caches
+    the result (sampled tables take milliseconds to build)."""
+
+    def _build_spec(self) -> TerrainSpec:
+        raise NotImplementedError
 
     def spec(self) -> TerrainSpec:
-        raise NotImplementedError
+        return _cached_spec(self)
 
     def height(self, x: np.ndarray | float) -> np.ndarray:
         """Terrain height (m) at ``x`` (m), same formula as the kernel."""
@@ -68,6 +75,11 @@ class Terrain:
     def slope(self, x: np.ndarray | float) -> np.ndarray:
         """dy/dx at ``x``."""
         return _evaluate(self.spec(), np.asarray(x, dtype=np.float64))[1]
+
+
+@functools.lru_cache(maxsize=512)
+def _cached_spec(terrain: Terrain) -> TerrainSpec:
+    return terrain._build_spec()
 
 
 def _evaluate(spec: TerrainSpec, x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -99,7 +111,7 @@ class Flat(Terrain):
     def __post_init__(self) -> None:
         _check_number("Flat", "height_m", self.height_m, -100.0, 100.0)
 
-    def spec(self) -> TerrainSpec:
+    def _build_spec(self) -> TerrainSpec:
         return TerrainSpec(self.height_m, 0.0, (), ())
 
 
@@ -114,7 +126,7 @@ class Slope(Terrain):
         _check_number("Slope", "grade", self.grade, -1.0, 1.0)
         _check_number("Slope", "start", self.start, -1e4, 1e4)
 
-    def spec(self) -> TerrainSpec:
+    def _build_spec(self) -> TerrainSpec:
         return TerrainSpec(0.0, 0.0, (self.start,), (self.grade,))
 
 
@@ -134,7 +146,7 @@ class Hill(Terrain):
         _check_number("Hill", "start", self.start, -1e4, 1e4)
         _check_number("Hill", "up_length", self.up_length, 1e-3, 1e4)
 
-    def spec(self) -> TerrainSpec:
+    def _build_spec(self) -> TerrainSpec:
         top = self.start + self.up_length
         down_length = self.up * self.up_length / -self.down
         end = top + down_length
@@ -143,7 +155,9 @@ class Hill(Terrain):
 
 
 def _table_spec(x0: float, values: np.ndarray) -> TerrainSpec:
-    return TerrainSpec(0.0, 0.0, (), (), x0, TABLE_DX, tuple(float(v) for v in values))
+    table = np.ascontiguousarray(values, dtype=np.float64)
+    table.flags.writeable = False
+    return TerrainSpec(0.0, 0.0, (), (), x0, TABLE_DX, table)
 
 
 @dataclass(frozen=True)
@@ -161,7 +175,7 @@ class Sinusoid(Terrain):
         _check_number("Sinusoid", "start", self.start, -1e4, 1e4)
         _check_number("Sinusoid", "extent", self.extent, 1.0, 2000.0)
 
-    def spec(self) -> TerrainSpec:
+    def _build_spec(self) -> TerrainSpec:
         waves = math.ceil(self.extent / self.wavelength)
         n = int(round(waves * self.wavelength / TABLE_DX)) + 1
         x = np.arange(n) * TABLE_DX
@@ -188,7 +202,7 @@ class Irregular(Terrain):
         _check_number("Irregular", "start", self.start, -1e4, 1e4)
         _check_number("Irregular", "extent", self.extent, 1.0, 2000.0)
 
-    def spec(self) -> TerrainSpec:
+    def _build_spec(self) -> TerrainSpec:
         n_knots = int(math.ceil(self.extent / self.correlation_length)) + 1
         rng = np.random.Generator(np.random.PCG64(int(self.seed)))
         knots = rng.normal(0.0, self.roughness, n_knots)
@@ -214,7 +228,7 @@ class Composite(Terrain):
         if n_ramps > N_RAMP:
             raise ValueError(f"Composite.parts has {n_ramps} slope changes; the kernel allows {N_RAMP}")
 
-    def spec(self) -> TerrainSpec:
+    def _build_spec(self) -> TerrainSpec:
         specs = [p.spec() for p in self.parts]
         h0 = sum(s.h0 for s in specs)
         s0 = sum(s.s0 for s in specs)
@@ -230,7 +244,7 @@ class Composite(Terrain):
         for s in tabled:
             only = TerrainSpec(0.0, 0.0, (), (), s.table_x0, s.table_dx, s.table)
             total += _evaluate(only, grid)[0]
-        return TerrainSpec(h0, s0, ramp_x, ramp_ds, x0, TABLE_DX, tuple(total))
+        return TerrainSpec(h0, s0, ramp_x, ramp_ds, x0, TABLE_DX, _table_spec(x0, total).table)
 
 
 def parse_terrain(text: str) -> Terrain:
