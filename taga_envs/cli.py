@@ -1,7 +1,7 @@
 """``taga-envs``: the command line.
 
     taga-envs simulate [--duration S] [--dt S] [--u0 X] [--params nominal|corrected1991|paper1991]
-                       [--terrain SPEC] [--push FX:DUR@T0 ...] [--json] [--plot FILE]
+                       [--terrain SPEC] [--push FX:DUR@T0 ...] [--json] [--plot FILE] [--gif FILE]
 
 Errors go to stderr with exit status 2.
 """
@@ -53,13 +53,18 @@ def _cmd_simulate(args: argparse.Namespace) -> int:
         from .render.figures import plot_walk
 
         plot_walk(trajectory, args.plot)
+    if args.gif:
+        from .render.frames import write_gif
+
+        write_gif(trajectory, args.gif)
     if args.json:
         print(json.dumps(summary))
     else:
         for key, value in summary.items():
             print(f"{key:>16}: {value}")
-        if args.plot:
-            print(f"{'plot':>16}: {args.plot}")
+        for name in ("plot", "gif"):
+            if getattr(args, name):
+                print(f"{name:>16}: {getattr(args, name)}")
     return 0
 
 
@@ -79,6 +84,8 @@ def build_parser() -> argparse.ArgumentParser:
     sim.add_argument("--json", action="store_true", help="print one JSON object")
     sim.add_argument("--plot", default=None, metavar="FILE",
                      help="write a PNG: stick figure every 0.1 s, stride length and duration")
+    sim.add_argument("--gif", default=None, metavar="FILE",
+                     help="write an animated GIF of the walk (25 frames per simulated second)")
     sim.set_defaults(func=_cmd_simulate)
     return parser
 

@@ -33,6 +33,15 @@ def test_simulate_plot_writes_a_png(tmp_path, capsys):
     assert "plot" in capsys.readouterr().out
 
 
+def test_simulate_gif_writes_an_animation(tmp_path):
+    import imageio.v3 as iio
+
+    path = tmp_path / "walk.gif"
+    assert main(["simulate", "--duration", "2", "--gif", str(path)]) == 0
+    frames = iio.imread(path, index=None)
+    assert frames.shape[0] >= 40 and frames.shape[1:3] == (400, 600)
+
+
 def test_bad_input_exits_2_with_the_field_on_stderr(capsys):
     assert main(["simulate", "--dt", "0.01"]) == 2
     assert "dt" in capsys.readouterr().err

@@ -11,7 +11,7 @@ from gymnasium import spaces
 
 from ..model import NOMINAL, BipedParams, Push
 from ..model.layout import OBS_CONTACT_L, OBS_CONTACT_R
-from .core import OBS_SIZE, BipedEnvCore, RewardWeights, TerrainSource, resolve_terrain
+from .core import OBS_BOUND, OBS_SIZE, BipedEnvCore, RewardWeights, TerrainSource, resolve_terrain
 
 
 def load_curriculum(curriculum: Any) -> Any:
@@ -51,7 +51,7 @@ class TagaBipedEnv(gym.Env):
 
     ## Observation space
 
-    ``Box(-inf, inf, (62,), float32)``:
+    ``Box(-1e4, 1e4, (62,), float32)`` (clipped to the bounds):
 
     | index | observation | unit |
     |---|---|---|
@@ -129,7 +129,7 @@ class TagaBipedEnv(gym.Env):
         self.render_mode = render_mode
         self.metadata = dict(self.metadata, render_fps=int(round(1.0 / self.core.control_dt)))
         self.action_space = spaces.Box(-1.0, 1.0, (self.core.n_actions,), np.float32)
-        self.observation_space = spaces.Box(-np.inf, np.inf, (OBS_SIZE,), np.float32)
+        self.observation_space = spaces.Box(-OBS_BOUND, OBS_BOUND, (OBS_SIZE,), np.float32)
         self._viewer = None
         self._outcome: dict[str, np.ndarray] | None = None
         self._episode_open = False

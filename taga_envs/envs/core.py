@@ -45,6 +45,8 @@ PROFILE_AHEAD = 3.0
 """The terrain profile samples 10 heights from 0.3 m to 3.0 m ahead of the hip."""
 PROFILE_OFFSETS = np.linspace(PROFILE_AHEAD / PROFILE_POINTS, PROFILE_AHEAD, PROFILE_POINTS)
 OBS_SIZE = 62
+OBS_BOUND = 1.0e4
+"""Observations are clipped to +-OBS_BOUND (only a diverged biped could reach it)."""
 DRIVE_ROWS = np.array([P_U0, P_U0_HIP_R, P_U0_HIP_L, *range(P_A, P_A + 8)])
 OUTCOME_ROWS = (AUX_FELL, AUX_DIVERGED, AUX_WORK, AUX_TD_COUNT_R, AUX_TD_COUNT_L)
 SUCCESS_SPEED = 0.6
@@ -231,7 +233,7 @@ class BipedEnvCore:
         obs[:, 42:50] = self.gain_factors
         obs[:, 50:52] = self.hip_drive
         obs[:, 52:62] = ground[:, 3:] - hip_ground[:, None]
-        return {"obs": obs.astype(np.float32), "state": state}
+        return {"obs": np.clip(obs, -OBS_BOUND, OBS_BOUND).astype(np.float32), "state": state}
 
     def outcome(self, state: np.ndarray) -> dict[str, np.ndarray]:
         """Rewards, terminations, truncations and info pieces since the last call."""

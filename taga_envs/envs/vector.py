@@ -20,7 +20,7 @@ from gymnasium.vector.utils import batch_space
 from ..model import NOMINAL, BipedParams, Push
 from ..model.layout import OBS_CONTACT_L, OBS_CONTACT_R
 from .biped import load_curriculum
-from .core import OBS_SIZE, BipedEnvCore, RewardWeights, TerrainSource, resolve_terrain
+from .core import OBS_BOUND, OBS_SIZE, BipedEnvCore, RewardWeights, TerrainSource, resolve_terrain
 
 INFO_KEYS = ("distance", "speed", "energy", "work", "touchdowns", "time", "fell", "diverged")
 
@@ -66,7 +66,7 @@ class TagaBipedVectorEnv(VectorEnv):
         self.render_mode = render_mode
         self.metadata = dict(self.metadata, render_fps=int(round(1.0 / self.core.control_dt)))
         self.single_action_space = spaces.Box(-1.0, 1.0, (self.core.n_actions,), np.float32)
-        self.single_observation_space = spaces.Box(-np.inf, np.inf, (OBS_SIZE,), np.float32)
+        self.single_observation_space = spaces.Box(-OBS_BOUND, OBS_BOUND, (OBS_SIZE,), np.float32)
         self.action_space = batch_space(self.single_action_space, self.num_envs)
         self.observation_space = batch_space(self.single_observation_space, self.num_envs)
         self._rngs = [seeding.np_random(None)[0] for _ in range(self.num_envs)]

@@ -1,0 +1,1 @@
+"""Gymnasium / PettingZoo environments over the Taga biped kernel."""

@@ -1,0 +1,582 @@
+"""Terrain curricula: ordered levels of terrain (and pushes) with an advance / fall-back rule.
+
+A curriculum is a list of :class:`Level` s, easiest first, and a rule over the success
+rate of the last ``window`` episodes played at the current level:
+
+* at least ``min_episodes`` episodes at the level (default ``window``) before any change;
+* rate >= ``advance_threshold``: move up one level (unless at the last);
+* rate < ``fallback_threshold``: move down one level (unless at the first);
+* the window is cleared whenever the level changes.
+
+The environment calls :meth:`Curriculum.sample` at every reset and
+:meth:`Curriculum.record` at every episode end. Curricula live in YAML files under
+``configs/terrain/``::
+
+    window: 20                  # episodes in the success-rate window
+    advance_threshold: 0.8      # rate >= this: next level
+    fallback_threshold: 0.3     # rate < this: previous level
+    min_episodes: 20            # optional, default = window
+    start_level: 0              # optional, default 0
+    description: "..."          # optional
+    levels:
+      - name: flat
+        terrain: flat                          # CLI syntax of parse_terrain ...
+      - name: slope up 2-5 %
+        terrain: {kind: slope, grade: [0.02, 0.05], start: 3.0}   # ... or a mapping
+      - name: rough
+        terrain: {kind: irregular, roughness: 0.04}               # seed drawn per episode
+        pushes:
+          - {force: 280, duration: 0.2, start: [6.0, 9.0]}        # N, s, s of episode time
+
+A numeric field given as ``[low, high]`` is drawn uniformly per episode. Terrain mapping
+kinds and their fields: ``flat`` (height_m), ``slope`` (grade, start), ``hill`` (up, down,
+start, up_length), ``sine`` (wavelength, amplitude, start, extent), ``irregular`` (seed,
+roughness, correlation_length, start, extent; ``seed`` omitted or null = drawn from the
+episode's rng). Push fields: ``force`` (N, + forward), ``duration`` (s), ``start`` (s),
+optional ``force_y`` (N, + up).
+
+Every configuration error is a :class:`CurriculumError` (a ``ValueError``) whose message
+names the file and the field path, e.g.
+``configs/terrain/x.yaml: levels[2].terrain.grade: 1.7 is outside the allowed range [-1.0, 1.0]``.
+"""
+
+from __future__ import annotations
+
+import copy
+import dataclasses
+import math
+import re
+from collections import deque
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import yaml
+
+from taga_envs.model import Flat, Hill, Irregular, Push, Sinusoid, Slope, Terrain, parse_terrain
+
+__all__ = ["TERRAIN_KINDS", "Curriculum", "CurriculumError", "Level"]
+
+TERRAIN_KINDS: dict[str, type[Terrain]] = {
+    "flat": Flat,
+    "slope": Slope,
+    "hill": Hill,
+    "sine": Sinusoid,
+    "irregular": Irregular,
+}
+"""Terrain mapping ``kind`` -> terrain dataclass (fields = the dataclass fields)."""
+
+_PUSH_FIELDS: dict[str, str] = {
+    "force": "force_x", "duration": "duration", "start": "start", "force_y": "force_y",
+}
+"""YAML push key -> :class:`Push` field."""
+_PUSH_REQUIRED = ("force", "duration", "start")
+_SEED_MAX = 2**63 - 1
+_MODEL_ERROR = re.compile(r"^(?P<cls>\w+)\.(?P<field>\w+)(?: = | )(?P<detail>.*)$", re.DOTALL)
+
+
+class CurriculumError(ValueError):
+    """Invalid curriculum configuration: ``source: path: detail``.
+
+    ``path`` is the field path inside the configuration (``levels[2].terrain.grade``),
+    ``source`` the file (or ``"<dict>"``) when known.
+    """
+
+    def __init__(self, path: str, detail: str, source: str | None = None) -> None:
+        self.path = path
+        self.detail = detail
+        self.source = source
+        parts = [p for p in (source, path) if p]
+        super().__init__(": ".join([*parts, detail]))
+
+    def under(self, prefix: str) -> CurriculumError:
+        """The same error with ``prefix`` prepended to its field path."""
+        if not self.path:
+            path = prefix
+        elif self.path.startswith("["):
+            path = prefix + self.path
+        else:
+            path = f"{prefix}.{self.path}"
+        return CurriculumError(path, self.detail, self.source)
+
+    def in_source(self, source: str) -> CurriculumError:
+        """The same error attributed to ``source``."""
+        return CurriculumError(self.path, self.detail, source)
+
+
+# ---------------------------------------------------------------------------------------------------------
+# Field checks
+
+
+def _describe(value: Any) -> str:
+    return f"{value!r} ({type(value).__name__})"
+
+
+def _join(path: str, key: str | int) -> str:
+    if isinstance(key, int):
+        return f"{path}[{key}]"
+    return f"{path}.{key}" if path else key
+
+
+def _number(value: Any, path: str) -> float:
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        hint = ""
+        if isinstance(value, str) and re.fullmatch(r"[-+]?\d+(\.\d*)?[eE][-+]?\d+", value.strip()):
+            hint = " (YAML reads 1e-3 as a string: write 1.0e-3)"
+        raise CurriculumError(path, f"expected a number, got {_describe(value)}{hint}")
+    if not math.isfinite(value):
+        raise CurriculumError(path, f"expected a finite number, got {value!r}")
+    return float(value)
+
+
+def _integer(value: Any, path: str, low: int, high: int | None = None) -> int:
+    if isinstance(value, bool) or not isinstance(value, int):
+        raise CurriculumError(path, f"expected an integer, got {_describe(value)}")
+    if value < low or (high is not None and value > high):
+        bound = f">= {low}" if high is None else f"in [{low}, {high}]"
+        raise CurriculumError(path, f"{value!r} must be {bound}")
+    return value
+
+
+def _unit_interval(value: Any, path: str) -> float:
+    number = _number(value, path)
+    if not 0.0 <= number <= 1.0:
+        raise CurriculumError(path, f"{value!r} is outside [0.0, 1.0]")
+    return number
+
+
+def _mapping(value: Any, path: str) -> Mapping[str, Any]:
+    if not isinstance(value, Mapping):
+        raise CurriculumError(path, f"expected a mapping, got {_describe(value)}")
+    return value
+
+
+def _check_keys(data: Mapping[str, Any], path: str, required: Sequence[str], optional: Sequence[str]) -> None:
+    allowed = [*required, *optional]
+    for key in data:
+        if key not in allowed:
+            raise CurriculumError(_join(path, str(key)),
+                                  f"unknown key; allowed keys are {', '.join(allowed)}")
+    for key in required:
+        if key not in data:
+            raise CurriculumError(_join(path, key), "missing required key")
+
+
+@dataclass(frozen=True)
+class _Draw:
+    """One numeric field: fixed (``low == high``, ``ranged`` False) or uniform in ``[low, high]``."""
+
+    low: float
+    high: float
+    ranged: bool
+
+    @classmethod
+    def parse(cls, value: Any, path: str) -> _Draw:
+        if isinstance(value, (list, tuple)):
+            if len(value) != 2:
+                raise CurriculumError(path, f"a range must be [low, high], got {value!r}")
+            low, high = _number(value[0], f"{path}[0]"), _number(value[1], f"{path}[1]")
+            if low > high:
+                raise CurriculumError(path, f"range [{low}, {high}] has low > high")
+            return cls(low, high, True)
+        number = _number(value, path)
+        return cls(number, number, False)
+
+    def draw(self, rng: np.random.Generator) -> float:
+        return float(rng.uniform(self.low, self.high)) if self.ranged else self.low
+
+
+def _check_endpoints(build: Any, draws: Mapping[str, _Draw], field_of: Mapping[str, str], path: str,
+                     fixed: Mapping[str, Any] | None = None) -> None:
+    """Build the model object at the low and at the high end of every range.
+
+    ``draws`` are keyed by configuration key, ``field_of`` maps a key to the model's field.
+    The model's own checks are per-field boxes, so both corners valid = every draw valid.
+    A model ``ValueError`` (``Cls.field = value ...``) becomes ``path.key[end]: value ...``.
+    """
+    key_of = {f: k for k, f in field_of.items()}
+    for end in (0, 1):
+        kwargs = {field_of[key]: (d.low if end == 0 else d.high) for key, d in draws.items()}
+        try:
+            build(**kwargs, **(fixed or {}))
+        except ValueError as err:
+            text = str(err)
+            match = _MODEL_ERROR.match(text)
+            if match is None or match["field"] not in key_of:
+                raise CurriculumError(path, text) from None
+            key = key_of[match["field"]]
+            where = _join(path, key)
+            if key in draws and draws[key].ranged:
+                where = _join(where, end)
+            raise CurriculumError(where, match["detail"]) from None
+
+
+# ---------------------------------------------------------------------------------------------------------
+# Terrain and push plans (parsed, validated specs)
+
+
+@dataclass(frozen=True)
+class _TerrainPlan:
+    fixed: Terrain | None = None
+    cls: type[Terrain] | None = None
+    draws: Mapping[str, _Draw] = field(default_factory=dict)
+    seed: int | None = None
+    draw_seed: bool = False
+
+    def sample(self, rng: np.random.Generator) -> Terrain:
+        if self.fixed is not None:
+            return self.fixed
+        assert self.cls is not None
+        kwargs: dict[str, Any] = {}
+        for f in dataclasses.fields(self.cls):
+            if f.name in self.draws:
+                kwargs[f.name] = self.draws[f.name].draw(rng)
+            elif f.name == "seed" and self.draw_seed:
+                kwargs["seed"] = int(rng.integers(0, _SEED_MAX, dtype=np.int64))
+            elif f.name == "seed" and self.seed is not None:
+                kwargs["seed"] = self.seed
+        return self.cls(**kwargs)
+
+
+def _terrain_plan(spec: Any, path: str = "terrain") -> _TerrainPlan:
+    if isinstance(spec, str):
+        try:
+            return _TerrainPlan(fixed=parse_terrain(spec))
+        except ValueError as err:
+            raise CurriculumError(path, str(err)) from None
+    data = _mapping(spec, path)
+    if "kind" not in data:
+        raise CurriculumError(_join(path, "kind"),
+                              f"missing required key (one of {', '.join(TERRAIN_KINDS)})")
+    kind = data["kind"]
+    if not isinstance(kind, str) or kind not in TERRAIN_KINDS:
+        raise CurriculumError(_join(path, "kind"), f"{kind!r} is not one of {', '.join(TERRAIN_KINDS)}")
+    cls = TERRAIN_KINDS[kind]
+    names = [f.name for f in dataclasses.fields(cls)]
+    _check_keys(data, path, ["kind"], names)
+    draws: dict[str, _Draw] = {}
+    seed: int | None = None
+    for name in names:
+        if name not in data:
+            continue
+        if name == "seed":
+            if data["seed"] is not None:
+                seed = _integer(data["seed"], _join(path, "seed"), 0)
+            continue
+        draws[name] = _Draw.parse(data[name], _join(path, name))
+    for f in dataclasses.fields(cls):
+        required = f.default is dataclasses.MISSING and f.default_factory is dataclasses.MISSING
+        if required and f.name not in data:
+            raise CurriculumError(_join(path, f.name), f"missing required key for kind {kind!r}")
+    draw_seed = "seed" in names and seed is None
+    fixed = {"seed": seed if seed is not None else 0} if "seed" in names else None
+    _check_endpoints(cls, draws, {n: n for n in names}, path, fixed)
+    return _TerrainPlan(cls=cls, draws=draws, seed=seed, draw_seed=draw_seed)
+
+
+@dataclass(frozen=True)
+class _PushPlan:
+    draws: Mapping[str, _Draw]
+
+    def sample(self, rng: np.random.Generator) -> Push:
+        return Push(**{_PUSH_FIELDS[key]: self.draws[key].draw(rng)
+                       for key in _PUSH_FIELDS if key in self.draws})
+
+
+def _push_plan(spec: Any, path: str) -> _PushPlan:
+    data = _mapping(spec, path)
+    _check_keys(data, path, _PUSH_REQUIRED, [k for k in _PUSH_FIELDS if k not in _PUSH_REQUIRED])
+    draws = {key: _Draw.parse(data[key], _join(path, key)) for key in _PUSH_FIELDS if key in data}
+    _check_endpoints(Push, draws, _PUSH_FIELDS, path)
+    return _PushPlan(draws)
+
+
+# ---------------------------------------------------------------------------------------------------------
+# Level
+
+
+@dataclass(frozen=True)
+class Level:
+    """One curriculum level: a terrain spec and push specs, sampled afresh per episode.
+
+    ``terrain``: a :func:`~taga_envs.model.parse_terrain` string (``"slope:0.05@3"``) or a
+    mapping ``{kind: ..., <field>: value | [low, high], ...}``; ``pushes``: mappings
+    ``{force, duration, start[, force_y]}`` with values or ``[low, high]`` ranges. Raises
+    :class:`CurriculumError` (a ``ValueError``) naming the bad field.
+    """
+
+    name: str
+    terrain: str | dict[str, Any]
+    pushes: list[dict[str, Any]] = field(default_factory=list)
+    _terrain_plan: _TerrainPlan = field(init=False, repr=False, compare=False)
+    _push_plans: tuple[_PushPlan, ...] = field(init=False, repr=False, compare=False)
+
+    def __post_init__(self) -> None:
+        if not isinstance(self.name, str) or not self.name.strip():
+            raise CurriculumError("name", f"expected a non-empty string, got {_describe(self.name)}")
+        if not isinstance(self.terrain, (str, Mapping)):
+            raise CurriculumError("terrain", f"expected a string or a mapping, got {_describe(self.terrain)}")
+        if not isinstance(self.pushes, (list, tuple)):
+            raise CurriculumError("pushes", f"expected a list, got {_describe(self.pushes)}")
+        object.__setattr__(self, "_terrain_plan", _terrain_plan(self.terrain))
+        object.__setattr__(self, "_push_plans",
+                           tuple(_push_plan(p, f"pushes[{i}]") for i, p in enumerate(self.pushes)))
+
+    @classmethod
+    def from_dict(cls, data: Any) -> Level:
+        """Level from a YAML mapping ``{name, terrain[, pushes]}`` (a null ``pushes`` = none)."""
+        data = _mapping(data, "")
+        _check_keys(data, "", ["name", "terrain"], ["pushes"])
+        pushes = data.get("pushes")
+        return cls(name=data["name"], terrain=copy.deepcopy(data["terrain"]),
+                   pushes=[] if pushes is None else copy.deepcopy(pushes))
+
+    def sample(self, rng: np.random.Generator) -> tuple[Terrain, list[Push]]:
+        """A terrain and the pushes (times in s of episode time) for one episode.
+
+        Draws, in a fixed order, the ranged terrain fields (and the irregular seed when not
+        given), then each push's ranged fields, so a given ``rng`` state gives one result.
+        """
+        terrain = self._terrain_plan.sample(rng)
+        return terrain, [plan.sample(rng) for plan in self._push_plans]
+
+
+# ---------------------------------------------------------------------------------------------------------
+# Curriculum
+
+
+class _DuplicateKeyLoader(yaml.SafeLoader):
+    """Safe loader that refuses duplicate mapping keys (PyYAML keeps the last silently)."""
+
+    def construct_mapping(self, node: yaml.MappingNode, deep: bool = False) -> dict[Any, Any]:
+        seen: set[Any] = set()
+        for key_node, _ in node.value:
+            key = self.construct_object(key_node, deep=deep)
+            if key in seen:
+                raise yaml.constructor.ConstructorError(
+                    None, None, f"duplicate key {key!r}", key_node.start_mark)
+            seen.add(key)
+        return super().construct_mapping(node, deep=deep)
+
+
+_TOP_REQUIRED = ("window", "advance_threshold", "fallback_threshold", "levels")
+_TOP_OPTIONAL = ("min_episodes", "start_level", "description")
+_STATE_KEYS = ("level_index", "history", "episodes_at_level", "episodes", "level_names")
+
+
+class Curriculum:
+    """Ordered levels plus the advance / fall-back rule (see the module docstring).
+
+    One instance holds one learner's progress; use :meth:`copy` for per-environment
+    curricula in a vector env.
+    """
+
+    def __init__(self, levels: Sequence[Level], window: int, advance_threshold: float,
+                 fallback_threshold: float, min_episodes: int | None = None, start_level: int = 0,
+                 description: str = "", source: str = "<curriculum>") -> None:
+        try:
+            if not isinstance(levels, (list, tuple)) or not levels:
+                raise CurriculumError("levels", "expected a non-empty list of levels")
+            names: set[str] = set()
+            for i, level in enumerate(levels):
+                if not isinstance(level, Level):
+                    raise CurriculumError(f"levels[{i}]", f"expected a Level, got {_describe(level)}")
+                if level.name in names:
+                    raise CurriculumError(f"levels[{i}].name", f"duplicate level name {level.name!r}")
+                names.add(level.name)
+            self._window = _integer(window, "window", 1)
+            self._advance = _unit_interval(advance_threshold, "advance_threshold")
+            self._fallback = _unit_interval(fallback_threshold, "fallback_threshold")
+            if not self._fallback < self._advance:
+                raise CurriculumError("fallback_threshold", f"{fallback_threshold!r} must be < "
+                                      f"advance_threshold ({advance_threshold!r})")
+            self._min_episodes = self._window if min_episodes is None else _integer(
+                min_episodes, "min_episodes", 1)
+            self._start_level = _integer(start_level, "start_level", 0, len(levels) - 1)
+            if not isinstance(description, str):
+                raise CurriculumError("description", f"expected a string, got {_describe(description)}")
+        except CurriculumError as err:
+            raise err.in_source(source) from None
+        self._levels: tuple[Level, ...] = tuple(levels)
+        self.description = description
+        self.source = source
+        self._index = self._start_level
+        self._history: deque[bool] = deque(maxlen=self._window)
+        self._episodes_at_level = 0
+        self._episodes = 0
+
+    # -- construction ---------------------------------------------------------------------------------
+
+    @classmethod
+    def from_dict(cls, data: Any, source: str = "<dict>") -> Curriculum:
+        """Curriculum from a parsed YAML mapping; errors name ``source`` and the field path."""
+        try:
+            data = _mapping(data, "(top level)")
+            _check_keys(data, "", _TOP_REQUIRED, _TOP_OPTIONAL)
+            raw_levels = data["levels"]
+            if not isinstance(raw_levels, list) or not raw_levels:
+                raise CurriculumError("levels", f"expected a non-empty list, got {_describe(raw_levels)}")
+            levels = []
+            for i, raw in enumerate(raw_levels):
+                try:
+                    levels.append(Level.from_dict(raw))
+                except CurriculumError as err:
+                    raise err.under(f"levels[{i}]") from None
+        except CurriculumError as err:
+            raise err.in_source(source) from None
+        return cls(levels, data["window"], data["advance_threshold"], data["fallback_threshold"],
+                   min_episodes=data.get("min_episodes"), start_level=data.get("start_level", 0),
+                   description=data.get("description", ""), source=source)
+
+    @classmethod
+    def from_yaml(cls, path: str | Path) -> Curriculum:
+        """Curriculum from a YAML file; malformed YAML and bad fields raise ``ValueError``
+        naming the file."""
+        source = str(path)
+        try:
+            with open(path, encoding="utf-8") as stream:  # marks in errors then name the file
+                data = yaml.load(stream, Loader=_DuplicateKeyLoader)
+        except yaml.YAMLError as err:
+            raise CurriculumError("", f"malformed YAML: {err}", source) from None
+        except UnicodeDecodeError as err:
+            raise CurriculumError("", f"not UTF-8 text: {err}", source) from None
+        if data is None:
+            raise CurriculumError("", "empty file, expected a mapping with levels", source)
+        return cls.from_dict(data, source=source)
+
+    # -- state ----------------------------------------------------------------------------------------
+
+    @property
+    def levels(self) -> tuple[Level, ...]:
+        """All levels, easiest first."""
+        return self._levels
+
+    @property
+    def n_levels(self) -> int:
+        """Number of levels."""
+        return len(self._levels)
+
+    @property
+    def level_index(self) -> int:
+        """Index of the current level (0 = easiest)."""
+        return self._index
+
+    @property
+    def level(self) -> Level:
+        """The current level."""
+        return self._levels[self._index]
+
+    @property
+    def window(self) -> int:
+        """Episodes in the success-rate window."""
+        return self._window
+
+    @property
+    def advance_threshold(self) -> float:
+        """Success rate at or above which the curriculum moves up."""
+        return self._advance
+
+    @property
+    def fallback_threshold(self) -> float:
+        """Success rate below which the curriculum moves down."""
+        return self._fallback
+
+    @property
+    def min_episodes(self) -> int:
+        """Episodes at a level before any change."""
+        return self._min_episodes
+
+    @property
+    def episodes_at_level(self) -> int:
+        """Episodes recorded since the current level was entered."""
+        return self._episodes_at_level
+
+    @property
+    def episodes(self) -> int:
+        """Episodes recorded in all."""
+        return self._episodes
+
+    @property
+    def success_rate(self) -> float | None:
+        """Success rate over the current window, ``None`` before the first episode at this level."""
+        return sum(self._history) / len(self._history) if self._history else None
+
+    def sample(self, rng: np.random.Generator) -> tuple[Terrain, list[Push]]:
+        """Terrain and pushes for the next episode at the current level."""
+        return self.level.sample(rng)
+
+    def record(self, success: bool) -> int:
+        """Record one finished episode at the current level; returns the (new) level index."""
+        self._history.append(bool(success))
+        self._episodes_at_level += 1
+        self._episodes += 1
+        if self._episodes_at_level < self._min_episodes:
+            return self._index
+        rate = sum(self._history) / len(self._history)
+        if rate >= self._advance and self._index < self.n_levels - 1:
+            self._set_index(self._index + 1)
+        elif rate < self._fallback and self._index > 0:
+            self._set_index(self._index - 1)
+        return self._index
+
+    def set_level(self, index: int) -> None:
+        """Jump to level ``index`` (clears the window)."""
+        self._set_index(_integer(index, "index", 0, self.n_levels - 1))
+
+    def reset(self) -> None:
+        """Back to ``start_level`` with no history."""
+        self._set_index(self._start_level)
+        self._episodes = 0
+
+    def _set_index(self, index: int) -> None:
+        self._index = index
+        self._history.clear()
+        self._episodes_at_level = 0
+
+    def copy(self) -> Curriculum:
+        """An independent copy (levels shared: they are immutable; progress copied)."""
+        other = copy.copy(self)
+        other._history = deque(self._history, maxlen=self._window)
+        return other
+
+    def state_dict(self) -> dict[str, Any]:
+        """Progress as plain Python data (picklable, JSON-able)."""
+        return {
+            "level_index": self._index,
+            "history": list(self._history),
+            "episodes_at_level": self._episodes_at_level,
+            "episodes": self._episodes,
+            "level_names": [level.name for level in self._levels],
+        }
+
+    def load_state_dict(self, state: Mapping[str, Any]) -> None:
+        """Restore progress saved by :meth:`state_dict` of a curriculum with the same levels."""
+        try:
+            state = _mapping(state, "state")
+            _check_keys(state, "state", _STATE_KEYS, ())
+            names = [level.name for level in self._levels]
+            if list(state["level_names"]) != names:
+                raise CurriculumError("state.level_names", f"{state['level_names']!r} do not match "
+                                      f"this curriculum's levels {names!r}")
+            index = _integer(state["level_index"], "state.level_index", 0, self.n_levels - 1)
+            history = state["history"]
+            if not isinstance(history, (list, tuple)) or not all(isinstance(h, bool) for h in history):
+                raise CurriculumError("state.history", "expected a list of bools")
+            if len(history) > self._window:
+                raise CurriculumError("state.history",
+                                      f"{len(history)} outcomes exceed window {self._window}")
+            at_level = _integer(state["episodes_at_level"], "state.episodes_at_level", len(history))
+            episodes = _integer(state["episodes"], "state.episodes", at_level)
+        except CurriculumError as err:
+            raise err.in_source(self.source) from None
+        self._index = index
+        self._history = deque(history, maxlen=self._window)
+        self._episodes_at_level = at_level
+        self._episodes = episodes
+
+    def __repr__(self) -> str:
+        return (f"Curriculum({self.source!r}, level {self._index}/{self.n_levels - 1} "
+                f"{self.level.name!r}, window={self._window}, advance>={self._advance}, "
+                f"fallback<{self._fallback})")

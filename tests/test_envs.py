@@ -1,0 +1,234 @@
+"""TagaBiped-v0 and its native vector env against Gymnasium / SB3 expectations."""
+
+from __future__ import annotations
+
+import os
+import warnings
+
+import gymnasium as gym
+import numpy as np
+import pytest
+from gymnasium.utils.env_checker import check_env
+
+import taga_envs  # noqa: F401  (registers TagaBiped-v0)
+from taga_envs.envs.biped import TagaBipedEnv
+from taga_envs.envs.core import U0_RANGE
+from taga_envs.envs.vector import TagaBipedVectorEnv
+from taga_envs.model import Irregular, Slope
+
+os.environ.setdefault("SDL_VIDEODRIVER", "dummy")
+MODES = ("u0", "u0+gains", "u0+gains+hip")
+
+
+@pytest.mark.parametrize("mode", MODES)
+def test_gymnasium_env_checker_passes_without_warnings(mode):
+    env = gym.make("TagaBiped-v0", action_mode=mode)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        check_env(env.unwrapped, skip_render_check=True)
+    assert env.action_space.shape == ({"u0": 1, "u0+gains": 9, "u0+gains+hip": 11}[mode],)
+    assert env.observation_space.shape == (62,)
+
+
+@pytest.mark.parametrize("mode", MODES)
+def test_sb3_env_checker_passes_without_warnings(mode):
+    from stable_baselines3.common.env_checker import check_env as sb3_check_env
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        sb3_check_env(TagaBipedEnv(action_mode=mode), warn=True)
+
+
+@pytest.mark.parametrize("mode", ["sync", "async", "vector_entry_point"])
+def test_make_vec_works_in_every_mode(mode):
+    envs = gym.make_vec("TagaBiped-v0", num_envs=2, vectorization_mode=mode)
+    obs, _ = envs.reset(seed=3)
+    assert obs.shape == (2, 62)
+    obs, reward, terminated, truncated, _ = envs.step(np.zeros((2, 9), np.float32))
+    assert obs.shape == (2, 62) and reward.shape == (2,) and not terminated.any()
+    if mode == "vector_entry_point":
+        assert isinstance(envs, TagaBipedVectorEnv)
+    envs.close()
+
+
+def _rollout(env, seed, actions):
+    obs, _ = env.reset(seed=seed)
+    out = [obs]
+    for a in actions:
+        obs, reward, terminated, truncated, info = env.step(a)
+        out.append(np.append(obs, [reward, terminated, truncated]))
+        if terminated or truncated:
+            break
+    return np.concatenate(out)
+
+
+def test_same_seed_replays_bit_for_bit():
+    rng = np.random.default_rng(0)
+    actions = rng.uniform(-1, 1, (150, 9)).astype(np.float32)
+    env = TagaBipedEnv(terrain=lambda r: Irregular(seed=int(r.integers(1000))), init_noise=0.02)
+    a = _rollout(env, 7, actions)
+    b = _rollout(env, 7, actions)
+    c = _rollout(env, 8, actions)
+    assert np.array_equal(a, b)
+    assert not np.array_equal(a[:62], c[:62]), "another seed must give another start"
+
+
+def test_vector_env_equals_single_envs_with_the_same_seeds():
+    n, steps, seed = 5, 120, 11
+    rng = np.random.default_rng(1)
+    actions = rng.uniform(-1, 1, (steps, n, 9)).astype(np.float32)
+    terrain = lambda r: Irregular(seed=int(r.integers(1000)), roughness=0.02)  # noqa: E731
+    vec = TagaBipedVectorEnv(n, terrain=terrain, init_noise=0.01, max_episode_steps=50)
+    obs, _ = vec.reset(seed=seed)
+    vec_obs, vec_rew = [obs], []
+    for t in range(steps):
+        obs, reward, *_ = vec.step(actions[t])
+        vec_obs.append(obs)
+        vec_rew.append(reward)
+    vec_obs, vec_rew = np.stack(vec_obs), np.stack(vec_rew)
+    for i in range(n):
+        single = TagaBipedEnv(terrain=terrain, init_noise=0.01, max_episode_steps=50)
+        obs, _ = single.reset(seed=seed + i)
+        assert np.array_equal(obs, vec_obs[0, i])
+        done = False
+        for t in range(steps):
+            if done:  # NEXT_STEP autoreset: the vector env resets on this step
+                obs, _ = single.reset()
+                reward, done = 0.0, False
+            else:
+                obs, reward, terminated, truncated, _ = single.step(actions[t, i])
+                done = terminated or truncated
+            assert np.array_equal(obs, vec_obs[t + 1, i]), (i, t)
+            assert reward == vec_rew[t, i]
+
+
+def test_zero_action_walks_the_whole_episode():
+    env = gym.make("TagaBiped-v0")
+    env.reset(seed=0)
+    steps = 0
+    for _ in range(1000):
+        _, reward, terminated, truncated, info = env.step(np.zeros(9, np.float32))
+        steps += 1
+        assert not terminated
+        if truncated:
+            break
+    assert steps == 1000 and truncated
+    assert info["distance"] > 25.0 and reward > 0
+
+
+def test_low_drive_changes_the_speed_measurably():
+    def speed_over_last_5_s(action0: float) -> float:
+        env = TagaBipedEnv(action_mode="u0")
+        env.reset(seed=0)
+        x = []
+        for _ in range(500):  # 5 s of walking, then 5 s of the tested drive
+            env.step(np.zeros(1, np.float32))
+        for _ in range(250):
+            _, _, terminated, _, info = env.step(np.array([action0], np.float32))
+            assert not terminated
+            x.append(info["distance"])
+        return (x[-1] - x[0]) / (249 * 0.02)
+
+    nominal, minimum = speed_over_last_5_s(0.0), speed_over_last_5_s(-1.0)
+    assert abs(nominal - minimum) > 0.05, (nominal, minimum)
+
+
+def test_actions_are_clipped_and_bad_actions_raise():
+    env = TagaBipedEnv(action_mode="u0")
+    env.reset(seed=0)
+    _, _, _, _, info = env.step(np.array([5.0], np.float32))
+    assert env.core.u0[0] == pytest.approx(env.core.params.u0 + U0_RANGE)
+    with pytest.raises(ValueError, match="finite"):
+        env.step(np.array([np.nan], np.float32))
+    with pytest.raises(ValueError, match="shape"):
+        env.step(np.zeros(9, np.float32))
+    vec = TagaBipedVectorEnv(2)
+    vec.reset(seed=0)
+    with pytest.raises(ValueError, match="shape"):
+        vec.step(np.zeros((3, 9)))
+
+
+@pytest.mark.parametrize("kwargs, match", [
+    (dict(action_mode="torques"), "action_mode"),
+    (dict(control_dt=0.00015), "control_dt"),
+    (dict(dt=1e-3), "dt"),
+    (dict(max_episode_steps=0), "max_episode_steps"),
+    (dict(terrain="slope:3"), "Slope.grade"),
+    (dict(init_noise=-1.0), "init_noise"),
+    (dict(target_speed=-1.0), "target_speed"),
+    (dict(render_mode="ascii"), "render_mode"),
+])
+def test_bad_kwargs_raise_naming_the_field(kwargs, match):
+    with pytest.raises(ValueError, match=match):
+        TagaBipedEnv(**kwargs)
+
+
+def test_fall_terminates_with_the_penalty():
+    env = TagaBipedEnv(terrain=Slope(0.25, 1.0))
+    env.reset(seed=0)
+    for _ in range(1000):
+        _, reward, terminated, truncated, info = env.step(np.zeros(9, np.float32))
+        if terminated:
+            break
+    assert terminated and info["fell"] and not info["diverged"]
+    assert reward < -5.0
+
+
+def test_rgb_array_frames_are_documented_and_not_blank():
+    env = gym.make("TagaBiped-v0", render_mode="rgb_array")
+    env.reset(seed=0)
+    env.step(np.zeros(9, np.float32))
+    frame = env.render()
+    assert frame.shape == (400, 600, 3) and frame.dtype == np.uint8
+    assert len(np.unique(frame.reshape(-1, 3), axis=0)) > 10
+    assert env.metadata["render_fps"] == 50
+
+
+def test_record_video_writes_a_file(tmp_path):
+    from gymnasium.wrappers import RecordVideo
+
+    env = RecordVideo(gym.make("TagaBiped-v0", render_mode="rgb_array", max_episode_steps=30),
+                      str(tmp_path), episode_trigger=lambda e: True, disable_logger=True)
+    env.reset(seed=0)
+    done = False
+    while not done:
+        _, _, terminated, truncated, _ = env.step(np.zeros(9, np.float32))
+        done = terminated or truncated
+    env.close()
+    videos = list(tmp_path.glob("*.mp4"))
+    assert videos and videos[0].stat().st_size > 1000
+
+
+def _quick_curriculum():
+    from taga_envs.envs.curriculum import Curriculum
+
+    return Curriculum.from_dict({
+        "window": 1, "advance_threshold": 0.5, "fallback_threshold": 0.2,
+        "levels": [{"name": "flat", "terrain": "flat"},
+                   {"name": "cliff", "terrain": {"kind": "slope", "grade": 0.6, "start": 0.5}}]})
+
+
+def test_curriculum_moves_the_env_between_levels():
+    env = TagaBipedEnv(curriculum=_quick_curriculum(), max_episode_steps=150)
+    _, info = env.reset(seed=0)
+    assert info["level"] == 0
+    levels = []
+    for _ in range(3):
+        done = False
+        while not done:
+            _, _, terminated, truncated, info = env.step(np.zeros(9, np.float32))
+            done = terminated or truncated
+        levels.append(info["level"])
+        env.reset()
+    # Flat walked (advance), the 60 % cliff fell (back down), flat walked again.
+    assert levels == [1, 0, 1]
+
+
+def test_vector_env_keeps_one_curriculum_per_env():
+    vec = TagaBipedVectorEnv(2, curriculum=_quick_curriculum(), max_episode_steps=150)
+    vec.reset(seed=0)
+    actions = np.zeros((2, 9))
+    for _ in range(151):
+        _, _, _, _, info = vec.step(actions)
+    assert info["level"].tolist() == [1, 1]
+    assert vec.curricula[0] is not vec.curricula[1]
