@@ -232,3 +232,22 @@ def test_vector_env_keeps_one_curriculum_per_env():
         _, _, _, _, info = vec.step(actions)
     assert info["level"].tolist() == [1, 1]
     assert vec.curricula[0] is not vec.curricula[1]
+
+
+def test_human_mode_opens_a_window_and_closes(monkeypatch):
+    monkeypatch.setenv("SDL_VIDEODRIVER", "dummy")
+    env = gym.make("TagaBiped-v0", render_mode="human")
+    env.reset(seed=0)
+    env.step(np.zeros(9, np.float32))
+    viewer = env.unwrapped._viewer
+    assert viewer is not None and viewer.is_open
+    env.close()
+    assert env.unwrapped._viewer is None
+
+
+def test_vector_env_renders_one_frame_per_env():
+    vec = TagaBipedVectorEnv(3, render_mode="rgb_array")
+    vec.reset(seed=0)
+    vec.step(np.zeros((3, 9)))
+    frames = vec.render()
+    assert len(frames) == 3 and all(f.shape == (400, 600, 3) for f in frames)
