@@ -114,12 +114,9 @@ class TagaBipedEnv(gym.Env):
                  render_mode: str | None = None) -> None:
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
             raise ValueError(f"render_mode must be one of {self.metadata['render_modes']} or None")
-        weights = reward_weights or RewardWeights()
-        if target_speed is not None:
-            weights = RewardWeights(weights.forward, weights.alive, weights.energy, weights.fall,
-                                    target_speed)
         self.core = BipedEnvCore(1, params=params, action_mode=action_mode, control_dt=control_dt,
-                                 dt=dt, max_episode_steps=max_episode_steps, reward=weights,
+                                 dt=dt, max_episode_steps=max_episode_steps, reward=reward_weights,
+                                 target_speed=target_speed,
                                  init_noise=init_noise)
         self.terrain_source = terrain
         if not callable(terrain):  # a bad terrain spec fails here, not at the first reset

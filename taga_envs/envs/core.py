@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -108,13 +108,14 @@ class BipedEnvCore:
         control_dt: seconds per env step (a whole number of ``dt``), default 0.02.
         dt: RK4 step (s).
         max_episode_steps: truncation (env steps).
-        reward: ``RewardWeights``.
+        reward: ``RewardWeights``; ``target_speed`` (m/s) overrides its target.
         init_noise: std (rad) of noise on the initial link angles, drawn per reset.
     """
 
     def __init__(self, n: int, *, params: BipedParams = NOMINAL, action_mode: str = "u0+gains",
                  control_dt: float = 0.02, dt: float = 1e-4, max_episode_steps: int = 1000,
-                 reward: RewardWeights | None = None, init_noise: float = 0.0) -> None:
+                 reward: RewardWeights | None = None, target_speed: float | None = None,
+                 init_noise: float = 0.0) -> None:
         if not isinstance(params, BipedParams):
             raise ValueError("params must be a BipedParams")
         self.n_actions = action_size(action_mode)
@@ -130,9 +131,10 @@ class BipedEnvCore:
         if not isinstance(max_episode_steps, (int, np.integer)) or max_episode_steps < 1:
             raise ValueError(f"max_episode_steps must be an integer >= 1, got {max_episode_steps!r}")
         self.max_episode_steps = int(max_episode_steps)
-        self.reward = reward if reward is not None else RewardWeights()
-        if not isinstance(self.reward, RewardWeights):
-            raise ValueError("reward must be a RewardWeights")
+        reward = reward if reward is not None else RewardWeights()
+        if not isinstance(reward, RewardWeights):
+            raise ValueError("reward_weights must be a RewardWeights")
+        self.reward = reward if target_speed is None else replace(reward, target_speed=target_speed)
         if not (isinstance(init_noise, (int, float)) and 0.0 <= init_noise <= 0.2):
             raise ValueError(f"init_noise must be in [0, 0.2] rad, got {init_noise!r}")
         self.init_noise = float(init_noise)

@@ -45,14 +45,11 @@ class TagaBipedVectorEnv(VectorEnv):
             raise ValueError(f"num_envs must be an integer >= 1, got {num_envs!r}")
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
             raise ValueError(f"render_mode must be one of {self.metadata['render_modes']} or None")
-        weights = reward_weights or RewardWeights()
-        if target_speed is not None:
-            weights = RewardWeights(weights.forward, weights.alive, weights.energy, weights.fall,
-                                    target_speed)
         self.num_envs = int(num_envs)
         self.core = BipedEnvCore(self.num_envs, params=params, action_mode=action_mode,
                                  control_dt=control_dt, dt=dt, max_episode_steps=max_episode_steps,
-                                 reward=weights, init_noise=init_noise)
+                                 reward=reward_weights, target_speed=target_speed,
+                                 init_noise=init_noise)
         sources = terrain if isinstance(terrain, list) else [terrain] * self.num_envs
         if len(sources) != self.num_envs:
             raise ValueError(f"terrain list must have num_envs = {self.num_envs} entries, got {len(sources)}")
