@@ -1,0 +1,196 @@
+"""Speed benchmark of the ``taga_pair_v0`` PettingZoo env against PettingZoo's ``multiwalker_v9``.
+
+What is measured, in one run (wall-clock, ``time.perf_counter``, best of ``--repeats``
+runs of about ``--seconds`` each, because shared machines are noisy):
+
+1. **Pair env.** ``pair_v0.parallel_env()`` (two bipeds in one ``BipedBatch`` of 2,
+   kernel stepped in 2 ms chunks for the touchdown pulses), random actions from each
+   agent's seeded ``action_space(agent).sample()``, a seeded first reset and a reset
+   whenever the episode ends (counted in the time); also with ``dt=2e-4`` (the coarsest
+   stable RK4 step) and through the AEC wrapper ``pair_v0.env()`` (one ``env.step`` per
+   agent; the pair advances once per cycle).
+2. **Peer.** ``multiwalker_v9.parallel_env()`` (``pettingzoo.sisl``, Box2D, 3 walkers),
+   random actions, seeded reset, reset when all agents are done.
+
+How to read the figures:
+
+* *steps/s* = parallel ``env.step`` calls per second (AEC: full cycles, i.e. steps of
+  every agent, per second). Both envs advance 1/50 simulated second per parallel step
+  (pair control step 20 ms, multiwalker ``FPS = 50``), so *x MW* = steps/s ratio is also
+  the ratio of simulated seconds per wall second.
+* *agent-steps/s* = steps/s x number of agents (pair 2, multiwalker 3): the
+  observations/actions delivered to learners per second.
+* *RTF* = simulated s per wall s = steps/s / 50.
+
+Usage::
+
+    python benchmarks/bench_pair.py               # full run (about 1 minute)
+    python benchmarks/bench_pair.py --quick       # smoke test
+    python benchmarks/bench_pair.py --json out.json
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import platform
+import sys
+import time
+from collections.abc import Callable
+from typing import Any
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+
+import numpy as np  # noqa: E402
+from bench_core import cpu_info, kernel_fingerprint  # noqa: E402
+from bench_envs import timed_loop  # noqa: E402
+
+from taga_envs import pair_v0  # noqa: E402
+
+CONTROL_FPS = 50  # pair control step 20 ms; multiwalker FPS = 50
+
+
+def _seed_spaces(env: Any, seed: int) -> None:
+    for i, agent in enumerate(env.possible_agents):
+        env.action_space(agent).seed(seed + i)
+
+
+def bench_parallel(name: str, make: Callable[[], Any], seconds: float, repeats: int, warmup: int,
+                   seed: int = 0) -> dict[str, Any]:
+    """Random-action parallel ``env.step`` calls per second, best of ``repeats``."""
+    env = make()
+    env.reset(seed=seed)
+    _seed_spaces(env, seed)
+    n_agents = len(env.possible_agents)
+    resets = 0
+
+    def step() -> int:
+        nonlocal resets
+        env.step({agent: env.action_space(agent).sample() for agent in env.agents})
+        if not env.agents:
+            env.reset()
+            resets += 1
+        return 1
+
+    for _ in range(warmup):
+        step()
+    resets = 0
+    runs = [timed_loop(step, 50, seconds) for _ in range(repeats)]
+    env.close()
+    rates = [n / wall for n, wall in runs]
+    steps_per_s = max(rates)
+    total = sum(n for n, _ in runs)
+    return {"case": name, "agents": n_agents, "steps_per_s": steps_per_s, "steps_per_s_all": rates,
+            "agent_steps_per_s": steps_per_s * n_agents, "rtf": steps_per_s / CONTROL_FPS,
+            "env_steps_timed": total, "resets": resets, "mean_episode_steps": total / max(resets, 1)}
+
+
+def bench_aec(name: str, make: Callable[[], Any], seconds: float, repeats: int, warmup: int,
+              seed: int = 0) -> dict[str, Any]:
+    """Random-action AEC cycles (one step of every agent) per second, best of ``repeats``."""
+    env = make()
+    env.reset(seed=seed)
+    _seed_spaces(env, seed)
+    n_agents = len(env.possible_agents)
+    resets = 0
+
+    def cycle() -> int:
+        nonlocal resets
+        for _ in range(n_agents):
+            agent = env.agent_selection
+            _, _, term, trunc, _ = env.last()
+            env.step(None if term or trunc else env.action_space(agent).sample())
+            if not env.agents:
+                env.reset()
+                resets += 1
+                break
+        return 1
+
+    for _ in range(warmup):
+        cycle()
+    resets = 0
+    runs = [timed_loop(cycle, 50, seconds) for _ in range(repeats)]
+    env.close()
+    rates = [n / wall for n, wall in runs]
+    steps_per_s = max(rates)
+    total = sum(n for n, _ in runs)
+    return {"case": name, "agents": n_agents, "steps_per_s": steps_per_s, "steps_per_s_all": rates,
+            "agent_steps_per_s": steps_per_s * n_agents, "rtf": steps_per_s / CONTROL_FPS,
+            "env_steps_timed": total, "resets": resets, "mean_episode_steps": total / max(resets, 1)}
+
+
+def print_report(res: dict[str, Any]) -> None:
+    m = res["machine"]
+    print(f"CPU      : {m['model']} (llvm: {m['llvm_host_cpu']}), "
+          f"cpus={m['usable_cpus']}/{m['logical_cpus']}")
+    print(f"software : python {res['python']}, numpy {res['numpy']}, pettingzoo {res['pettingzoo']}, "
+          f"kernel.py sha256 {res['kernel_sha256']}")
+    print(f"mode     : {'quick' if res['quick'] else 'full'}, {res['seconds']:g} s per repeat, "
+          f"best of {res['repeats']}, load avg {res['loadavg_1min_start']:.2f} -> "
+          f"{res['loadavg_1min_end']:.2f}, total {res['total_wall_s']:.0f} s")
+    print()
+    mw = res["multiwalker"]
+    head = (f"{'case':<34} {'agents':>6} {'steps/s':>9} {'agent-steps/s':>13} {'RTF':>7} "
+            f"{'resets':>6} {'ep len':>7} {'x MW':>6}")
+    print(head)
+    print("-" * len(head))
+    for row in [*res["taga_pair"], mw]:
+        print(f"{row['case']:<34} {row['agents']:>6d} {row['steps_per_s']:>9.4g} "
+              f"{row['agent_steps_per_s']:>13.4g} {row['rtf']:>7.1f} {row['resets']:>6d} "
+              f"{row['mean_episode_steps']:>7.0f} {row['steps_per_s'] / mw['steps_per_s']:>6.2f}")
+    print()
+    print("steps/s = parallel env.step calls/s (AEC: full agent cycles/s); both envs step 1/50 simulated s,")
+    print("so x MW (= steps/s / multiwalker steps/s) is also the simulated-time ratio. RTF = steps/s / 50.")
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--quick", action="store_true", help="short repeats, for a smoke test")
+    ap.add_argument("--json", metavar="FILE", help="also write all figures as JSON to FILE")
+    ap.add_argument("--repeats", type=int, default=3, help="timed repeats per case (best is kept)")
+    ap.add_argument("--seconds", type=float, default=None,
+                    help="wall seconds per timed repeat (default 3, quick 0.3)")
+    args = ap.parse_args(argv)
+    seconds = args.seconds if args.seconds is not None else (0.3 if args.quick else 3.0)
+    warmup = 20 if args.quick else 100
+
+    import pettingzoo
+    from pettingzoo.sisl import multiwalker_v9
+
+    t_start = time.perf_counter()
+    res: dict[str, Any] = {"quick": args.quick, "repeats": args.repeats, "seconds": seconds,
+                           "python": platform.python_version(), "numpy": np.__version__,
+                           "pettingzoo": pettingzoo.__version__, "machine": cpu_info(),
+                           "kernel_sha256": kernel_fingerprint(), "loadavg_1min_start": os.getloadavg()[0]}
+    print("loading / compiling numba kernels (first step) ...", file=sys.stderr, flush=True)
+    env = pair_v0.parallel_env()
+    env.reset(seed=0)
+    env.step({agent: np.zeros(1, np.float32) for agent in env.agents})
+    env.close()
+
+    res["taga_pair"] = []
+    for name, make, fn in (
+            ("pair_v0.parallel_env()", lambda: pair_v0.parallel_env(), bench_parallel),
+            ("pair_v0.parallel_env(dt=2e-4)", lambda: pair_v0.parallel_env(dt=2e-4), bench_parallel),
+            ("pair_v0.env() (AEC cycles)", lambda: pair_v0.env(), bench_aec)):
+        row = fn(name, make, seconds, args.repeats, warmup)
+        res["taga_pair"].append(row)
+        print(f"  {name}: {row['steps_per_s']:.0f} steps/s", file=sys.stderr, flush=True)
+    res["multiwalker"] = bench_parallel("multiwalker_v9.parallel_env()", multiwalker_v9.parallel_env,
+                                        seconds, args.repeats, warmup)
+    mw = res["multiwalker"]["steps_per_s"]
+    res["ratios"] = {row["case"]: row["steps_per_s"] / mw for row in res["taga_pair"]}
+    res["total_wall_s"] = time.perf_counter() - t_start
+    res["loadavg_1min_end"] = os.getloadavg()[0]
+    print(file=sys.stderr)
+    print_report(res)
+    if args.json:
+        with open(args.json, "w") as fh:
+            json.dump(res, fh, indent=2)
+        print(f"\nwrote {args.json}")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

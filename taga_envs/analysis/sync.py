@@ -1,0 +1,212 @@
+"""Synchronisation of two walking bipeds, from recorded ``taga_pair_v0`` rollouts.
+
+``rollout(env, policy, seed, steps)`` runs one episode and returns a ``PairRecord``
+(hip positions and speeds every control step, and every touchdown of both bipeds). The
+functions below measure, from it, what the seed paper's section 4 claims (spec
+``taga-model.md`` claims 6 and 7):
+
+* ``phase_difference``: at each right touchdown of biped_0, how much later (cycles)
+  biped_1's nearest right touchdown comes, in units of biped_0's stride period, wrapped
+  to [-0.5, 0.5) (> 0: biped_1 lags).
+* ``time_to_lock``, ``steady_phase_error``: when it locks, and how close to in phase.
+* ``stride_lengths``, ``step_length_difference``: stride length (right touchdown to
+  right touchdown, m) and the relative difference between the bipeds.
+* ``hip_distance``, ``stride_mean_hip_distance``: x_1 - x_0 (m) over time.
+
+Times are episode times (s), as in the env.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from ..envs.pair import AGENTS, wrap_phase
+
+
+@dataclass
+class PairRecord:
+    """One recorded pair episode. ``S`` control steps, index 0 / 1 = biped_0 / biped_1.
+
+    Attributes:
+        time: ``(S,)`` episode time after each step (s).
+        hip_x: ``(S, 2)`` hip x (m).
+        hip_speed: ``(S, 2)`` hip x velocity (m/s).
+        u0_hip: ``(S, 2)`` hip drive set by the higher centers.
+        rewards: ``(S, 2)`` rewards.
+        right, left: per biped a ``(k, 2)`` array of touchdowns: time (s), ankle x (m).
+        terminated, truncated: how the episode ended (False, False: ``steps`` ran out).
+        fell: ``(2,)`` whether each biped fell or diverged.
+        seed: the reset seed.
+    """
+
+    time: np.ndarray
+    hip_x: np.ndarray
+    hip_speed: np.ndarray
+    u0_hip: np.ndarray
+    rewards: np.ndarray
+    right: tuple[np.ndarray, np.ndarray]
+    left: tuple[np.ndarray, np.ndarray]
+    terminated: bool
+    truncated: bool
+    fell: np.ndarray
+    seed: int | None
+    info: dict[str, Any] = field(default_factory=dict)
+
+    @property
+    def duration(self) -> float:
+        """Episode time reached (s)."""
+        return float(self.time[-1]) if len(self.time) else 0.0
+
+
+def _act(policy: Any, obs: dict[str, np.ndarray], env: Any) -> dict[str, np.ndarray]:
+    if policy is None:
+        return {agent: np.zeros(env.action_space(agent).shape, np.float32) for agent in env.agents}
+    if hasattr(policy, "act"):
+        return policy.act(obs)
+    if callable(policy):
+        return policy(obs)
+    raise ValueError("policy must have .act(observations), be callable, or be None")
+
+
+def rollout(env: Any, policy: Any = None, seed: int | None = 0, steps: int | None = None) -> PairRecord:
+    """Run one episode of a ``TagaPairEnv`` and record it.
+
+    Args:
+        env: a ``TagaPairEnv`` (``pair_v0.parallel_env(...)``).
+        policy: ``policy.act(observations) -> actions``, a callable doing the same, or
+            ``None`` for zero actions.
+        seed: passed to ``env.reset``.
+        steps: at most this many control steps (default: ``env.max_cycles``).
+    """
+    steps = env.max_cycles if steps is None else int(steps)
+    if steps < 1:
+        raise ValueError(f"steps must be >= 1, got {steps!r}")
+    obs, _ = env.reset(seed=seed)
+    rows: list[tuple[float, float, float, float, float, float, float, float, float]] = []
+    terminated = truncated = False
+    fell = np.zeros(2, bool)
+    for _ in range(steps):
+        obs, rewards, terms, truncs, infos = env.step(_act(policy, obs, env))
+        i0, i1 = infos[AGENTS[0]], infos[AGENTS[1]]
+        rows.append((i0["time"], i0["hip_x"], i1["hip_x"], i0["hip_speed"], i1["hip_speed"],
+                     i0["u0_hip"], i1["u0_hip"], rewards[AGENTS[0]], rewards[AGENTS[1]]))
+        fell = np.array([i0["fell"] or i0["diverged"], i1["fell"] or i1["diverged"]])
+        if any(terms.values()) or any(truncs.values()):
+            terminated, truncated = any(terms.values()), any(truncs.values())
+            break
+    data = np.asarray(rows, dtype=np.float64).reshape(-1, 9)
+    unwrapped = getattr(env, "unwrapped", env)
+    return PairRecord(
+        time=data[:, 0], hip_x=data[:, 1:3], hip_speed=data[:, 3:5], u0_hip=data[:, 5:7],
+        rewards=data[:, 7:9],
+        right=tuple(unwrapped.touchdowns(a, "right") for a in AGENTS),  # type: ignore[arg-type]
+        left=tuple(unwrapped.touchdowns(a, "left") for a in AGENTS),  # type: ignore[arg-type]
+        terminated=terminated, truncated=truncated, fell=fell, seed=seed,
+        info={"phase_offset": unwrapped.phase_offset, "pulse": unwrapped.pulse,
+              "character": dict(unwrapped.character)})
+
+
+def phase_difference(record: PairRecord, *, start: float = 0.0) -> tuple[np.ndarray, np.ndarray]:
+    """Phase difference per stride of biped_0: ``(times (s), dphi (cycles))``.
+
+    For each right touchdown t0 of biped_0 at or after ``start`` s that is followed by
+    another (period T = next - t0), dphi = (t1 - t0) / T wrapped to [-0.5, 0.5), t1 the
+    right touchdown of biped_1 nearest to t0. dphi > 0: biped_1 steps later.
+    """
+    a = record.right[0][:, 0]
+    b = record.right[1][:, 0]
+    if len(a) < 2 or len(b) < 1:
+        return np.zeros(0), np.zeros(0)
+    t0, periods = a[:-1], np.diff(a)
+    nearest = b[np.argmin(np.abs(b[None, :] - t0[:, None]), axis=1)]
+    dphi = wrap_phase((nearest - t0) / periods)
+    keep = t0 >= start
+    return t0[keep], dphi[keep]
+
+
+def time_to_lock(phase_diff: np.ndarray, times: np.ndarray, tol: float = 0.05,
+                 strides: int = 5) -> float | None:
+    """First time (s) from which ``|phase_diff| <= tol`` holds for every later stride,
+    provided that is at least ``strides`` strides; ``None`` if it never locks so.
+
+    ``phase_diff`` and ``times`` as returned by ``phase_difference``.
+    """
+    dphi = np.abs(np.asarray(phase_diff, dtype=np.float64))
+    times = np.asarray(times, dtype=np.float64)
+    if dphi.shape != times.shape:
+        raise ValueError(f"phase_diff {dphi.shape} and times {times.shape} must have the same shape")
+    outside = np.nonzero(dphi > tol)[0]
+    first = int(outside[-1]) + 1 if outside.size else 0
+    if len(dphi) - first < strides:
+        return None
+    return float(times[first])
+
+
+def steady_phase_error(phase_diff: np.ndarray, strides: int = 10) -> float:
+    """Mean phase difference (cycles, signed) over the last ``strides`` strides."""
+    dphi = np.asarray(phase_diff, dtype=np.float64)
+    if len(dphi) < 1:
+        raise ValueError("no strides recorded")
+    return float(dphi[-strides:].mean())
+
+
+def stride_lengths(record: PairRecord, index: int) -> tuple[np.ndarray, np.ndarray]:
+    """Biped ``index``'s strides: ``(end times (s), lengths (m))``, right touchdown to
+    right touchdown."""
+    td = record.right[index]
+    return td[1:, 0], np.diff(td[:, 1])
+
+
+def step_length_difference(record: PairRecord, strides: int = 10) -> float:
+    """Relative stride-length difference ``(L1 - L0) / mean(L0, L1)`` of the mean stride
+    lengths over each biped's last ``strides`` strides (the seed's Fig. 8 "step length")."""
+    _, l0 = stride_lengths(record, 0)
+    _, l1 = stride_lengths(record, 1)
+    if len(l0) < 1 or len(l1) < 1:
+        raise ValueError("fewer than two right touchdowns of a biped")
+    m0, m1 = l0[-strides:].mean(), l1[-strides:].mean()
+    return float((m1 - m0) / (0.5 * (m0 + m1)))
+
+
+def hip_distance(record: PairRecord) -> tuple[np.ndarray, np.ndarray]:
+    """``(times (s), x_1 - x_0 (m))`` every control step."""
+    return record.time.copy(), record.hip_x[:, 1] - record.hip_x[:, 0]
+
+
+def stride_mean_hip_distance(record: PairRecord) -> tuple[np.ndarray, np.ndarray]:
+    """Hip distance x_1 - x_0 (m) averaged over each stride of biped_0 (removes the
+    within-stride oscillation): ``(stride mid times (s), mean distance (m))``."""
+    t, d = hip_distance(record)
+    a = record.right[0][:, 0]
+    mids, means = [], []
+    for lo, hi in zip(a[:-1], a[1:], strict=True):
+        sel = (t >= lo) & (t < hi)
+        if sel.any():
+            mids.append(0.5 * (lo + hi))
+            means.append(d[sel].mean())
+    return np.asarray(mids), np.asarray(means)
+
+
+def summary(record: PairRecord, *, tol: float = 0.05, strides: int = 10) -> dict[str, Any]:
+    """The headline figures of one rollout as a plain dict (JSON-friendly)."""
+    times, dphi = phase_difference(record)
+    _, dist = stride_mean_hip_distance(record)
+    out: dict[str, Any] = {
+        "duration": record.duration, "fell": bool(record.fell.any()),
+        "time_to_lock": time_to_lock(dphi, times, tol, 5) if len(dphi) else None,
+        "steady_phase_error": steady_phase_error(dphi, strides) if len(dphi) else None,
+        "final_hip_distance": float(dist[-1]) if len(dist) else None,
+    }
+    try:
+        out["step_length_difference"] = step_length_difference(record, strides)
+    except ValueError:
+        out["step_length_difference"] = None
+    return out
+
+
+__all__ = ["PairRecord", "hip_distance", "phase_difference", "rollout", "steady_phase_error",
+           "step_length_difference", "stride_lengths", "stride_mean_hip_distance", "summary",
+           "time_to_lock"]

@@ -1,0 +1,300 @@
+"""taga_pair_v0 (two coupled bipeds): PettingZoo API, the seed paper's claims 6 and 7, errors.
+
+The claim tests run with ``agents.analytic_coupler.CLAIM_PARAMS`` (= ``CORRECTED_1991``)
+and the chosen pulse (-1.0 for 0.3 s) and equation (5) gains, via ``make_contender``.
+Each rollout is 20-60 s of simulated walking (1-3 s of wall time).
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import warnings
+
+import numpy as np
+import pytest
+from pettingzoo.test import api_test, parallel_api_test, parallel_seed_test
+
+from agents.analytic_coupler import CLAIM_PARAMS, AnalyticCoupler, make_contender
+from taga_envs import pair_v0
+from taga_envs.analysis.sync import (
+    phase_difference,
+    rollout,
+    steady_phase_error,
+    step_length_difference,
+    stride_mean_hip_distance,
+    time_to_lock,
+)
+from taga_envs.envs.pair import (
+    AGENTS,
+    INTERACTION_START,
+    PAIR_OBS_SIZE,
+    PULSE_AMPLITUDE,
+    TagaPairEnv,
+)
+
+os.environ.setdefault("SDL_VIDEODRIVER", "dummy")
+ZERO = {agent: np.zeros(1, np.float32) for agent in AGENTS}
+
+
+def contender_env(name: str, seconds: float, **kwargs) -> tuple[TagaPairEnv, object]:
+    env_kwargs, policy = make_contender(name)
+    return pair_v0.parallel_env(**{**env_kwargs, **kwargs, "max_cycles": int(round(seconds / 0.02))}), policy
+
+
+# --- PettingZoo API ----------------------------------------------------------------------------
+def test_parallel_api_test_passes():
+    env = pair_v0.parallel_env()
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        parallel_api_test(env, num_cycles=150)
+
+
+def test_parallel_seed_test_passes():
+    parallel_seed_test(lambda: pair_v0.parallel_env(init_noise=0.02), num_cycles=50)
+
+
+def test_aec_api_test_passes():
+    api_test(pair_v0.env(max_cycles=60), num_cycles=60)
+
+
+def test_module_convention_and_metadata():
+    par = pair_v0.parallel_env()
+    assert isinstance(par, TagaPairEnv)
+    assert par.metadata["name"] == "taga_pair_v0" and par.metadata["is_parallelizable"]
+    assert par.metadata["render_fps"] == 50
+    assert par.possible_agents == list(AGENTS)
+    assert par.observation_space("biped_0").shape == (PAIR_OBS_SIZE,)
+    assert par.action_space("biped_1").shape == (1,)
+    assert par.action_space("biped_1") is par.action_space("biped_1")
+    aec = pair_v0.env()
+    aec.reset(seed=1)
+    assert aec.agent_selection == "biped_0"
+    assert pair_v0.raw_env().possible_agents == list(AGENTS)
+
+
+# --- claim 6: identical bipeds ----------------------------------------------------------------
+@pytest.mark.parametrize("offset", [0.3, -0.3])
+def test_identical_bipeds_pulse_locks_in_phase(offset):
+    env, policy = contender_env("pulse_only", 30.0, character={}, phase_offset=offset)
+    rec = rollout(env, policy, seed=0)
+    assert not rec.fell.any() and rec.truncated
+    times, dphi = phase_difference(rec)
+    assert abs(dphi[1] - offset) < 0.05, "starts where phase_offset put it"
+    below = np.nonzero(np.abs(dphi) < 0.1)[0]
+    assert below.size and times[below[0]] < 15.0, f"never below 0.1 within 15 s: {np.round(dphi, 3)}"
+    late = np.abs(dphi[times > 20.0])
+    assert late.max() < 0.5 * abs(dphi[below[0]]), "keeps shrinking after crossing 0.1"
+    assert abs(steady_phase_error(dphi, 5)) < 0.01
+    assert time_to_lock(dphi, times, tol=0.05, strides=5) is not None
+    assert math.copysign(1.0, dphi[1]) == math.copysign(1.0, offset)
+
+
+@pytest.mark.parametrize("offset", [0.3, -0.3])
+def test_identical_bipeds_without_pulse_stay_where_they_started(offset):
+    env, policy = contender_env("no_coupling", 20.0, character={}, phase_offset=offset)
+    rec = rollout(env, policy, seed=0)
+    _, dphi = phase_difference(rec)
+    assert len(dphi) >= 15
+    assert np.all(np.abs(dphi[1:] - offset) < 0.05), np.round(dphi, 3)
+
+
+# --- claim 7: slightly different bipeds ---------------------------------------------------------
+def test_mismatched_bipeds_drift_apart_without_interaction():
+    env, policy = contender_env("no_coupling", 60.0)  # default character: u0 + 0.15
+    rec = rollout(env, policy, seed=0)
+    assert not rec.fell.any()
+    t, d = stride_mean_hip_distance(rec)
+    sel = t > 10.0
+    slope, intercept = np.polyfit(t[sel], d[sel], 1)
+    fit = slope * t[sel] + intercept
+    r2 = 1.0 - np.sum((d[sel] - fit) ** 2) / np.sum((d[sel] - d[sel].mean()) ** 2)
+    assert slope > 0.008 and r2 > 0.95, (slope, r2)  # grows linearly, ~1.4 cm/s
+    assert abs(d[-1]) > 0.6 and abs(d[-1]) > 1.6 * abs(d[np.argmin(np.abs(t - 30.0))])
+    times, dphi = phase_difference(rec)
+    assert abs(dphi[-1] - dphi[2]) > 0.1, "the phases drift too"
+
+
+def test_mismatched_bipeds_pulse_alone_locks_phase_but_not_position():
+    env, policy = contender_env("pulse_only", 60.0)
+    rec = rollout(env, policy, seed=0)
+    _, dphi = phase_difference(rec)
+    assert abs(steady_phase_error(dphi)) < 0.03
+    assert abs(step_length_difference(rec)) > 0.004
+    _, d = stride_mean_hip_distance(rec)
+    assert d[-1] > 0.4
+
+
+@pytest.mark.parametrize("offset", [0.3])
+def test_mismatched_bipeds_pulse_and_eq5_reach_absolute_coordination(offset):
+    env, policy = contender_env("pulse+eq5", 60.0, phase_offset=offset)
+    rec = rollout(env, policy, seed=0)
+    assert not rec.fell.any() and rec.truncated
+    times, dphi = phase_difference(rec)
+    lock = time_to_lock(dphi, times, tol=0.05, strides=5)
+    assert lock is not None and lock < 30.0
+    assert abs(steady_phase_error(dphi)) < 0.02
+    assert abs(step_length_difference(rec)) < 0.02
+    t, d = stride_mean_hip_distance(rec)
+    assert np.abs(d[t > 30.0]).max() < 0.05, "side by side, bounded distance"
+    assert np.ptp(rec.u0_hip[-500:], axis=0).max() < 0.05, "u0_hip settles"
+
+
+# --- mechanics ------------------------------------------------------------------------------
+def test_pulses_reach_the_other_biped_after_interaction_start():
+    env = pair_v0.parallel_env(params=CLAIM_PARAMS, character={}, phase_offset=0.3, max_cycles=400)
+    obs, _ = env.reset(seed=0)
+    seen = np.zeros(2)
+    td_sent = np.zeros((2, 2))
+    for _ in range(400):
+        obs, _, _, _, infos = env.step(ZERO)
+        for i, agent in enumerate(AGENTS):
+            seen[i] = min(seen[i], obs[agent][67:69].min())
+            if infos[agent]["time"] >= env._interaction_time:
+                td_sent[i] += infos[agent]["touchdowns"]
+            assert obs[agent][70] == (infos[agent]["time"] >= env._interaction_time - 1e-9)
+    assert np.allclose(seen, PULSE_AMPLITUDE)
+    received = np.array([infos[a]["pulses_received"] for a in AGENTS])
+    assert np.allclose(received[::-1], td_sent)
+
+
+def test_observation_relative_columns_are_antisymmetric():
+    env = pair_v0.parallel_env(params=CLAIM_PARAMS, max_cycles=100)
+    obs, _ = env.reset(seed=0)
+    for _ in range(100):
+        obs, _, _, _, infos = env.step(ZERO)
+    a, b = obs["biped_0"], obs["biped_1"]
+    assert a.dtype == np.float32 and a.shape == (PAIR_OBS_SIZE,)
+    assert a[62] == pytest.approx(-b[62]) and a[63] == pytest.approx(-b[63])
+    assert a[62] == pytest.approx(infos["biped_0"]["hip_distance"], abs=1e-5)
+    assert 0.0 <= a[66] < 1.2 and a[64] >= 0 and a[65] >= 0
+    assert a[41] == pytest.approx(CLAIM_PARAMS.u0) and b[41] == pytest.approx(CLAIM_PARAMS.u0 + 0.15)
+
+
+def test_action_modes_and_higher_center_switch():
+    steps = int(round((INTERACTION_START + 1.0) / 0.02))
+    for mode, higher, expected in (("rate", True, 0.5 * 1.0 * 0.02 * 50), ("level", True, 0.4),
+                                   ("rate", False, 0.0)):
+        env = pair_v0.parallel_env(params=CLAIM_PARAMS, action_mode=mode, higher_center=higher,
+                                   max_cycles=steps)
+        env.reset(seed=0)
+        action = {a: np.array([0.4 if mode == "level" else 1.0], np.float32) for a in AGENTS}
+        for _ in range(steps):
+            _, _, _, _, infos = env.step(action)
+        assert infos["biped_0"]["u0_hip"] == pytest.approx(expected, abs=1e-6), mode
+
+
+def test_fall_terminates_both_agents():
+    env = pair_v0.parallel_env(params=CLAIM_PARAMS, character={}, phase_offset=0.3,
+                               interaction_start=0.0, max_cycles=500, reward_mode="individual")
+    env.reset(seed=0)
+    for _ in range(500):
+        _, rewards, terms, truncs, infos = env.step(ZERO)
+        if any(terms.values()):
+            break
+    assert all(terms.values()) and not any(truncs.values()) and env.agents == []
+    down = [infos[a]["fell"] or infos[a]["diverged"] for a in AGENTS]
+    assert any(down)
+    faller = AGENTS[down.index(True)]
+    assert rewards[faller] < -5.0
+    with pytest.raises(RuntimeError):
+        env.step(ZERO)
+
+
+def test_same_seed_gives_identical_episode():
+    def run(seed):
+        env = pair_v0.parallel_env(init_noise=0.02, max_cycles=120)
+        obs, _ = env.reset(seed=seed)
+        rng = np.random.default_rng(7)
+        out = [np.concatenate([obs[a] for a in AGENTS])]
+        while env.agents:
+            obs, rew, _, _, _ = env.step({a: rng.uniform(-1, 1, 1).astype(np.float32) for a in AGENTS})
+            out.append(np.concatenate([obs[a] for a in AGENTS] + [np.array(list(rew.values()))]))
+        return out
+
+    first, second, other = run(3), run(3), run(4)
+    assert len(first) == len(second)
+    assert all(np.array_equal(x, y) for x, y in zip(first, second, strict=True))
+    assert not np.array_equal(first[-1], other[-1])
+
+
+def test_rewards_shared_and_individual():
+    for mode in ("shared", "individual"):
+        env = pair_v0.parallel_env(reward_mode=mode, max_cycles=10)
+        env.reset(seed=0)
+        _, rewards, _, _, _ = env.step(ZERO)
+        assert rewards["biped_0"] == pytest.approx(rewards["biped_1"])  # both alive: equal
+        assert -5.0 < rewards["biped_0"] <= 1.5
+
+
+def test_render_rgb_array_and_human():
+    env = pair_v0.parallel_env(render_mode="rgb_array", character={"leg_scale": 1.02})
+    env.reset(seed=0)
+    env.step(ZERO)
+    frame = env.render()
+    assert frame.shape == (400, 600, 3) and frame.dtype == np.uint8
+    human = pair_v0.parallel_env(render_mode="human", max_cycles=3)
+    human.reset(seed=0)
+    human.step(ZERO)
+    assert human.render() is None
+    human.close()
+
+
+def test_analytic_coupler_is_equation_5():
+    coupler = AnalyticCoupler(tau0=2.0, c1=0.5, c2=1.0, rate_scale=0.5)
+    obs = np.zeros(PAIR_OBS_SIZE, np.float32)
+    obs[62], obs[63] = 0.2, -0.05  # the other is 0.2 m ahead, 0.05 m/s slower
+    a = coupler.act({"biped_0": obs})["biped_0"]
+    assert a.shape == (1,) and a.dtype == np.float32
+    assert a[0] == pytest.approx((0.5 * 0.2 + 1.0 * -0.05) / 2.0 / 0.5)
+    obs[62] = 50.0
+    assert coupler.act({"biped_0": obs})["biped_0"][0] == 1.0  # clipped
+    with pytest.raises(ValueError, match="tau0"):
+        AnalyticCoupler(tau0=float("nan"))
+    with pytest.raises(ValueError, match="name"):
+        make_contender("telepathy")
+
+
+# --- errors -------------------------------------------------------------------------------------
+@pytest.mark.parametrize("kwargs, field", [
+    ({"params": "nominal"}, "params"),
+    ({"character": {"u0_offset": float("nan")}}, "u0_offset"),
+    ({"character": {"leg_scale": 3.0}}, "leg_scale"),
+    ({"character": {"height": 1.0}}, "height"),
+    ({"character": 0.15}, "character"),
+    ({"pulse": 1}, "pulse"),
+    ({"pulse_amplitude": float("inf")}, "pulse_amplitude"),
+    ({"pulse_duration": 0.0}, "pulse_duration"),
+    ({"higher_center": "yes"}, "higher_center"),
+    ({"action_mode": "torque"}, "action_mode"),
+    ({"phase_offset": 2.0}, "phase_offset"),
+    ({"interaction_start": -1.0}, "interaction_start"),
+    ({"max_cycles": 0}, "max_cycles"),
+    ({"control_dt": 0.021}, "control_dt"),
+    ({"dt": 3e-4}, "dt"),
+    ({"reward_mode": "selfish"}, "reward_mode"),
+    ({"reward_weights": {"phase": -1.0}}, "phase"),
+    ({"reward_weights": {"tempo": 1.0}}, "tempo"),
+    ({"terrain": "moon:3"}, "terrain"),
+    ({"init_noise": 1.0}, "init_noise"),
+    ({"render_mode": "ascii"}, "render_mode"),
+])
+def test_invalid_kwargs_raise_value_error_naming_the_field(kwargs, field):
+    with pytest.raises(ValueError, match=field):
+        pair_v0.parallel_env(**kwargs)
+
+
+@pytest.mark.parametrize("actions, field", [
+    ({"biped_0": np.array([np.nan], np.float32), "biped_1": np.zeros(1)}, "biped_0"),
+    ({"biped_0": np.zeros(1), "biped_1": np.zeros(2)}, "shape"),
+    ({"biped_0": np.zeros(1), "biped_1": np.zeros(1), "biped_2": np.zeros(1)}, "biped_2"),
+    ({"biped_0": np.zeros(1)}, "biped_1"),
+    ([0.0, 0.0], "actions"),
+])
+def test_invalid_actions_raise_value_error(actions, field):
+    env = pair_v0.parallel_env()
+    env.reset(seed=0)
+    with pytest.raises(ValueError, match=field):
+        env.step(actions)
+    with pytest.raises(ValueError, match="agent"):
+        env.observation_space("biped_7")
