@@ -2,6 +2,7 @@
 
     taga-envs simulate [--duration S] [--dt S] [--u0 X] [--params nominal|corrected1991|paper1991]
                        [--terrain SPEC] [--push FX:DUR@T0 ...] [--json] [--plot FILE] [--gif FILE]
+    taga-envs reproduce fig3|fig4|fig5|fig7|fig8|walkrun|all [--out DIR] [--quick]
 
 Errors go to stderr with exit status 2.
 """
@@ -68,6 +69,14 @@ def _cmd_simulate(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_reproduce(args: argparse.Namespace) -> int:
+    from .render.reproduce import reproduce
+
+    for path in reproduce(args.figure, args.out, params=preset(args.params), quick=args.quick):
+        print(path)
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="taga-envs", description=__doc__.split("\n")[0])
     sub = parser.add_subparsers(dest="command", required=True)
@@ -87,6 +96,12 @@ def build_parser() -> argparse.ArgumentParser:
     sim.add_argument("--gif", default=None, metavar="FILE",
                      help="write an animated GIF of the walk (25 frames per simulated second)")
     sim.set_defaults(func=_cmd_simulate)
+    rep = sub.add_parser("reproduce", help="recompute the seed paper's figures as PNGs")
+    rep.add_argument("figure", help="fig3 | fig4 | fig5 | fig7 | fig8 | walkrun | all")
+    rep.add_argument("--out", default="figures", help="output folder (default ./figures)")
+    rep.add_argument("--params", default="nominal", help="nominal | corrected1991 | paper1991")
+    rep.add_argument("--quick", action="store_true", help="coarse resolutions (seconds per figure)")
+    rep.set_defaults(func=_cmd_reproduce)
     return parser
 
 

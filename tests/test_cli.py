@@ -51,3 +51,10 @@ def test_bad_input_exits_2_with_the_field_on_stderr(capsys):
     assert "FX:DUR@T0" in capsys.readouterr().err
     assert main(["simulate", "--params", "fast"]) == 2
     assert "params" in capsys.readouterr().err
+
+
+def test_reproduce_command_writes_the_figure(tmp_path, capsys):
+    assert main(["reproduce", "fig8", "--out", str(tmp_path), "--quick"]) == 0
+    assert (tmp_path / "fig8.png").stat().st_size > 10_000
+    assert "fig8.png" in capsys.readouterr().out
+    assert main(["reproduce", "fig6", "--out", str(tmp_path)]) == 2
