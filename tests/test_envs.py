@@ -105,15 +105,17 @@ def test_vector_env_equals_single_envs_with_the_same_seeds():
 def test_zero_action_walks_the_whole_episode():
     env = gym.make("TagaBiped-v0")
     env.reset(seed=0)
-    steps = 0
+    steps, total = 0, 0.0
     for _ in range(1000):
         _, reward, terminated, truncated, info = env.step(np.zeros(9, np.float32))
         steps += 1
+        total += reward
         assert not terminated
         if truncated:
             break
     assert steps == 1000 and truncated
-    assert info["distance"] > 25.0 and reward > 0
+    assert info["distance"] > 20.0  # NOMINAL walks 1.26 m/s
+    assert total > 0, "walking must earn more than its metabolic cost"
 
 
 def test_low_drive_changes_the_speed_measurably():

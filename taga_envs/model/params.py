@@ -11,8 +11,9 @@ Presets (spec section 6):
   steadily (spec section 6); it is kept for comparison.
 * ``CORRECTED_1991``: published values with the ankle gains that walk under the
   consistent physics (p_af = 73.5, p_ae = 52.2) and u0 = 5.74. Never changes.
-* ``NOMINAL``: the project default (equal to ``CORRECTED_1991`` until a calibration
-  replaces it).
+* ``NOMINAL``: the project default, calibrated (see ``configs/calibration/nominal.json``):
+  p_af 60.8, p_ae 89.5, u0 5.48 and a1-a8 scaled by 0.79-1.36; it walks at 1.26 m/s
+  with a 1.18 s stride and meets the paper's push, slope and terrain claims.
 """
 
 from __future__ import annotations
@@ -210,7 +211,16 @@ def validate_dt(dt: float) -> float:
 
 PAPER_1991 = BipedParams()
 CORRECTED_1991 = BipedParams(torque=TorqueGains(ankle_flexor=73.5, ankle_extensor=52.2), u0=5.74)
-NOMINAL = CORRECTED_1991
+NOMINAL = CORRECTED_1991.with_(
+    torque=TorqueGains(ankle_flexor=60.81685703056284, ankle_extensor=89.46378960336494),
+    feedback=FeedbackGains(a1=1.5249597379098399, a2=0.9996986482514051, a3=2.0452645901700923,
+                           a4=1.995085110508583, a5=2.380752771508041, a6=1.4704283686927675,
+                           a7=3.9954956898065235, a8=1.3388914310062747),
+    u0=5.476647078734256,
+)
+"""The calibrated set (``scripts/calibrate.py``, CMA-ES, seed 1; record in
+``configs/calibration/nominal.json``): ankle gains, u0 and a1-a8 moved from the published
+values so that the corrected physics meets the seed paper's claims (spec section 7)."""
 
 PRESETS: dict[str, BipedParams] = {
     "nominal": NOMINAL,
