@@ -632,9 +632,10 @@ class TagaPairEnv(ParallelEnv):
         sim = self.sim
         states = sim.batch.state_matrix()
         probe = sim.batch.probe()
-        body = self.params[0].body
+        bodies = [p.body for p in self.params]
         dphi = float(sim.phase_difference()[0])
-        frame = render_frame(states, sim.batch.terrains[0], body.thigh_length, body.shank_length,
+        frame = render_frame(states, sim.batch.terrains[0], [b.thigh_length for b in bodies],
+                             [b.shank_length for b in bodies],
                              contacts=probe[[OBS_CONTACT_R, OBS_CONTACT_L]].T > 0.5,
                              colors=PALETTE[:2], camera_x=float(states[:, 0].mean()),
                              text=f"t = {sim.time:5.2f} s  dx = {states[1, 0] - states[0, 0]:+5.2f} m\n"

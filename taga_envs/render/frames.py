@@ -136,8 +136,8 @@ def _arrow(pg: Any, surf: pygame.Surface, color: tuple[int, int, int], start: tu
 def render_frame(
     states: np.ndarray,
     terrain: Terrain | None,
-    l1: float,
-    l2: float,
+    l1: float | Sequence[float],
+    l2: float | Sequence[float],
     *,
     contacts: np.ndarray | None = None,
     ground_forces: np.ndarray | None = None,
@@ -156,8 +156,8 @@ def render_frame(
             cols 0..5 are used: hip x, y in m and the four segment angles in rad).
         terrain: a ``taga_envs.model.terrain`` object (``.height(x)`` in m, vectorized);
             ``None`` draws level ground at 0 m.
-        l1: thigh length (m).
-        l2: shank length (m).
+        l1: thigh length (m), or one per biped.
+        l2: shank length (m), or one per biped.
         contacts: ``(2,)`` or ``(k, 2)`` booleans (right, left ankle in contact); a
             yellow marker is drawn at each ankle in contact. ``None``: no markers.
         ground_forces: ``(4,)`` or ``(k, 4)`` ground reaction forces (Fx R, Fy R, Fx L,
@@ -243,7 +243,8 @@ def render_frame(
             continue
         base = palette[i % len(palette)]
         right, left = _shade(base, 0.6), _shade(base, 1.3)
-        pts = to_px(*stick_points_from_state(row, l1, l2).T)
+        pts = to_px(*stick_points_from_state(row, float(np.broadcast_to(l1, (k,))[i]),
+                                             float(np.broadcast_to(l2, (k,))[i])).T)
         ankle_r, knee_r, hip, knee_l, ankle_l = (tuple(p) for p in pts)
         for color, chain in ((left, (hip, knee_l, ankle_l)), (right, (hip, knee_r, ankle_r))):
             pg.draw.lines(surf, color, False, chain, leg_w)
