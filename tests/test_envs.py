@@ -253,3 +253,17 @@ def test_vector_env_renders_one_frame_per_env():
     vec.step(np.zeros((3, 9)))
     frames = vec.render()
     assert len(frames) == 3 and all(f.shape == (400, 600, 3) for f in frames)
+
+
+def test_random_actions_never_diverge_at_the_default_step():
+    env = TagaBipedEnv()
+    env.action_space.seed(1)
+    env.reset(seed=1)
+    episodes = 0
+    for _ in range(5000):
+        _, _, terminated, truncated, info = env.step(env.action_space.sample())
+        assert not info["diverged"]
+        if terminated or truncated:
+            episodes += 1
+            env.reset()
+    assert episodes >= 3

@@ -11,7 +11,7 @@ from gymnasium import spaces
 
 from ..model import NOMINAL, BipedParams, Push
 from ..model.layout import OBS_CONTACT_L, OBS_CONTACT_R
-from .core import OBS_BOUND, OBS_SIZE, BipedEnvCore, RewardWeights, TerrainSource, resolve_terrain
+from .core import ENV_DT, OBS_BOUND, OBS_SIZE, BipedEnvCore, RewardWeights, TerrainSource, resolve_terrain
 
 
 def load_curriculum(curriculum: Any) -> Any:
@@ -90,8 +90,11 @@ class TagaBipedEnv(gym.Env):
 
     ## Arguments
 
+    ``dt`` defaults to 2e-4 s, the stable RK4 bound, where NOMINAL's gait agrees with
+    the reference step 1e-4 s to 0.1 % (``ENV_DT``); ``simulate`` keeps 1e-4.
+
     ``gym.make("TagaBiped-v0", terrain=..., action_mode="u0+gains", control_dt=0.02,
-    dt=1e-4, params=NOMINAL, max_episode_steps=1000, reward_weights=None,
+    dt=2e-4, params=NOMINAL, max_episode_steps=1000, reward_weights=None,
     target_speed=None, init_noise=0.0, pushes=(), curriculum=None, render_mode=None)``.
     ``terrain``: a ``Terrain``, a CLI spec (``"slope:0.1@3"``), or a callable
     ``rng -> Terrain`` drawn at every reset (seeded by ``reset(seed=...)``).
@@ -107,7 +110,7 @@ class TagaBipedEnv(gym.Env):
     metadata = {"render_modes": ["human", "rgb_array"], "render_fps": 50}
 
     def __init__(self, terrain: TerrainSource = None, *, action_mode: str = "u0+gains",
-                 control_dt: float = 0.02, dt: float = 1e-4, params: BipedParams = NOMINAL,
+                 control_dt: float = 0.02, dt: float = ENV_DT, params: BipedParams = NOMINAL,
                  max_episode_steps: int = 1000, reward_weights: RewardWeights | None = None,
                  target_speed: float | None = None, init_noise: float = 0.0,
                  pushes: tuple[Push, ...] | list[Push] = (), curriculum: Any = None,

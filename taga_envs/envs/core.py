@@ -34,6 +34,11 @@ from ..model.layout import (
 )
 
 ACTION_MODES = ("u0", "u0+gains", "u0+gains+hip")
+ENV_DT = 2e-4
+"""RK4 step of the envs (s): the stable bound of spec section 5. NOMINAL's gait there
+agrees with dt = 1e-4 to 0.1 % (period 1.1844 vs 1.1846 s, stride 1.4958 vs 1.4946 m)
+at half the cost; pass ``dt=1e-4`` for the reference step. Measured: no divergence in
+20 000 random-action steps (29 episodes); a test runs 5 000."""
 U0_RANGE = 1.5
 """Action +-1 moves the tonic drive u0 by +-1.5 around the nominal value."""
 GAIN_OCTAVES = 1.0
@@ -106,14 +111,14 @@ class BipedEnvCore:
         params: the nominal ``BipedParams`` (action 0 means these).
         action_mode: ``"u0"``, ``"u0+gains"`` or ``"u0+gains+hip"``.
         control_dt: seconds per env step (a whole number of ``dt``), default 0.02.
-        dt: RK4 step (s).
+        dt: RK4 step (s), default ``ENV_DT``.
         max_episode_steps: truncation (env steps).
         reward: ``RewardWeights``; ``target_speed`` (m/s) overrides its target.
         init_noise: std (rad) of noise on the initial link angles, drawn per reset.
     """
 
     def __init__(self, n: int, *, params: BipedParams = NOMINAL, action_mode: str = "u0+gains",
-                 control_dt: float = 0.02, dt: float = 1e-4, max_episode_steps: int = 1000,
+                 control_dt: float = 0.02, dt: float = ENV_DT, max_episode_steps: int = 1000,
                  reward: RewardWeights | None = None, target_speed: float | None = None,
                  init_noise: float = 0.0) -> None:
         if not isinstance(params, BipedParams):

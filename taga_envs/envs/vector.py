@@ -20,7 +20,7 @@ from gymnasium.vector.utils import batch_space
 from ..model import NOMINAL, BipedParams, Push
 from ..model.layout import OBS_CONTACT_L, OBS_CONTACT_R
 from .biped import load_curriculum
-from .core import OBS_BOUND, OBS_SIZE, BipedEnvCore, RewardWeights, TerrainSource, resolve_terrain
+from .core import ENV_DT, OBS_BOUND, OBS_SIZE, BipedEnvCore, RewardWeights, TerrainSource, resolve_terrain
 
 INFO_KEYS = ("distance", "speed", "energy", "work", "touchdowns", "time", "fell", "diverged")
 
@@ -36,7 +36,7 @@ class TagaBipedVectorEnv(VectorEnv):
     metadata = {"render_modes": ["rgb_array"], "render_fps": 50, "autoreset_mode": AutoresetMode.NEXT_STEP}
 
     def __init__(self, num_envs: int = 1, terrain: TerrainSource | list[TerrainSource] = None, *,
-                 action_mode: str = "u0+gains", control_dt: float = 0.02, dt: float = 1e-4,
+                 action_mode: str = "u0+gains", control_dt: float = 0.02, dt: float = ENV_DT,
                  params: BipedParams = NOMINAL, max_episode_steps: int = 1000,
                  reward_weights: RewardWeights | None = None, target_speed: float | None = None,
                  init_noise: float = 0.0, pushes: tuple[Push, ...] | list[Push] = (),
