@@ -372,11 +372,12 @@ class BipedBatch:
     def terrain_at(self, x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Terrain height (m) and slope under each biped at ``x`` ``(N, k)`` (m),
         evaluated by the kernel's own terrain code."""
-        x = _finite_array("x", x, np.shape(x))
+        x = np.ascontiguousarray(x, dtype=np.float64)
         if x.ndim != 2 or x.shape[0] != self.n:
             raise ValueError(f"x must have shape ({self.n}, k), got {x.shape}")
-        x = np.ascontiguousarray(x)
-        height, slope = np.zeros_like(x), np.zeros_like(x)
+        if not np.isfinite(x).all():  # a NaN would index the terrain table anywhere
+            raise ValueError("x must be finite")
+        height, slope = np.empty_like(x), np.empty_like(x)
         kernel.terrain_blocks(self.params.reshape(-1), self.tables, self.n, x, height, slope)
         return height, slope
 
