@@ -3,6 +3,7 @@
     taga-envs simulate [--duration S] [--dt S] [--u0 X] [--params nominal|corrected1991|paper1991]
                        [--terrain SPEC] [--push FX:DUR@T0 ...] [--json] [--plot FILE] [--gif FILE]
     taga-envs reproduce fig3|fig4|fig5|fig7|fig8|walkrun|all [--out DIR] [--quick]
+    taga-envs train --config FILE | evaluate RUN_DIR | bench --config FILE
 
 Errors go to stderr with exit status 2.
 """
@@ -77,6 +78,20 @@ def _cmd_reproduce(args: argparse.Namespace) -> int:
     return 0
 
 
+AGENT_COMMANDS = ("train", "evaluate", "bench")
+
+
+def _cmd_agents(args: argparse.Namespace) -> int:
+    # Training, evaluation and the benchmark live in ``agents`` (SB3, torch: the train extra).
+    if args.command == "bench":
+        from agents.benchmark import main as bench_main
+
+        return int(bench_main(args.rest) or 0)
+    from agents.ppo import main as ppo_main
+
+    return int(ppo_main([args.command, *args.rest]) or 0)
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="taga-envs", description=__doc__.split("\n")[0])
     sub = parser.add_subparsers(dest="command", required=True)
@@ -102,10 +117,26 @@ def build_parser() -> argparse.ArgumentParser:
     rep.add_argument("--params", default="nominal", help="nominal | corrected1991 | paper1991")
     rep.add_argument("--quick", action="store_true", help="coarse resolutions (seconds per figure)")
     rep.set_defaults(func=_cmd_reproduce)
+    for name, text in (("train", "train a PPO higher center: train --config configs/train/NAME.yaml"),
+                       ("evaluate", "replay a run's checkpoint: evaluate RUN_DIR [--gif FILE]"),
+                       ("bench", "fixed CPG / analytic coupler / learned: bench --config FILE")):
+        cmd = sub.add_parser(name, help=text, add_help=False)
+        cmd.add_argument("rest", nargs=argparse.REMAINDER)
+        cmd.set_defaults(func=_cmd_agents)
     return parser
 
 
 def main(argv: Sequence[str] | None = None) -> int:
+    argv = list(sys.argv[1:] if argv is None else argv)
+    if argv and argv[0] in AGENT_COMMANDS:  # their own parsers take every flag, --help included
+        args = argparse.Namespace(command=argv[0], rest=argv[1:])
+        try:
+            return _cmd_agents(args)
+        except ValueError as err:
+            print(f"taga-envs {args.command}: error: {err}", file=sys.stderr)
+            return 2
+        except SystemExit as done:  # their parsers exit on --help and on bad input
+            return int(done.code or 0) if isinstance(done.code, int) or done.code is None else 2
     parser = build_parser()
     args = parser.parse_args(argv)
     try:

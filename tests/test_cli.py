@@ -58,3 +58,15 @@ def test_reproduce_command_writes_the_figure(tmp_path, capsys):
     assert (tmp_path / "fig8.png").stat().st_size > 10_000
     assert "fig8.png" in capsys.readouterr().out
     assert main(["reproduce", "fig6", "--out", str(tmp_path)]) == 2
+
+
+def test_train_and_evaluate_commands_run_a_tiny_config(tmp_path):
+    from pathlib import Path
+
+    root = Path(__file__).resolve().parents[1]
+    config = root / "configs" / "train" / "tiny_biped.yaml"
+    assert main(["train", "--config", str(config), "--out-dir", str(tmp_path)]) == 0
+    runs = [p for p in tmp_path.iterdir() if (p / "model.zip").exists()]
+    assert len(runs) == 1 and (runs[0] / "config.yaml").exists()
+    assert main(["evaluate", str(runs[0]), "--episodes", "1"]) == 0
+    assert main(["train", "--config", str(tmp_path / "missing.yaml")]) == 2

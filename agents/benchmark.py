@@ -1,0 +1,552 @@
+"""The benchmark of learned vs analytic higher centers, same seeds and conditions for every contender.
+
+Single biped (``TagaBiped-v0`` physics, ``NOMINAL``): the fixed CPG (action 0) and, if a
+``model.zip`` is given, a learned PPO higher center, over a terrain suite (slopes, the hill,
+sinusoids, irregular ground seeds) and pushes (forces x phases). Per condition: success
+(no fall within the duration), distance (m), speed (m/s), cost of transport
+``work / (m g distance)`` (work = the cumulative positive-and-negative joint work |tau w|, J).
+
+Pair (``taga_pair_v0``, ``CLAIM_PARAMS``): ``no_coupling``, ``pulse_only``, ``analytic``
+(pulses + equation (5)) and, if given, a learned coordinator, over mismatches (biped_1's
+``character``) x start phases (``phase_offset``) x seeds: locked (|dphi| <= tol for every
+stride from some time on, at least 5 strides), time to lock (s), steady phase error
+(cycles, mean of the last 10 strides), step-length difference (relative), falls.
+
+``bench(config)`` returns the rows (``BIPED_COLUMNS`` / ``PAIR_COLUMNS`` plus ``suite``)
+and, with ``out_dir``, writes ``<out_dir>/<name>-<timestamp>/``: ``bench.md`` (summary
+tables), ``biped.csv``, ``pair.csv``, ``success_vs_slope.png``, ``phase_difference.png``.
+
+    python -m agents.benchmark --config configs/bench/default.yaml
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import datetime as _dt
+import math
+from collections.abc import Mapping, Sequence
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import yaml
+
+from taga_envs.model import NOMINAL, Push
+
+BIPED_COLUMNS = (
+    "suite",
+    "contender",
+    "condition",
+    "terrain",
+    "push_force",
+    "push_phase",
+    "slope",
+    "seed",
+    "success",
+    "fell",
+    "distance",
+    "speed",
+    "cost_of_transport",
+    "duration",
+)
+"""Columns of a biped row (``slope`` is None for non-slope terrains, push fields None without a push)."""
+PAIR_COLUMNS = (
+    "suite",
+    "contender",
+    "mismatch",
+    "phase_offset",
+    "seed",
+    "locked",
+    "time_to_lock",
+    "steady_phase_error",
+    "step_length_difference",
+    "falls",
+    "final_hip_distance",
+    "duration",
+)
+"""Columns of a pair row."""
+PAIR_CONTENDERS = ("no_coupling", "pulse_only", "analytic")
+"""Analytic pair contenders (``analytic`` = ``make_contender("pulse+eq5")``); ``learned`` is added
+when ``pair.model`` is set."""
+NOMINAL_PERIOD = 1.185
+"""NOMINAL flat stride period (s): a push at phase p starts ``p * NOMINAL_PERIOD`` after ``start``."""
+
+DEFAULTS: dict[str, Any] = {
+    "name": "bench",
+    "out_dir": None,
+    "biped": {
+        "duration": 20.0,
+        "seeds": [0],
+        "init_noise": 0.0,
+        "model": None,
+        "slopes": [-0.20, -0.15, -0.10, -0.05, 0.0, 0.05, 0.10, 0.15],
+        "slope_start": 3.0,
+        "terrains": ["hill:0.09,-0.09@3", "sine:8,0.08", "sine:8,0.16"],
+        "irregular_seeds": [1, 2, 3, 4, 5, 6],
+        "irregular_roughness": 0.04,
+        "pushes": {
+            "forces": [200.0, 280.0, 400.0],
+            "phases": [0.0, 0.25, 0.5, 0.75],
+            "start": 8.0,
+            "duration": 0.2,
+        },
+    },
+    "pair": {
+        "duration": 40.0,
+        "seeds": [0],
+        "model": None,
+        "tol": 0.05,
+        "mismatches": [{"u0_offset": 0.15}, {"u0_offset": -0.3}, {"leg_scale": 1.03}],
+        "phase_offsets": [0.3, -0.3, 0.45],
+    },
+}
+"""A full benchmark; a config overrides any of it (``biped: null`` / ``pair: null`` skips a suite)."""
+
+_BIPED_KEYS = tuple(DEFAULTS["biped"])
+_PAIR_KEYS = tuple(DEFAULTS["pair"])
+_PUSH_KEYS = tuple(DEFAULTS["biped"]["pushes"])
+
+
+# --- config -----------------------------------------------------------------------------------
+
+
+def load_bench_config(config: str | Path | Mapping[str, Any] | None) -> dict[str, Any]:
+    """Defaults merged with a YAML path or dict; unknown keys raise ``ValueError`` naming them."""
+    source = "<dict>"
+    if config is None:
+        raw: dict[str, Any] = {}
+    elif isinstance(config, (str, Path)):
+        source = str(config)
+        raw = yaml.safe_load(Path(config).read_text()) or {}
+    else:
+        raw = dict(config)
+    unknown = set(raw) - set(DEFAULTS)
+    if unknown:
+        raise ValueError(f"{source}: {sorted(unknown)[0]}: unknown key (allowed: {', '.join(DEFAULTS)})")
+    cfg: dict[str, Any] = {"name": raw.get("name", DEFAULTS["name"]), "out_dir": raw.get("out_dir")}
+    for suite, keys in (("biped", _BIPED_KEYS), ("pair", _PAIR_KEYS)):
+        if suite in raw and raw[suite] is None:
+            cfg[suite] = None
+            continue
+        part = raw.get(suite) or {}
+        bad = set(part) - set(keys)
+        if bad:
+            raise ValueError(f"{source}: {suite}.{sorted(bad)[0]}: unknown key (allowed: {', '.join(keys)})")
+        merged = {**DEFAULTS[suite], **part}
+        if suite == "biped" and merged.get("pushes") is not None:
+            pushes = merged["pushes"]
+            bad = set(pushes) - set(_PUSH_KEYS)
+            if bad:
+                raise ValueError(f"{source}: biped.pushes.{sorted(bad)[0]}: unknown key")
+            merged["pushes"] = {**DEFAULTS["biped"]["pushes"], **pushes}
+        duration = merged["duration"]
+        if isinstance(duration, bool) or not isinstance(duration, (int, float)) or not 0.1 <= duration <= 600:
+            raise ValueError(f"{source}: {suite}.duration = {duration!r} must be in [0.1, 600] s")
+        cfg[suite] = merged
+    return cfg
+
+
+# --- contenders -------------------------------------------------------------------------------
+
+
+def _load_model(path: str | Path) -> Any:
+    from stable_baselines3 import PPO
+
+    return PPO.load(Path(path), device="cpu")
+
+
+def _run_config(model_path: str | Path) -> dict[str, Any] | None:
+    """The ``config.yaml`` of the run a model belongs to (its folder or the one above)."""
+    p = Path(model_path).resolve()
+    for folder in (p.parent, p.parent.parent):
+        if (folder / "config.yaml").is_file():
+            return yaml.safe_load((folder / "config.yaml").read_text())
+    return None
+
+
+class LearnedCoordinator:
+    """A parameter-shared PPO policy as a pair policy: ``act(observations) -> actions``."""
+
+    def __init__(self, model: Any) -> None:
+        self.model = model
+
+    def act(self, observations: Mapping[str, np.ndarray]) -> dict[str, np.ndarray]:
+        """Both agents' actions from one batched ``predict`` (deterministic)."""
+        agents = list(observations)
+        action, _ = self.model.predict(np.stack([observations[a] for a in agents]), deterministic=True)
+        return {a: np.asarray(action[i], np.float32).reshape(1) for i, a in enumerate(agents)}
+
+    __call__ = act
+
+
+# --- biped suite ------------------------------------------------------------------------------
+
+
+def biped_conditions(cfg: Mapping[str, Any]) -> list[dict[str, Any]]:
+    """The suite's conditions: ``{condition, terrain, pushes, slope, push_force, push_phase}``."""
+    conds: list[dict[str, Any]] = []
+    for g in cfg["slopes"]:
+        conds.append(
+            {
+                "condition": f"slope {100 * g:+.0f}%",
+                "terrain": f"slope:{g}@{cfg['slope_start']}",
+                "slope": float(g),
+            }
+        )
+    for t in cfg["terrains"]:
+        conds.append({"condition": t, "terrain": t})
+    for s in cfg["irregular_seeds"]:
+        conds.append(
+            {"condition": f"irregular seed {s}", "terrain": f"irregular:{s},{cfg['irregular_roughness']}"}
+        )
+    pushes = cfg.get("pushes")
+    if pushes:
+        for f in pushes["forces"]:
+            for ph in pushes["phases"]:
+                start = float(pushes["start"]) + float(ph) * NOMINAL_PERIOD
+                conds.append(
+                    {
+                        "condition": f"push {f:g} N @ {ph:g}",
+                        "terrain": "flat",
+                        "pushes": (Push(float(f), float(pushes["duration"]), start),),
+                        "push_force": float(f),
+                        "push_phase": float(ph),
+                    }
+                )
+    for c in conds:
+        c.setdefault("pushes", ())
+        c.setdefault("slope", None)
+        c.setdefault("push_force", None)
+        c.setdefault("push_phase", None)
+    return conds
+
+
+def _run_biped_group(
+    conds: Sequence[Mapping[str, Any]],
+    seed: int,
+    steps: int,
+    policy: Any,
+    action_mode: str,
+    init_noise: float,
+) -> list[dict[str, Any]]:
+    """One ``TagaBipedVectorEnv`` of all ``conds`` sharing the same pushes, one episode each."""
+    from taga_envs.envs.vector import TagaBipedVectorEnv
+
+    env = TagaBipedVectorEnv(
+        len(conds),
+        [c["terrain"] for c in conds],
+        action_mode=action_mode,
+        max_episode_steps=steps,
+        init_noise=init_noise,
+        pushes=list(conds[0]["pushes"]),
+    )
+    obs, _ = env.reset(seed=[seed] * len(conds))
+    n = len(conds)
+    alive = np.ones(n, bool)
+    final: list[dict[str, Any]] = [{} for _ in range(n)]
+    for _ in range(steps):
+        action = (
+            np.zeros((n, env.core.n_actions))
+            if policy is None
+            else policy.predict(obs, deterministic=True)[0]
+        )
+        obs, _, term, trunc, info = env.step(action)
+        for i in np.nonzero(alive & (term | trunc))[0]:
+            final[i] = {
+                "fell": bool(info["fell"][i] or info["diverged"][i]),
+                "distance": float(info["distance"][i]),
+                "work": float(info["work"][i]),
+                "time": float(info["time"][i]),
+                "truncated": bool(trunc[i]),
+            }
+        alive &= ~(term | trunc)
+        if not alive.any():
+            break
+    body = NOMINAL.body
+    weight = (body.hip_mass + 2 * (body.thigh_mass + body.shank_mass)) * body.gravity
+    rows = []
+    for c, f in zip(conds, final, strict=True):
+        dist = f["distance"]
+        rows.append(
+            {
+                "condition": c["condition"],
+                "terrain": c["terrain"],
+                "push_force": c["push_force"],
+                "push_phase": c["push_phase"],
+                "slope": c["slope"],
+                "seed": seed,
+                "success": bool(f["truncated"] and not f["fell"]),
+                "fell": f["fell"],
+                "distance": dist,
+                "speed": dist / max(f["time"], 1e-9),
+                "cost_of_transport": f["work"] / (weight * dist) if dist > 0.1 else math.nan,
+                "duration": f["time"],
+            }
+        )
+    return rows
+
+
+def bench_biped(cfg: Mapping[str, Any]) -> list[dict[str, Any]]:
+    """Biped rows for ``fixed_cpg`` and (with ``model``) ``learned``, every condition x seed."""
+    steps = int(round(cfg["duration"] / 0.02))
+    conds = biped_conditions(cfg)
+    contenders: list[tuple[str, Any, str]] = [("fixed_cpg", None, "u0+gains")]
+    if cfg.get("model"):
+        model = _load_model(cfg["model"])
+        mode = {1: "u0", 9: "u0+gains", 11: "u0+gains+hip"}[int(model.action_space.shape[0])]
+        contenders.append(("learned", model, mode))
+    groups: dict[tuple, list[dict[str, Any]]] = {}
+    for c in conds:
+        groups.setdefault(tuple(c["pushes"]), []).append(c)
+    rows = []
+    for name, policy, mode in contenders:
+        for seed in cfg["seeds"]:
+            for group in groups.values():
+                for r in _run_biped_group(group, int(seed), steps, policy, mode, float(cfg["init_noise"])):
+                    rows.append({"suite": "biped", "contender": name, **r})
+    return [{k: r[k] for k in BIPED_COLUMNS} for r in rows]
+
+
+# --- pair suite -------------------------------------------------------------------------------
+
+
+def _pair_contenders(cfg: Mapping[str, Any]) -> list[tuple[str, dict[str, Any], Any]]:
+    from agents.analytic_coupler import make_contender
+
+    out = []
+    for name, analytic in (
+        ("no_coupling", "no_coupling"),
+        ("pulse_only", "pulse_only"),
+        ("analytic", "pulse+eq5"),
+    ):
+        kwargs, policy = make_contender(analytic)
+        out.append((name, kwargs, policy))
+    if cfg.get("model"):
+        kwargs, _ = make_contender("pulse+eq5")
+        run_cfg = _run_config(cfg["model"]) or {}
+        for key in (
+            "pulse",
+            "pulse_amplitude",
+            "pulse_duration",
+            "action_mode",
+            "interaction_start",
+            "reward_mode",
+            "higher_center",
+        ):
+            if key in (run_cfg.get("env") or {}):
+                kwargs[key] = run_cfg["env"][key]
+        out.append(("learned", kwargs, LearnedCoordinator(_load_model(cfg["model"]))))
+    return out
+
+
+def bench_pair(cfg: Mapping[str, Any], traces: dict[str, Any] | None = None) -> list[dict[str, Any]]:
+    """Pair rows for every contender x mismatch x phase offset x seed. ``traces`` (a dict, filled
+    if given) gets ``contender -> (times, dphi)`` of the first condition, for the plot."""
+    from taga_envs import pair_v0
+    from taga_envs.analysis.sync import phase_difference, rollout, summary
+
+    steps = int(round(cfg["duration"] / 0.02))
+    rows = []
+    for name, kwargs, policy in _pair_contenders(cfg):
+        for mismatch in cfg["mismatches"]:
+            for offset in cfg["phase_offsets"]:
+                for seed in cfg["seeds"]:
+                    env = pair_v0.parallel_env(
+                        **kwargs, character=dict(mismatch), phase_offset=float(offset), max_cycles=steps
+                    )
+                    rec = rollout(env, policy, seed=int(seed), steps=steps)
+                    s = summary(rec, tol=float(cfg["tol"]))
+                    if traces is not None and name not in traces:
+                        traces[name] = phase_difference(rec)
+                    rows.append(
+                        {
+                            "suite": "pair",
+                            "contender": name,
+                            "mismatch": ",".join(f"{k}={v:g}" for k, v in mismatch.items()) or "identical",
+                            "phase_offset": float(offset),
+                            "seed": int(seed),
+                            "locked": s["time_to_lock"] is not None and not s["fell"],
+                            "time_to_lock": s["time_to_lock"],
+                            "steady_phase_error": s["steady_phase_error"],
+                            "step_length_difference": s["step_length_difference"],
+                            "falls": int(rec.fell.sum()),
+                            "final_hip_distance": s["final_hip_distance"],
+                            "duration": s["duration"],
+                        }
+                    )
+                    env.close()
+    return rows
+
+
+# --- report -----------------------------------------------------------------------------------
+
+
+def _mean(values: Sequence[Any]) -> float | None:
+    vals = [float(v) for v in values if v is not None and not (isinstance(v, float) and math.isnan(v))]
+    return float(np.mean(vals)) if vals else None
+
+
+def _fmt(v: Any) -> str:
+    if v is None:
+        return "-"
+    if isinstance(v, float):
+        return f"{v:.3f}"
+    return str(v)
+
+
+def summarize(rows: Sequence[Mapping[str, Any]]) -> list[dict[str, Any]]:
+    """One summary row per (suite, contender)."""
+    out = []
+    for suite in ("biped", "pair"):
+        for name in dict.fromkeys(r["contender"] for r in rows if r["suite"] == suite):
+            sel = [r for r in rows if r["suite"] == suite and r["contender"] == name]
+            if suite == "biped":
+                out.append(
+                    {
+                        "suite": suite,
+                        "contender": name,
+                        "runs": len(sel),
+                        "success_rate": _mean([r["success"] for r in sel]),
+                        "distance": _mean([r["distance"] for r in sel]),
+                        "speed": _mean([r["speed"] for r in sel]),
+                        "cost_of_transport": _mean([r["cost_of_transport"] for r in sel]),
+                    }
+                )
+            else:
+                out.append(
+                    {
+                        "suite": suite,
+                        "contender": name,
+                        "runs": len(sel),
+                        "lock_rate": _mean([r["locked"] for r in sel]),
+                        "time_to_lock": _mean([r["time_to_lock"] for r in sel]),
+                        "abs_steady_phase_error": _mean(
+                            [abs(r["steady_phase_error"]) for r in sel if r["steady_phase_error"] is not None]
+                        ),
+                        "abs_step_length_difference": _mean(
+                            [
+                                abs(r["step_length_difference"])
+                                for r in sel
+                                if r["step_length_difference"] is not None
+                            ]
+                        ),
+                        "falls": int(sum(r["falls"] for r in sel)),
+                    }
+                )
+    return out
+
+
+def _markdown(rows: Sequence[Mapping[str, Any]]) -> str:
+    if not rows:
+        return ""
+    cols = list(rows[0])
+    lines = ["| " + " | ".join(cols) + " |", "|" + "---|" * len(cols)]
+    lines += ["| " + " | ".join(_fmt(r[c]) for c in cols) + " |" for r in rows]
+    return "\n".join(lines) + "\n"
+
+
+def write_report(
+    rows: Sequence[Mapping[str, Any]], out: Path, traces: Mapping[str, Any] | None = None
+) -> None:
+    """``bench.md``, ``biped.csv``, ``pair.csv`` and the two plots into ``out``."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    out.mkdir(parents=True, exist_ok=True)
+    summary_rows = summarize(rows)
+    md = ["# Benchmark: learned vs analytic higher centers\n"]
+    for suite, cols in (("biped", BIPED_COLUMNS), ("pair", PAIR_COLUMNS)):
+        sel = [r for r in rows if r["suite"] == suite]
+        if not sel:
+            continue
+        with (out / f"{suite}.csv").open("w", newline="") as fh:
+            writer = csv.DictWriter(fh, fieldnames=list(cols))
+            writer.writeheader()
+            writer.writerows(sel)
+        summ = [{k: v for k, v in s.items() if k != "suite"} for s in summary_rows if s["suite"] == suite]
+        md += [
+            f"\n## {suite}: summary\n\n",
+            _markdown(summ),
+            f"\n## {suite}: every run\n\n",
+            _markdown([{k: v for k, v in r.items() if k != "suite"} for r in sel]),
+        ]
+    (out / "bench.md").write_text("".join(md))
+
+    slope_rows = [r for r in rows if r["suite"] == "biped" and r["slope"] is not None]
+    if slope_rows:
+        fig, ax = plt.subplots(figsize=(5, 3.5))
+        for name in dict.fromkeys(r["contender"] for r in slope_rows):
+            grades = sorted({r["slope"] for r in slope_rows if r["contender"] == name})
+            rate = [
+                _mean([r["success"] for r in slope_rows if r["contender"] == name and r["slope"] == g])
+                for g in grades
+            ]
+            ax.plot(100 * np.asarray(grades), rate, "o-", label=name)
+        ax.set(xlabel="slope (%)", ylabel="success rate", ylim=(-0.05, 1.05), title="success vs slope")
+        ax.legend()
+        fig.tight_layout()
+        fig.savefig(out / "success_vs_slope.png", dpi=120)
+        plt.close(fig)
+    if traces:
+        fig, ax = plt.subplots(figsize=(6, 3.5))
+        for name, (t, d) in traces.items():
+            ax.plot(t, d, ".-", label=name)
+        ax.set(
+            xlabel="time (s)", ylabel="phase difference (cycles)", title="phase difference, first condition"
+        )
+        ax.axhline(0.0, color="k", lw=0.5)
+        ax.legend()
+        fig.tight_layout()
+        fig.savefig(out / "phase_difference.png", dpi=120)
+        plt.close(fig)
+
+
+def bench(config: str | Path | Mapping[str, Any] | None = None) -> list[dict[str, Any]]:
+    """Run the benchmark; returns every row (``BIPED_COLUMNS`` / ``PAIR_COLUMNS``). With
+    ``out_dir`` in the config, writes the report to ``<out_dir>/<name>-<timestamp>/`` (the
+    path is in ``bench.last_run_dir``)."""
+    cfg = load_bench_config(config)
+    rows: list[dict[str, Any]] = []
+    traces: dict[str, Any] = {}
+    if cfg["biped"] is not None:
+        rows += bench_biped(cfg["biped"])
+    if cfg["pair"] is not None:
+        rows += bench_pair(cfg["pair"], traces)
+    if cfg["out_dir"]:
+        stamp = _dt.datetime.now().strftime("%Y%m%d-%H%M%S-%f")
+        run_dir = Path(cfg["out_dir"]) / f"{cfg['name']}-{stamp}"
+        write_report(rows, run_dir, traces)
+        bench.last_run_dir = run_dir  # type: ignore[attr-defined]
+    return rows
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """``--config FILE [--out-dir DIR] [--biped-model ZIP] [--pair-model ZIP]``."""
+    parser = argparse.ArgumentParser(prog="agents.benchmark", description=__doc__.split("\n\n")[0])
+    parser.add_argument("--config", default=None)
+    parser.add_argument("--out-dir", default="runs")
+    parser.add_argument("--biped-model", default=None)
+    parser.add_argument("--pair-model", default=None)
+    args = parser.parse_args(argv)
+    try:
+        raw = yaml.safe_load(Path(args.config).read_text()) if args.config else {}
+        raw = dict(raw or {})
+        raw.setdefault("out_dir", args.out_dir)
+        for suite, model in (("biped", args.biped_model), ("pair", args.pair_model)):
+            if model and raw.get(suite, {}) is not None:
+                raw[suite] = {**(raw.get(suite) or {}), "model": model}
+        rows = bench(raw)
+    except ValueError as exc:
+        parser.exit(2, f"error: {exc}\n")
+    summ = summarize(rows)
+    for suite in ("biped", "pair"):
+        print(_markdown([r for r in summ if r["suite"] == suite]))
+    print(getattr(bench, "last_run_dir", ""))
+    return 0
+
+
+if __name__ == "__main__":  # pragma: no cover
+    raise SystemExit(main())

@@ -1,0 +1,13 @@
+# Test-size override of biped_terrain.yaml: 2,048 steps, seconds on a loaded machine.
+base: biped_terrain.yaml
+name: tiny_biped
+n_envs: 4
+total_timesteps: 2048
+env: {max_episode_steps: 100}
+ppo: {n_steps: 256, batch_size: 256, n_epochs: 1, policy_kwargs: {net_arch: [32, 32]}}
+eval:
+  seeds: [1000, 1001]
+  terrains: ["slope:0.08@3", "irregular:101,0.04"]
+  eval_freq: 1024
+  n_eval_episodes: 2
+checkpoint_freq: 1024

@@ -1,0 +1,120 @@
+"""SB3 PPO agents, the SB3 VecEnv adapters and the learned-vs-analytic benchmark (tiny sizes)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+import yaml
+from stable_baselines3.common.vec_env import VecCheckNan, VecMonitor
+
+from agents import benchmark, ppo
+from agents.sb3_vec import PairSB3VecEnv, TagaSB3VecEnv
+
+ROOT = Path(__file__).resolve().parents[1]
+TRAIN = ROOT / "configs" / "train"
+
+
+@pytest.mark.parametrize("name", ["tiny_biped", "tiny_pair"])
+def test_tiny_ppo_run_writes_everything_and_reloads(name: str, tmp_path: Path) -> None:
+    run_dir = ppo.train(TRAIN / f"{name}.yaml", overrides={"out_dir": str(tmp_path)})
+    assert run_dir.parent == tmp_path and run_dir.name.startswith(f"{name}-")
+    assert (run_dir / "model.zip").is_file()
+    assert list((run_dir / "checkpoints").glob("ppo_*_steps.zip"))
+    assert list((run_dir / "tb").rglob("events.out.tfevents.*"))
+    assert (run_dir / "eval" / "evaluations.npz").is_file()
+    resolved = yaml.safe_load((run_dir / "config.yaml").read_text())
+    assert resolved["total_timesteps"] == 2048 and resolved["name"] == name and "base" not in resolved
+    gif = tmp_path / "eval.gif"
+    metrics = ppo.evaluate(run_dir, episodes=1, gif=gif, max_steps=30, verbose=False)
+    assert metrics["episodes"] == 1 and np.isfinite(metrics["mean_return"])
+    assert gif.is_file() and gif.stat().st_size > 0
+    ckpt = sorted((run_dir / "checkpoints").glob("*.zip"))[0]
+    assert np.isfinite(
+        ppo.evaluate(run_dir, episodes=1, checkpoint=str(ckpt), max_steps=10, verbose=False)["mean_return"]
+    )
+
+
+def _contract(env: object, n: int, obs_dim: int, act_dim: int, steps: int) -> None:
+    venv = VecMonitor(VecCheckNan(env, raise_exception=True))
+    venv.seed(3)
+    obs = venv.reset()
+    assert obs.shape == (n, obs_dim) and obs.dtype == np.float32
+    ended = 0
+    for _ in range(steps):
+        obs, rew, dones, infos = venv.step(np.zeros((n, act_dim), np.float32))
+        assert obs.shape == (n, obs_dim) and rew.shape == (n,) and dones.shape == (n,) and len(infos) == n
+        for i in np.nonzero(dones)[0]:
+            ended += 1
+            assert infos[i]["terminal_observation"].shape == (obs_dim,)
+            assert "TimeLimit.truncated" in infos[i] and "episode" in infos[i] and "is_success" in infos[i]
+            assert not np.array_equal(infos[i]["terminal_observation"], obs[i])  # obs is the reset obs
+    assert ended >= n
+    venv.close()
+
+
+def test_biped_adapter_contract_and_reset_obs() -> None:
+    _contract(TagaSB3VecEnv(3, max_episode_steps=15), 3, 62, 9, 32)
+    # After an auto-reset the returned obs equals a fresh reset's obs (same seed stream).
+    env = TagaSB3VecEnv(2, max_episode_steps=5, seeds=[7, 8])
+    first = env.reset()
+    for _ in range(5):
+        obs, _, dones, _ = env.step(np.zeros((2, 9), np.float32))
+    assert dones.all()
+    np.testing.assert_allclose(obs, first)  # flat terrain, no noise: reset state is deterministic
+    # One more step integrates the fresh bipeds (no NEXT_STEP frozen step).
+    obs2, rew, dones, _ = env.step(np.zeros((2, 9), np.float32))
+    assert not dones.any() and np.all(rew != 0.0) and not np.array_equal(obs2, obs)
+    assert env.get_attr("num_envs") == [2, 2] and env.env_is_wrapped(object) == [False, False]
+
+
+def test_pair_adapter_contract() -> None:
+    _contract(PairSB3VecEnv(2, max_cycles=12), 4, 71, 1, 26)
+
+
+def test_tiny_bench_columns_and_analytic_locks(tmp_path: Path) -> None:
+    cfg = yaml.safe_load((ROOT / "configs" / "bench" / "tiny.yaml").read_text())
+    cfg["out_dir"] = str(tmp_path)
+    rows = benchmark.bench(cfg)
+    biped = [r for r in rows if r["suite"] == "biped"]
+    pair = [r for r in rows if r["suite"] == "pair"]
+    assert {r["contender"] for r in biped} == {"fixed_cpg"}
+    assert {r["contender"] for r in pair} == set(benchmark.PAIR_CONTENDERS)
+    assert all(tuple(r) == benchmark.BIPED_COLUMNS for r in biped)
+    assert all(tuple(r) == benchmark.PAIR_COLUMNS for r in pair)
+    assert len(biped) == len(benchmark.biped_conditions(benchmark.load_bench_config(cfg)["biped"]))
+    flat = next(r for r in biped if r["slope"] == 0.0)
+    assert flat["success"] and flat["speed"] > 0.6 and 0.0 < flat["cost_of_transport"] < 10.0
+    analytic = next(r for r in pair if r["contender"] == "analytic")
+    assert analytic["locked"] and analytic["falls"] == 0 and abs(analytic["steady_phase_error"]) < 0.05
+    assert not next(r for r in pair if r["contender"] == "no_coupling")["locked"]
+    out = benchmark.bench.last_run_dir  # type: ignore[attr-defined]
+    for name in ("bench.md", "biped.csv", "pair.csv", "success_vs_slope.png", "phase_difference.png"):
+        assert (out / name).is_file(), name
+
+
+@pytest.mark.parametrize(
+    ("override", "named"),
+    [
+        ({"learning_rte": 1e-3}, "learning_rte"),
+        ({"ppo": {"gamma": 1.5}}, "ppo.gamma"),
+        ({"ppo": {"n_stepz": 5}}, "ppo.n_stepz"),
+        ({"n_envs": 0}, "n_envs"),
+        ({"eval": {"seeds": []}}, "eval.seeds"),
+        ({"env": {"max_episode_steps": -3}}, "env"),
+        ({"env": {"bogus": 1}}, "env.bogus"),
+        ({"kind": "triped"}, "kind"),
+    ],
+)
+def test_bad_config_fails_naming_key_and_file(override: dict, named: str, tmp_path: Path) -> None:
+    path = tmp_path / "bad.yaml"
+    path.write_text(yaml.safe_dump({"base": str(TRAIN / "tiny_biped.yaml"), **override}))
+    with pytest.raises(ValueError, match=named) as info:
+        ppo.load_config(path)
+    assert "bad.yaml" in str(info.value)
+
+
+def test_bad_bench_config_names_key() -> None:
+    with pytest.raises(ValueError, match=r"pair\.mismatchez"):
+        benchmark.load_bench_config({"pair": {"mismatchez": []}})
