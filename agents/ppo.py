@@ -478,12 +478,15 @@ def train(config: str | Path | Mapping[str, Any], overrides: Mapping[str, Any] |
         verbose=0,
         **_ppo_kwargs(cfg),
     )
-    model.learn(
-        total_timesteps=cfg["total_timesteps"],
-        callback=CallbackList([checkpoint, evaluation]),
-        progress_bar=cfg["progress_bar"],
-        tb_log_name="ppo",
-    )
+    try:
+        model.learn(
+            total_timesteps=cfg["total_timesteps"],
+            callback=CallbackList([checkpoint, evaluation]),
+            progress_bar=cfg["progress_bar"],
+            tb_log_name="ppo",
+        )
+    except KeyboardInterrupt:  # an interrupted run keeps what it learned so far
+        print(f"interrupted at {model.num_timesteps} steps; saving {run_dir / 'model.zip'}")
     model.save(run_dir / "model.zip")
     env.close()
     eval_env.close()
