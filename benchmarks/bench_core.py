@@ -242,6 +242,27 @@ def print_report(res: dict[str, Any]) -> None:
     print("steps/BW = Taga RK4 steps/s (1e-4 s each) / BipedalWalker env.step/s (1/50 s each).")
 
 
+
+def env_bench_parser(description: str) -> argparse.ArgumentParser:
+    """The command line shared by the env benchmarks (bench_envs, bench_pair)."""
+    ap = argparse.ArgumentParser(description=description)
+    ap.add_argument("--quick", action="store_true", help="short repeats, for a smoke test")
+    ap.add_argument("--json", metavar="FILE", help="also write all figures as JSON to FILE")
+    ap.add_argument("--repeats", type=int, default=3, help="timed repeats per case (best is kept)")
+    ap.add_argument("--seconds", type=float, default=None,
+                    help="wall seconds per timed repeat (default 3, quick 0.3)")
+    return ap
+
+
+def env_bench_header(args: argparse.Namespace, **extra: Any) -> tuple[dict[str, Any], float, int]:
+    """(result header, seconds per repeat, warm-up steps) for an env benchmark run."""
+    seconds = args.seconds if args.seconds is not None else (0.3 if args.quick else 3.0)
+    res: dict[str, Any] = {"quick": args.quick, "repeats": args.repeats, "seconds": seconds,
+                           "python": platform.python_version(), "numpy": np.__version__, **extra,
+                           "machine": cpu_info(), "kernel_sha256": kernel_fingerprint(),
+                           "loadavg_1min_start": os.getloadavg()[0]}
+    return res, seconds, 20 if args.quick else 100
+
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--quick", action="store_true", help="tiny step counts, for a smoke test")

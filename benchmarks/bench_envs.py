@@ -43,10 +43,8 @@ The first ``import taga_envs`` + step in a fresh process loads numba's on-disk c
 
 from __future__ import annotations
 
-import argparse
 import json
 import os
-import platform
 import sys
 import time
 from collections.abc import Callable
@@ -57,7 +55,7 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import gymnasium as gym  # noqa: E402
 import numba  # noqa: E402
 import numpy as np  # noqa: E402
-from bench_core import WALKER_FPS, bench_walker, cpu_info, kernel_fingerprint  # noqa: E402
+from bench_core import WALKER_FPS, bench_walker, env_bench_header, env_bench_parser  # noqa: E402
 
 import taga_envs  # noqa: E402, F401 - registers TagaBiped-v0
 from taga_envs.envs.biped import TagaBipedEnv  # noqa: E402
@@ -180,21 +178,10 @@ def print_report(res: dict[str, Any]) -> None:
 
 
 def main(argv: list[str] | None = None) -> int:
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--quick", action="store_true", help="short repeats, for a smoke test")
-    ap.add_argument("--json", metavar="FILE", help="also write all figures as JSON to FILE")
-    ap.add_argument("--repeats", type=int, default=3, help="timed repeats per case (best is kept)")
-    ap.add_argument("--seconds", type=float, default=None,
-                    help="wall seconds per timed repeat (default 3, quick 0.3)")
-    args = ap.parse_args(argv)
-    seconds = args.seconds if args.seconds is not None else (0.3 if args.quick else 3.0)
-    warmup = 20 if args.quick else 100
+    args = env_bench_parser(__doc__.splitlines()[0]).parse_args(argv)
 
     t_start = time.perf_counter()
-    res: dict[str, Any] = {"quick": args.quick, "repeats": args.repeats, "seconds": seconds,
-                           "python": platform.python_version(), "numpy": np.__version__,
-                           "machine": cpu_info(), "kernel_sha256": kernel_fingerprint(),
-                           "loadavg_1min_start": os.getloadavg()[0]}
+    res, seconds, warmup = env_bench_header(args)
     print("loading / compiling numba kernels (first step) ...", file=sys.stderr, flush=True)
     t0 = time.perf_counter()
     env = TagaBipedEnv()

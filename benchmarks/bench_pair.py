@@ -31,10 +31,8 @@ Usage::
 
 from __future__ import annotations
 
-import argparse
 import json
 import os
-import platform
 import sys
 import time
 from collections.abc import Callable
@@ -43,7 +41,7 @@ from typing import Any
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 
 import numpy as np  # noqa: E402
-from bench_core import cpu_info, kernel_fingerprint  # noqa: E402
+from bench_core import env_bench_header, env_bench_parser  # noqa: E402
 from bench_envs import timed_loop  # noqa: E402
 
 from taga_envs import pair_v0  # noqa: E402
@@ -145,24 +143,13 @@ def print_report(res: dict[str, Any]) -> None:
 
 
 def main(argv: list[str] | None = None) -> int:
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--quick", action="store_true", help="short repeats, for a smoke test")
-    ap.add_argument("--json", metavar="FILE", help="also write all figures as JSON to FILE")
-    ap.add_argument("--repeats", type=int, default=3, help="timed repeats per case (best is kept)")
-    ap.add_argument("--seconds", type=float, default=None,
-                    help="wall seconds per timed repeat (default 3, quick 0.3)")
-    args = ap.parse_args(argv)
-    seconds = args.seconds if args.seconds is not None else (0.3 if args.quick else 3.0)
-    warmup = 20 if args.quick else 100
+    args = env_bench_parser(__doc__.splitlines()[0]).parse_args(argv)
 
     import pettingzoo
     from pettingzoo.sisl import multiwalker_v9
 
     t_start = time.perf_counter()
-    res: dict[str, Any] = {"quick": args.quick, "repeats": args.repeats, "seconds": seconds,
-                           "python": platform.python_version(), "numpy": np.__version__,
-                           "pettingzoo": pettingzoo.__version__, "machine": cpu_info(),
-                           "kernel_sha256": kernel_fingerprint(), "loadavg_1min_start": os.getloadavg()[0]}
+    res, seconds, warmup = env_bench_header(args, pettingzoo=pettingzoo.__version__)
     print("loading / compiling numba kernels (first step) ...", file=sys.stderr, flush=True)
     env = pair_v0.parallel_env()
     env.reset(seed=0)
