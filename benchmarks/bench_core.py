@@ -243,6 +243,20 @@ def print_report(res: dict[str, Any]) -> None:
 
 
 
+
+def finish_run(res: dict[str, Any], t_start: float, json_path: str | None,
+               report: Callable[[dict[str, Any]], None]) -> int:
+    """Close a benchmark run: wall time and load, the printed report, the optional JSON."""
+    res["total_wall_s"] = time.perf_counter() - t_start
+    res["loadavg_1min_end"] = os.getloadavg()[0]
+    print(file=sys.stderr)
+    report(res)
+    if json_path:
+        with open(json_path, "w") as fh:
+            json.dump(res, fh, indent=2)
+        print(f"\nwrote {json_path}")
+    return 0
+
 def env_bench_parser(description: str) -> argparse.ArgumentParser:
     """The command line shared by the env benchmarks (bench_envs, bench_pair)."""
     ap = argparse.ArgumentParser(description=description)
@@ -304,15 +318,7 @@ def main(argv: list[str] | None = None) -> int:
            for r in res["taga_batch"]},
         "simulate_rtf_vs_walker": res["taga_simulate"]["rtf"] / w["rtf"],
     }
-    res["total_wall_s"] = time.perf_counter() - t_start
-    res["loadavg_1min_end"] = os.getloadavg()[0]
-    print(file=sys.stderr)
-    print_report(res)
-    if args.json:
-        with open(args.json, "w") as fh:
-            json.dump(res, fh, indent=2)
-        print(f"\nwrote {args.json}")
-    return 0
+    return finish_run(res, t_start, args.json, print_report)
 
 
 if __name__ == "__main__":

@@ -43,7 +43,6 @@ The first ``import taga_envs`` + step in a fresh process loads numba's on-disk c
 
 from __future__ import annotations
 
-import json
 import os
 import sys
 import time
@@ -55,7 +54,7 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import gymnasium as gym  # noqa: E402
 import numba  # noqa: E402
 import numpy as np  # noqa: E402
-from bench_core import WALKER_FPS, bench_walker, env_bench_header, env_bench_parser  # noqa: E402
+from bench_core import WALKER_FPS, bench_walker, env_bench_header, env_bench_parser, finish_run  # noqa: E402
 
 import taga_envs  # noqa: E402, F401 - registers TagaBiped-v0
 from taga_envs.envs.biped import TagaBipedEnv  # noqa: E402
@@ -217,15 +216,7 @@ def main(argv: list[str] | None = None) -> int:
     res["ratios"] = {row["case"]: row["steps_per_s"] / w_sps for row in res["taga"]}
     res["targets"] = {row["case"]: {"target": target_for(row), "met": row["steps_per_s"] / w_sps >= t}
                       for row in res["taga"] if (t := target_for(row)) is not None}
-    res["total_wall_s"] = time.perf_counter() - t_start
-    res["loadavg_1min_end"] = os.getloadavg()[0]
-    print(file=sys.stderr)
-    print_report(res)
-    if args.json:
-        with open(args.json, "w") as fh:
-            json.dump(res, fh, indent=2)
-        print(f"\nwrote {args.json}")
-    return 0
+    return finish_run(res, t_start, args.json, print_report)
 
 
 if __name__ == "__main__":

@@ -31,7 +31,6 @@ Usage::
 
 from __future__ import annotations
 
-import json
 import os
 import sys
 import time
@@ -41,7 +40,7 @@ from typing import Any
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 
 import numpy as np  # noqa: E402
-from bench_core import env_bench_header, env_bench_parser  # noqa: E402
+from bench_core import env_bench_header, env_bench_parser, finish_run  # noqa: E402
 from bench_envs import timed_loop  # noqa: E402
 
 from taga_envs import pair_v0  # noqa: E402
@@ -168,15 +167,7 @@ def main(argv: list[str] | None = None) -> int:
                                         seconds, args.repeats, warmup)
     mw = res["multiwalker"]["steps_per_s"]
     res["ratios"] = {row["case"]: row["steps_per_s"] / mw for row in res["taga_pair"]}
-    res["total_wall_s"] = time.perf_counter() - t_start
-    res["loadavg_1min_end"] = os.getloadavg()[0]
-    print(file=sys.stderr)
-    print_report(res)
-    if args.json:
-        with open(args.json, "w") as fh:
-            json.dump(res, fh, indent=2)
-        print(f"\nwrote {args.json}")
-    return 0
+    return finish_run(res, t_start, args.json, print_report)
 
 
 if __name__ == "__main__":
