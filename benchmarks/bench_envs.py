@@ -9,7 +9,8 @@ runs of about ``--seconds`` each, because shared machines are noisy):
    * ``gym.make("TagaBiped-v0")`` -- the env with Gymnasium's default wrappers
      (order enforcing, passive env checker);
    * ``TagaBipedEnv()`` -- the unwrapped class;
-   * ``TagaBipedEnv(dt=2e-4)`` -- the coarsest stable RK4 step, for users who want speed
+   * ``TagaBipedEnv(dt=1e-4)`` -- the reference RK4 step of ``simulate`` (the envs
+     default to 2e-4 s, the coarsest stable step, ``core.ENV_DT``); twice the kernel work
      (the control step stays 20 ms, so one ``env.step`` is still 1/50 simulated s).
 
 2. **Native vector env.** ``gym.make_vec("TagaBiped-v0", num_envs=N,
@@ -24,10 +25,10 @@ How to read the figures:
 * Both envs advance 1/50 simulated second per ``env.step`` (TagaBiped control step 20 ms,
   BipedalWalker ``FPS = 50``), so env steps/s is a like-for-like comparison: the ratio
   *steps/s / BipedalWalker steps/s* is also the ratio of simulated seconds per wall
-  second. (Internally a TagaBiped step is 200 RK4 steps of 1e-4 s, or 100 of 2e-4 s.)
+  second. (Internally a TagaBiped step is 100 RK4 steps of 2e-4 s, or 200 of 1e-4 s.)
 * *RTF* (realtime factor) = simulated s per wall s = ``steps_per_s / 50``.
-* Issue targets: single env ratio >= 1.0 (stated against ``gym.make``; shown for every
-  single-env row), vector N=256 aggregate >= 5x BipedalWalker's single-env steps/s.
+* Issue targets: single env ratio >= 1.0 (stated against ``gym.make``; shown for the
+  single-env rows at the default step), vector N=256 aggregate >= 5x BipedalWalker's single-env steps/s.
 * Random actions make the biped fall now and then; the resets are part of the timed loop
   for both envs, and their counts are reported.
 
@@ -140,8 +141,8 @@ def bench_vector(n: int, seconds: float, repeats: int, warmup: int, seed: int = 
 
 # --- report -------------------------------------------------------------------------------
 def target_for(row: dict[str, Any]) -> float | None:
-    if row["n"] == 1:
-        return SINGLE_TARGET
+    if row["n"] == 1:  # the target is for the default step; dt = 1e-4 is shown for reference
+        return None if "1e-4" in row["case"] else SINGLE_TARGET
     return VECTOR_TARGET if row["n"] == VECTOR_TARGET_N else None
 
 
@@ -193,7 +194,7 @@ def main(argv: list[str] | None = None) -> int:
     singles: list[tuple[str, Callable[[], gym.Env]]] = [
         ('gym.make("TagaBiped-v0")', lambda: gym.make(ENV_ID)),
         ("TagaBipedEnv() unwrapped", lambda: TagaBipedEnv()),
-        ("TagaBipedEnv(dt=2e-4)", lambda: TagaBipedEnv(dt=2e-4)),
+        ("TagaBipedEnv(dt=1e-4)", lambda: TagaBipedEnv(dt=1e-4)),
     ]
     res["taga"] = []
     for name, make in singles:

@@ -150,6 +150,47 @@ def test_actions_are_clipped_and_bad_actions_raise():
         vec.step(np.zeros((3, 9)))
 
 
+def test_rejected_action_changes_no_drive():
+    env = TagaBipedEnv(action_mode="u0+gains+hip")
+    env.reset(seed=0)
+    env.step(np.full(11, 0.5, np.float32))
+    before = env.core.batch.params.copy()
+    bad = np.full(11, 0.9, np.float32)
+    bad[10] = np.nan  # the last entry is bad: nothing before it may be written
+    with pytest.raises(ValueError, match="finite"):
+        env.step(bad)
+    assert np.array_equal(env.core.batch.params, before)
+
+
+def test_observation_and_reward_follow_the_documented_tables():
+    from taga_envs.envs.core import PROFILE_OFFSETS, RewardWeights
+    from taga_envs.model.layout import OBS_ANKLE, OBS_CONTACT_L, OBS_CONTACT_R
+
+    weights = RewardWeights(forward=1.3, alive=0.7, energy=0.01, fall=4.0)
+    env = TagaBipedEnv(terrain="slope:0.08@1", action_mode="u0+gains+hip", reward_weights=weights)
+    env.reset(seed=0)
+    rng = np.random.default_rng(5)
+    for _ in range(60):
+        action = rng.uniform(-0.4, 0.4, 11).astype(np.float32)
+        obs, reward, _, _, info = env.step(action)
+    batch = env.core.batch
+    state, probe = batch.state_matrix()[0], batch.probe()[:, 0]
+    points = np.concatenate([[state[0], probe[OBS_ANKLE], probe[OBS_ANKLE + 2]], state[0] + PROFILE_OFFSETS])
+    ground = batch.terrain_at(points[None])[0][0]
+    a = np.clip(action.astype(np.float64), -1, 1)
+    expected = np.concatenate([
+        [state[1] - ground[0]], state[6:8], state[2:6] - np.pi / 2, state[8:12],
+        [state[2] - state[3], state[4] - state[5], probe[OBS_ANKLE + 1] - ground[1],
+         probe[OBS_ANKLE + 3] - ground[2], probe[OBS_CONTACT_R], probe[OBS_CONTACT_L]],
+        np.maximum(state[12:24], 0.0), state[24:36],
+        [env.core.params.u0 + U0_RANGE * a[0]], 2.0 ** a[1:9], a[9:11], ground[3:] - ground[0]])
+    np.testing.assert_allclose(obs, expected.astype(np.float32), rtol=1e-6, atol=1e-6)
+    assert obs[15] == 1.0 or obs[16] == 1.0  # walking: at least one foot on the ground
+    dt = env.core.control_dt
+    assert reward == pytest.approx(1.3 * info["speed"] + 0.7 - 0.01 * info["energy"] / dt)
+    assert info["speed"] > 0.5 and info["energy"] > 0.0
+
+
 @pytest.mark.parametrize("kwargs, match", [
     (dict(action_mode="torques"), "action_mode"),
     (dict(control_dt=0.00015), "control_dt"),

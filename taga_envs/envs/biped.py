@@ -11,7 +11,16 @@ from gymnasium import spaces
 
 from ..model import NOMINAL, BipedParams, Push
 from ..model.layout import OBS_CONTACT_L, OBS_CONTACT_R
-from .core import ENV_DT, OBS_BOUND, OBS_SIZE, BipedEnvCore, RewardWeights, TerrainSource, resolve_terrain
+from .core import (
+    ENV_DT,
+    OBS_BOUND,
+    OBS_SIZE,
+    BipedEnvCore,
+    RewardWeights,
+    TerrainSource,
+    episode_succeeded,
+    resolve_terrain,
+)
 
 
 def load_curriculum(curriculum: Any) -> Any:
@@ -131,7 +140,6 @@ class TagaBipedEnv(gym.Env):
         self.action_space = spaces.Box(-1.0, 1.0, (self.core.n_actions,), np.float32)
         self.observation_space = spaces.Box(-OBS_BOUND, OBS_BOUND, (OBS_SIZE,), np.float32)
         self._viewer = None
-        self._outcome: dict[str, np.ndarray] | None = None
         self._episode_open = False
 
     def _episode_terrain(self) -> tuple[Any, list[Push]]:
@@ -161,22 +169,23 @@ class TagaBipedEnv(gym.Env):
                              f"{self.core.action_mode!r}, got {a.shape}")
         self.core.apply_actions(a[None])
         self.core.step()
-        observed = self.core.observe()
-        out = self.core.outcome(observed["state"])
-        self._outcome = out
-        terminated, truncated = bool(out["terminated"][0]), bool(out["truncated"][0])
-        info = {key: (out[key][0].copy() if out[key].ndim > 1 else out[key][0].item())
-                for key in ("distance", "speed", "energy", "work", "touchdowns", "time",
-                            "fell", "diverged")}
+        obs = self.core.observe()["obs"][0]
+        (reward, terminated, truncated, fell, diverged, speed, energy, distance, work, td_right,
+         td_left, time) = self.core.outcome_matrix()[0].tolist()
+        terminated, truncated = terminated > 0, truncated > 0
+        info = {"distance": distance, "speed": speed, "energy": energy, "work": work,
+                "touchdowns": np.array([td_right, td_left]), "time": time,
+                "fell": fell > 0, "diverged": diverged > 0}
         if self.curriculum is not None:
             if terminated or truncated:
-                self.curriculum.record(self.core.success(0, out))
+                self.curriculum.record(episode_succeeded(truncated, terminated, distance, time,
+                                                         self.core.control_dt))
             info["level"] = self.curriculum.level_index
         if terminated or truncated:
             self._episode_open = False
         if self.render_mode == "human":
             self.render()
-        return observed["obs"][0], float(out["reward"][0]), terminated, truncated, info
+        return obs, reward, terminated, truncated, info
 
     def render(self):
         if self.render_mode is None:

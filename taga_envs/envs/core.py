@@ -14,7 +14,7 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
-from ..model import NOMINAL, BipedBatch, BipedParams, Flat, Push, Terrain, parse_terrain
+from ..model import NOMINAL, BipedBatch, BipedParams, Flat, Push, Terrain, kernel, parse_terrain
 from ..model.layout import (
     AUX_ACTIVE,
     AUX_DIVERGED,
@@ -22,6 +22,8 @@ from ..model.layout import (
     AUX_TD_COUNT_L,
     AUX_TD_COUNT_R,
     AUX_WORK,
+    N_OBS,
+    N_STATE,
     OBS_ANKLE,
     OBS_CONTACT_L,
     OBS_CONTACT_R,
@@ -29,8 +31,22 @@ from ..model.layout import (
     P_U0,
     P_U0_HIP_L,
     P_U0_HIP_R,
-    STATE_U,
-    STATE_V,
+)
+from . import fastpath
+from .fastpath import (
+    N_OUT,
+    OUT_DISTANCE,
+    OUT_DIVERGED,
+    OUT_ENERGY,
+    OUT_FELL,
+    OUT_REWARD,
+    OUT_SPEED,
+    OUT_TD_LEFT,
+    OUT_TD_RIGHT,
+    OUT_TERMINATED,
+    OUT_TIME,
+    OUT_TRUNCATED,
+    OUT_WORK,
 )
 
 ACTION_MODES = ("u0", "u0+gains", "u0+gains+hip")
@@ -103,6 +119,13 @@ def resolve_terrain(source: TerrainSource, rng: np.random.Generator) -> Terrain:
     raise ValueError(f"terrain must be a Terrain, a spec string or a callable, got {source!r}")
 
 
+def episode_succeeded(truncated: bool, terminated: bool, distance: float, time: float,
+                      control_dt: float) -> bool:
+    """An episode walked if it was truncated, not ended, at >= ``SUCCESS_SPEED`` m/s
+    average (``distance`` m over ``time`` s)."""
+    return truncated and not terminated and distance / max(time, control_dt) >= SUCCESS_SPEED
+
+
 class BipedEnvCore:
     """N bipeds under higher-center control; everything vectorized over N.
 
@@ -155,28 +178,41 @@ class BipedEnvCore:
         self._prev_td = np.zeros((n, 2))
         self._ended = np.zeros(n, dtype=bool)
 
+    # --- flat indices of this core's batch (the pair env swaps the batch in) ------------
+    def _bind(self) -> None:
+        """Index arrays and buffers for the numba helpers, built once per batch."""
+        batch = self.batch
+        if getattr(self, "_bound", None) is batch:
+            return
+        self._state_index = np.ascontiguousarray(batch._index(batch.state, np.arange(N_STATE)))
+        self._hip_x_index = np.ascontiguousarray(self._state_index[:, 0])
+        self._aux_index = np.ascontiguousarray(batch._index(batch.aux, np.asarray(OUTCOME_ROWS)))
+        self._drive_index = np.ascontiguousarray(batch._index(batch.params, DRIVE_ROWS))
+        self._probe = np.zeros((N_OBS, self.n))
+        self._points = np.zeros((self.n, 3 + PROFILE_POINTS))
+        self._ground = np.zeros_like(self._points)
+        self._slope = np.zeros_like(self._points)
+        self._bound = batch
+
     # --- actions ----------------------------------------------------------------------
     def apply_actions(self, actions: np.ndarray) -> None:
-        """Map actions ``(N, n_actions)`` in [-1, 1] (clipped) to the drives."""
+        """Map actions ``(N, n_actions)`` in [-1, 1] (clipped) to the drives:
+        u0 = nominal + ``U0_RANGE`` a0, gain factors 2**(``GAIN_OCTAVES`` a1..a8),
+        hip drives ``HIP_RANGE`` a9, a10."""
         a = np.asarray(actions, dtype=np.float64)
         if a.shape != (self.n, self.n_actions):
             raise ValueError(f"action must have shape {(self.n, self.n_actions)} for action_mode "
                              f"{self.action_mode!r}, got {np.shape(actions)}")
-        if not np.all(np.isfinite(a)):
+        self._bind()
+        if not fastpath.apply_actions(a, self.params.u0, U0_RANGE, GAIN_OCTAVES, HIP_RANGE,
+                                      self.nominal_gains, self.u0, self.gain_factors, self.hip_drive,
+                                      self.batch.params.reshape(-1), self._drive_index):
             raise ValueError("action must be finite (got NaN or inf)")
-        a = np.clip(a, -1.0, 1.0)
-        self.u0 = self.params.u0 + U0_RANGE * a[:, 0]
-        if self.n_actions >= 9:
-            self.gain_factors = np.exp2(GAIN_OCTAVES * a[:, 1:9])
-        if self.n_actions == 11:
-            self.hip_drive = HIP_RANGE * a[:, 9:11]
-        self._write_drives()
 
     def _write_drives(self) -> None:
-        # Finite by construction (clipped finite actions), so one direct write suffices.
-        values = np.concatenate([self.u0[:, None], self.hip_drive,
-                                 self.nominal_gains * self.gain_factors], axis=1)
-        self.batch.put_rows(self.batch.params, DRIVE_ROWS, values)
+        self._bind()
+        fastpath.write_drives(self.u0, self.hip_drive, self.gain_factors, self.nominal_gains,
+                              self.batch.params.reshape(-1), self._drive_index)
 
     # --- reset ------------------------------------------------------------------------
     def reset_biped(self, i: int, rng: np.random.Generator, terrain: Terrain,
@@ -209,67 +245,54 @@ class BipedEnvCore:
             self.batch.step(self.substeps)
             after = self.batch.aux_row(AUX_ACTIVE)
             self.batch.set_aux_row(AUX_ACTIVE, np.where(hold, active, after))
+            self.steps += (~hold).astype(np.int64)
         else:
             self.batch.step(self.substeps)
-        self.steps += 1 if hold is None else (~hold).astype(np.int64)
+            self.steps += 1
 
     def observe(self) -> dict[str, np.ndarray]:
-        """Observations ``(N, 62)`` float32 and the raw pieces the reward and info use."""
-        state = self.batch.state_matrix()
-        probe = self.batch.probe()
-        hip_x = state[:, 0]
-        ahead = hip_x[:, None] + PROFILE_OFFSETS
-        ankle_x = probe[[OBS_ANKLE, OBS_ANKLE + 2]].T
-        points = np.concatenate([hip_x[:, None], ankle_x, ahead], axis=1)
-        ground, _ = self.batch.terrain_at(points)
-        hip_ground = ground[:, 0]
-        obs = np.empty((self.n, OBS_SIZE))
-        obs[:, 0] = state[:, 1] - hip_ground
-        obs[:, 1:3] = state[:, 6:8]
-        obs[:, 3:7] = state[:, 2:6] - 0.5 * np.pi
-        obs[:, 7:11] = state[:, 8:12]
-        obs[:, 11] = state[:, 2] - state[:, 3]
-        obs[:, 12] = state[:, 4] - state[:, 5]
-        obs[:, 13] = probe[OBS_ANKLE + 1] - ground[:, 1]
-        obs[:, 14] = probe[OBS_ANKLE + 3] - ground[:, 2]
-        obs[:, 15] = probe[OBS_CONTACT_R]
-        obs[:, 16] = probe[OBS_CONTACT_L]
-        obs[:, 17:29] = np.maximum(state[:, STATE_U:STATE_U + 12], 0.0)
-        obs[:, 29:41] = state[:, STATE_V:STATE_V + 12]
-        obs[:, 41] = self.u0
-        obs[:, 42:50] = self.gain_factors
-        obs[:, 50:52] = self.hip_drive
-        obs[:, 52:62] = ground[:, 3:] - hip_ground[:, None]
-        return {"obs": np.clip(obs, -OBS_BOUND, OBS_BOUND).astype(np.float32), "state": state}
+        """Observations ``(N, 62)`` float32 (table in ``TagaBipedEnv``), clipped to
+        +-``OBS_BOUND``, with the terrain under the hip, under the ankles and
+        ``PROFILE_OFFSETS`` ahead evaluated by the kernel's own terrain code."""
+        self._bind()
+        batch = self.batch
+        state, params, aux = batch.state.reshape(-1), batch.params.reshape(-1), batch.aux.reshape(-1)
+        kernel.probe_blocks(state, params, aux, batch.tables, self.n, batch.dt, self._probe)
+        fastpath.profile_points(state, self._hip_x_index, self._probe, OBS_ANKLE, PROFILE_OFFSETS,
+                                self._points)
+        kernel.terrain_blocks(params, batch.tables, self.n, self._points, self._ground, self._slope)
+        obs = np.empty((self.n, OBS_SIZE), dtype=np.float32)
+        fastpath.assemble_observation(state, self._state_index, self._probe, self._ground, self.u0,
+                                      self.gain_factors, self.hip_drive, OBS_ANKLE, OBS_CONTACT_R,
+                                      OBS_CONTACT_L, OBS_BOUND, obs)
+        return {"obs": obs}
 
-    def outcome(self, state: np.ndarray) -> dict[str, np.ndarray]:
-        """Rewards, terminations, truncations and info pieces since the last call."""
-        fell, diverged, work, td_right, td_left = self.batch.aux_rows(OUTCOME_ROWS).T
-        x = state[:, 0]
-        speed = (x - self._prev_x) / self.control_dt
-        energy = work - self._prev_work
-        fell = fell > 0
-        diverged = diverged > 0
-        terminated = fell | diverged
+    def outcome_matrix(self) -> np.ndarray:
+        """Rewards, ends and info figures since the last call, ``(N, N_OUT)`` with the
+        columns ``fastpath.OUT_*``; cheaper than ``outcome`` for one biped."""
+        self._bind()
         w = self.reward
-        progress = speed if w.target_speed is None else -np.abs(speed - w.target_speed)
-        reward = w.forward * progress + w.alive * (~terminated) - w.energy * energy / self.control_dt
-        reward = reward - w.fall * (terminated & ~self._ended)
-        touchdowns = np.stack([td_right, td_left], axis=1)
-        new_td = touchdowns - self._prev_td
-        self._prev_x, self._prev_work, self._prev_td = x.copy(), work.copy(), touchdowns
-        truncated = (self.steps >= self.max_episode_steps) & ~terminated
-        self._ended = self._ended | terminated
-        return {"reward": reward, "terminated": terminated, "truncated": truncated,
-                "fell": fell, "diverged": diverged, "speed": speed, "energy": energy,
-                "distance": x - self.start_x, "work": work.copy(),
-                "touchdowns": new_td, "time": self.steps * self.control_dt}
+        out = np.empty((self.n, N_OUT))
+        fastpath.step_outcome(self.batch.state.reshape(-1), self._hip_x_index, self.batch.aux.reshape(-1),
+                              self._aux_index, self.steps, self.max_episode_steps, self.start_x,
+                              self._prev_x, self._prev_work, self._prev_td, self._ended, self.control_dt,
+                              w.forward, w.alive, w.energy, w.fall,
+                              math.nan if w.target_speed is None else w.target_speed, out)
+        return out
+
+    def outcome(self) -> dict[str, np.ndarray]:
+        """Rewards, terminations, truncations and info pieces since the last call."""
+        out = self.outcome_matrix()
+        return {"reward": out[:, OUT_REWARD], "terminated": out[:, OUT_TERMINATED] > 0,
+                "truncated": out[:, OUT_TRUNCATED] > 0, "fell": out[:, OUT_FELL] > 0,
+                "diverged": out[:, OUT_DIVERGED] > 0, "speed": out[:, OUT_SPEED],
+                "energy": out[:, OUT_ENERGY], "distance": out[:, OUT_DISTANCE], "work": out[:, OUT_WORK],
+                "touchdowns": out[:, OUT_TD_RIGHT:OUT_TD_LEFT + 1], "time": out[:, OUT_TIME]}
 
     def success(self, i: int, outcome: dict[str, np.ndarray]) -> bool:
         """Whether biped ``i``'s finished episode walked (for curricula)."""
-        duration = max(float(outcome["time"][i]), self.control_dt)
-        return bool(outcome["truncated"][i] and not outcome["terminated"][i]
-                    and outcome["distance"][i] / duration >= SUCCESS_SPEED)
+        return episode_succeeded(bool(outcome["truncated"][i]), bool(outcome["terminated"][i]),
+                                 float(outcome["distance"][i]), float(outcome["time"][i]), self.control_dt)
 
     def frame_states(self) -> np.ndarray:
         """(N, 36) states for rendering."""

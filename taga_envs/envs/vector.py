@@ -114,7 +114,7 @@ class TagaBipedVectorEnv(VectorEnv):
         self.core.apply_actions(a)
         self.core.step(hold=restart if restart.any() else None)
         observed = self.core.observe()
-        out = self.core.outcome(observed["state"])
+        out = self.core.outcome()
         reward = np.where(restart, 0.0, out["reward"])
         terminated = out["terminated"] & ~restart
         truncated = out["truncated"] & ~restart
