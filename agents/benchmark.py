@@ -3,7 +3,8 @@
 Single biped (``TagaBiped-v0`` physics, ``NOMINAL``): the fixed CPG (action 0) and, if a
 ``model.zip`` is given, a learned PPO higher center, over a terrain suite (slopes, the hill,
 sinusoids, irregular ground seeds) and pushes (forces x phases). Per condition: success
-(no fall within the duration), distance (m), speed (m/s), cost of transport
+(the env's rule: no fall within the duration and at least 0.6 m/s on average; standing
+still is not walking), distance (m), speed (m/s), cost of transport
 ``work / (m g distance)`` (work = the cumulative positive-and-negative joint work |tau w|, J).
 
 Pair (``taga_pair_v0``, ``CLAIM_PARAMS``): ``no_coupling``, ``pulse_only``, ``analytic``
@@ -32,7 +33,11 @@ from typing import Any
 import numpy as np
 import yaml
 
+from taga_envs.envs.core import episode_succeeded
 from taga_envs.model import NOMINAL, Push
+
+CONTROL_DT = 0.02
+"""The envs' control step (s)."""
 
 BIPED_COLUMNS = (
     "suite",
@@ -276,7 +281,8 @@ def _run_biped_group(
                 "push_phase": c["push_phase"],
                 "slope": c["slope"],
                 "seed": seed,
-                "success": bool(f["truncated"] and not f["fell"]),
+                # The env's rule (curricula use it too): standing still is not walking.
+                "success": episode_succeeded(f["truncated"], f["fell"], dist, f["time"], CONTROL_DT),
                 "fell": f["fell"],
                 "distance": dist,
                 "speed": dist / max(f["time"], 1e-9),
@@ -289,7 +295,7 @@ def _run_biped_group(
 
 def bench_biped(cfg: Mapping[str, Any]) -> list[dict[str, Any]]:
     """Biped rows for ``fixed_cpg`` and (with ``model``) ``learned``, every condition x seed."""
-    steps = int(round(cfg["duration"] / 0.02))
+    steps = int(round(cfg["duration"] / CONTROL_DT))
     conds = biped_conditions(cfg)
     contenders: list[tuple[str, Any, str]] = [("fixed_cpg", None, "u0+gains")]
     if cfg.get("model"):
@@ -346,7 +352,7 @@ def bench_pair(cfg: Mapping[str, Any], traces: dict[str, Any] | None = None) -> 
     from taga_envs import pair_v0
     from taga_envs.analysis.sync import phase_difference, rollout, summary
 
-    steps = int(round(cfg["duration"] / 0.02))
+    steps = int(round(cfg["duration"] / CONTROL_DT))
     rows = []
     for name, kwargs, policy in _pair_contenders(cfg):
         for mismatch in cfg["mismatches"]:

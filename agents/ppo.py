@@ -68,6 +68,7 @@ TOP_KEYS = (
     "progress_bar",
     "out_dir",
     "device",
+    "time_limit_minutes",
 )
 PPO_KEYS = (
     "n_steps",
@@ -133,6 +134,7 @@ DEFAULTS: dict[str, Any] = {
     "progress_bar": False,
     "out_dir": "runs",
     "device": "cpu",
+    "time_limit_minutes": None,
     "ppo": {
         "n_steps": 256,
         "batch_size": 256,
@@ -154,6 +156,7 @@ _RANGES: dict[str, tuple[type | tuple[type, ...], float, float]] = {
     "n_envs": (int, 1, 4096),
     "total_timesteps": (int, 1, 10**10),
     "checkpoint_freq": (int, 1, 10**10),
+    "time_limit_minutes": (float, 0.01, 10**6),
     "ppo.n_steps": (int, 2, 10**6),
     "ppo.batch_size": (int, 2, 10**7),
     "ppo.learning_rate": (float, 1e-8, 1.0),
@@ -340,8 +343,28 @@ def load_config(
 # --- 2. envs ----------------------------------------------------------------------------------
 
 
+def _reward_weights(kind: str, value: Any) -> Any:
+    """``reward_weights`` from a YAML mapping: ``RewardWeights`` (biped) or
+    ``PairRewardWeights`` (pair); unknown names raise ``ValueError`` naming them."""
+    import dataclasses
+
+    from taga_envs.envs.core import RewardWeights
+    from taga_envs.envs.pair import PairRewardWeights
+
+    cls = RewardWeights if kind == "biped" else PairRewardWeights
+    if not isinstance(value, Mapping):
+        return value  # the env rejects it with its own message
+    names = [f.name for f in dataclasses.fields(cls)]
+    unknown = sorted(set(value) - set(names))
+    if unknown:
+        raise ValueError(f"reward_weights.{unknown[0]}: unknown key (allowed: {', '.join(names)})")
+    return cls(**value)
+
+
 def _env_kwargs(cfg: Mapping[str, Any], env_kwargs: Mapping[str, Any]) -> dict[str, Any]:
     kwargs = dict(env_kwargs)
+    if "reward_weights" in kwargs:
+        kwargs["reward_weights"] = _reward_weights(cfg["kind"], kwargs["reward_weights"])
     if cfg["kind"] == "pair":
         if "params" in kwargs:  # a preset name: "nominal" / "corrected1991" / "claim"
             kwargs["params"] = _params(kwargs["params"])
@@ -424,6 +447,39 @@ def _ppo_kwargs(cfg: Mapping[str, Any]) -> dict[str, Any]:
     return ppo
 
 
+def _wall_clock_limit(minutes: float) -> Any:
+    """An SB3 callback that stops ``learn`` once ``minutes`` of wall-clock have passed
+    (the training budget is time on this machine, not steps)."""
+    import time
+
+    from stable_baselines3.common.callbacks import BaseCallback
+
+    class WallClockLimit(BaseCallback):
+        def _on_training_start(self) -> None:
+            self.deadline = time.monotonic() + 60.0 * minutes
+
+        def _on_step(self) -> bool:
+            return time.monotonic() < self.deadline
+
+    return WallClockLimit()
+
+
+def _curriculum_logger() -> Any:
+    """An SB3 callback that logs the curriculum level of the training envs (mean and max
+    over envs) to TensorBoard as ``curriculum/level_mean`` and ``curriculum/level_max``."""
+    from stable_baselines3.common.callbacks import BaseCallback
+
+    class CurriculumLevels(BaseCallback):
+        def _on_step(self) -> bool:
+            levels = [info["level"] for info in self.locals.get("infos", ()) if "level" in info]
+            if levels:
+                self.logger.record_mean("curriculum/level_mean", float(np.mean(levels)))
+                self.logger.record("curriculum/level_max", int(max(levels)))
+            return True
+
+    return CurriculumLevels()
+
+
 def _run_dir(cfg: Mapping[str, Any]) -> Path:
     stamp = _dt.datetime.now().strftime("%Y%m%d-%H%M%S")
     parent = Path(cfg["out_dir"])
@@ -478,16 +534,26 @@ def train(config: str | Path | Mapping[str, Any], overrides: Mapping[str, Any] |
         verbose=0,
         **_ppo_kwargs(cfg),
     )
+    callbacks = [checkpoint, evaluation]
+    if cfg["curriculum"] is not None:
+        callbacks.append(_curriculum_logger())
+    if cfg["time_limit_minutes"] is not None:
+        callbacks.append(_wall_clock_limit(float(cfg["time_limit_minutes"])))
+    started = _dt.datetime.now()
     try:
         model.learn(
             total_timesteps=cfg["total_timesteps"],
-            callback=CallbackList([checkpoint, evaluation]),
+            callback=CallbackList(callbacks),
             progress_bar=cfg["progress_bar"],
             tb_log_name="ppo",
         )
     except KeyboardInterrupt:  # an interrupted run keeps what it learned so far
         print(f"interrupted at {model.num_timesteps} steps; saving {run_dir / 'model.zip'}")
     model.save(run_dir / "model.zip")
+    wall = (_dt.datetime.now() - started).total_seconds()
+    (run_dir / "training.json").write_text(json.dumps(
+        {"steps": int(model.num_timesteps), "wall_clock_s": round(wall, 1),
+         "steps_per_s": round(model.num_timesteps / max(wall, 1e-9), 1)}, indent=2))
     env.close()
     eval_env.close()
     return run_dir

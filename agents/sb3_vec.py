@@ -133,6 +133,21 @@ class TagaSB3VecEnv(VecEnv):
         return list(frames) if frames is not None else [None] * self.num_envs
 
 
+PER_PAIR_KEYS = ("character", "phase_offset")
+
+
+def _pair_kwargs(env_kwargs: Mapping[str, Any], k: int) -> dict[str, Any]:
+    """Pair k's kwargs: list values of ``PER_PAIR_KEYS`` resolved to entry ``k % len``."""
+    out = dict(env_kwargs)
+    for key in PER_PAIR_KEYS:
+        value = out.get(key)
+        if isinstance(value, (list, tuple)):
+            if not value:
+                raise ValueError(f"{key}: an empty list (give one value or a list of them)")
+            out[key] = value[k % len(value)]
+    return out
+
+
 class PairSB3VecEnv(VecEnv):
     """K ``TagaPairEnv`` pairs as 2K SB3 envs, one per agent (parameter sharing).
 
@@ -143,13 +158,15 @@ class PairSB3VecEnv(VecEnv):
         n_pairs: K.
         seeds: if given (K ints), every ``reset()`` without explicit seeds reseeds pair k
             with ``seeds[k]``.
-        **env_kwargs: ``TagaPairEnv`` kwargs (character, phase_offset, pulse, ...).
+        **env_kwargs: ``TagaPairEnv`` kwargs (character, phase_offset, pulse, ...);
+            ``character`` and ``phase_offset`` may be lists, pair k taking entry
+            ``k % len`` (training over several mismatches and start phases at once).
     """
 
     def __init__(self, n_pairs: int = 1, *, seeds: Sequence[int] | None = None, **env_kwargs: Any) -> None:
         if not isinstance(n_pairs, (int, np.integer)) or n_pairs < 1:
             raise ValueError(f"n_pairs must be an integer >= 1, got {n_pairs!r}")
-        self.pairs = [TagaPairEnv(**env_kwargs) for _ in range(int(n_pairs))]
+        self.pairs = [TagaPairEnv(**_pair_kwargs(env_kwargs, k)) for k in range(int(n_pairs))]
         if seeds is not None and len(seeds) != n_pairs:
             raise ValueError(f"seeds must have n_pairs = {n_pairs} entries, got {len(seeds)}")
         self.fixed_seeds = None if seeds is None else [int(s) for s in seeds]

@@ -105,6 +105,9 @@ def test_tiny_bench_columns_and_analytic_locks(tmp_path: Path) -> None:
         ({"env": {"max_episode_steps": -3}}, "env"),
         ({"env": {"bogus": 1}}, "env.bogus"),
         ({"kind": "triped"}, "kind"),
+        ({"env": {"reward_weights": {"energi": 0.1}}}, "reward_weights.energi"),
+        ({"env": {"reward_weights": {"fall": -1.0}}}, "fall"),
+        ({"time_limit_minutes": 0}, "time_limit_minutes"),
     ],
 )
 def test_bad_config_fails_naming_key_and_file(override: dict, named: str, tmp_path: Path) -> None:
@@ -113,6 +116,26 @@ def test_bad_config_fails_naming_key_and_file(override: dict, named: str, tmp_pa
     with pytest.raises(ValueError, match=named) as info:
         ppo.load_config(path)
     assert "bad.yaml" in str(info.value)
+
+
+def test_wall_clock_limit_stops_training_and_reports_it(tmp_path: Path) -> None:
+    run_dir = ppo.train(TRAIN / "tiny_biped.yaml", overrides={
+        "out_dir": str(tmp_path), "total_timesteps": 10**7, "time_limit_minutes": 0.05,
+        "env": {"reward_weights": {"energy": 0.0005}}})
+    report = yaml.safe_load((run_dir / "training.json").read_text())
+    assert 0 < report["steps"] < 10**7
+    assert 3.0 <= report["wall_clock_s"] < 60.0  # 3 s budget, plus the last rollout and eval
+    assert (run_dir / "model.zip").is_file()
+
+
+def test_pair_adapter_takes_one_character_and_start_phase_per_pair() -> None:
+    env = PairSB3VecEnv(3, character=[{"u0_offset": 0.1}, {"leg_scale": 1.02}],
+                        phase_offset=[0.2, -0.3])
+    assert [p.phase_offset for p in env.pairs] == [0.2, -0.3, 0.2]
+    assert [dict(p.character).get("leg_scale", 1.0) for p in env.pairs] == [1.0, 1.02, 1.0]
+    env.close()
+    with pytest.raises(ValueError, match="character"):
+        PairSB3VecEnv(1, character=[])
 
 
 def test_bad_bench_config_names_key() -> None:

@@ -141,6 +141,37 @@ def test_thresholds_are_inclusive_for_advance_exclusive_for_fallback():
     assert cur.level_index == 1
 
 
+def test_review_replays_earlier_levels_without_moving_the_level():
+    cur = make(n_levels=4, window=10, start_level=3, review=0.4)
+    rng = np.random.default_rng(0)
+    grades = []
+    for _ in range(400):
+        terrain, _ = cur.sample(rng)
+        grades.append(round(terrain.grade, 6))
+        cur.record(terrain.grade < 0.05)  # fails every episode at the current level (0.06)
+        if cur.level_index != 3:
+            break
+    # Review episodes succeed here, the current level never: the window must hold only
+    # current-level failures, so the level drops after exactly 10 of them.
+    assert cur.level_index == 2
+    current = sum(g == 0.06 for g in grades)
+    assert current == 10 and len(grades) > current
+    assert set(grades) <= {0.0, 0.02, 0.04, 0.06}
+    shares = make(n_levels=4, start_level=3, review=0.4)
+    picks = [shares.sample(rng)[0].grade for _ in range(2000)]
+    assert np.mean(np.isclose(picks, 0.06)) == pytest.approx(0.6, abs=0.04)
+    for g in (0.0, 0.02, 0.04):  # earlier levels uniformly
+        assert np.mean(np.isclose(picks, g)) == pytest.approx(0.4 / 3, abs=0.03)
+
+
+def test_review_zero_draws_like_no_review():
+    a, b = make(start_level=2), make(start_level=2, review=0.0)
+    ra, rb = np.random.default_rng(3), np.random.default_rng(3)
+    assert [a.sample(ra)[0] for _ in range(5)] == [b.sample(rb)[0] for _ in range(5)]
+    with pytest.raises(CurriculumError, match="review"):
+        make(review=1.0)
+
+
 def test_window_clears_on_level_change():
     cur = make(window=5)
     for _ in range(5):

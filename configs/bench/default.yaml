@@ -5,7 +5,7 @@ biped:
   duration: 20.0
   seeds: [0, 1]
   init_noise: 0.01
-  slopes: [-0.20, -0.15, -0.10, -0.05, 0.0, 0.05, 0.10, 0.15]
+  slopes: [-0.20, -0.15, -0.10, -0.05, 0.0, 0.05, 0.10, 0.15, 0.20]
   terrains: ["hill:0.09,-0.09@3", "sine:8,0.08", "sine:8,0.16"]
   irregular_seeds: [1, 2, 3, 4, 5, 6, 7, 8]
   irregular_roughness: 0.04

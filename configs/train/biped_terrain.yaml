@@ -1,16 +1,23 @@
-# PPO higher center for the Taga biped on the default terrain curriculum.
-# Full size: ~30 min on 2 idle cores (5M env steps at ~0.3 ms each incl. PPO updates; one kernel
-# call steps all 16 bipeds). Under load it runs slower: lower total_timesteps.
+# PPO higher center for the Taga biped on a curriculum that ends beyond the fixed CPG's
+# limits (configs/terrain/beyond.yaml: +-22 % slopes, 450 N pushes; half the episodes
+# replay earlier levels). The budget is wall-clock: training stops after 30 minutes
+# (time_limit_minutes) or total_timesteps, whichever comes first; one kernel call steps
+# all 16 bipeds, PPO's updates take most of the time.
 name: biped_terrain
 kind: biped
 seed: 0
 n_envs: 16
 total_timesteps: 5000000
-curriculum: configs/terrain/default.yaml
+time_limit_minutes: 30
+curriculum: configs/terrain/beyond.yaml
 env:
   action_mode: u0+gains
   max_episode_steps: 750        # 15 s: past the push window (5-10 s) of the push levels
   init_noise: 0.01
+  # The env's default energy weight (0.002 per W) makes the metabolic cost the largest
+  # reward term (~1.7 per step at the nominal gait vs ~1.8 for progress + alive), and a
+  # policy trained with it traded robustness for a cheaper gait; 0.0005 keeps a cost.
+  reward_weights: {energy: 0.0005}
 ppo:
   n_steps: 256                  # x 16 envs = 4096 per rollout
   batch_size: 512
@@ -27,7 +34,7 @@ ppo:
 eval:
   # Held-out terrains (irregular seeds not in training: training draws fresh profiles).
   seeds: [1000, 1001, 1002, 1003]
-  terrains: ["slope:0.08@3", "slope:-0.12@3", "irregular:101,0.04", "sine:8,0.12"]
+  terrains: ["slope:0.20@3", "slope:-0.20@3", "irregular:101,0.04", "sine:8,0.12"]
   eval_freq: 250000
   n_eval_episodes: 4
 checkpoint_freq: 500000

@@ -1,19 +1,26 @@
 # PPO coordinator for taga_pair_v0: one parameter-shared policy is both higher centers
-# (each agent one SB3 env). The pulses stay on; the policy sets d(u0_hip)/dt as equation (5) does.
-# Full size: ~30 min on 2 idle cores (4M agent steps, ~0.4 ms each incl. PPO updates).
+# (each agent one SB3 env). The pulses stay on; the policy sets the hip drive u0_hip
+# directly (action_mode: level, |u0_hip| <= 1 as for equation 5, which integrates a rate):
+# a hand-made phase controller measured that the level channel can pull the phases
+# together within a few strides. Budget: 30 minutes of wall-clock (time_limit_minutes).
 name: pair_sync
 kind: pair
 seed: 0
 n_envs: 8                       # pairs -> 16 SB3 envs
 total_timesteps: 4000000
+time_limit_minutes: 30
 env:
   params: claim                 # CORRECTED_1991, as the analytic coupler's experiments
-  character: {u0_offset: 0.15}
+  # One mismatch and start phase per pair (pair k takes entry k), none of them the
+  # benchmark's (configs/bench/default.yaml), so the benchmark is held out.
+  character: [{u0_offset: 0.1}, {u0_offset: -0.2}, {leg_scale: 1.02}, {mass_scale: 1.05},
+              {u0_offset: 0.25}, {u0_offset: -0.1}, {leg_scale: 0.98}, {mass_scale: 0.93}]
   pulse: true
-  action_mode: rate
-  phase_offset: 0.3
+  action_mode: level
+  phase_offset: [0.2, -0.25, 0.35, -0.4, 0.5, 0.25, -0.35, 0.4]
   max_cycles: 1500              # 30 s
   reward_mode: shared
+  reward_weights: {phase: 2.0}  # phase locking first; distance and speed terms as default
 ppo:
   n_steps: 256                  # x 16 envs = 4096 per rollout
   batch_size: 512

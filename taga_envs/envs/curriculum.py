@@ -6,7 +6,10 @@ rate of the last ``window`` episodes played at the current level:
 * at least ``min_episodes`` episodes at the level (default ``window``) before any change;
 * rate >= ``advance_threshold``: move up one level (unless at the last);
 * rate < ``fallback_threshold``: move down one level (unless at the first);
-* the window is cleared whenever the level changes.
+* the window is cleared whenever the level changes;
+* with ``review`` r > 0, an episode at level k > 0 is, with probability r, drawn from a
+  uniformly chosen earlier level instead (so a learner keeps what the earlier levels
+  taught it); review episodes do not count toward the rule.
 
 The environment calls :meth:`Curriculum.sample` at every reset and
 :meth:`Curriculum.record` at every episode end. Curricula live in YAML files under
@@ -17,6 +20,7 @@ The environment calls :meth:`Curriculum.sample` at every reset and
     fallback_threshold: 0.3     # rate < this: previous level
     min_episodes: 20            # optional, default = window
     start_level: 0              # optional, default 0
+    review: 0.3                 # optional, default 0: share of episodes replaying an earlier level
     description: "..."          # optional
     levels:
       - name: flat
@@ -362,7 +366,7 @@ class _DuplicateKeyLoader(yaml.SafeLoader):
 
 
 _TOP_REQUIRED = ("window", "advance_threshold", "fallback_threshold", "levels")
-_TOP_OPTIONAL = ("min_episodes", "start_level", "description")
+_TOP_OPTIONAL = ("min_episodes", "start_level", "description", "review")
 _STATE_KEYS = ("level_index", "history", "episodes_at_level", "episodes", "level_names")
 
 
@@ -375,7 +379,7 @@ class Curriculum:
 
     def __init__(self, levels: Sequence[Level], window: int, advance_threshold: float,
                  fallback_threshold: float, min_episodes: int | None = None, start_level: int = 0,
-                 description: str = "", source: str = "<curriculum>") -> None:
+                 description: str = "", source: str = "<curriculum>", review: float = 0.0) -> None:
         try:
             if not isinstance(levels, (list, tuple)) or not levels:
                 raise CurriculumError("levels", "expected a non-empty list of levels")
@@ -395,6 +399,9 @@ class Curriculum:
             self._min_episodes = self._window if min_episodes is None else _integer(
                 min_episodes, "min_episodes", 1)
             self._start_level = _integer(start_level, "start_level", 0, len(levels) - 1)
+            self._review = _unit_interval(review, "review")
+            if self._review >= 1.0:
+                raise CurriculumError("review", f"{review!r} must be < 1 (some episodes at the level)")
             if not isinstance(description, str):
                 raise CurriculumError("description", f"expected a string, got {_describe(description)}")
         except CurriculumError as err:
@@ -406,6 +413,7 @@ class Curriculum:
         self._history: deque[bool] = deque(maxlen=self._window)
         self._episodes_at_level = 0
         self._episodes = 0
+        self._reviewing = False
 
     # -- construction ---------------------------------------------------------------------------------
 
@@ -428,7 +436,8 @@ class Curriculum:
             raise err.in_source(source) from None
         return cls(levels, data["window"], data["advance_threshold"], data["fallback_threshold"],
                    min_episodes=data.get("min_episodes"), start_level=data.get("start_level", 0),
-                   description=data.get("description", ""), source=source)
+                   description=data.get("description", ""), source=source,
+                   review=data.get("review", 0.0))
 
     @classmethod
     def from_yaml(cls, path: str | Path) -> Curriculum:
@@ -503,12 +512,26 @@ class Curriculum:
         """Success rate over the current window, ``None`` before the first episode at this level."""
         return sum(self._history) / len(self._history) if self._history else None
 
+    @property
+    def review(self) -> float:
+        """Probability that an episode replays an earlier level."""
+        return self._review
+
     def sample(self, rng: np.random.Generator) -> tuple[Terrain, list[Push]]:
-        """Terrain and pushes for the next episode at the current level."""
+        """Terrain and pushes for the next episode: the current level, or with probability
+        ``review`` an earlier one (no rng draw for the choice when ``review`` is 0)."""
+        self._reviewing = self._review > 0.0 and self._index > 0 and rng.random() < self._review
+        if self._reviewing:
+            return self._levels[int(rng.integers(self._index))].sample(rng)
         return self.level.sample(rng)
 
     def record(self, success: bool) -> int:
-        """Record one finished episode at the current level; returns the (new) level index."""
+        """Record one finished episode (the one last sampled); returns the (new) level index.
+        A review episode is counted in ``episodes`` but not in the window."""
+        if self._reviewing:
+            self._reviewing = False
+            self._episodes += 1
+            return self._index
         self._history.append(bool(success))
         self._episodes_at_level += 1
         self._episodes += 1
@@ -549,13 +572,14 @@ class Curriculum:
             "episodes_at_level": self._episodes_at_level,
             "episodes": self._episodes,
             "level_names": [level.name for level in self._levels],
+            "reviewing": self._reviewing,
         }
 
     def load_state_dict(self, state: Mapping[str, Any]) -> None:
         """Restore progress saved by :meth:`state_dict` of a curriculum with the same levels."""
         try:
             state = _mapping(state, "state")
-            _check_keys(state, "state", _STATE_KEYS, ())
+            _check_keys(state, "state", _STATE_KEYS, ("reviewing",))
             names = [level.name for level in self._levels]
             if list(state["level_names"]) != names:
                 raise CurriculumError("state.level_names", f"{state['level_names']!r} do not match "
@@ -575,6 +599,7 @@ class Curriculum:
         self._history = deque(history, maxlen=self._window)
         self._episodes_at_level = at_level
         self._episodes = episodes
+        self._reviewing = bool(state.get("reviewing", False))
 
     def __repr__(self) -> str:
         return (f"Curriculum({self.source!r}, level {self._index}/{self.n_levels - 1} "
