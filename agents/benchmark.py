@@ -162,11 +162,13 @@ def _load_model(path: str | Path) -> Any:
 
 
 def _run_config(model_path: str | Path) -> dict[str, Any] | None:
-    """The ``config.yaml`` of the run a model belongs to (its folder or the one above)."""
+    """The run config a model was trained with: ``<name>.config.yaml`` beside ``<name>.zip``
+    (how ``models/`` keeps several), else the ``config.yaml`` of its folder or the one above."""
     p = Path(model_path).resolve()
-    for folder in (p.parent, p.parent.parent):
-        if (folder / "config.yaml").is_file():
-            return yaml.safe_load((folder / "config.yaml").read_text())
+    beside = p.with_name(f"{p.stem}.config.yaml")
+    for path in (beside, p.parent / "config.yaml", p.parent.parent / "config.yaml"):
+        if path.is_file():
+            return yaml.safe_load(path.read_text())
     return None
 
 

@@ -141,3 +141,10 @@ def test_pair_adapter_takes_one_character_and_start_phase_per_pair() -> None:
 def test_bad_bench_config_names_key() -> None:
     with pytest.raises(ValueError, match=r"pair\.mismatchez"):
         benchmark.load_bench_config({"pair": {"mismatchez": []}})
+
+
+def test_bench_finds_a_models_config_beside_it(tmp_path: Path) -> None:
+    (tmp_path / "pair_a.config.yaml").write_text(yaml.safe_dump({"env": {"action_mode": "level"}}))
+    (tmp_path / "config.yaml").write_text(yaml.safe_dump({"env": {"action_mode": "rate"}}))
+    assert benchmark._run_config(tmp_path / "pair_a.zip")["env"]["action_mode"] == "level"
+    assert benchmark._run_config(tmp_path / "pair_b.zip")["env"]["action_mode"] == "rate"

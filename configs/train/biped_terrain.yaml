@@ -7,17 +7,21 @@ name: biped_terrain
 kind: biped
 seed: 0
 n_envs: 16
-total_timesteps: 5000000
+total_timesteps: 20000000        # more than 30 minutes allow (~7000 steps/s measured alone)
 time_limit_minutes: 30
 curriculum: configs/terrain/beyond.yaml
 env:
   action_mode: u0+gains
   max_episode_steps: 750        # 15 s: past the push window (5-10 s) of the push levels
   init_noise: 0.01
-  # The env's default energy weight (0.002 per W) makes the metabolic cost the largest
-  # reward term (~1.7 per step at the nominal gait vs ~1.8 for progress + alive), and a
-  # policy trained with it traded robustness for a cheaper gait; 0.0005 keeps a cost.
-  reward_weights: {energy: 0.0005}
+  # Reward for walking on, not for speed: track 1.3 m/s (about the nominal gait's 1.26)
+  # with an alive bonus larger than the largest tracking penalty, so that standing up
+  # beats falling. Measured with the env defaults instead: the default energy weight
+  # (0.002 per W, ~1.7 per step at the nominal gait) traded robustness for a cheap gait,
+  # and plain forward reward (energy 0.0005) drove the policy to ~2.5 m/s and frequent
+  # falls, stuck at the +-10 % slopes level after 2M steps.
+  target_speed: 1.3
+  reward_weights: {forward: 1.0, alive: 2.0, energy: 0.0005, fall: 10.0}
 ppo:
   n_steps: 256                  # x 16 envs = 4096 per rollout
   batch_size: 512
