@@ -445,6 +445,48 @@ def summarize(rows: Sequence[Mapping[str, Any]]) -> list[dict[str, Any]]:
     return out
 
 
+def head_to_head(rows: Sequence[Mapping[str, Any]]) -> list[dict[str, Any]]:
+    """Every contender against the reference of its suite (``fixed_cpg``, ``analytic``) on
+    the same runs (condition x seed; mismatch x start phase x seed).
+
+    Biped: runs only the contender walks (``wins``), only the reference walks (``losses``),
+    and the conditions of each. Pair: runs both lock and, over those, the mean time to
+    lock of each and how often the contender is faster; runs only one of them locks."""
+    out: list[dict[str, Any]] = []
+    for suite, ref, key, ok in (
+        ("biped", "fixed_cpg", ("condition", "seed"), "success"),
+        ("pair", "analytic", ("mismatch", "phase_offset", "seed"), "locked"),
+    ):
+        by = {(r["contender"], *(r[k] for k in key)): r for r in rows if r["suite"] == suite}
+        names = dict.fromkeys(r["contender"] for r in rows if r["suite"] == suite)
+        if ref not in names:
+            continue
+        for name in names:
+            if name == ref:
+                continue
+            pairs = [(by[k], by[(ref, *k[1:])]) for k in by if k[0] == name and (ref, *k[1:]) in by]
+            only_c = [c for c, r in pairs if c[ok] and not r[ok]]
+            only_r = [c for c, r in pairs if r[ok] and not c[ok]]
+            row: dict[str, Any] = {"suite": suite, "contender": name, "reference": ref, "runs": len(pairs)}
+            if suite == "biped":
+                row.update({
+                    "wins": len(only_c), "losses": len(only_r),
+                    "won_on": ", ".join(dict.fromkeys(c["condition"] for c in only_c)) or "-",
+                    "lost_on": ", ".join(dict.fromkeys(c["condition"] for c in only_r)) or "-",
+                })
+            else:
+                both = [(c, r) for c, r in pairs if c[ok] and r[ok]]
+                row.update({
+                    "both_lock": len(both),
+                    "time_to_lock": _mean([c["time_to_lock"] for c, _ in both]),
+                    "reference_time_to_lock": _mean([r["time_to_lock"] for _, r in both]),
+                    "faster": sum(c["time_to_lock"] < r["time_to_lock"] for c, r in both),
+                    "only_contender_locks": len(only_c), "only_reference_locks": len(only_r),
+                })
+            out.append(row)
+    return out
+
+
 def _markdown(rows: Sequence[Mapping[str, Any]]) -> str:
     if not rows:
         return ""
@@ -478,6 +520,9 @@ def write_report(
         md += [
             f"\n## {suite}: summary\n\n",
             _markdown(summ),
+            f"\n## {suite}: head to head on the same runs\n\n",
+            _markdown([{k: v for k, v in h.items() if k != "suite"} for h in head_to_head(rows)
+                       if h["suite"] == suite]) or "(no reference contender)\n",
             f"\n## {suite}: every run\n\n",
             _markdown([{k: v for k, v in r.items() if k != "suite"} for r in sel]),
         ]

@@ -148,3 +148,23 @@ def test_bench_finds_a_models_config_beside_it(tmp_path: Path) -> None:
     (tmp_path / "config.yaml").write_text(yaml.safe_dump({"env": {"action_mode": "rate"}}))
     assert benchmark._run_config(tmp_path / "pair_a.zip")["env"]["action_mode"] == "level"
     assert benchmark._run_config(tmp_path / "pair_b.zip")["env"]["action_mode"] == "rate"
+
+
+def test_head_to_head_compares_the_same_runs() -> None:
+    def biped(name: str, cond: str, seed: int, ok: bool) -> dict:
+        return {"suite": "biped", "contender": name, "condition": cond, "seed": seed, "success": ok}
+
+    def pair(name: str, offset: float, locked: bool, t: float | None) -> dict:
+        return {"suite": "pair", "contender": name, "mismatch": "u0_offset=0.15", "phase_offset": offset,
+                "seed": 0, "locked": locked, "time_to_lock": t}
+
+    rows = [biped("fixed_cpg", "a", 0, True), biped("learned", "a", 0, False),
+            biped("fixed_cpg", "b", 0, False), biped("learned", "b", 0, True),
+            biped("fixed_cpg", "b", 1, False), biped("learned", "b", 1, True),
+            pair("analytic", 0.3, True, 10.0), pair("learned", 0.3, True, 8.0),
+            pair("analytic", 0.45, True, 9.0), pair("learned", 0.45, True, 12.0),
+            pair("analytic", -0.3, False, None), pair("learned", -0.3, True, 7.0)]
+    (b,), (p,) = ([h for h in benchmark.head_to_head(rows) if h["suite"] == s] for s in ("biped", "pair"))
+    assert (b["runs"], b["wins"], b["losses"], b["won_on"], b["lost_on"]) == (3, 2, 1, "b", "a")
+    assert (p["both_lock"], p["faster"], p["only_contender_locks"], p["only_reference_locks"]) == (2, 1, 1, 0)
+    assert p["time_to_lock"] == pytest.approx(10.0) and p["reference_time_to_lock"] == pytest.approx(9.5)
