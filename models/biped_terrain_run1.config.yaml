@@ -13,7 +13,7 @@ env:
     alive: 2.0
     energy: 0.0005
     fall: 10.0
-curriculum: /work/main/configs/terrain/beyond.yaml
+curriculum: configs/terrain/beyond.yaml
 checkpoint_freq: 500000
 progress_bar: false
 out_dir: runs

@@ -1,0 +1,51 @@
+name: biped_terrain
+kind: biped
+seed: 0
+n_envs: 16
+total_timesteps: 20000000
+env:
+  action_mode: u0+gains
+  max_episode_steps: 750
+  init_noise: 0.01
+  target_speed: 1.3
+  reward_weights:
+    forward: 1.0
+    alive: 2.0
+    energy: 0.0005
+    fall: 10.0
+curriculum: configs/terrain/beyond.yaml
+checkpoint_freq: 500000
+progress_bar: false
+out_dir: runs
+device: cpu
+time_limit_minutes: 30
+ppo:
+  n_steps: 256
+  batch_size: 512
+  learning_rate: 0.0003
+  gamma: 0.99
+  gae_lambda: 0.95
+  ent_coef: 0.0
+  clip_range: 0.2
+  n_epochs: 10
+  policy: MlpPolicy
+  policy_kwargs:
+    net_arch:
+    - 128
+    - 128
+    activation_fn: tanh
+    log_std_init: -1.0
+eval:
+  seeds:
+  - 1000
+  - 1001
+  - 1002
+  - 1003
+  eval_freq: 250000
+  n_eval_episodes: 4
+  terrains:
+  - slope:0.20@3
+  - slope:-0.20@3
+  - irregular:101,0.04
+  - sine:8,0.12
+  env: {}

@@ -1,0 +1,79 @@
+name: pair_sync
+kind: pair
+seed: 0
+n_envs: 16
+total_timesteps: 8000000
+env:
+  params: claim
+  character:
+  - u0_offset: 0.1
+  - u0_offset: -0.2
+  - leg_scale: 1.02
+  - mass_scale: 1.05
+  - u0_offset: 0.25
+  - u0_offset: -0.1
+  - leg_scale: 0.98
+  - mass_scale: 0.93
+  - mass_scale: 1.08
+  - mass_scale: 1.13
+  - mass_scale: 0.9
+  - leg_scale: 1.04
+  - leg_scale: 0.96
+  - u0_offset: 0.35
+  - u0_offset: -0.35
+  - mass_scale: 1.12
+  pulse: true
+  action_mode: level
+  phase_offset:
+  - 0.2
+  - -0.25
+  - 0.35
+  - -0.4
+  - 0.5
+  - 0.25
+  - -0.35
+  - 0.4
+  - 0.48
+  - -0.42
+  - 0.4
+  - -0.48
+  - 0.15
+  - 0.38
+  - -0.2
+  - 0.5
+  max_cycles: 1500
+  reward_mode: shared
+  reward_weights:
+    phase: 2.0
+curriculum: null
+checkpoint_freq: 500000
+progress_bar: false
+out_dir: runs
+device: cpu
+time_limit_minutes: 30
+ppo:
+  n_steps: 256
+  batch_size: 512
+  learning_rate: 0.0001
+  gamma: 0.995
+  gae_lambda: 0.95
+  ent_coef: 0.0
+  clip_range: 0.2
+  n_epochs: 10
+  policy: MlpPolicy
+  policy_kwargs:
+    net_arch:
+    - 64
+    - 64
+    activation_fn: tanh
+    log_std_init: -1.0
+eval:
+  seeds:
+  - 2000
+  - 2001
+  eval_freq: 250000
+  n_eval_episodes: 4
+  env:
+    phase_offset: -0.3
+    character:
+      u0_offset: -0.2
