@@ -22,7 +22,7 @@ import numpy as np
 from stable_baselines3.common.vec_env import VecEnv
 from stable_baselines3.common.vec_env.base_vec_env import VecEnvIndices, VecEnvObs, VecEnvStepReturn
 
-from taga_envs.envs.core import SUCCESS_SPEED
+from taga_envs.envs.core import episode_succeeded
 from taga_envs.envs.pair import AGENTS, TagaPairEnv
 from taga_envs.envs.vector import INFO_KEYS, TagaBipedVectorEnv
 
@@ -93,10 +93,9 @@ class TagaSB3VecEnv(VecEnv):
             for i in ended:
                 i = int(i)
                 infos[i]["terminal_observation"] = obs[i].copy()
-                duration = max(float(info["time"][i]), self.venv.core.control_dt)
-                infos[i]["is_success"] = bool(
-                    truncated[i] and not terminated[i] and info["distance"][i] / duration >= SUCCESS_SPEED
-                )
+                infos[i]["is_success"] = episode_succeeded(
+                    bool(truncated[i]), bool(terminated[i]), float(info["distance"][i]),
+                    float(info["time"][i]), self.venv.core.control_dt)
                 self.venv._reset_env(i)  # noqa: SLF001 - SB3 needs the reset obs in this step
                 self.venv._autoreset[i] = False  # noqa: SLF001
             fresh = self.venv.core.observe()["obs"]

@@ -21,6 +21,20 @@ from .core import (
     episode_succeeded,
     resolve_terrain,
 )
+from .fastpath import (
+    OUT_DISTANCE,
+    OUT_DIVERGED,
+    OUT_ENERGY,
+    OUT_FELL,
+    OUT_REWARD,
+    OUT_SPEED,
+    OUT_TD_LEFT,
+    OUT_TD_RIGHT,
+    OUT_TERMINATED,
+    OUT_TIME,
+    OUT_TRUNCATED,
+    OUT_WORK,
+)
 
 
 def load_curriculum(curriculum: Any) -> Any:
@@ -170,16 +184,15 @@ class TagaBipedEnv(gym.Env):
         self.core.apply_actions(a[None])
         self.core.step()
         obs = self.core.observe()["obs"][0]
-        (reward, terminated, truncated, fell, diverged, speed, energy, distance, work, td_right,
-         td_left, time) = self.core.outcome_matrix()[0].tolist()
-        terminated, truncated = terminated > 0, truncated > 0
-        info = {"distance": distance, "speed": speed, "energy": energy, "work": work,
-                "touchdowns": np.array([td_right, td_left]), "time": time,
-                "fell": fell > 0, "diverged": diverged > 0}
+        out = self.core.outcome_matrix()[0].tolist()
+        reward, terminated, truncated = out[OUT_REWARD], out[OUT_TERMINATED] > 0, out[OUT_TRUNCATED] > 0
+        info = {"distance": out[OUT_DISTANCE], "speed": out[OUT_SPEED], "energy": out[OUT_ENERGY],
+                "work": out[OUT_WORK], "touchdowns": np.array([out[OUT_TD_RIGHT], out[OUT_TD_LEFT]]),
+                "time": out[OUT_TIME], "fell": out[OUT_FELL] > 0, "diverged": out[OUT_DIVERGED] > 0}
         if self.curriculum is not None:
             if terminated or truncated:
-                self.curriculum.record(episode_succeeded(truncated, terminated, distance, time,
-                                                         self.core.control_dt))
+                self.curriculum.record(episode_succeeded(truncated, terminated, info["distance"],
+                                                         info["time"], self.core.control_dt))
             info["level"] = self.curriculum.level_index
         if terminated or truncated:
             self._episode_open = False

@@ -14,7 +14,7 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
-from ..model import NOMINAL, BipedBatch, BipedParams, Flat, Push, Terrain, kernel, parse_terrain
+from ..model import NOMINAL, BipedBatch, BipedParams, Flat, Push, Terrain, parse_terrain
 from ..model.layout import (
     AUX_ACTIVE,
     AUX_DIVERGED,
@@ -177,12 +177,13 @@ class BipedEnvCore:
         self._prev_work = np.zeros(n)
         self._prev_td = np.zeros((n, 2))
         self._ended = np.zeros(n, dtype=bool)
+        self._bound: BipedBatch | None = None  # the batch the index arrays below belong to
 
     # --- flat indices of this core's batch (the pair env swaps the batch in) ------------
     def _bind(self) -> None:
         """Index arrays and buffers for the numba helpers, built once per batch."""
         batch = self.batch
-        if getattr(self, "_bound", None) is batch:
+        if self._bound is batch:
             return
         self._state_index = np.ascontiguousarray(batch._index(batch.state, np.arange(N_STATE)))
         self._hip_x_index = np.ascontiguousarray(self._state_index[:, 0])
@@ -255,12 +256,11 @@ class BipedEnvCore:
         +-``OBS_BOUND``, with the terrain under the hip, under the ankles and
         ``PROFILE_OFFSETS`` ahead evaluated by the kernel's own terrain code."""
         self._bind()
-        batch = self.batch
-        state, params, aux = batch.state.reshape(-1), batch.params.reshape(-1), batch.aux.reshape(-1)
-        kernel.probe_blocks(state, params, aux, batch.tables, self.n, batch.dt, self._probe)
+        state = self.batch.state.reshape(-1)
+        self.batch.probe(self._probe)
         fastpath.profile_points(state, self._hip_x_index, self._probe, OBS_ANKLE, PROFILE_OFFSETS,
                                 self._points)
-        kernel.terrain_blocks(params, batch.tables, self.n, self._points, self._ground, self._slope)
+        self.batch.terrain_at(self._points, out=(self._ground, self._slope))
         obs = np.empty((self.n, OBS_SIZE), dtype=np.float32)
         fastpath.assemble_observation(state, self._state_index, self._probe, self._ground, self.u0,
                                       self.gain_factors, self.hip_drive, OBS_ANKLE, OBS_CONTACT_R,

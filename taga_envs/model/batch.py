@@ -362,22 +362,35 @@ class BipedBatch:
             done = int(stopped[0]) + 1 if stopped.size else shape
         return out_state[:done], out_obs[:done], out_aux[:done]
 
-    def probe(self) -> np.ndarray:
-        """Observables ``(N_OBS, N)`` at the current state (see ``layout.OBS_*``)."""
-        out = np.zeros((N_OBS, self.n))
+    def probe(self, out: np.ndarray | None = None) -> np.ndarray:
+        """Observables ``(N_OBS, N)`` at the current state (see ``layout.OBS_*``), into
+        ``out`` (a C-contiguous float64 ``(N_OBS, N)`` array, every entry overwritten) if
+        given: the envs reuse one buffer per step."""
+        if out is None:
+            out = np.zeros((N_OBS, self.n))
+        elif out.shape != (N_OBS, self.n) or out.dtype != np.float64 or not out.flags.c_contiguous:
+            raise ValueError(f"out must be a C-contiguous float64 array of shape {(N_OBS, self.n)}")
         kernel.probe_blocks(self.state.reshape(-1), self.params.reshape(-1),
                             self.aux.reshape(-1), self.tables, self.n, self.dt, out)
         return out
 
-    def terrain_at(self, x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    def terrain_at(self, x: np.ndarray, out: tuple[np.ndarray, np.ndarray] | None = None
+                   ) -> tuple[np.ndarray, np.ndarray]:
         """Terrain height (m) and slope under each biped at ``x`` ``(N, k)`` (m),
-        evaluated by the kernel's own terrain code."""
+        evaluated by the kernel's own terrain code; into ``out = (height, slope)``
+        (C-contiguous float64 arrays shaped like ``x``) if given."""
         x = np.ascontiguousarray(x, dtype=np.float64)
         if x.ndim != 2 or x.shape[0] != self.n:
             raise ValueError(f"x must have shape ({self.n}, k), got {x.shape}")
         if not np.isfinite(x).all():  # a NaN would index the terrain table anywhere
             raise ValueError("x must be finite")
-        height, slope = np.empty_like(x), np.empty_like(x)
+        if out is None:
+            height, slope = np.empty_like(x), np.empty_like(x)
+        else:
+            height, slope = out
+            for a in out:
+                if a.shape != x.shape or a.dtype != np.float64 or not a.flags.c_contiguous:
+                    raise ValueError(f"out must be two C-contiguous float64 arrays of shape {x.shape}")
         kernel.terrain_blocks(self.params.reshape(-1), self.tables, self.n, x, height, slope)
         return height, slope
 
