@@ -4,6 +4,7 @@
                        [--terrain SPEC] [--push FX:DUR@T0 ...] [--json] [--plot FILE] [--gif FILE]
     taga-envs reproduce fig3|fig4|fig5|fig7|fig8|walkrun|all [--out DIR] [--quick]
     taga-envs train --config FILE | evaluate RUN_DIR | bench --config FILE
+    taga-envs compile
 
 Errors go to stderr with exit status 2.
 """
@@ -14,6 +15,7 @@ import argparse
 import json
 import math
 import sys
+import time
 from collections.abc import Sequence
 
 from .model import Push, parse_terrain, preset, simulate
@@ -78,6 +80,20 @@ def _cmd_reproduce(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_compile(args: argparse.Namespace) -> int:
+    from .model.jit import cache_dir
+    from .model.kernel import run_blocks
+    from .precompile import compile_all
+
+    start = time.perf_counter()
+    seconds = compile_all(progress=not args.quiet)
+    for name, value in seconds.items():
+        print(f"{name:>16}: {value:.1f} s")
+    print(f"{'total':>16}: {time.perf_counter() - start:.1f} s")
+    print(f"{'cache':>16}: {cache_dir(run_blocks)}")
+    return 0
+
+
 AGENT_COMMANDS = ("train", "evaluate", "bench")
 
 
@@ -117,6 +133,10 @@ def build_parser() -> argparse.ArgumentParser:
     rep.add_argument("--params", default="nominal", help="nominal | corrected1991 | paper1991")
     rep.add_argument("--quick", action="store_true", help="coarse resolutions (seconds per figure)")
     rep.set_defaults(func=_cmd_reproduce)
+    comp = sub.add_parser("compile", help="compile every numba entry point into the cache ahead of "
+                                          "time (once per machine, image or cluster node)")
+    comp.add_argument("--quiet", action="store_true", help="no progress bar")
+    comp.set_defaults(func=_cmd_compile)
     for name, text in (("train", "train a PPO higher center: train --config configs/train/NAME.yaml"),
                        ("evaluate", "replay a run's checkpoint: evaluate RUN_DIR [--gif FILE]"),
                        ("bench", "fixed CPG / analytic coupler / learned: bench --config FILE")):

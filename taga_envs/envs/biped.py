@@ -9,6 +9,7 @@ import gymnasium as gym
 import numpy as np
 from gymnasium import spaces
 
+from ..extras import require_pygame
 from ..model import NOMINAL, BipedParams, Push
 from ..model.layout import OBS_CONTACT_L, OBS_CONTACT_R
 from .core import (
@@ -140,6 +141,8 @@ class TagaBipedEnv(gym.Env):
                  render_mode: str | None = None) -> None:
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
             raise ValueError(f"render_mode must be one of {self.metadata['render_modes']} or None")
+        if render_mode is not None:
+            require_pygame()  # fail here, naming the extra, not at the first frame
         self.core = BipedEnvCore(1, params=params, action_mode=action_mode, control_dt=control_dt,
                                  dt=dt, max_episode_steps=max_episode_steps, reward=reward_weights,
                                  target_speed=target_speed,

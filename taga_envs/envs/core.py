@@ -205,7 +205,9 @@ class BipedEnvCore:
             raise ValueError(f"action must have shape {(self.n, self.n_actions)} for action_mode "
                              f"{self.action_mode!r}, got {np.shape(actions)}")
         self._bind()
-        if not fastpath.apply_actions(a, self.params.u0, U0_RANGE, GAIN_OCTAVES, HIP_RANGE,
+        # float() / int() at every call: numba compiles one specialization per argument
+        # type, and an int or an np.float32 here would compile the helper again.
+        if not fastpath.apply_actions(a, float(self.params.u0), U0_RANGE, GAIN_OCTAVES, HIP_RANGE,
                                       self.nominal_gains, self.u0, self.gain_factors, self.hip_drive,
                                       self.batch.params.reshape(-1), self._drive_index):
             raise ValueError("action must be finite (got NaN or inf)")
@@ -274,10 +276,11 @@ class BipedEnvCore:
         w = self.reward
         out = np.empty((self.n, N_OUT))
         fastpath.step_outcome(self.batch.state.reshape(-1), self._hip_x_index, self.batch.aux.reshape(-1),
-                              self._aux_index, self.steps, self.max_episode_steps, self.start_x,
-                              self._prev_x, self._prev_work, self._prev_td, self._ended, self.control_dt,
-                              w.forward, w.alive, w.energy, w.fall,
-                              math.nan if w.target_speed is None else w.target_speed, out)
+                              self._aux_index, self.steps, int(self.max_episode_steps), self.start_x,
+                              self._prev_x, self._prev_work, self._prev_td, self._ended,
+                              float(self.control_dt), float(w.forward), float(w.alive), float(w.energy),
+                              float(w.fall), math.nan if w.target_speed is None else float(w.target_speed),
+                              out)
         return out
 
     def outcome(self) -> dict[str, np.ndarray]:

@@ -25,6 +25,7 @@ import numpy as np
 from gymnasium import spaces
 from pettingzoo import ParallelEnv
 
+from ..extras import require_pygame
 from ..model import NOMINAL, BipedBatch, BipedParams, BodyParams, Flat, Terrain
 from ..model.batch import INITIAL_HIP_HEIGHT, INITIAL_LEFT_ANGLE, INITIAL_RIGHT_ANGLE
 from ..model.layout import (
@@ -465,6 +466,8 @@ class TagaPairEnv(ParallelEnv):
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
             raise ValueError(f"render_mode must be one of {self.metadata['render_modes']} or None, "
                              f"got {render_mode!r}")
+        if render_mode is not None:
+            require_pygame()  # fail here, naming the extra, not at the first frame
         self.render_mode = render_mode
 
         self.possible_agents = list(AGENTS)

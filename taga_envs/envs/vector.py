@@ -17,6 +17,7 @@ from gymnasium.utils import seeding
 from gymnasium.vector import AutoresetMode, VectorEnv
 from gymnasium.vector.utils import batch_space
 
+from ..extras import require_pygame
 from ..model import NOMINAL, BipedParams, Push
 from ..model.layout import OBS_CONTACT_L, OBS_CONTACT_R
 from .biped import load_curriculum
@@ -45,6 +46,8 @@ class TagaBipedVectorEnv(VectorEnv):
             raise ValueError(f"num_envs must be an integer >= 1, got {num_envs!r}")
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
             raise ValueError(f"render_mode must be one of {self.metadata['render_modes']} or None")
+        if render_mode is not None:
+            require_pygame()  # fail here, naming the extra, not at the first frame
         self.num_envs = int(num_envs)
         self.core = BipedEnvCore(self.num_envs, params=params, action_mode=action_mode,
                                  control_dt=control_dt, dt=dt, max_episode_steps=max_episode_steps,

@@ -1,6 +1,7 @@
 """The Taga biped simulator: parameters, terrain, the batched kernel, ``simulate``."""
 
 from .batch import BipedBatch, Push
+from .jit import install_compile_notice
 from .params import (
     CORRECTED_1991,
     DT_MAX,
@@ -25,3 +26,5 @@ __all__ = [
     "JointParams", "NeuralParams", "Push", "Sinusoid", "Slope", "Terrain", "TorqueGains",
     "Trajectory", "parse_terrain", "preset", "simulate", "simulate_batch", "validate_dt",
 ]
+
+install_compile_notice()  # a first compile says so, once per process

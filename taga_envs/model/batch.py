@@ -14,6 +14,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from . import kernel
+from .dispatch import run_blocks
 from .layout import (
     AUX_ACTIVE,
     AUX_CONTACT_L,
@@ -89,7 +90,10 @@ from .params import BipedParams, validate_dt
 from .terrain import Flat, Terrain
 
 PARALLEL_MIN_BIPEDS = 4 * LANES
-"""Batches at least this large are spread over the numba threads."""
+"""Batches at least this large are spread over threads (``NUMBA_NUM_THREADS``)."""
+
+_NO_OUTPUT = np.zeros((1, 1, 1))
+"""The kernel's output arguments for an op that writes none (same type as real ones)."""
 
 INITIAL_HIP_HEIGHT = 1.09
 """Hip height (m) above the terrain at x = 0 at the start (spec section 5)."""
@@ -333,13 +337,21 @@ class BipedBatch:
         for i in idx:
             self.set_pushes(int(i), [])
 
+    def _run(self, op: int, n_steps: int, n_records: int = 0, out_state: np.ndarray = _NO_OUTPUT,
+             out_obs: np.ndarray = _NO_OUTPUT, out_aux: np.ndarray = _NO_OUTPUT) -> None:
+        """One call of the kernel's entry point over every block, split between threads
+        for large batches. Every argument is converted to the one type the kernel is
+        compiled for (int64, float64, C-contiguous float64 arrays), so no caller can
+        trigger a second compilation."""
+        args = (self.state.reshape(-1), self.params.reshape(-1), self.aux.reshape(-1), self.tables,
+                self.n, int(n_steps), int(n_records), float(self.dt), out_state, out_obs, out_aux)
+        run_blocks(op, self.n_blocks, args, threaded=self.n >= PARALLEL_MIN_BIPEDS)
+
     def step(self, n_steps: int) -> None:
         """Advance every biped by ``n_steps`` RK4 steps of ``dt``."""
         if n_steps <= 0:
             return
-        fn = kernel.step_blocks_parallel if self.n >= PARALLEL_MIN_BIPEDS else kernel.step_blocks
-        fn(self.state.reshape(-1), self.params.reshape(-1), self.aux.reshape(-1),
-           self.tables, self.n, int(n_steps), self.dt)
+        self._run(kernel.OP_STEP, n_steps)
 
     def record(self, steps_per_record: int, n_records: int, *, stop_when_done: bool = True
                ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -353,9 +365,7 @@ class BipedBatch:
         out_state = np.zeros((shape, self.n, N_STATE))
         out_obs = np.zeros((shape, N_OBS, self.n))
         out_aux = np.zeros((shape, N_AUX, self.n))
-        fn = kernel.record_blocks_parallel if self.n >= PARALLEL_MIN_BIPEDS else kernel.record_blocks
-        fn(self.state.reshape(-1), self.params.reshape(-1), self.aux.reshape(-1), self.tables,
-           self.n, int(steps_per_record), int(n_records), self.dt, out_state, out_obs, out_aux)
+        self._run(kernel.OP_RECORD, steps_per_record, n_records, out_state, out_obs, out_aux)
         done = shape
         if stop_when_done:
             stopped = np.nonzero(~out_aux[:, AUX_ACTIVE, :].any(axis=1))[0]
@@ -370,8 +380,7 @@ class BipedBatch:
             out = np.zeros((N_OBS, self.n))
         elif out.shape != (N_OBS, self.n) or out.dtype != np.float64 or not out.flags.c_contiguous:
             raise ValueError(f"out must be a C-contiguous float64 array of shape {(N_OBS, self.n)}")
-        kernel.probe_blocks(self.state.reshape(-1), self.params.reshape(-1),
-                            self.aux.reshape(-1), self.tables, self.n, self.dt, out)
+        self._run(kernel.OP_PROBE, 0, out_obs=out.reshape(1, N_OBS, self.n))
         return out
 
     def terrain_at(self, x: np.ndarray, out: tuple[np.ndarray, np.ndarray] | None = None

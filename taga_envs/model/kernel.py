@@ -30,6 +30,13 @@ Why the code looks the way it does:
 * No fast-math: the vectorized lanes and the scalar remainder perform the same IEEE
   operations, so a biped gives bit-identical results alone or in any batch, and the
   pure-Python path (NUMBA_DISABLE_JIT=1) gives the same numbers.
+* One compiled copy of the physics. numba links a callee's optimized LLVM module into
+  every caller and optimizes and code-generates it again there, so code inlined into
+  several entry points is compiled several times. ``_derivative_block`` (the lane loop
+  over the derivative) is therefore a function of its own, called from every RK4 stage
+  and every probe of the single entry point ``run_blocks``; threads for large batches
+  call the same entry point on disjoint blocks (``nogil``) instead of a second,
+  ``parallel=True`` compilation.
 """
 
 from __future__ import annotations
@@ -37,7 +44,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit, prange
+from numba import njit
 
 from ._noalias import NoAliasCompiler
 
@@ -157,7 +164,8 @@ VELOCITY_BOUND = 1.0e3
 below about 30; an integration that blew up passes it within a few steps."""
 
 # Workspace rows (units of LANES values): state at step start, stage input, stage
-# derivative, RK4 accumulator, external force, parameters, auxiliaries, observables.
+# derivative, RK4 accumulator, external force, parameters, auxiliaries, observables of
+# the last derivative evaluation, the per-lane "step accepted" flag.
 W_S = 0
 W_Y = W_S + N_STATE
 W_K = W_Y + N_STATE
@@ -166,7 +174,8 @@ W_F = W_ACC + N_STATE
 W_P = W_F + 2
 W_A = W_P + N_PARAM
 W_O = W_A + N_AUX
-W_ROWS = W_O + N_OBS
+W_OK = W_O + N_OBS
+W_ROWS = W_OK + 1
 
 # The ramp and push sums below are written out for these counts.
 assert N_RAMP == 4 and N_PUSH == 4
@@ -191,7 +200,7 @@ _PIO2_HI = 1.57079632673412561417e00  # first 33 bits of pi/2
 _PIO2_LO = 6.07710050650619224932e-11  # pi/2 - _PIO2_HI
 
 
-@njit(inline="always", **_JIT)
+@njit(**_JIT)
 def sincos(x: float) -> tuple[float, float]:
     """sin(x), cos(x) without a libm call, so that loops over it vectorize.
 
@@ -212,17 +221,17 @@ def sincos(x: float) -> tuple[float, float]:
     return (-sv if sin_neg else sv), (-cv if cos_neg else cv)
 
 
-@njit(inline="always", **_JIT)
+@njit(**_JIT)
 def _relu(x: float) -> float:
     return x if x > 0.0 else 0.0
 
 
-@njit(inline="always", **_JIT)
+@njit(**_JIT)
 def _step(x: float) -> float:
     return 1.0 if x > 0.0 else 0.0
 
 
-@njit(inline="always", **_JIT)
+@njit(**_JIT)
 def _ramp(ws: np.ndarray, p: int, k: int, x: float) -> tuple[float, float]:
     ds = ws[p + (P_RAMP_DS + k) * L]
     d = x - ws[p + (P_RAMP_X + k) * L]
@@ -264,95 +273,65 @@ def terrain_lane(ws: np.ndarray, l: int, x: float, tables: np.ndarray) -> tuple[
     return height, slope
 
 
+# ---- the derivative, in the order the physics is computed ----------------------------
+# Each helper is inlined into the one lane loop of ``_derivative_block``, so the lane
+# loop stays a single straight-line body that LLVM vectorizes; the expressions are the
+# spec's, written in the operation order that fixes every result bit.
+
+
 @njit(inline="always", **_JIT)
-def _eval_lane(ws: np.ndarray, l: int, yo: int, ko: int, tables: np.ndarray,
-               begin: bool, dt: float, accumulate: float):
-    """Derivative of lane ``l``'s state at workspace rows ``yo`` into rows ``ko``.
+def _link_trig(ws: np.ndarray, y: int):
+    """sin and cos of the four link angles of the state at flat offset ``y``."""
+    saR, caR = sincos(ws[y + 2 * L])
+    sbR, cbR = sincos(ws[y + 3 * L])
+    saL, caL = sincos(ws[y + 4 * L])
+    sbL, cbL = sincos(ws[y + 5 * L])
+    return saR, caR, sbR, cbR, saL, caL, sbL, cbL
 
-    With ``begin`` (a constant at every call site, so the branch folds away) this is
-    the first evaluation of a step: it first does the once-per-step work of
-    ``_begin_step`` with the ankle positions it has computed anyway.
 
-    Returns the observables (torques, ground forces, gates, ankles, contacts) so a
-    caller can record them; inlined, unused values cost nothing.
-    """
-    y = yo * L + l
-    p = W_P * L + l
-    a = W_A * L + l
-    X = ws[y]
-    Y = ws[y + 1 * L]
-    aR = ws[y + 2 * L]
-    bR = ws[y + 3 * L]
-    aL = ws[y + 4 * L]
-    bL = ws[y + 5 * L]
-    Xd = ws[y + 6 * L]
-    Yd = ws[y + 7 * L]
-    aRd = ws[y + 8 * L]
-    bRd = ws[y + 9 * L]
-    aLd = ws[y + 10 * L]
-    bLd = ws[y + 11 * L]
-
-    l1 = ws[p + P_L1 * L]
-    l2 = ws[p + P_L2 * L]
-    g = ws[p + P_G * L]
-    MT = ws[p + P_MT * L]
-    KA = ws[p + P_KA * L]
-    KB = ws[p + P_KB * L]
-    JA = ws[p + P_JA * L]
-    JB = ws[p + P_JB * L]
-    KC = ws[p + P_KC * L]
-    b1 = ws[p + P_B1 * L]
-    b2 = ws[p + P_B2 * L]
-    kk = ws[p + P_KK * L]
-    bk = ws[p + P_BK * L]
-    kg = ws[p + P_KG * L]
-    bg = ws[p + P_BG * L]
-
-    saR, caR = sincos(aR)
-    sbR, cbR = sincos(bR)
-    saL, caL = sincos(aL)
-    sbL, cbL = sincos(bL)
-
-    # Ankles and their velocities.
+@njit(inline="always", **_JIT)
+def _ankle_positions(X, Y, l1, l2, saR, caR, sbR, cbR, saL, caL, sbL, cbL):
+    """Ankle positions (m) from the hip and the link angles."""
     xR = X + l1 * caR + l2 * cbR
     yR = Y - l1 * saR - l2 * sbR
     xL = X + l1 * caL + l2 * cbL
     yL = Y - l1 * saL - l2 * sbL
-    xRd = Xd - l1 * saR * aRd - l2 * sbR * bRd
-    yRd = Yd - l1 * caR * aRd - l2 * cbR * bRd
-    xLd = Xd - l1 * saL * aLd - l2 * sbL * bLd
-    yLd = Yd - l1 * caL * aLd - l2 * cbL * bLd
+    return xR, yR, xL, yL
 
-    # Ground: spring-damper to the rest point while the ankle is below the terrain.
+
+@njit(inline="always", **_JIT)
+def _contacts(ws, l, tables, xR, yR, xL, yL):
+    """Contact flags (1.0 / 0.0): an ankle below the terrain touches it."""
     gR, _ = terrain_lane(ws, l, xR, tables)
     gL, _ = terrain_lane(ws, l, xL, tables)
     cR = 1.0 if yR < gR else 0.0
     cL = 1.0 if yL < gL else 0.0
-    if begin:
-        _begin_step(ws, l, tables, dt, accumulate, X, Y, xR, yR, xL, yL, cR, cL)
+    return cR, cL
+
+
+@njit(inline="always", **_JIT)
+def _ground_forces(ws, a, kg, bg, cR, cL, xR, yR, xL, yL, xRd, yRd, xLd, yLd):
+    """Ground reaction (N): spring-damper to the rest point while in contact."""
     FxR = cR * (-kg * (xR - ws[a + AUX_REST_X_R * L]) - bg * xRd)
     FyR = cR * (-kg * (yR - ws[a + AUX_REST_Y_R * L]) + bg * _relu(-yRd))
     FxL = cL * (-kg * (xL - ws[a + AUX_REST_X_L * L]) - bg * xLd)
     FyL = cL * (-kg * (yL - ws[a + AUX_REST_Y_L * L]) + bg * _relu(-yLd))
-    sR = _step(FyR)
-    sL = _step(FyL)
+    return FxR, FyR, FxL, FyL
 
-    # Neural rhythm generator.
-    n = y + 12 * L
-    v = y + 24 * L
-    y0 = _relu(ws[n])
-    y1 = _relu(ws[n + 1 * L])
-    y2 = _relu(ws[n + 2 * L])
-    y3 = _relu(ws[n + 3 * L])
-    y4 = _relu(ws[n + 4 * L])
-    y5 = _relu(ws[n + 5 * L])
-    y6 = _relu(ws[n + 6 * L])
-    y7 = _relu(ws[n + 7 * L])
-    y8 = _relu(ws[n + 8 * L])
-    y9 = _relu(ws[n + 9 * L])
-    y10 = _relu(ws[n + 10 * L])
-    y11 = _relu(ws[n + 11 * L])
 
+@njit(inline="always", **_JIT)
+def _neural_outputs(ws, n):
+    """Outputs y = max(0, u) of the 12 neurons whose inner states start at offset ``n``."""
+    return (_relu(ws[n]), _relu(ws[n + 1 * L]), _relu(ws[n + 2 * L]), _relu(ws[n + 3 * L]),
+            _relu(ws[n + 4 * L]), _relu(ws[n + 5 * L]), _relu(ws[n + 6 * L]), _relu(ws[n + 7 * L]),
+            _relu(ws[n + 8 * L]), _relu(ws[n + 9 * L]), _relu(ws[n + 10 * L]), _relu(ws[n + 11 * L]))
+
+
+@njit(inline="always", **_JIT)
+def _neural_derivative(ws, p, n, v, k, ys, aR, bR, aL, bL, bRd, bLd, sR, sL):
+    """du/dt, dv/dt of the rhythm generator (spec section 4) into the rows at ``k``:
+    mutual inhibition, tonic drive, sensory feedback a1-a8, adaptation."""
+    y0, y1, y2, y3, y4, y5, y6, y7, y8, y9, y10, y11 = ys
     a1 = ws[p + (P_A + 0) * L]
     a2 = ws[p + (P_A + 1) * L]
     a3 = ws[p + (P_A + 2) * L]
@@ -389,7 +368,6 @@ def _eval_lane(ws: np.ndarray, l: int, yo: int, ko: int, tables: np.ndarray,
     syn10 = w_fe * y11 + u0 + feed_ankle_l
     syn11 = w_fe * y10 + w_hd * (y2 + y3) + u0 - feed_ankle_l
 
-    k = ko * L + l
     inv_tau_h = ws[p + P_INV_TAU_HIP * L]
     inv_taup_h = ws[p + P_INV_TAUP_HIP * L]
     inv_tau_d = ws[p + P_INV_TAU_DISTAL * L]
@@ -421,7 +399,11 @@ def _eval_lane(ws: np.ndarray, l: int, yo: int, ko: int, tables: np.ndarray,
     ws[kv + 10 * L] = (y10 - ws[v + 10 * L]) * inv_taup_d
     ws[kv + 11 * L] = (y11 - ws[v + 11 * L]) * inv_taup_d
 
-    # Joint torques: active (rhythm generator) and passive (friction, knee stop).
+
+@njit(inline="always", **_JIT)
+def _active_torques(ws, p, ys, sR, sL):
+    """Joint torques (N m) of the rhythm generator: hips, knees, ankles (gated by load)."""
+    y0, y1, y2, y3, y4, y5, y6, y7, y8, y9, y10, y11 = ys
     phf = ws[p + P_PHF * L]
     phe = ws[p + P_PHE * L]
     pkf = ws[p + P_PKF * L]
@@ -434,30 +416,30 @@ def _eval_lane(ws: np.ndarray, l: int, yo: int, ko: int, tables: np.ndarray,
     TrkL = pke * y7 - pkf * y6
     TraR = (pae * y9 - paf * y8) * sR
     TraL = (pae * y11 - paf * y10) * sL
+    return TrhR, TrhL, TrkR, TrkL, TraR, TraL
+
+
+@njit(inline="always", **_JIT)
+def _passive_torques(b1, b2, kk, bk, aR, bR, aL, bL, aRd, bRd, aLd, bLd):
+    """Hip friction and knee damping with the knee stop (a one-sided spring-damper)."""
     ThR = b1 * abs(aR - HALF_PI) * aRd
     ThL = b1 * abs(aL - HALF_PI) * aLd
     kneeR = aR - bR
     kneeL = aL - bL
     TkR = b2 * (aRd - bRd) + _step(kneeR) * (kk * kneeR + bk * (aRd - bRd))
     TkL = b2 * (aLd - bLd) + _step(kneeL) * (kk * kneeL + bk * (aLd - bLd))
+    return ThR, ThL, TkR, TkL
 
-    # Generalized forces (appendix), velocity-product terms included.
-    fo = W_F * L + l
-    rVx = ws[fo] + FxR + FxL + KA * (caR * aRd * aRd + caL * aLd * aLd)
-    rVx += KB * (cbR * bRd * bRd + cbL * bLd * bLd)
-    rVy = ws[fo + L] + FyR + FyL - MT * g - KA * (saR * aRd * aRd + saL * aLd * aLd)
-    rVy -= KB * (sbR * bRd * bRd + sbL * bLd * bLd)
-    # sin(a - b), cos(a - b) from the angle-difference identities (no extra trig).
-    sdR = saR * cbR - caR * sbR
+
+@njit(inline="always", **_JIT)
+def _schur_solve(MT, KA, KB, JA, JB, KC, rVx, rVy, raR, rbR, raL, rbL, trig):
+    """Accelerations from the appendix's mass matrix: eliminate each leg's 2x2 block
+    (D^-1, coupling G = [KA u'(a), KB u'(b)]) and solve the 2x2 hip Schur complement.
+
+    Returns hip (x, y) and link (thigh R, shank R, thigh L, shank L) accelerations."""
+    saR, caR, sbR, cbR, saL, caL, sbL, cbL = trig
     cdR = caR * cbR + saR * sbR
-    sdL = saL * cbL - caL * sbL
     cdL = caL * cbL + saL * sbL
-    raR = TrhR + TrkR - ThR - TkR + g * KA * caR + l1 * (-saR * FxR - caR * FyR) - KC * sdR * bRd * bRd
-    rbR = -TrkR - TraR + TkR + g * KB * cbR + l2 * (-sbR * FxR - cbR * FyR) + KC * sdR * aRd * aRd
-    raL = TrhL + TrkL - ThL - TkL + g * KA * caL + l1 * (-saL * FxL - caL * FyL) - KC * sdL * bLd * bLd
-    rbL = -TrkL - TraL + TkL + g * KB * cbL + l2 * (-sbL * FxL - cbL * FyL) + KC * sdL * aLd * aLd
-
-    # Schur complement on the hip: per leg D^-1 (2x2) and G = [KA u'(a), KB u'(b)].
     cR_ = KC * cdR
     cL_ = KC * cdL
     idR = 1.0 / (JA * JB - cR_ * cR_)
@@ -495,21 +477,111 @@ def _eval_lane(ws: np.ndarray, l: int, yo: int, ko: int, tables: np.ndarray,
     tbR = rbR - (gbxR * Ax + gbyR * Ay)
     taL = raL - (gaxL * Ax + gayL * Ay)
     tbL = rbL - (gbxL * Ax + gbyL * Ay)
+    return (Ax, Ay, d00R * taR + d01R * tbR, d01R * taR + d11R * tbR,
+            d00L * taL + d01L * tbL, d01L * taL + d11L * tbL)
 
-    ws[k] = Xd
-    ws[k + 1 * L] = Yd
-    ws[k + 2 * L] = aRd
-    ws[k + 3 * L] = bRd
-    ws[k + 4 * L] = aLd
-    ws[k + 5 * L] = bLd
-    ws[k + 6 * L] = Ax
-    ws[k + 7 * L] = Ay
-    ws[k + 8 * L] = d00R * taR + d01R * tbR
-    ws[k + 9 * L] = d01R * taR + d11R * tbR
-    ws[k + 10 * L] = d00L * taL + d01L * tbL
-    ws[k + 11 * L] = d01L * taL + d11L * tbL
-    return (TrhR, TrhL, TrkR, TrkL, TraR, TraL, FxR, FyR, FxL, FyL, sR, sL,
-            xR, yR, xL, yL, cR, cL, aRd, bRd, aLd, bLd)
+
+@njit(pipeline_class=NoAliasCompiler, **_JIT)
+def _derivative_block(ws: np.ndarray, nl: int, tables: np.ndarray) -> None:
+    """Derivative of the ``nl`` live lanes' state at rows ``W_Y`` into rows ``W_K``, and
+    the observables (torques, ground forces, gates, ankles, contacts) into rows ``W_O``.
+
+    The one compiled copy of the physics: every RK4 stage and every probe calls it. Its
+    lane loop is the loop LLVM vectorizes (the ``noalias`` pipeline lets it prove
+    ``ws`` and ``tables`` apart), so the helpers are inlined into it."""
+    for l in range(nl):
+        y = W_Y * L + l
+        p = W_P * L + l
+        a = W_A * L + l
+        X = ws[y]
+        Y = ws[y + 1 * L]
+        aR = ws[y + 2 * L]
+        bR = ws[y + 3 * L]
+        aL = ws[y + 4 * L]
+        bL = ws[y + 5 * L]
+        Xd = ws[y + 6 * L]
+        Yd = ws[y + 7 * L]
+        aRd = ws[y + 8 * L]
+        bRd = ws[y + 9 * L]
+        aLd = ws[y + 10 * L]
+        bLd = ws[y + 11 * L]
+
+        l1 = ws[p + P_L1 * L]
+        l2 = ws[p + P_L2 * L]
+        g = ws[p + P_G * L]
+        MT = ws[p + P_MT * L]
+        KA = ws[p + P_KA * L]
+        KB = ws[p + P_KB * L]
+        KC = ws[p + P_KC * L]
+
+        trig = _link_trig(ws, y)
+        saR, caR, sbR, cbR, saL, caL, sbL, cbL = trig
+        xR, yR, xL, yL = _ankle_positions(X, Y, l1, l2, saR, caR, sbR, cbR, saL, caL, sbL, cbL)
+        xRd = Xd - l1 * saR * aRd - l2 * sbR * bRd
+        yRd = Yd - l1 * caR * aRd - l2 * cbR * bRd
+        xLd = Xd - l1 * saL * aLd - l2 * sbL * bLd
+        yLd = Yd - l1 * caL * aLd - l2 * cbL * bLd
+        cR, cL = _contacts(ws, l, tables, xR, yR, xL, yL)
+        FxR, FyR, FxL, FyL = _ground_forces(ws, a, ws[p + P_KG * L], ws[p + P_BG * L], cR, cL,
+                                            xR, yR, xL, yL, xRd, yRd, xLd, yLd)
+        sR = _step(FyR)
+        sL = _step(FyL)
+
+        k = W_K * L + l
+        n = y + 12 * L
+        ys = _neural_outputs(ws, n)
+        _neural_derivative(ws, p, n, y + 24 * L, k, ys, aR, bR, aL, bL, bRd, bLd, sR, sL)
+        TrhR, TrhL, TrkR, TrkL, TraR, TraL = _active_torques(ws, p, ys, sR, sL)
+        ThR, ThL, TkR, TkL = _passive_torques(ws[p + P_B1 * L], ws[p + P_B2 * L], ws[p + P_KK * L],
+                                              ws[p + P_BK * L], aR, bR, aL, bL, aRd, bRd, aLd, bLd)
+
+        # Generalized forces (appendix), velocity-product terms included.
+        fo = W_F * L + l
+        rVx = ws[fo] + FxR + FxL + KA * (caR * aRd * aRd + caL * aLd * aLd)
+        rVx += KB * (cbR * bRd * bRd + cbL * bLd * bLd)
+        rVy = ws[fo + L] + FyR + FyL - MT * g - KA * (saR * aRd * aRd + saL * aLd * aLd)
+        rVy -= KB * (sbR * bRd * bRd + sbL * bLd * bLd)
+        # sin(a - b) from the angle-difference identity (no extra trig).
+        sdR = saR * cbR - caR * sbR
+        sdL = saL * cbL - caL * sbL
+        raR = TrhR + TrkR - ThR - TkR + g * KA * caR + l1 * (-saR * FxR - caR * FyR) - KC * sdR * bRd * bRd
+        rbR = -TrkR - TraR + TkR + g * KB * cbR + l2 * (-sbR * FxR - cbR * FyR) + KC * sdR * aRd * aRd
+        raL = TrhL + TrkL - ThL - TkL + g * KA * caL + l1 * (-saL * FxL - caL * FyL) - KC * sdL * bLd * bLd
+        rbL = -TrkL - TraL + TkL + g * KB * cbL + l2 * (-sbL * FxL - cbL * FyL) + KC * sdL * aLd * aLd
+        Ax, Ay, aRdd, bRdd, aLdd, bLdd = _schur_solve(MT, KA, KB, ws[p + P_JA * L], ws[p + P_JB * L], KC,
+                                                      rVx, rVy, raR, rbR, raL, rbL, trig)
+        ws[k] = Xd
+        ws[k + 1 * L] = Yd
+        ws[k + 2 * L] = aRd
+        ws[k + 3 * L] = bRd
+        ws[k + 4 * L] = aLd
+        ws[k + 5 * L] = bLd
+        ws[k + 6 * L] = Ax
+        ws[k + 7 * L] = Ay
+        ws[k + 8 * L] = aRdd
+        ws[k + 9 * L] = bRdd
+        ws[k + 10 * L] = aLdd
+        ws[k + 11 * L] = bLdd
+
+        o = W_O * L + l
+        ws[o + (OBS_TORQUE + 0) * L] = TrhR
+        ws[o + (OBS_TORQUE + 1) * L] = TrhL
+        ws[o + (OBS_TORQUE + 2) * L] = TrkR
+        ws[o + (OBS_TORQUE + 3) * L] = TrkL
+        ws[o + (OBS_TORQUE + 4) * L] = TraR
+        ws[o + (OBS_TORQUE + 5) * L] = TraL
+        ws[o + (OBS_GROUND + 0) * L] = FxR
+        ws[o + (OBS_GROUND + 1) * L] = FyR
+        ws[o + (OBS_GROUND + 2) * L] = FxL
+        ws[o + (OBS_GROUND + 3) * L] = FyL
+        ws[o + OBS_GATE_R * L] = sR
+        ws[o + OBS_GATE_L * L] = sL
+        ws[o + (OBS_ANKLE + 0) * L] = xR
+        ws[o + (OBS_ANKLE + 1) * L] = yR
+        ws[o + (OBS_ANKLE + 2) * L] = xL
+        ws[o + (OBS_ANKLE + 3) * L] = yL
+        ws[o + OBS_CONTACT_R * L] = cR
+        ws[o + OBS_CONTACT_L * L] = cL
 
 
 @njit(**_JIT)
@@ -536,7 +608,7 @@ def _store_block(ws, state, aux, b):
         aux[a0 + i] = ws[W_A * L + i]
 
 
-@njit(inline="always", **_JIT)
+@njit(**_JIT)
 def _push(ws: np.ndarray, p: int, w: int, t: float) -> tuple[float, float]:
     q = p + (P_PUSH + 4 * w) * L
     on = 1.0 if (t >= ws[q + 2 * L]) & (t < ws[q + 3 * L]) else 0.0
@@ -605,17 +677,17 @@ def _rk_finish(ws, width, dt):
     """New state S + dt/6 (ACC + k4) where finite and bounded, per lane; else freeze."""
     sixth = dt / 6.0
     for l in range(width):
-        ws[W_O * L + l] = 1.0
+        ws[W_OK * L + l] = 1.0
     for i in range(N_STATE):
         bound = VELOCITY_BOUND if (i >= 6) & (i < 12) else DIVERGENCE_BOUND
         for l in range(width):
             new = ws[(W_S + i) * L + l] + sixth * (ws[(W_ACC + i) * L + l] + ws[(W_K + i) * L + l])
             ws[(W_Y + i) * L + l] = new
             ok = abs(new) < bound  # False for NaN too
-            ws[W_O * L + l] = ws[W_O * L + l] if ok else 0.0
+            ws[W_OK * L + l] = ws[W_OK * L + l] if ok else 0.0
     for l in range(width):
         a = W_A * L + l
-        ok = ws[W_O * L + l] > 0.0
+        ok = ws[W_OK * L + l] > 0.0
         live = ws[a + AUX_ACTIVE * L] > 0.0
         t = ws[a + AUX_STEPS * L] * dt
         first_bad = live & (not ok)
@@ -623,149 +695,139 @@ def _rk_finish(ws, width, dt):
         ws[a + AUX_DIVERGE_TIME * L] = t if first_bad else ws[a + AUX_DIVERGE_TIME * L]
         accept = live & ok
         ws[a + AUX_ACTIVE * L] = 1.0 if accept else 0.0
-        ws[W_O * L + l] = 1.0 if accept else 0.0
+        ws[W_OK * L + l] = 1.0 if accept else 0.0
         ws[a + AUX_STEPS * L] += 1.0 if accept else 0.0
     for i in range(N_STATE):
         for l in range(width):
-            accept = ws[W_O * L + l] > 0.0
+            accept = ws[W_OK * L + l] > 0.0
             ws[(W_S + i) * L + l] = ws[(W_Y + i) * L + l] if accept else ws[(W_S + i) * L + l]
 
 
 @njit(inline="always", **_JIT)
-def _rk_steps(ws, nl, n_steps, dt, tables):
-    half = 0.5 * dt
-    for _ in range(n_steps):
+def _accumulate_work(ws: np.ndarray, nl: int, h: float) -> None:
+    """Metabolic work += h * sum |torque x joint speed|, from the observables and rates
+    of the evaluation at the step's start (h = dt; 0 for a probe)."""
+    for l in range(nl):
+        o = W_O * L + l
+        y = W_Y * L + l
+        aRd = ws[y + 8 * L]
+        bRd = ws[y + 9 * L]
+        aLd = ws[y + 10 * L]
+        bLd = ws[y + 11 * L]
+        power = (abs(ws[o] * aRd) + abs(ws[o + L] * aLd)
+                 + abs(ws[o + 2 * L] * (aRd - bRd)) + abs(ws[o + 3 * L] * (aLd - bLd))
+                 + abs(ws[o + 4 * L] * bRd) + abs(ws[o + 5 * L] * bLd))
+        ws[(W_A + AUX_WORK) * L + l] += h * power * ws[(W_A + AUX_ACTIVE) * L + l]
+
+
+@njit(inline="always", **_JIT)
+def _copy_start(ws: np.ndarray, nl: int) -> None:
+    """Y = S: every stage evaluates the derivative at rows ``W_Y``."""
+    for i in range(N_STATE):
         for l in range(nl):
-            obs = _eval_lane(ws, l, W_S, W_K, tables, True, dt, 1.0)
-            # Metabolic work: sum |torque x joint speed| at the step start.
-            power = (abs(obs[0] * obs[18]) + abs(obs[1] * obs[20])
-                     + abs(obs[2] * (obs[18] - obs[19])) + abs(obs[3] * (obs[20] - obs[21]))
-                     + abs(obs[4] * obs[19]) + abs(obs[5] * obs[21]))
-            ws[(W_A + AUX_WORK) * L + l] += dt * power * ws[(W_A + AUX_ACTIVE) * L + l]
-        _rk_stage_update(ws, nl, half, True)
-        for l in range(nl):
-            _eval_lane(ws, l, W_Y, W_K, tables, False, dt, 1.0)
-        _rk_stage_update(ws, nl, half, False)
-        for l in range(nl):
-            _eval_lane(ws, l, W_Y, W_K, tables, False, dt, 1.0)
-        _rk_stage_update(ws, nl, dt, False)
-        for l in range(nl):
-            _eval_lane(ws, l, W_Y, W_K, tables, False, dt, 1.0)
-        _rk_finish(ws, nl, dt)
+            ws[(W_Y + i) * L + l] = ws[(W_S + i) * L + l]
 
 
 @njit(pipeline_class=NoAliasCompiler, **_JIT)
-def _run_block(ws, nl, n_steps, dt, tables):
-    """Integrate the ``nl`` live lanes of a loaded workspace for ``n_steps`` RK4 steps
-    of classic RK4 (ACC collects k1 + 2 k2 + 2 k3 + k4).
-
-    """
-    _rk_steps(ws, nl, n_steps, dt, tables)
-
-
-@njit(**_JIT)
-def _step_block(state, params, aux, tables, b, n_lanes, n_steps, dt):
-    ws = np.zeros(W_ROWS * L)
-    _load_block(ws, state, params, aux, b)
-    _run_block(ws, min(L, n_lanes - b * L), n_steps, dt, tables)
-    _store_block(ws, state, aux, b)
-
-
-@njit(**_JIT)
-def step_blocks(state, params, aux, tables, n_lanes, n_steps, dt):
-    """Advance every biped of a batch by ``n_steps`` RK4 steps of ``dt`` seconds.
-
-    ``state``, ``params``, ``aux`` are the flat block arrays of the layout above
-    (``state`` and ``aux`` modified in place). ``n_lanes`` is the number of real
-    bipeds; padding lanes of the last block are not integrated. Serial over blocks.
-    """
-    for b in range((n_lanes + L - 1) // L):
-        _step_block(state, params, aux, tables, b, n_lanes, n_steps, dt)
+def _begin_block(ws: np.ndarray, nl: int, tables: np.ndarray, dt: float, accumulate: float) -> None:
+    """Start of a step for the ``nl`` lanes: Y = S, then from that state the ankles and
+    contacts and the once-per-step bookkeeping of ``_begin_step``."""
+    _copy_start(ws, nl)
+    for l in range(nl):
+        y = W_Y * L + l
+        p = W_P * L + l
+        X = ws[y]
+        Y = ws[y + 1 * L]
+        saR, caR, sbR, cbR, saL, caL, sbL, cbL = _link_trig(ws, y)
+        xR, yR, xL, yL = _ankle_positions(X, Y, ws[p + P_L1 * L], ws[p + P_L2 * L],
+                                          saR, caR, sbR, cbR, saL, caL, sbL, cbL)
+        cR, cL = _contacts(ws, l, tables, xR, yR, xL, yL)
+        _begin_step(ws, l, tables, dt, accumulate, X, Y, xR, yR, xL, yL, cR, cL)
 
 
-@njit(parallel=True, **_JIT)
-def step_blocks_parallel(state, params, aux, tables, n_lanes, n_steps, dt):
-    """``step_blocks`` with the blocks spread over the numba threads."""
-    for b in prange((n_lanes + L - 1) // L):
-        _step_block(state, params, aux, tables, b, n_lanes, n_steps, dt)
+@njit(inline="always", **_JIT)
+def _first_stage(ws: np.ndarray, nl: int, tables: np.ndarray, dt: float, accumulate: float) -> None:
+    """The step-start bookkeeping, k1 at the step's start, and the work it does."""
+    _begin_block(ws, nl, tables, dt, accumulate)
+    _derivative_block(ws, nl, tables)
+    _accumulate_work(ws, nl, accumulate * dt)
 
 
-@njit(**_JIT)
-def _probe_block(ws, scratch, nl, tables, dt, out, lane0):
-    """Observables of a loaded workspace's lanes into ``out[:, lane0 + l]``.
+@njit(inline="always", **_JIT)
+def _integrate(ws: np.ndarray, nl: int, n_steps: int, dt: float, tables: np.ndarray) -> None:
+    """``n_steps`` steps of classic RK4 (ACC collects k1 + 2 k2 + 2 k3 + k4) of the
+    ``nl`` live lanes of a loaded workspace."""
+    half = 0.5 * dt
+    for _ in range(n_steps):
+        _first_stage(ws, nl, tables, dt, 1.0)
+        _rk_stage_update(ws, nl, half, True)
+        _derivative_block(ws, nl, tables)
+        _rk_stage_update(ws, nl, half, False)
+        _derivative_block(ws, nl, tables)
+        _rk_stage_update(ws, nl, dt, False)
+        _derivative_block(ws, nl, tables)
+        _rk_finish(ws, nl, dt)
 
-    Works on a copy so that the start-of-step bookkeeping the probe performs (rest
-    points, counters) leaves the live workspace untouched."""
+
+@njit(inline="always", **_JIT)
+def _probe(ws: np.ndarray, scratch: np.ndarray, nl: int, tables: np.ndarray, dt: float) -> None:
+    """Observables of a loaded workspace's lanes as the next step would see them, into
+    ``scratch``'s rows W_O; a copy, so the step-start bookkeeping the probe performs
+    (rest points, counters) leaves the live workspace untouched."""
     for i in range(W_ROWS * L):
         scratch[i] = ws[i]
-    for l in range(nl):
-        obs = _eval_lane(scratch, l, W_S, W_K, tables, True, dt, 0.0)
-        for i in range(N_OBS):
-            out[i, lane0 + l] = obs[i]
+    _first_stage(scratch, nl, tables, dt, 0.0)
+
+
+OP_STEP = 0
+OP_PROBE = 1
+OP_RECORD = 2
 
 
 @njit(**_JIT)
-def probe_blocks(state, params, aux, tables, n_lanes, dt, out):
-    """Observables at the current state, as the next step would see them.
+def run_blocks(op, first_block, end_block, state, params, aux, tables, n_lanes, n_steps,
+               n_records, dt, out_state, out_obs, out_aux):
+    """The kernel's one entry point, for blocks ``[first_block, end_block)``.
 
-    ``out`` has shape ``(N_OBS, n_lanes)``: torques, ground forces, gates, ankles,
-    contact flags (rows ``OBS_*``).
+    ``op``: ``OP_STEP`` advances every biped by ``n_steps`` RK4 steps of ``dt`` s;
+    ``OP_PROBE`` writes the observables at the current state into ``out_obs[0]``
+    ``(N_OBS, n_lanes)``; ``OP_RECORD`` steps ``n_records`` times ``n_steps`` steps and
+    samples before and after each (``out_state (R+1, N, 36)``, ``out_obs (R+1, N_OBS, N)``,
+    ``out_aux (R+1, N_AUX, N)``; a block whose bipeds all stopped is not integrated).
+
+    ``state``, ``params``, ``aux`` are the flat block arrays of the layout above
+    (``state`` and ``aux`` modified in place by a step or a record); ``n_lanes`` is the
+    number of real bipeds; padding lanes of the last block are not integrated. One entry
+    point means one compiled copy of the physics: threads (``nogil``) split the blocks
+    between them for large batches.
     """
     ws = np.zeros(W_ROWS * L)
     scratch = np.zeros(W_ROWS * L)
-    for b in range((n_lanes + L - 1) // L):
+    n_passes = n_records + 1 if op == OP_RECORD else 1
+    for b in range(first_block, end_block):
+        nl = min(L, n_lanes - b * L)
+        lane0 = b * L
         _load_block(ws, state, params, aux, b)
-        _probe_block(ws, scratch, min(L, n_lanes - b * L), tables, dt, out, b * L)
-
-
-@njit(**_JIT)
-def _snapshot(ws, scratch, nl, tables, dt, lane0, out_state, out_obs, out_aux):
-    for l in range(nl):
-        for k in range(N_STATE):
-            out_state[lane0 + l, k] = ws[(W_S + k) * L + l]
-        for k in range(N_AUX):
-            out_aux[k, lane0 + l] = ws[(W_A + k) * L + l]
-    _probe_block(ws, scratch, nl, tables, dt, out_obs, lane0)
-
-
-@njit(**_JIT)
-def _record_block(state, params, aux, tables, b, n_lanes, steps_per_record, n_records, dt,
-                  out_state, out_obs, out_aux):
-    ws = np.zeros(W_ROWS * L)
-    scratch = np.zeros(W_ROWS * L)
-    nl = min(L, n_lanes - b * L)
-    _load_block(ws, state, params, aux, b)
-    _snapshot(ws, scratch, nl, tables, dt, b * L, out_state[0], out_obs[0], out_aux[0])
-    for r in range(1, n_records + 1):
-        live = 0.0
-        for l in range(nl):
-            live += ws[(W_A + AUX_ACTIVE) * L + l]
-        if live > 0.0:  # a block whose bipeds all stopped has nothing left to integrate
-            _run_block(ws, nl, steps_per_record, dt, tables)
-        _snapshot(ws, scratch, nl, tables, dt, b * L, out_state[r], out_obs[r], out_aux[r])
-    _store_block(ws, state, aux, b)
-
-
-@njit(**_JIT)
-def record_blocks(state, params, aux, tables, n_lanes, steps_per_record, n_records, dt,
-                  out_state, out_obs, out_aux):
-    """Step a batch and record it ``n_records`` times, every ``steps_per_record`` steps.
-
-    Sample 0 is the state on entry. Outputs: ``out_state (R+1, N, 36)``,
-    ``out_obs (R+1, N_OBS, N)``, ``out_aux (R+1, N_AUX, N)``. Serial over blocks.
-    """
-    for b in range((n_lanes + L - 1) // L):
-        _record_block(state, params, aux, tables, b, n_lanes, steps_per_record, n_records, dt,
-                      out_state, out_obs, out_aux)
-
-
-@njit(parallel=True, **_JIT)
-def record_blocks_parallel(state, params, aux, tables, n_lanes, steps_per_record, n_records, dt,
-                           out_state, out_obs, out_aux):
-    """``record_blocks`` with the blocks spread over the numba threads."""
-    for b in prange((n_lanes + L - 1) // L):
-        _record_block(state, params, aux, tables, b, n_lanes, steps_per_record, n_records, dt,
-                      out_state, out_obs, out_aux)
+        # One call site each for the integration and the probe (each site is a copy).
+        for r in range(n_passes):
+            live = 0.0
+            for l in range(nl):
+                live += ws[(W_A + AUX_ACTIVE) * L + l]
+            if op == OP_STEP or (r > 0 and live > 0.0):
+                _integrate(ws, nl, n_steps, dt, tables)
+            if op != OP_STEP:
+                _probe(ws, scratch, nl, tables, dt)
+                for k in range(N_OBS):
+                    for l in range(nl):
+                        out_obs[r, k, lane0 + l] = scratch[(W_O + k) * L + l]
+            if op == OP_RECORD:
+                for l in range(nl):
+                    for k in range(N_STATE):
+                        out_state[r, lane0 + l, k] = ws[(W_S + k) * L + l]
+                    for k in range(N_AUX):
+                        out_aux[r, k, lane0 + l] = ws[(W_A + k) * L + l]
+        if op != OP_PROBE:
+            _store_block(ws, state, aux, b)
 
 
 @njit(**_JIT)

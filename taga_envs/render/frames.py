@@ -20,6 +20,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from ..extras import require_pygame
 from .figures import stick_points_from_state
 
 if TYPE_CHECKING:  # pragma: no cover
@@ -68,10 +69,7 @@ _sky_cache: dict[tuple[int, int], Any] = {}
 def _pygame() -> Any:
     """Import pygame with the dummy video driver (no display needed)."""
     os.environ.setdefault("SDL_VIDEODRIVER", "dummy")
-    os.environ.setdefault("PYGAME_HIDE_SUPPORT_PROMPT", "1")
-    import pygame
-
-    return pygame
+    return require_pygame()
 
 
 def _font(size_px: int) -> Any:

@@ -8,17 +8,15 @@ at ``fps`` frames per s. It also works headless under ``SDL_VIDEODRIVER=dummy``.
 from __future__ import annotations
 
 import contextlib
-import os
 from typing import Any
 
 import numpy as np
 
+from ..extras import require_pygame
+
 
 def _pygame() -> Any:
-    os.environ.setdefault("PYGAME_HIDE_SUPPORT_PROMPT", "1")
-    import pygame
-
-    return pygame
+    return require_pygame()
 
 
 class HumanViewer:

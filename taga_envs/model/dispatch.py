@@ -1,0 +1,53 @@
+"""Calling the kernel's entry point: one thread, or several on disjoint blocks.
+
+``kernel.run_blocks`` releases the GIL (``nogil``), so plain Python threads run it in
+parallel on disjoint ranges of blocks. This replaces numba's ``parallel=True``
+variants, which were second compilations of the whole physics (minutes on a fresh
+machine) for the same arithmetic: a block's result does not depend on which thread
+integrates it, so the threaded and the serial call give identical bits.
+"""
+
+from __future__ import annotations
+
+import os
+from concurrent.futures import ThreadPoolExecutor
+
+from numba import config
+
+from . import kernel
+
+_pool: ThreadPoolExecutor | None = None
+_pool_pid = -1
+
+
+def n_threads() -> int:
+    """Threads for large batches: ``NUMBA_NUM_THREADS`` (default: the CPU count)."""
+    return max(1, int(config.NUMBA_NUM_THREADS))
+
+
+def _executor() -> ThreadPoolExecutor:
+    # A forked child (multiprocessing, AsyncVectorEnv) inherits the pool object but not
+    # its threads: it builds its own.
+    global _pool, _pool_pid
+    if _pool is None or _pool_pid != os.getpid():
+        _pool = ThreadPoolExecutor(max_workers=n_threads(), thread_name_prefix="taga-kernel")
+        _pool_pid = os.getpid()
+    return _pool
+
+
+def block_ranges(n_blocks: int, n_parts: int) -> list[tuple[int, int]]:
+    """``n_parts`` (or fewer) contiguous ``[first, end)`` ranges covering the blocks."""
+    n_parts = max(1, min(n_parts, n_blocks))
+    edges = [n_blocks * k // n_parts for k in range(n_parts + 1)]
+    return [(a, b) for a, b in zip(edges[:-1], edges[1:], strict=True) if b > a]
+
+
+def run_blocks(op: int, n_blocks: int, args: tuple, *, threaded: bool) -> None:
+    """``kernel.run_blocks(op, first, end, *args)`` over all ``n_blocks`` blocks."""
+    ranges = block_ranges(n_blocks, n_threads() if threaded else 1)
+    if len(ranges) == 1:
+        kernel.run_blocks(op, 0, n_blocks, *args)
+        return
+    futures = [_executor().submit(kernel.run_blocks, op, first, end, *args) for first, end in ranges]
+    for future in futures:
+        future.result()
