@@ -77,7 +77,8 @@ def _read_only(path: Path) -> list[str]:
     return ["unshare", "-m", "sh", "-c", script]
 
 
-def test_read_only_install_caches_in_the_user_cache_folder(tmp_path):
+def test_installed_copy_caches_beside_itself_and_read_only_in_the_user_folder(tmp_path):
+    # A regular (non-editable) install is a copy of the package in another folder.
     site = tmp_path / "site"
     shutil.copytree(PACKAGE, site / "taga_envs",
                     ignore=shutil.ignore_patterns("__pycache__", "*.nbi", "*.nbc"))
@@ -85,17 +86,23 @@ def test_read_only_install_caches_in_the_user_cache_folder(tmp_path):
     home.mkdir()
     env = _env(PYTHONPATH=str(site), HOME=str(home))
     env.pop("XDG_CACHE_HOME", None)
-    prefix = _read_only(site)
     elsewhere = tmp_path / "elsewhere"
     elsewhere.mkdir()
+    writable, _ = _finish(_start(env, elsewhere))
+    assert writable["kernel_file"].startswith(str(site)), "the copy, not the checkout, must run"
+    assert sum(writable["misses"].values()) > 0
+    assert list(site.rglob("*.nbi")), "a writable install caches in its own __pycache__"
+    for path in [*site.rglob("*.nbi"), *site.rglob("*.nbc")]:
+        path.unlink()
+
+    prefix = _read_only(site)
     cold, _ = _finish(_start(env, elsewhere, prefix))
-    assert cold["kernel_file"].startswith(str(site)), "the copy, not the checkout, must run"
     assert sum(cold["misses"].values()) > 0
     assert not list(site.rglob("*.nbi")), "nothing may be written into the read-only package"
     assert list((home / ".cache").rglob("*.nbi")), "numba falls back to the per-user cache"
     warm, _ = _finish(_start(env, elsewhere, prefix))
     assert sum(warm["misses"].values()) == 0
-    assert warm["digest"] == cold["digest"]
+    assert warm["digest"] == cold["digest"] == writable["digest"]
 
 
 def _signature_count(dispatcher) -> int:
