@@ -69,7 +69,10 @@ TOP_KEYS = (
     "out_dir",
     "device",
     "time_limit_minutes",
+    "backend",
+    "rllib",
 )
+BACKENDS = ("sb3", "rllib")
 PPO_KEYS = (
     "n_steps",
     "batch_size",
@@ -135,6 +138,8 @@ DEFAULTS: dict[str, Any] = {
     "out_dir": "runs",
     "device": "cpu",
     "time_limit_minutes": None,
+    "backend": "sb3",
+    "rllib": {},
     "ppo": {
         "n_steps": 256,
         "batch_size": 256,
@@ -171,6 +176,8 @@ _RANGES: dict[str, tuple[type | tuple[type, ...], float, float]] = {
     "ppo.sde_sample_freq": (int, -1, 10**6),
     "eval.eval_freq": (int, 1, 10**10),
     "eval.n_eval_episodes": (int, 1, 10**5),
+    "rllib.num_env_runners": (int, 0, 4096),
+    "rllib.num_cpus": (int, 1, 10**5),
 }
 """``dotted key -> (type, low, high)``, inclusive."""
 
@@ -252,7 +259,7 @@ def load_config(
         raw = _merge(raw, overrides)
         source = f"{source} (+ overrides)"
     _check_keys(source, "", raw, TOP_KEYS)
-    for key in ("ppo", "eval", "env"):
+    for key in ("ppo", "eval", "env", "rllib"):
         if key in raw and not isinstance(raw[key], Mapping):
             raise _fail(source, key, f"must be a mapping, got {raw[key]!r}")
     if "ppo" in raw:
@@ -264,6 +271,9 @@ def load_config(
 
     if cfg["kind"] not in KINDS:
         raise _fail(source, "kind", f"must be one of {KINDS}, got {cfg['kind']!r}")
+    if cfg["backend"] not in BACKENDS:
+        raise _fail(source, "backend", f"must be one of {BACKENDS}, got {cfg['backend']!r}")
+    _check_keys(source, "rllib", cfg["rllib"], ("num_env_runners", "num_cpus"))
     if not isinstance(cfg["name"], str) or not cfg["name"] or "/" in cfg["name"]:
         raise _fail(source, "name", f"must be a non-empty string without '/', got {cfg['name']!r}")
     for key in ("progress_bar",):
@@ -502,6 +512,13 @@ def train(config: str | Path | Mapping[str, Any], overrides: Mapping[str, Any] |
     cfg = load_config(config, overrides)
     run_dir = _run_dir(cfg)
     (run_dir / "config.yaml").write_text(yaml.safe_dump(cfg, sort_keys=False))
+    if cfg["backend"] == "rllib":
+        from agents import rllib_backend
+
+        env_config = _env_kwargs(cfg, cfg["env"])
+        if cfg["curriculum"]:
+            env_config["curriculum"] = cfg["curriculum"]
+        return rllib_backend.train(cfg, env_config, run_dir)
 
     # Envs: one kernel call steps all training envs; the eval envs replay held-out seeds.
     env = VecMonitor(make_vec_env(cfg))
@@ -574,6 +591,19 @@ def _model_path(run_dir: Path, checkpoint: str | None) -> Path:
     return found[-1]
 
 
+def _load_policy(run_dir: Path, checkpoint: str | None) -> Any:
+    """The run's policy: an SB3 ``PPO`` or, for an RLlib run, an ``RLlibPolicy``; both
+    answer ``predict(obs, deterministic=True)``."""
+    from agents import rllib_backend
+
+    if rllib_backend.is_rllib_run(run_dir):
+        path = Path(checkpoint) if checkpoint else run_dir / rllib_backend.CHECKPOINT_DIR
+        return rllib_backend.RLlibPolicy(path)
+    from stable_baselines3 import PPO
+
+    return PPO.load(_model_path(run_dir, checkpoint), device="cpu")
+
+
 def evaluate(
     run_dir: str | Path,
     episodes: int = 3,
@@ -590,11 +620,10 @@ def evaluate(
     ``fall_rate`` and, biped: ``mean_distance``, ``mean_speed``; pair: ``mean_abs_phase_difference``
     (at episode end), ``mean_abs_hip_distance``.
     """
-    from stable_baselines3 import PPO
 
     run_dir = Path(run_dir)
     cfg = load_config(run_dir / "config.yaml")
-    model = PPO.load(_model_path(run_dir, checkpoint), device="cpu")
+    model = _load_policy(run_dir, checkpoint)
     if isinstance(episodes, bool) or not isinstance(episodes, int) or episodes < 1:
         raise ValueError(f"episodes must be an integer >= 1, got {episodes!r}")
     # biped: one env per episode; pair: one pair per episode (its two agents are two SB3 envs)

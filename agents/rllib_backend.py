@@ -1,0 +1,162 @@
+"""RLlib (new API stack) PPO for the same train YAML as SB3: ``backend: rllib``.
+
+Read top to bottom: the config translation (one SB3-style key -> one RLlib setting),
+the training loop (iterations until ``total_timesteps`` or ``time_limit_minutes``,
+a checkpoint and a metrics line per iteration), and the policy adapter that lets
+``agents.ppo.evaluate`` and the benchmark run an RLlib checkpoint like an SB3 model.
+
+The env runners step the native vector env: ``TagaBiped-v0`` is registered with a
+``vector_entry_point``, and RLlib's ``gym_env_vectorize_mode="vector_entry_point"``
+makes each runner build one ``TagaBipedVectorEnv`` of ``n_envs`` bipeds, one kernel
+call per runner step. Kind ``biped`` only for now.
+
+Run folder: ``config.yaml`` (resolved), ``rllib/`` (the last checkpoint, restorable with
+``Algorithm.from_checkpoint``), ``metrics.jsonl`` (one line per iteration),
+``training.json`` (steps, seconds, steps/s) and ``tb/`` (TensorBoard scalars).
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import time
+from collections.abc import Mapping
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+ENV_ID = "TagaBiped-v0"
+CHECKPOINT_DIR = "rllib"
+MODULE_PATH = ("learner_group", "learner", "rl_module", "default_policy")
+"""Where the RLModule sits inside an RLlib algorithm checkpoint."""
+RLLIB_KEYS = ("num_env_runners", "num_cpus")
+_ACTIVATIONS = {"tanh": "tanh", "relu": "relu", "elu": "elu", "leaky_relu": "leaky_relu"}
+
+
+def ppo_config(cfg: Mapping[str, Any], env_config: Mapping[str, Any]) -> Any:
+    """The ``PPOConfig`` equivalent of a resolved train config (see ``agents.ppo``)."""
+    from ray.rllib.algorithms.ppo import PPOConfig
+
+    ppo = cfg["ppo"]
+    rllib = cfg.get("rllib") or {}
+    policy = ppo.get("policy_kwargs") or {}
+    training: dict[str, Any] = {
+        "lr": ppo["learning_rate"],
+        "gamma": ppo["gamma"],
+        "lambda_": ppo["gae_lambda"],
+        "clip_param": ppo["clip_range"],
+        "entropy_coeff": ppo["ent_coef"],
+        "num_epochs": ppo["n_epochs"],
+        "minibatch_size": ppo["batch_size"],
+        # SB3 collects n_steps per env before each update; so does this.
+        "train_batch_size_per_learner": ppo["n_steps"] * cfg["n_envs"],
+        "use_kl_loss": False,
+    }
+    if "vf_coef" in ppo:
+        training["vf_loss_coeff"] = ppo["vf_coef"]
+    if "max_grad_norm" in ppo:
+        training["grad_clip"] = ppo["max_grad_norm"]
+    model: dict[str, Any] = {"fcnet_hiddens": list(policy.get("net_arch", [64, 64]))}
+    if "activation_fn" in policy:
+        model["fcnet_activation"] = _ACTIVATIONS[policy["activation_fn"]]
+    return (
+        PPOConfig()
+        .environment(ENV_ID, env_config=dict(env_config))
+        .env_runners(num_env_runners=int(rllib.get("num_env_runners", 0)),
+                     num_envs_per_env_runner=cfg["n_envs"],
+                     gym_env_vectorize_mode="vector_entry_point",
+                     rollout_fragment_length=ppo["n_steps"])
+        .training(**training)
+        .rl_module(model_config=model)
+        .debugging(seed=cfg["seed"])
+    )
+
+
+def _init_ray(cfg: Mapping[str, Any]) -> None:
+    import ray
+
+    if not ray.is_initialized():
+        num_cpus = (cfg.get("rllib") or {}).get("num_cpus") or os.cpu_count()
+        ray.init(num_cpus=int(num_cpus), include_dashboard=False, log_to_driver=False)
+
+
+def _iteration_metrics(result: Mapping[str, Any], started: float) -> dict[str, Any]:
+    runners = result.get("env_runners", {})
+    steps = result.get("num_env_steps_sampled_lifetime", runners.get("num_env_steps_sampled_lifetime", 0))
+    return {
+        "iteration": int(result.get("training_iteration", 0)),
+        "env_steps": int(steps or 0),
+        "episode_return_mean": runners.get("episode_return_mean"),
+        "episode_len_mean": runners.get("episode_len_mean"),
+        "num_episodes": runners.get("num_episodes"),
+        "wall_clock_s": round(time.perf_counter() - started, 2),
+    }
+
+
+def train(cfg: Mapping[str, Any], env_config: Mapping[str, Any], run_dir: Path) -> Path:
+    """Train PPO with RLlib into ``run_dir`` (already holding ``config.yaml``)."""
+    from torch.utils.tensorboard import SummaryWriter
+
+    from taga_envs.precompile import compile_all
+
+    if cfg["kind"] != "biped":
+        raise ValueError("backend: rllib supports kind: biped (the pair comes next)")
+    compile_all(progress=False)  # env runners load the cache instead of compiling
+    _init_ray(cfg)
+    algo = ppo_config(cfg, env_config).build_algo()
+    limit_s = 60.0 * cfg["time_limit_minutes"] if cfg["time_limit_minutes"] is not None else float("inf")
+    writer = SummaryWriter(str(run_dir / "tb"))
+    started = time.perf_counter()
+    metrics: dict[str, Any] = {"env_steps": 0}
+    try:
+        with (run_dir / "metrics.jsonl").open("w") as log:
+            while metrics["env_steps"] < cfg["total_timesteps"] and time.perf_counter() - started < limit_s:
+                metrics = _iteration_metrics(algo.train(), started)
+                log.write(json.dumps(metrics) + "\n")
+                log.flush()
+                for key in ("episode_return_mean", "episode_len_mean"):
+                    if metrics[key] is not None:
+                        writer.add_scalar(f"rollout/{key}", metrics[key], metrics["env_steps"])
+    except KeyboardInterrupt:  # an interrupted run keeps what it learned so far
+        print(f"interrupted at {metrics['env_steps']} steps; saving {run_dir / CHECKPOINT_DIR}")
+    finally:
+        writer.close()
+    algo.save_to_path(str((run_dir / CHECKPOINT_DIR).resolve()))
+    wall = time.perf_counter() - started
+    (run_dir / "training.json").write_text(json.dumps(
+        {"backend": "rllib", "steps": metrics["env_steps"], "wall_clock_s": round(wall, 1),
+         "steps_per_s": round(metrics["env_steps"] / max(wall, 1e-9), 1)}, indent=2))
+    algo.stop()
+    return run_dir
+
+
+class RLlibPolicy:
+    """An RLlib checkpoint's policy with SB3's ``predict`` signature (deterministic: the
+    Gaussian's mean), so evaluation and the benchmark run it like an SB3 model."""
+
+    def __init__(self, checkpoint: str | Path) -> None:
+        from ray.rllib.core.rl_module.rl_module import RLModule
+
+        path = Path(checkpoint).resolve()
+        if not path.joinpath(*MODULE_PATH).is_dir():
+            raise ValueError(f"{path}: not an RLlib checkpoint (no {'/'.join(MODULE_PATH)})")
+        self.module = RLModule.from_checkpoint(str(path.joinpath(*MODULE_PATH)))
+
+    def predict(self, obs: np.ndarray, deterministic: bool = True) -> tuple[np.ndarray, None]:
+        """Actions ``(N, k)`` for observations ``(N, 62)``."""
+        import torch
+
+        with torch.no_grad():
+            out = self.module.forward_inference({"obs": torch.as_tensor(np.asarray(obs, np.float32))})
+        inputs = out["action_dist_inputs"].numpy()
+        mean, log_std = np.split(inputs, 2, axis=-1)
+        if deterministic:
+            return np.clip(mean, -1.0, 1.0), None
+        rng = np.random.default_rng()
+        return np.clip(mean + np.exp(log_std) * rng.standard_normal(mean.shape), -1.0, 1.0), None
+
+
+def is_rllib_run(run_dir: Path) -> bool:
+    """Whether a run folder holds an RLlib checkpoint (else an SB3 model)."""
+    return (Path(run_dir) / CHECKPOINT_DIR).is_dir()

@@ -1,0 +1,64 @@
+"""RLlib (the [ray] extra): the biped trains through the native vector env, its
+checkpoint reloads and ``evaluate`` runs it. Runs in the Ray virtualenv only
+(``python -m pytest -q -m ray``); nothing here imports ray at collection."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+pytestmark = pytest.mark.ray
+
+REPO = Path(__file__).resolve().parents[1]
+TINY = REPO / "configs" / "train" / "rllib_tiny_biped.yaml"
+
+
+@pytest.fixture(scope="module")
+def local_ray():
+    import ray
+
+    ray.init(num_cpus=2, include_dashboard=False, log_to_driver=False)
+    yield ray
+    ray.shutdown()
+
+
+def test_env_runners_step_the_native_vector_env(local_ray):
+    from agents import ppo, rllib_backend
+    from taga_envs.envs.vector import TagaBipedVectorEnv
+
+    cfg = ppo.load_config(TINY)
+    algo = rllib_backend.ppo_config(cfg, {"max_episode_steps": 50}).build_algo()
+    try:
+        env = algo.env_runner.env.unwrapped
+        assert isinstance(env, TagaBipedVectorEnv) and env.num_envs == cfg["n_envs"]
+    finally:
+        algo.stop()
+
+
+@pytest.mark.parametrize("runners", [0, 1])
+def test_one_iteration_trains_saves_and_evaluates(local_ray, tmp_path, runners):
+    from agents import ppo, rllib_backend
+
+    run_dir = ppo.train(TINY, {"out_dir": str(tmp_path), "total_timesteps": 1024,
+                               "rllib": {"num_env_runners": runners, "num_cpus": 2}})
+    lines = [json.loads(line) for line in (run_dir / "metrics.jsonl").read_text().splitlines()]
+    assert len(lines) == 1 and lines[0]["env_steps"] >= 1024
+    assert json.loads((run_dir / "training.json").read_text())["backend"] == "rllib"
+
+    policy = rllib_backend.RLlibPolicy(run_dir / rllib_backend.CHECKPOINT_DIR)
+    obs = np.zeros((3, 62), np.float32)
+    action, _ = policy.predict(obs)
+    again, _ = rllib_backend.RLlibPolicy(run_dir / rllib_backend.CHECKPOINT_DIR).predict(obs)
+    assert action.shape == (3, 9) and np.array_equal(action, again), "a reload acts the same"
+    metrics = ppo.evaluate(run_dir, episodes=2, max_steps=20, verbose=False)
+    assert metrics["episodes"] == 2 and 0.0 <= metrics["success_rate"] <= 1.0
+
+
+def test_a_non_checkpoint_is_refused(tmp_path):
+    from agents import rllib_backend
+
+    with pytest.raises(ValueError, match="not an RLlib checkpoint"):
+        rllib_backend.RLlibPolicy(tmp_path)
