@@ -26,7 +26,9 @@ from typing import Any
 
 import numpy as np
 
-ENV_ID = "TagaBiped-v0"
+ENV_ID = "taga_envs:TagaBiped-v0"
+"""The env id RLlib asks Gymnasium for; the module prefix makes every worker import
+taga_envs (which registers the env) before looking the id up."""
 CHECKPOINT_DIR = "rllib"
 MODULE_PATH = ("learner_group", "learner", "rl_module", "default_policy")
 """Where the RLModule sits inside an RLlib algorithm checkpoint."""
@@ -39,7 +41,7 @@ def ppo_config(cfg: Mapping[str, Any], env_config: Mapping[str, Any]) -> Any:
     from ray.rllib.algorithms.ppo import PPOConfig
 
     ppo = cfg["ppo"]
-    rllib = cfg.get("rllib") or {}
+    num_env_runners = int((cfg.get("rllib") or {}).get("num_env_runners", 0))
     policy = ppo.get("policy_kwargs") or {}
     training: dict[str, Any] = {
         "lr": ppo["learning_rate"],
@@ -49,8 +51,9 @@ def ppo_config(cfg: Mapping[str, Any], env_config: Mapping[str, Any]) -> Any:
         "entropy_coeff": ppo["ent_coef"],
         "num_epochs": ppo["n_epochs"],
         "minibatch_size": ppo["batch_size"],
-        # SB3 collects n_steps per env before each update; so does this.
-        "train_batch_size_per_learner": ppo["n_steps"] * cfg["n_envs"],
+        # SB3 collects n_steps per env before each update; so does this (split between
+        # the env runners: RLlib's "auto" fragment length).
+        "train_batch_size_per_learner": ppo["n_steps"] * cfg["n_envs"] * max(1, num_env_runners),
         "use_kl_loss": False,
     }
     if "vf_coef" in ppo:
@@ -63,10 +66,10 @@ def ppo_config(cfg: Mapping[str, Any], env_config: Mapping[str, Any]) -> Any:
     return (
         PPOConfig()
         .environment(ENV_ID, env_config=dict(env_config))
-        .env_runners(num_env_runners=int(rllib.get("num_env_runners", 0)),
+        .env_runners(num_env_runners=num_env_runners,
                      num_envs_per_env_runner=cfg["n_envs"],
                      gym_env_vectorize_mode="vector_entry_point",
-                     rollout_fragment_length=ppo["n_steps"])
+                     rollout_fragment_length="auto")
         .training(**training)
         .rl_module(model_config=model)
         .debugging(seed=cfg["seed"])

@@ -1,0 +1,152 @@
+"""RLlib sampling benchmark: the native vector env against RLlib's default vectorization.
+
+What is measured (wall-clock, best of ``--repeats``), all in one run on one machine:
+
+1. ``TagaBiped-v0`` sampled by an RLlib PPO env runner (new API stack, random-init
+   policy, ``explore=True``) for N envs per runner, once with
+   ``gym_env_vectorize_mode="vector_entry_point"`` (one ``TagaBipedVectorEnv``, one
+   kernel call per runner step) and once with RLlib's default ``"sync"`` mode (N
+   single envs in a Gymnasium ``SyncVectorEnv``). Ratio native / default.
+2. The time split: the same number of vector-env steps with random actions outside
+   RLlib (the env's share); the rest of the sample time is RLlib's (module forward
+   pass, connectors, episode bookkeeping).
+3. The peer: ``BipedalWalker-v3`` under the same RLlib config (sync vectorization).
+4. 1 vs 2 remote env runners (native vector env): aggregate env-steps/s.
+
+Usage::
+
+    python benchmarks/bench_ray.py                  # N = 16, 64, 256 (a few minutes)
+    python benchmarks/bench_ray.py --quick          # N = 16 only, short samples
+    python benchmarks/bench_ray.py --json out.json
+
+Needs the [ray] extra (its own virtualenv: ``pip install -e ".[ray]"``).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import time
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+TAGA = "taga_envs:TagaBiped-v0"
+"""The module prefix makes every Ray worker import taga_envs, which registers the env."""
+
+
+def _config(env_id: str, n_envs: int, mode: str, runners: int = 0) -> Any:
+    from ray.rllib.algorithms.ppo import PPOConfig
+
+    return (PPOConfig()
+            .environment(env_id)
+            .env_runners(num_env_runners=runners, num_envs_per_env_runner=n_envs,
+                         gym_env_vectorize_mode=mode, rollout_fragment_length=64)
+            .training(train_batch_size_per_learner=64 * n_envs * max(1, runners), minibatch_size=64)
+            .rl_module(model_config={"fcnet_hiddens": [64, 64]}))
+
+
+def _sample_rate(env_id: str, n_envs: int, mode: str, steps: int, repeats: int) -> float:
+    """Env steps per second of one local env runner's ``sample``."""
+    algo = _config(env_id, n_envs, mode).build_algo()
+    try:
+        runner = algo.env_runner
+        runner.sample(num_timesteps=n_envs * 4, random_actions=False)  # warm up
+        best = float("inf")
+        for _ in range(repeats):
+            start = time.perf_counter()
+            runner.sample(num_timesteps=steps)
+            best = min(best, time.perf_counter() - start)
+        return steps / best
+    finally:
+        algo.stop()
+
+
+def _remote_rate(n_envs: int, runners: int, steps: int, repeats: int) -> float:
+    """Aggregate env steps per second of ``runners`` remote env runners sampling at once."""
+    algo = _config(TAGA, n_envs, "vector_entry_point", runners).build_algo()
+    try:
+        group = algo.env_runner_group
+        group.foreach_env_runner(lambda r: r.sample(num_timesteps=n_envs * 4), local_env_runner=False)
+        best = float("inf")
+        for _ in range(repeats):
+            start = time.perf_counter()
+            group.foreach_env_runner(lambda r: r.sample(num_timesteps=steps), local_env_runner=False)
+            best = min(best, time.perf_counter() - start)
+        return runners * steps / best
+    finally:
+        algo.stop()
+
+
+def _env_only_rate(n_envs: int, steps: int) -> float:
+    """Env steps per second of the native vector env alone, random actions."""
+    import gymnasium as gym
+
+    envs = gym.make_vec("TagaBiped-v0", num_envs=n_envs, vectorization_mode="vector_entry_point")
+    envs.reset(seed=0)
+    rng = np.random.default_rng(0)
+    actions = rng.uniform(-1, 1, (max(1, steps // n_envs), *envs.action_space.shape)).astype(np.float32)
+    start = time.perf_counter()
+    for a in actions:
+        envs.step(a)
+    rate = len(actions) * n_envs / (time.perf_counter() - start)
+    envs.close()
+    return rate
+
+
+def run(sizes: tuple[int, ...], steps_per_env: int, repeats: int) -> dict[str, Any]:
+    import ray
+
+    import taga_envs  # noqa: F401  (registers TagaBiped-v0)
+    from taga_envs.precompile import compile_all
+
+    compile_all(progress=False)
+    ray.init(num_cpus=os.cpu_count(), include_dashboard=False, log_to_driver=False)
+    rows: list[dict[str, Any]] = []
+    try:
+        for n in sizes:
+            steps = n * steps_per_env
+            native = _sample_rate(TAGA, n, "vector_entry_point", steps, repeats)
+            default = _sample_rate(TAGA, n, "sync", steps, repeats)
+            peer = _sample_rate("BipedalWalker-v3", n, "sync", steps, repeats)
+            env_only = _env_only_rate(n, steps)
+            rows.append({"envs_per_runner": n, "native_steps_per_s": native, "default_steps_per_s": default,
+                         "ratio": native / default, "peer_steps_per_s": peer, "native_vs_peer": native / peer,
+                         "env_share": native / env_only})
+        n = sizes[0]
+        runner_rates = {k: _remote_rate(n, k, n * steps_per_env, repeats) for k in (1, 2)}
+    finally:
+        ray.shutdown()
+    remote = {"envs_per_runner": n, **{str(k): v for k, v in runner_rates.items()}}
+    return {"rows": rows, "remote_runners": remote}
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--quick", action="store_true", help="N = 16 only, short samples")
+    parser.add_argument("--repeats", type=int, default=3)
+    parser.add_argument("--json", metavar="FILE")
+    args = parser.parse_args()
+    sizes = (16,) if args.quick else (16, 64, 256)
+    load = os.getloadavg()[0]
+    result = run(sizes, 16 if args.quick else 64, 1 if args.quick else args.repeats)
+    print(f"cpus={os.cpu_count()}  load avg {load:.2f} -> {os.getloadavg()[0]:.2f}")
+    print(f"{'envs/runner':>11} {'native/s':>10} {'default/s':>10} {'ratio':>6} {'env share':>9} "
+          f"{'BW-v3/s':>9} {'vs BW':>6}")
+    for r in result["rows"]:
+        print(f"{r['envs_per_runner']:>11} {r['native_steps_per_s']:>10.0f} "
+              f"{r['default_steps_per_s']:>10.0f} "
+              f"{r['ratio']:>5.2f}x {100 * r['env_share']:>8.0f}% {r['peer_steps_per_s']:>9.0f} "
+              f"{r['native_vs_peer']:>5.2f}x")
+    rr = result["remote_runners"]
+    print(f"remote env runners ({rr['envs_per_runner']} envs each, native): 1 runner {rr['1']:.0f} steps/s, "
+          f"2 runners {rr['2']:.0f} steps/s ({rr['2'] / rr['1']:.2f}x)")
+    print("env share = the time the env alone needs for the same steps / the sample time (the rest is RLlib)")
+    if args.json:
+        Path(args.json).write_text(json.dumps(result, indent=1))
+
+
+if __name__ == "__main__":
+    main()
