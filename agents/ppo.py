@@ -42,7 +42,7 @@ import copy
 import datetime as _dt
 import json
 import math
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
@@ -502,9 +502,29 @@ def _run_dir(cfg: Mapping[str, Any]) -> Path:
     return run_dir
 
 
-def train(config: str | Path | Mapping[str, Any], overrides: Mapping[str, Any] | None = None) -> Path:
+def _rollout_reporter(report: Callable[[Mapping[str, Any]], None]) -> Any:
+    """An SB3 callback that passes the episode figures of every rollout to ``report``
+    (a Tune trial's ``tune.report``)."""
+    from stable_baselines3.common.callbacks import BaseCallback
+
+    class RolloutReport(BaseCallback):
+        def _on_step(self) -> bool:
+            return True
+
+        def _on_rollout_end(self) -> None:
+            episodes = list(self.model.ep_info_buffer)
+            report({"env_steps": int(self.model.num_timesteps),
+                    "episode_return_mean": float(np.mean([e["r"] for e in episodes])) if episodes else None,
+                    "episode_len_mean": float(np.mean([e["l"] for e in episodes])) if episodes else None})
+
+    return RolloutReport()
+
+
+def train(config: str | Path | Mapping[str, Any], overrides: Mapping[str, Any] | None = None,
+          report: Callable[[Mapping[str, Any]], None] | None = None) -> Path:
     """Train PPO from a config (YAML path or dict, ``overrides`` merged on top); returns the
-    run folder with ``config.yaml``, ``tb/``, ``checkpoints/``, ``eval/`` and ``model.zip``."""
+    run folder with ``config.yaml``, ``tb/``, ``checkpoints/``, ``eval/`` and ``model.zip``.
+    ``report`` receives the episode figures after every rollout (SB3) or iteration (RLlib)."""
     from stable_baselines3 import PPO
     from stable_baselines3.common.callbacks import CallbackList, CheckpointCallback, EvalCallback
     from stable_baselines3.common.vec_env import VecMonitor
@@ -518,7 +538,7 @@ def train(config: str | Path | Mapping[str, Any], overrides: Mapping[str, Any] |
         env_config = _env_kwargs(cfg, cfg["env"])
         if cfg["curriculum"]:
             env_config["curriculum"] = cfg["curriculum"]
-        return rllib_backend.train(cfg, env_config, run_dir)
+        return rllib_backend.train(cfg, env_config, run_dir, report=report)
 
     # Envs: one kernel call steps all training envs; the eval envs replay held-out seeds.
     env = VecMonitor(make_vec_env(cfg))
@@ -556,6 +576,8 @@ def train(config: str | Path | Mapping[str, Any], overrides: Mapping[str, Any] |
         callbacks.append(_curriculum_logger())
     if cfg["time_limit_minutes"] is not None:
         callbacks.append(_wall_clock_limit(float(cfg["time_limit_minutes"])))
+    if report is not None:
+        callbacks.append(_rollout_reporter(report))
     started = _dt.datetime.now()
     try:
         model.learn(

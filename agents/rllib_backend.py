@@ -20,7 +20,7 @@ from __future__ import annotations
 import json
 import os
 import time
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from pathlib import Path
 from typing import Any
 
@@ -97,8 +97,10 @@ def _iteration_metrics(result: Mapping[str, Any], started: float) -> dict[str, A
     }
 
 
-def train(cfg: Mapping[str, Any], env_config: Mapping[str, Any], run_dir: Path) -> Path:
-    """Train PPO with RLlib into ``run_dir`` (already holding ``config.yaml``)."""
+def train(cfg: Mapping[str, Any], env_config: Mapping[str, Any], run_dir: Path,
+          report: Callable[[Mapping[str, Any]], None] | None = None) -> Path:
+    """Train PPO with RLlib into ``run_dir`` (already holding ``config.yaml``); ``report``
+    receives each iteration's metrics (a Tune trial's ``tune.report``)."""
     from torch.utils.tensorboard import SummaryWriter
 
     from taga_envs.precompile import compile_all
@@ -118,6 +120,8 @@ def train(cfg: Mapping[str, Any], env_config: Mapping[str, Any], run_dir: Path) 
                 metrics = _iteration_metrics(algo.train(), started)
                 log.write(json.dumps(metrics) + "\n")
                 log.flush()
+                if report is not None:
+                    report(metrics)
                 for key in ("episode_return_mean", "episode_len_mean"):
                     if metrics[key] is not None:
                         writer.add_scalar(f"rollout/{key}", metrics[key], metrics["env_steps"])

@@ -4,6 +4,7 @@
                        [--terrain SPEC] [--push FX:DUR@T0 ...] [--json] [--plot FILE] [--gif FILE]
     taga-envs reproduce fig3|fig4|fig5|fig7|fig8|walkrun|all [--out DIR] [--quick]
     taga-envs train --config FILE | evaluate RUN_DIR | bench --config FILE
+    taga-envs sweep --config FILE --out-dir DIR
     taga-envs compile
 
 Errors go to stderr with exit status 2.
@@ -94,7 +95,7 @@ def _cmd_compile(args: argparse.Namespace) -> int:
     return 0
 
 
-AGENT_COMMANDS = ("train", "evaluate", "bench")
+AGENT_COMMANDS = ("train", "evaluate", "bench", "sweep")
 
 
 def _cmd_agents(args: argparse.Namespace) -> int:
@@ -103,6 +104,10 @@ def _cmd_agents(args: argparse.Namespace) -> int:
         from agents.benchmark import main as bench_main
 
         return int(bench_main(args.rest) or 0)
+    if args.command == "sweep":
+        from agents.sweep import main as sweep_main
+
+        return int(sweep_main(args.rest) or 0)
     from agents.ppo import main as ppo_main
 
     return int(ppo_main([args.command, *args.rest]) or 0)
@@ -139,7 +144,8 @@ def build_parser() -> argparse.ArgumentParser:
     comp.set_defaults(func=_cmd_compile)
     for name, text in (("train", "train a PPO higher center: train --config configs/train/NAME.yaml"),
                        ("evaluate", "replay a run's checkpoint: evaluate RUN_DIR [--gif FILE]"),
-                       ("bench", "fixed CPG / analytic coupler / learned: bench --config FILE")):
+                       ("bench", "fixed CPG / analytic coupler / learned: bench --config FILE"),
+                       ("sweep", "Ray Tune sweep (the [ray] extra): sweep --config FILE --out-dir DIR")):
         cmd = sub.add_parser(name, help=text, add_help=False)
         cmd.add_argument("rest", nargs=argparse.REMAINDER)
         cmd.set_defaults(func=_cmd_agents)

@@ -62,3 +62,34 @@ def test_a_non_checkpoint_is_refused(tmp_path):
 
     with pytest.raises(ValueError, match="not an RLlib checkpoint"):
         rllib_backend.RLlibPolicy(tmp_path)
+
+
+def test_tiny_sweep_writes_its_table_and_best_config_and_resumes(local_ray, tmp_path):
+    from agents import ppo, sweep
+
+    out = sweep.run_sweep(REPO / "configs" / "sweep" / "tiny.yaml", tmp_path / "sweep")
+    rows = (out / "results.csv").read_text().strip().splitlines()
+    assert len(rows) == 1 + 2, "a header and one row per trial"
+    assert "episode_return_mean" in rows[0] and "ppo.learning_rate" in rows[0]
+    table = (out / "results.md").read_text()
+    assert table.count("| done |") == 2
+    best = ppo.load_config(out / "best.yaml")
+    assert best["name"] == "tiny_best"
+    runs = sorted(p.name for p in (out / "runs").iterdir())
+    sweep.run_sweep(REPO / "configs" / "sweep" / "tiny.yaml", tmp_path / "sweep")  # resumes
+    assert sorted(p.name for p in (out / "runs").iterdir()) == runs, "finished trials do not rerun"
+
+
+def test_sweep_config_errors_name_the_file_and_key(tmp_path):
+    from agents import sweep
+
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("train: ../nowhere.yaml\n")
+    with pytest.raises(ValueError, match=r"bad\.yaml: train: file"):
+        sweep.load_sweep(bad)
+    bad.write_text(f"train: {TINY}\nsearch_space: {{ppo.learning_rate: {{loguniform: [0, 1]}}}}\n")
+    with pytest.raises(ValueError, match=r"search_space\.ppo\.learning_rate\.loguniform"):
+        sweep.load_sweep(bad)
+    bad.write_text(f"train: {TINY}\nnum_trials: 3\n")
+    with pytest.raises(ValueError, match="num_trials: unknown key"):
+        sweep.load_sweep(bad)
