@@ -156,9 +156,17 @@ def load_bench_config(config: str | Path | Mapping[str, Any] | None) -> dict[str
 
 
 def _load_model(path: str | Path) -> Any:
+    """An SB3 ``model.zip``, or an RLlib checkpoint (its folder, or a run folder holding
+    one): both answer ``predict(obs, deterministic=True)`` and have ``action_space``."""
+    from agents import rllib_backend
+
+    path = Path(path)
+    if path.is_dir():
+        return rllib_backend.RLlibPolicy(path / rllib_backend.CHECKPOINT_DIR
+                                         if rllib_backend.is_rllib_run(path) else path)
     from stable_baselines3 import PPO
 
-    return PPO.load(Path(path), device="cpu")
+    return PPO.load(path, device="cpu")
 
 
 def _run_config(model_path: str | Path) -> dict[str, Any] | None:

@@ -149,6 +149,7 @@ class RLlibPolicy:
         if not path.joinpath(*MODULE_PATH).is_dir():
             raise ValueError(f"{path}: not an RLlib checkpoint (no {'/'.join(MODULE_PATH)})")
         self.module = RLModule.from_checkpoint(str(path.joinpath(*MODULE_PATH)))
+        self.action_space = self.module.action_space
 
     def predict(self, obs: np.ndarray, deterministic: bool = True) -> tuple[np.ndarray, None]:
         """Actions ``(N, k)`` for observations ``(N, 62)``."""

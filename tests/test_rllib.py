@@ -55,6 +55,14 @@ def test_one_iteration_trains_saves_and_evaluates(local_ray, tmp_path, runners):
     assert action.shape == (3, 9) and np.array_equal(action, again), "a reload acts the same"
     metrics = ppo.evaluate(run_dir, episodes=2, max_steps=20, verbose=False)
     assert metrics["episodes"] == 2 and 0.0 <= metrics["success_rate"] <= 1.0
+    if runners == 0:  # the checkpoint is a benchmark contender, in the same table as SB3's
+        from agents import benchmark
+
+        rows = benchmark.bench({"name": "t", "pair": None, "out_dir": "",
+                                "biped": {"duration": 1.0, "seeds": [0], "slopes": [0.0], "terrains": [],
+                                          "irregular_seeds": [], "pushes": {"forces": [], "phases": []},
+                                          "model": str(run_dir)}})
+        assert {r["contender"] for r in rows} == {"fixed_cpg", "learned"}
 
 
 def test_a_non_checkpoint_is_refused(tmp_path):
