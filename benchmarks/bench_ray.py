@@ -12,6 +12,9 @@ What is measured (wall-clock, best of ``--repeats``), all in one run on one mach
    pass, connectors, episode bookkeeping).
 3. The peer: ``BipedalWalker-v3`` under the same RLlib config (sync vectorization).
 4. 1 vs 2 remote env runners (native vector env): aggregate env-steps/s.
+5. PPO training steps/s, RLlib vs SB3, on ``configs/train/biped_terrain.yaml``'s env and
+   PPO settings (16 bipeds, rollouts of 256 steps, 10 epochs, 128x128 policy), both
+   running ``--train-steps`` env steps from the same YAML (``backend`` switched).
 
 Usage::
 
@@ -27,6 +30,7 @@ from __future__ import annotations
 import argparse
 import json
 import os
+import tempfile
 import time
 from pathlib import Path
 from typing import Any
@@ -96,7 +100,18 @@ def _env_only_rate(n_envs: int, steps: int) -> float:
     return rate
 
 
-def run(sizes: tuple[int, ...], steps_per_env: int, repeats: int) -> dict[str, Any]:
+def _training_rate(backend: str, steps: int, out_dir: Path) -> float:
+    """Env steps per second of a whole PPO training run (sampling and updates)."""
+    from agents import ppo
+
+    config = Path(__file__).resolve().parents[1] / "configs" / "train" / "biped_terrain.yaml"
+    overrides = {"backend": backend, "total_timesteps": steps, "time_limit_minutes": None,
+                 "out_dir": str(out_dir), "eval": {"eval_freq": 10**9}, "checkpoint_freq": 10**9}
+    run_dir = ppo.train(config, overrides)
+    return float(json.loads((run_dir / "training.json").read_text())["steps_per_s"])
+
+
+def run(sizes: tuple[int, ...], steps_per_env: int, repeats: int, train_steps: int) -> dict[str, Any]:
     import ray
 
     import taga_envs  # noqa: F401  (registers TagaBiped-v0)
@@ -117,21 +132,26 @@ def run(sizes: tuple[int, ...], steps_per_env: int, repeats: int) -> dict[str, A
                          "env_share": native / env_only})
         n = sizes[0]
         runner_rates = {k: _remote_rate(n, k, n * steps_per_env, repeats) for k in (1, 2)}
+        with tempfile.TemporaryDirectory() as tmp:
+            training = {b: _training_rate(b, train_steps, Path(tmp)) for b in ("sb3", "rllib")}
     finally:
         ray.shutdown()
     remote = {"envs_per_runner": n, **{str(k): v for k, v in runner_rates.items()}}
-    return {"rows": rows, "remote_runners": remote}
+    return {"rows": rows, "remote_runners": remote, "training_steps_per_s": training}
 
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--quick", action="store_true", help="N = 16 only, short samples")
     parser.add_argument("--repeats", type=int, default=3)
+    parser.add_argument("--train-steps", type=int, default=None,
+                        help="env steps per training run (default 32768; 8192 with --quick)")
     parser.add_argument("--json", metavar="FILE")
     args = parser.parse_args()
     sizes = (16,) if args.quick else (16, 64, 256)
     load = os.getloadavg()[0]
-    result = run(sizes, 16 if args.quick else 64, 1 if args.quick else args.repeats)
+    train_steps = args.train_steps or (8192 if args.quick else 32768)
+    result = run(sizes, 16 if args.quick else 64, 1 if args.quick else args.repeats, train_steps)
     print(f"cpus={os.cpu_count()}  load avg {load:.2f} -> {os.getloadavg()[0]:.2f}")
     print(f"{'envs/runner':>11} {'native/s':>10} {'default/s':>10} {'ratio':>6} {'env share':>9} "
           f"{'BW-v3/s':>9} {'vs BW':>6}")
@@ -143,6 +163,10 @@ def main() -> None:
     rr = result["remote_runners"]
     print(f"remote env runners ({rr['envs_per_runner']} envs each, native): 1 runner {rr['1']:.0f} steps/s, "
           f"2 runners {rr['2']:.0f} steps/s ({rr['2'] / rr['1']:.2f}x)")
+    tr = result["training_steps_per_s"]
+    print(f"PPO training ({train_steps} env steps, biped_terrain.yaml settings): "
+          f"SB3 {tr['sb3']:.0f} steps/s, "
+          f"RLlib {tr['rllib']:.0f} steps/s (RLlib / SB3 = {tr['rllib'] / tr['sb3']:.2f}x)")
     print("env share = the time the env alone needs for the same steps / the sample time (the rest is RLlib)")
     if args.json:
         Path(args.json).write_text(json.dumps(result, indent=1))
