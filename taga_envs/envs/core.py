@@ -200,7 +200,7 @@ class BipedEnvCore:
         """Map actions ``(N, n_actions)`` in [-1, 1] (clipped) to the drives:
         u0 = nominal + ``U0_RANGE`` a0, gain factors 2**(``GAIN_OCTAVES`` a1..a8),
         hip drives ``HIP_RANGE`` a9, a10."""
-        a = np.asarray(actions, dtype=np.float64)
+        a = np.ascontiguousarray(actions, dtype=np.float64)
         if a.shape != (self.n, self.n_actions):
             raise ValueError(f"action must have shape {(self.n, self.n_actions)} for action_mode "
                              f"{self.action_mode!r}, got {np.shape(actions)}")
