@@ -74,9 +74,12 @@ def _cmd_simulate(args: argparse.Namespace) -> int:
 
 
 def _cmd_reproduce(args: argparse.Namespace) -> int:
+    from .analysis.tasks import TaskRunner
     from .render.reproduce import reproduce
 
-    for path in reproduce(args.figure, args.out, params=preset(args.params), quick=args.quick):
+    tasks = TaskRunner(args.ray)
+    for path in reproduce(args.figure, args.out, params=preset(args.params), quick=args.quick,
+                          tasks=tasks):
         print(path)
     return 0
 
@@ -137,6 +140,8 @@ def build_parser() -> argparse.ArgumentParser:
     rep.add_argument("--out", default="figures", help="output folder (default ./figures)")
     rep.add_argument("--params", default="nominal", help="nominal | corrected1991 | paper1991")
     rep.add_argument("--quick", action="store_true", help="coarse resolutions (seconds per figure)")
+    rep.add_argument("--ray", default=None, metavar="local|auto|ADDRESS",
+                     help="spread the batched runs over Ray tasks (the [ray] extra); same numbers")
     rep.set_defaults(func=_cmd_reproduce)
     comp = sub.add_parser("compile", help="compile every numba entry point into the cache ahead of "
                                           "time (once per machine, image or cluster node)")

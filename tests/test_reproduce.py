@@ -40,3 +40,16 @@ def test_reproduce_rejects_unknown_figure(tmp_path):
     with pytest.raises(ValueError):
         reproduce("fig3", tmp_path, params="nominal")  # type: ignore[arg-type]
     assert not any(tmp_path.iterdir())
+
+
+def test_fig4_writes_its_numbers_beside_the_png(tmp_path):
+    import json
+
+    from taga_envs.render.reproduce import reproduce
+
+    reproduce("fig4", tmp_path, quick=True)
+    numbers = json.loads((tmp_path / "fig4.json").read_text())
+    assert [c["force"] for c in numbers["curves"]] == [200.0, 280.0]
+    for curve in numbers["curves"]:
+        assert len(curve["shift"]) == len(curve["old_phase"]) == len(curve["fell"]) == 5
+        assert all((s is None) == f for s, f in zip(curve["shift"], curve["fell"], strict=True))

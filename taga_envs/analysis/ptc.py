@@ -24,6 +24,7 @@ import numpy as np
 
 from ..model import NOMINAL, BipedParams, Flat, Push, Trajectory, simulate, simulate_batch
 from .gait import walked
+from .tasks import LOCAL, TaskRunner
 
 DEFAULT_PHASES: tuple[float, ...] = tuple(float(x) for x in np.linspace(0.0, 1.0, 20, endpoint=False))
 """20 old phases 0, 0.05, ..., 0.95 (cycles)."""
@@ -173,10 +174,20 @@ def check_phases(phases: Sequence[float] | np.ndarray) -> np.ndarray:
     return phases
 
 
+def _pushed_runs(params: BipedParams, starts: Sequence[float], force: float, duration: float,
+                 end: float, dt: float) -> list[Trajectory]:
+    """The reference (unpushed) run and one run per push start, in one batch; the
+    reference rides along in every batch so that a batch ends only when it would have
+    ended with all pushes in it (it walks on)."""
+    pushes: list[list[Push]] = [[]] + [[Push(float(force), float(duration), float(s))] for s in starts]
+    return simulate_batch([params] * (len(starts) + 1), Flat(), duration=end, dt=dt, pushes=pushes,
+                          record_interval=0.01)
+
+
 def phase_transition_curve(params: BipedParams = NOMINAL, force: float = 280.0, duration: float = 0.2,
                            phases: Sequence[float] | np.ndarray = DEFAULT_PHASES,
                            settle: float = 8.0, after: float = 10.0, *, dt: float = 1e-4,
-                           n_average: int = 3) -> PTCResult:
+                           n_average: int = 3, tasks: TaskRunner = LOCAL) -> PTCResult:
     """Phase transition curve of a forward push on the head (seed paper Fig. 4B).
 
     Args:
@@ -189,17 +200,19 @@ def phase_transition_curve(params: BipedParams = NOMINAL, force: float = 280.0, 
             perturbed runs walk on to re-converge.
         dt: integration step (s).
         n_average: the converged advance is the mean of the last this many.
+        tasks: where the pushed runs go: here in one batch (default), or spread over
+            Ray tasks (``TaskRunner("local" | "auto" | address)``), with the same result.
 
-    Returns a ``PTCResult``; all pushes (and the reference) run in one batch.
+    Returns a ``PTCResult``.
     """
     phases = check_phases(phases)
     ref = steady_reference(params, settle, dt=dt)
     T = ref.period
     starts = ref.t0 + phases * T
     end = ref.t0 + T + duration + after
-    pushes: list[list[Push]] = [[]] + [[Push(float(force), float(duration), float(s))] for s in starts]
-    runs = simulate_batch([params] * (len(phases) + 1), Flat(), duration=end, dt=dt, pushes=pushes,
-                          record_interval=0.01)
+    chunks = tasks.map(lambda part: [_pushed_runs(params, part, force, duration, end, dt)],
+                       [float(s) for s in starts])
+    runs = [chunks[0][0]] + [run for chunk in chunks for run in chunk[1:]]
     ref_td = runs[0].right_touchdown_times
     shifts, fell, conv, adv, pert = [], [], [], [], []
     for k, run in enumerate(runs[1:]):

@@ -23,6 +23,7 @@ All drawing uses explicit ``matplotlib.figure.Figure`` objects on the Agg canvas
 
 from __future__ import annotations
 
+import json
 from collections.abc import Sequence
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
@@ -31,6 +32,7 @@ import numpy as np
 
 from ..analysis.prc import RIGHT_HIP_FLEXOR, PairMap, pair_map, pulse_phase_response, simulate_pair
 from ..analysis.ptc import PTCResult, phase_transition_curve, steady_reference
+from ..analysis.tasks import LOCAL, TaskRunner
 from ..analysis.walkrun import u0_sweep
 from ..model import (
     NOMINAL,
@@ -229,12 +231,32 @@ def _shade_double_support(ax: Axes, result: PTCResult) -> None:
         ax.axvspan(a, b, color="#9ecae1", alpha=0.35, lw=0, label="double support" if k == 0 else None)
 
 
-def _fig4(params: BipedParams, path: Path, quick: bool) -> Path:
+def _ptc_numbers(result: PTCResult) -> dict[str, Any]:
+    """A PTC's figures for ``fig4.json`` (NaN, a fallen run's shift, as null)."""
+    return {"force": result.force, "duration": result.duration, "period": result.period,
+            "t0": result.t0, "old_phase": result.old_phase.tolist(),
+            "shift": [None if not np.isfinite(v) else float(v) for v in result.shift],
+            "fell": result.fell.tolist(), "converged": result.converged.tolist()}
+
+
+def write_numbers(path: Path, numbers: dict[str, Any]) -> Path:
+    """``<figure>.json`` beside the PNG: the figure's numbers only (no timestamps or
+    timings), so that two runs compare byte for byte; written whole or not at all."""
+    json_path = path.with_suffix(".json")
+    json_path.parent.mkdir(parents=True, exist_ok=True)
+    tmp = json_path.with_suffix(".json.tmp")
+    tmp.write_text(json.dumps(numbers, indent=1, sort_keys=True) + "\n")
+    tmp.replace(json_path)
+    return json_path
+
+
+def _fig4(params: BipedParams, path: Path, quick: bool, tasks: TaskRunner = LOCAL) -> Path:
     n = 5 if quick else 20
     phases = np.arange(n) / n
     settle, after = (6.0, 5.0) if quick else (8.0, 10.0)
     results = [phase_transition_curve(params, force=f, duration=0.2, phases=phases, settle=settle,
-                                      after=after) for f in FIG4_FORCES]
+                                      after=after, tasks=tasks) for f in FIG4_FORCES]
+    write_numbers(path, {"figure": "fig4", "quick": quick, "curves": [_ptc_numbers(r) for r in results]})
 
     fig = _new_figure("fig4")
     gs = fig.add_gridspec(1, 3, width_ratios=[1.3, 1.0, 1.0], left=0.05, right=0.99, top=0.86, bottom=0.12,
@@ -568,10 +590,12 @@ def _fig8(params: BipedParams, path: Path, quick: bool) -> Path:
 
 _BUILDERS = {"fig3": _fig3, "fig4": _fig4, "fig5": _fig5, "fig7": _fig7, "fig8": _fig8,
              "walkrun": _walkrun}
+_DISTRIBUTED = ("fig4",)
+"""Figures whose builders take a ``TaskRunner`` (their batched runs can go to Ray)."""
 
 
 def reproduce(figure: str, out_dir: str | Path, *, params: BipedParams = NOMINAL, quick: bool = False,
-              progress: bool = True) -> list[Path]:
+              progress: bool = True, tasks: TaskRunner = LOCAL) -> list[Path]:
     """Recompute a seed-paper figure and write it as ``<out_dir>/<figure>.png``.
 
     Args:
@@ -581,6 +605,8 @@ def reproduce(figure: str, out_dir: str | Path, *, params: BipedParams = NOMINAL
         params: the biped.
         quick: coarse resolutions and short runs (for tests; seconds per figure).
         progress: show a tqdm progress bar for ``"all"``.
+        tasks: where batched runs go (``TaskRunner``: here, or Ray tasks); the PTCs of
+            ``fig4`` use it so far.
 
     Returns:
         The paths written, in ``FIGURES`` order. Sizes: ``pixel_size(figure)``.
@@ -600,5 +626,8 @@ def reproduce(figure: str, out_dir: str | Path, *, params: BipedParams = NOMINAL
     for name in iterator:
         if hasattr(iterator, "set_postfix_str"):
             iterator.set_postfix_str(name)
-        paths.append(_BUILDERS[name](params, out / f"{name}.png", quick))
+        if name in _DISTRIBUTED:
+            paths.append(_BUILDERS[name](params, out / f"{name}.png", quick, tasks))
+        else:
+            paths.append(_BUILDERS[name](params, out / f"{name}.png", quick))
     return paths

@@ -1,6 +1,7 @@
-"""RLlib (the [ray] extra): the biped trains through the native vector env, its
-checkpoint reloads and ``evaluate`` runs it. Runs in the Ray virtualenv only
-(``python -m pytest -q -m ray``); nothing here imports ray at collection."""
+"""The [ray] extra: RLlib trains the biped through the native vector env (its checkpoint
+reloads, ``evaluate`` and the benchmark run it), Tune sweeps, analyses as Ray tasks.
+Runs in the Ray virtualenv only (``python -m pytest -q -m ray``); nothing here imports
+ray at collection."""
 
 from __future__ import annotations
 
@@ -101,3 +102,14 @@ def test_sweep_config_errors_name_the_file_and_key(tmp_path):
     bad.write_text(f"train: {TINY}\nnum_trials: 3\n")
     with pytest.raises(ValueError, match="num_trials: unknown key"):
         sweep.load_sweep(bad)
+
+
+def test_fig4_on_ray_tasks_writes_the_same_numbers_as_the_local_run(local_ray, tmp_path):
+    from taga_envs.analysis.tasks import TaskRunner
+    from taga_envs.render.reproduce import reproduce
+
+    reproduce("fig4", tmp_path / "local", quick=True)
+    reproduce("fig4", tmp_path / "ray", quick=True, tasks=TaskRunner("local", chunks=3))
+    local = (tmp_path / "local" / "fig4.json").read_bytes()
+    assert local == (tmp_path / "ray" / "fig4.json").read_bytes()
+    assert b'"shift"' in local and b"nan" not in local.lower()
