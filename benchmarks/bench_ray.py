@@ -12,6 +12,8 @@ What is measured (wall-clock, best of ``--repeats``), all in one run on one mach
    pass, connectors, episode bookkeeping).
 3. The peer: ``BipedalWalker-v3`` under the same RLlib config (sync vectorization).
 4. 1 vs 2 remote env runners (native vector env): aggregate env-steps/s.
+6. A phase transition curve (20 phases, 280 N) here in one batch vs on Ray tasks on
+   this machine: the overhead, and from it the expected speed-up on k such machines.
 5. PPO training steps/s, RLlib vs SB3, on ``configs/train/biped_terrain.yaml``'s env and
    PPO settings (16 bipeds, rollouts of 256 steps, 10 epochs, 128x128 policy), both
    running ``--train-steps`` env steps from the same YAML (``backend`` switched).
@@ -111,6 +113,25 @@ def _training_rate(backend: str, steps: int, out_dir: Path) -> float:
     return float(json.loads((run_dir / "training.json").read_text())["steps_per_s"])
 
 
+def _ptc_times(n_phases: int) -> dict[str, float]:
+    """Wall seconds of one PTC here (one batch) and on Ray tasks (one per CPU)."""
+    from taga_envs.analysis.ptc import phase_transition_curve
+    from taga_envs.analysis.tasks import TaskRunner
+
+    phases = [k / n_phases for k in range(n_phases)]
+    times = {}
+    for name, tasks in (("local", TaskRunner()), ("ray", TaskRunner("local"))):
+        start = time.perf_counter()
+        phase_transition_curve(phases=phases, tasks=tasks)
+        times[name] = time.perf_counter() - start
+    cpus = os.cpu_count() or 1
+    # Ray time = overhead + local time / cpus (the chunks run side by side).
+    times["overhead"] = max(0.0, times["ray"] - times["local"] / cpus)
+    for k in (2, 4, 8):
+        times[f"speedup_{k}_machines"] = times["local"] / (times["overhead"] + times["local"] / (k * cpus))
+    return times
+
+
 def run(sizes: tuple[int, ...], steps_per_env: int, repeats: int, train_steps: int) -> dict[str, Any]:
     import ray
 
@@ -134,10 +155,11 @@ def run(sizes: tuple[int, ...], steps_per_env: int, repeats: int, train_steps: i
         runner_rates = {k: _remote_rate(n, k, n * steps_per_env, repeats) for k in (1, 2)}
         with tempfile.TemporaryDirectory() as tmp:
             training = {b: _training_rate(b, train_steps, Path(tmp)) for b in ("sb3", "rllib")}
+        ptc = _ptc_times(20)
     finally:
         ray.shutdown()
     remote = {"envs_per_runner": n, **{str(k): v for k, v in runner_rates.items()}}
-    return {"rows": rows, "remote_runners": remote, "training_steps_per_s": training}
+    return {"rows": rows, "remote_runners": remote, "training_steps_per_s": training, "ptc_s": ptc}
 
 
 def main() -> None:
@@ -167,6 +189,10 @@ def main() -> None:
     print(f"PPO training ({train_steps} env steps, biped_terrain.yaml settings): "
           f"SB3 {tr['sb3']:.0f} steps/s, "
           f"RLlib {tr['rllib']:.0f} steps/s (RLlib / SB3 = {tr['rllib'] / tr['sb3']:.2f}x)")
+    p = result["ptc_s"]
+    print(f"PTC (20 phases): here {p['local']:.1f} s, Ray tasks on this machine {p['ray']:.1f} s "
+          f"(overhead {p['overhead']:.1f} s); expected on 2 / 4 / 8 such machines: "
+          f"{p['speedup_2_machines']:.1f}x / {p['speedup_4_machines']:.1f}x / {p['speedup_8_machines']:.1f}x")
     print("env share = the time the env alone needs for the same steps / the sample time (the rest is RLlib)")
     if args.json:
         Path(args.json).write_text(json.dumps(result, indent=1))
