@@ -123,7 +123,27 @@ def pair_episode(action_mode: str) -> str:
     return _digest(out)
 
 
+def ptc() -> str:
+    from taga_envs.analysis.ptc import phase_transition_curve
+
+    result = phase_transition_curve(force=280.0, phases=[0.0, 0.3, 0.6, 0.9], settle=5.0, after=4.0)
+    return _digest([result.old_phase, result.shift, result.fell, result.converged,
+                    [result.period, result.t0], *result.advances])
+
+
+def bench_biped_table() -> str:
+    from agents.benchmark import bench
+
+    rows = bench({"name": "golden", "pair": None, "out_dir": "",
+                  "biped": {"duration": 3.0, "seeds": [0], "slopes": [0.0, 0.1], "terrains": ["sine:4,0.05"],
+                            "irregular_seeds": [2], "pushes": {"forces": [280.0], "phases": [0.25],
+                                                               "start": 1.5, "duration": 0.2}}})
+    return _digest([[v for v in row.values() if isinstance(v, (int, float))] for row in rows])
+
+
 CASES: dict[str, Callable[[], str]] = {
+    "ptc": ptc,
+    "bench_biped_table": bench_biped_table,
     "simulate": simulate_trajectory,
     "batch_serial_12": lambda: batch_step(12),
     "batch_threaded_40": lambda: batch_step(40),
