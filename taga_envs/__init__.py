@@ -1,7 +1,8 @@
 """taga_envs: the Taga (1991) CPG-driven biped as fast, batched RL environments.
 
 Importing the package registers ``TagaBiped-v0`` with Gymnasium (single env and a
-native vector env for ``gym.make_vec(..., vectorization_mode="vector_entry_point")``).
+native vector env for ``gym.make_vec(..., vectorization_mode="vector_entry_point")``),
+with its default episode length of 1000 steps (``gym.spec("TagaBiped-v0").max_episode_steps``).
 """
 
 import gymnasium as _gym
@@ -16,4 +17,5 @@ if "TagaBiped-v0" not in _gym.registry:
         id="TagaBiped-v0",
         entry_point="taga_envs.envs.biped:TagaBipedEnv",
         vector_entry_point="taga_envs.envs.vector:TagaBipedVectorEnv",
+        max_episode_steps=1000,  # the env's default: env.spec says it, gym.make's TimeLimit uses it
     )

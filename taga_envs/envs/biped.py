@@ -9,32 +9,31 @@ import gymnasium as gym
 import numpy as np
 from gymnasium import spaces
 
-from ..model import NOMINAL, BipedParams, Push
-from ..model.layout import OBS_CONTACT_L, OBS_CONTACT_R
+from ..model import NOMINAL, BipedParams, Push, Terrain
+from ..model.batch import check_snapshot
+from ..model.layout import N_PUSH, OBS_CONTACT_L, OBS_CONTACT_R
+from ..validation import InputTypeError, action_array, show
+from ..validation import pushes as check_pushes
 from .core import (
     ENV_DT,
     OBS_BOUND,
     OBS_SIZE,
     BipedEnvCore,
+    RenderModes,
     RewardWeights,
     TerrainSource,
+    check_config,
+    check_render_mode,
+    env_config,
     episode_succeeded,
     resolve_terrain,
+    rng_state,
+    set_rng_state,
+    terrain_spec,
 )
-from .fastpath import (
-    OUT_DISTANCE,
-    OUT_DIVERGED,
-    OUT_ENERGY,
-    OUT_FELL,
-    OUT_REWARD,
-    OUT_SPEED,
-    OUT_TD_LEFT,
-    OUT_TD_RIGHT,
-    OUT_TERMINATED,
-    OUT_TIME,
-    OUT_TRUNCATED,
-    OUT_WORK,
-)
+from .fastpath import OUT_REWARD, OUT_TERMINATED, OUT_TRUNCATED
+
+RENDER_MODES = ("human", "rgb_array")
 
 
 def load_curriculum(curriculum: Any) -> Any:
@@ -45,9 +44,14 @@ def load_curriculum(curriculum: Any) -> Any:
 
     if isinstance(curriculum, Curriculum):
         return curriculum
-    if isinstance(curriculum, (str, Path)):
+    if isinstance(curriculum, (str, Path)) and str(curriculum).strip():
         return Curriculum.from_yaml(curriculum)
-    raise ValueError(f"curriculum must be a Curriculum or a YAML path, got {curriculum!r}")
+    raise InputTypeError(f"curriculum must be a Curriculum or a YAML path, got {show(curriculum)}")
+
+
+def env_pushes(pushes: Any) -> list[Push]:
+    """The ``pushes`` kwarg as a list of ``Push`` (at most ``N_PUSH`` per episode)."""
+    return check_pushes("pushes", pushes, N_PUSH)
 
 
 class TagaBipedEnv(gym.Env):
@@ -103,18 +107,41 @@ class TagaBipedEnv(gym.Env):
 
     Terminated when the hip drops below 0.6 m above the terrain (a fall) or the
     simulation diverges (``info["diverged"]``). Truncated after ``max_episode_steps``
-    (default 1000 = 20 s).
+    (default 1000 = 20 s). ``gym.make`` registers that default
+    (``env.spec.max_episode_steps == 1000``) and takes ``max_episode_steps=...`` for its
+    ``TimeLimit`` wrapper, which then truncates (the env made by ``gym.make`` leaves it
+    to the wrapper). With a curriculum every episode end is recorded once: a fall, the
+    env's own truncation, and an episode cut by ``reset()`` (a ``TimeLimit``
+    truncation), the last judged as a truncation.
 
     ## Info
 
+    The same keys after ``reset`` (zeros) and ``step``, in the single and the vector env:
     ``distance`` (m since reset), ``speed`` (m/s over the step), ``energy`` (J in the
     step), ``work`` (J since reset), ``touchdowns`` (right, left in the step), ``time``
-    (s), ``fell``, ``diverged``, and with a curriculum ``level``.
+    (s), ``fell``, ``diverged``, ``terrain`` (the episode's terrain as its
+    ``parse_terrain`` spec string, ``Terrain.spec_string()``), and with a curriculum
+    ``level``. Values are numbers, bools, arrays and strings only.
+
+    ## State save and restore
+
+    ``snapshot = env.get_state()`` returns a small picklable dict (numpy arrays of the
+    body and neural state, the kernel's bookkeeping, drives and pending pushes; the
+    terrain, the env's RNG state, the action space's RNG state, the curriculum's
+    position); ``env.set_state(snapshot)`` puts the env back there, and it continues bit
+    for bit (same observations, rewards, infos, and after the next ``reset`` the same
+    episode draws). A snapshot of another env kind, action mode, ``dt``,
+    ``control_dt``, ``params`` or curriculum is refused with a ``ValueError``. For
+    model-predictive control, tree search and checkpoints of long runs.
 
     ## Arguments
 
     ``dt`` defaults to 2e-4 s, the stable RK4 bound, where NOMINAL's gait agrees with
-    the reference step 1e-4 s to 0.1 % (``ENV_DT``); ``simulate`` keeps 1e-4.
+    the reference step 1e-4 s to 0.1 % (``ENV_DT``); ``simulate`` keeps 1e-4. Bounds:
+    ``dt`` in [1e-6, 2e-4] s, ``control_dt`` a whole number of ``dt`` up to 1 s,
+    ``max_episode_steps`` in [1, 1e9], ``init_noise`` in [0, 0.2] rad, at most 4
+    pushes. Every bad argument raises a ``ValueError`` naming it (an
+    ``InputTypeError``, also a ``TypeError``, when its type is wrong).
 
     ``gym.make("TagaBiped-v0", terrain=..., action_mode="u0+gains", control_dt=0.02,
     dt=2e-4, params=NOMINAL, max_episode_steps=1000, reward_weights=None,
@@ -130,24 +157,24 @@ class TagaBipedEnv(gym.Env):
     * v0: initial release.
     """
 
-    metadata = {"render_modes": ["human", "rgb_array"], "render_fps": 50}
+    metadata = {"render_modes": RenderModes(["human", "rgb_array"]), "render_fps": 50}
+    _spec: Any = None
 
     def __init__(self, terrain: TerrainSource = None, *, action_mode: str = "u0+gains",
                  control_dt: float = 0.02, dt: float = ENV_DT, params: BipedParams = NOMINAL,
-                 max_episode_steps: int = 1000, reward_weights: RewardWeights | None = None,
+                 max_episode_steps: int | None = 1000, reward_weights: RewardWeights | None = None,
                  target_speed: float | None = None, init_noise: float = 0.0,
                  pushes: tuple[Push, ...] | list[Push] = (), curriculum: Any = None,
                  render_mode: str | None = None) -> None:
-        if render_mode is not None and render_mode not in self.metadata["render_modes"]:
-            raise ValueError(f"render_mode must be one of {self.metadata['render_modes']} or None")
+        render_mode = check_render_mode(render_mode, RENDER_MODES)
         self.core = BipedEnvCore(1, params=params, action_mode=action_mode, control_dt=control_dt,
                                  dt=dt, max_episode_steps=max_episode_steps, reward=reward_weights,
                                  target_speed=target_speed,
                                  init_noise=init_noise)
         self.terrain_source = terrain
-        if not callable(terrain):  # a bad terrain spec fails here, not at the first reset
+        if not callable(terrain) or isinstance(terrain, Terrain):  # a bad spec fails here, not at reset
             resolve_terrain(terrain, np.random.default_rng(0))
-        self.pushes = [p if isinstance(p, Push) else Push(*p) for p in pushes]
+        self.pushes = env_pushes(pushes)
         self.curriculum = load_curriculum(curriculum)
         self.render_mode = render_mode
         self.metadata = dict(self.metadata, render_fps=int(round(1.0 / self.core.control_dt)))
@@ -155,6 +182,27 @@ class TagaBipedEnv(gym.Env):
         self.observation_space = spaces.Box(-OBS_BOUND, OBS_BOUND, (OBS_SIZE,), np.float32)
         self._viewer = None
         self._episode_open = False
+        self._terrain_spec = "flat"
+
+    @property
+    def spec(self) -> Any:
+        """The ``EnvSpec`` ``gym.make`` made this env from (None when built directly)."""
+        return self._spec
+
+    @spec.setter
+    def spec(self, value: Any) -> None:
+        # gym.make sets the spec right after building the env and gives the episode length
+        # (its max_episode_steps, or the registered 1000) to its own TimeLimit wrapper, never
+        # to the env; with no explicit env kwarg the env leaves truncation to that wrapper, so
+        # that the two never disagree (the curriculum sees the wrapper's cut at reset()).
+        self._spec = value
+        if value is not None and "max_episode_steps" not in (getattr(value, "kwargs", None) or {}):
+            self.core.max_episode_steps = None
+
+    @property
+    def max_episode_steps(self) -> int | None:
+        """The env's own truncation (env steps); None under ``gym.make`` (its TimeLimit truncates)."""
+        return self.core.max_episode_steps
 
     def _episode_terrain(self) -> tuple[Any, list[Push]]:
         if self.curriculum is not None:
@@ -162,12 +210,15 @@ class TagaBipedEnv(gym.Env):
         return resolve_terrain(self.terrain_source, self.np_random), self.pushes
 
     def reset(self, *, seed: int | None = None, options: dict | None = None):
+        if self._episode_open and self.curriculum is not None and self.core.steps[0] > 0:
+            self.curriculum.record(self.core.cut_success(0))  # cut by a TimeLimit or an early reset
         super().reset(seed=seed)
         terrain, pushes = self._episode_terrain()
         self.core.reset_biped(0, self.np_random, terrain, pushes)
         self._episode_open = True
+        self._terrain_spec = terrain_spec(terrain)
         observed = self.core.observe()
-        info = {"terrain": terrain}
+        info = self.core.info_row(self.core.reset_outcome()[0], self._terrain_spec)
         if self.curriculum is not None:
             info["level"] = self.curriculum.level_index
         if self.render_mode == "human":
@@ -177,18 +228,15 @@ class TagaBipedEnv(gym.Env):
     def step(self, action):
         if not self._episode_open:
             raise RuntimeError("call reset() before step(), and again after the episode ended")
-        a = np.asarray(action, dtype=np.float64)
-        if a.shape != (self.core.n_actions,):
-            raise ValueError(f"action must have shape ({self.core.n_actions},) for action_mode "
-                             f"{self.core.action_mode!r}, got {a.shape}")
+        n_actions = self.core.n_actions
+        a = action_array("action", action, (n_actions,), f" for action_mode {self.core.action_mode!r}")
         self.core.apply_actions(a[None])
         self.core.step()
         obs = self.core.observe()["obs"][0]
-        out = self.core.outcome_matrix()[0].tolist()
-        reward, terminated, truncated = out[OUT_REWARD], out[OUT_TERMINATED] > 0, out[OUT_TRUNCATED] > 0
-        info = {"distance": out[OUT_DISTANCE], "speed": out[OUT_SPEED], "energy": out[OUT_ENERGY],
-                "work": out[OUT_WORK], "touchdowns": np.array([out[OUT_TD_RIGHT], out[OUT_TD_LEFT]]),
-                "time": out[OUT_TIME], "fell": out[OUT_FELL] > 0, "diverged": out[OUT_DIVERGED] > 0}
+        row = self.core.outcome_matrix()[0]
+        reward, terminated, truncated = float(row[OUT_REWARD]), row[OUT_TERMINATED] > 0, row[OUT_TRUNCATED] > 0
+        terminated, truncated = bool(terminated), bool(truncated)
+        info = self.core.info_row(row, self._terrain_spec)
         if self.curriculum is not None:
             if terminated or truncated:
                 self.curriculum.record(episode_succeeded(truncated, terminated, info["distance"],
@@ -226,3 +274,30 @@ class TagaBipedEnv(gym.Env):
         if self._viewer is not None:
             self._viewer.close()
             self._viewer = None
+
+    # --- state save and restore -----------------------------------------------------------
+    def _config(self) -> dict[str, Any]:
+        """What a snapshot must match: it restores state, never these settings."""
+        return env_config(self.core, self.curriculum)
+
+    def get_state(self) -> dict[str, Any]:
+        """A small picklable snapshot of the env (see "State save and restore" above)."""
+        return {"kind": "TagaBipedEnv", "config": self._config(),
+                "core": self.core.get_state(np.arange(1)),
+                "rng": rng_state(self.np_random), "action_space_rng": rng_state(self.action_space.np_random),
+                "episode_open": self._episode_open, "terrain_spec": self._terrain_spec,
+                "curriculum": None if self.curriculum is None else self.curriculum.state_dict()}
+
+    def set_state(self, snapshot: dict[str, Any]) -> None:
+        """Restore a ``get_state`` snapshot; the env continues bit for bit from there.
+        Refused (``ValueError``, the env unchanged) for a snapshot of another env kind or
+        configuration."""
+        check_snapshot(snapshot, "TagaBipedEnv")
+        check_config(snapshot["config"], self._config())
+        self.core.set_state(snapshot["core"], np.arange(1))
+        set_rng_state(self.np_random, snapshot["rng"])
+        set_rng_state(self.action_space.np_random, snapshot["action_space_rng"])
+        if self.curriculum is not None:
+            self.curriculum.load_state_dict(snapshot["curriculum"])
+        self._episode_open = bool(snapshot["episode_open"])
+        self._terrain_spec = str(snapshot["terrain_spec"])

@@ -9,12 +9,14 @@ and info for all N bipeds at once. ``TagaBipedEnv`` is a core of one,
 from __future__ import annotations
 
 import math
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, replace
+from typing import Any
 
 import numpy as np
 
 from ..model import NOMINAL, BipedBatch, BipedParams, Flat, Push, Terrain, parse_terrain
+from ..model.batch import INTERRUPT_WORK, check_snapshot
 from ..model.layout import (
     AUX_ACTIVE,
     AUX_DIVERGED,
@@ -32,6 +34,7 @@ from ..model.layout import (
     P_U0_HIP_L,
     P_U0_HIP_R,
 )
+from ..validation import InputTypeError, choice, integer, real, show
 from . import fastpath
 from .fastpath import (
     N_OUT,
@@ -73,8 +76,40 @@ OUTCOME_ROWS = (AUX_FELL, AUX_DIVERGED, AUX_WORK, AUX_TD_COUNT_R, AUX_TD_COUNT_L
 SUCCESS_SPEED = 0.6
 """An episode succeeds (for curricula) if it is truncated, not ended, and the biped
 averaged at least this speed (m/s): standing still is not walking."""
+CONTROL_DT_MAX = 1.0
+"""Longest control step (s): with ``dt >= DT_MIN`` one env step is at most 1e6 RK4 steps."""
+MAX_EPISODE_STEPS = 10**9
+"""Largest ``max_episode_steps`` (the kernel counts steps in int64 and float64)."""
+NO_STEP_LIMIT = 2**62
+"""The step limit handed to the kernel helpers when the env itself does not truncate
+(``max_episode_steps=None``: a ``TimeLimit`` wrapper does)."""
 
 TerrainSource = Terrain | str | Callable[[np.random.Generator], Terrain] | None
+INFO_KEYS = ("distance", "speed", "energy", "work", "touchdowns", "time", "fell", "diverged", "terrain")
+"""The info keys of every reset and step, single and vector env alike (plus ``level``
+with a curriculum); values are numbers, bools, arrays and the terrain's spec string."""
+
+
+class RenderModes(list):
+    """The render modes list of the env metadata. ``gym.make`` tests a requested mode
+    against it and, for a mode not in it, calls string methods on the mode; a non-string
+    (``render_mode=1``) then fails inside Gymnasium with an AttributeError. Reporting
+    non-strings as contained lets the env's own check name the field instead."""
+
+    def __contains__(self, mode: object) -> bool:
+        return not isinstance(mode, str) or list.__contains__(self, mode)
+
+
+def check_render_mode(render_mode: Any, modes: Sequence[str]) -> str | None:
+    """``render_mode`` if it is None or one of ``modes``, else ``ValueError``."""
+    if render_mode is None:
+        return None
+    return choice("render_mode", render_mode, tuple(modes))
+
+
+def terrain_spec(terrain: Terrain) -> str:
+    """A terrain as the string the infos carry (``Terrain.spec_string``)."""
+    return terrain.spec_string()
 
 
 @dataclass(frozen=True)
@@ -89,18 +124,32 @@ class RewardWeights:
     target_speed: float | None = None
 
     def __post_init__(self) -> None:
-        for name in ("forward", "alive", "energy", "fall"):
-            value = getattr(self, name)
-            if not isinstance(value, (int, float)) or not math.isfinite(value) or value < 0:
-                raise ValueError(f"reward weight {name} must be a finite number >= 0, got {value!r}")
-        if self.target_speed is not None and not (0.0 < self.target_speed < 5.0):
-            raise ValueError(f"target_speed must be in (0, 5) m/s, got {self.target_speed!r}")
+        for name in ("forward", "alive", "energy", "fall"):  # stored as floats, bools refused
+            object.__setattr__(self, name, real(f"reward weight {name}", getattr(self, name), 0.0))
+        if self.target_speed is not None:
+            object.__setattr__(self, "target_speed", real("target_speed", self.target_speed, 0.0, 5.0,
+                                                          low_open=True, high_open=True))
 
 
 def action_size(mode: str) -> int:
-    if mode not in ACTION_MODES:
-        raise ValueError(f"action_mode must be one of {ACTION_MODES}, got {mode!r}")
-    return {"u0": 1, "u0+gains": 9, "u0+gains+hip": 11}[mode]
+    """Action length of ``mode`` (one of ``ACTION_MODES``)."""
+    return {"u0": 1, "u0+gains": 9, "u0+gains+hip": 11}[choice("action_mode", mode, ACTION_MODES)]
+
+
+def check_control_dt(control_dt: float, dt: float) -> int:
+    """RK4 steps per control step: ``control_dt`` (s, at most ``CONTROL_DT_MAX``) must be a
+    whole number of ``dt`` (to a relative 1e-6, so that ``np.float32(0.02)`` passes)."""
+    value = real("control_dt", control_dt, 0.0, CONTROL_DT_MAX, low_open=True)
+    steps = value / dt
+    if round(steps) < 1 or abs(steps - round(steps)) > 1e-6 * max(1.0, steps):
+        raise ValueError(f"control_dt = {show(control_dt)} must be a positive multiple of dt = {dt}")
+    return int(round(steps))
+
+
+def check_max_episode_steps(value: int | None) -> int | None:
+    """``max_episode_steps`` as an int in [1, ``MAX_EPISODE_STEPS``], or None (no limit of
+    the env's own: a ``TimeLimit`` wrapper's)."""
+    return None if value is None else integer("max_episode_steps", value, 1, MAX_EPISODE_STEPS)
 
 
 def resolve_terrain(source: TerrainSource, rng: np.random.Generator) -> Terrain:
@@ -114,9 +163,9 @@ def resolve_terrain(source: TerrainSource, rng: np.random.Generator) -> Terrain:
     if callable(source):
         terrain = source(rng)
         if not isinstance(terrain, Terrain):
-            raise ValueError("a terrain callable must return a Terrain")
+            raise ValueError(f"terrain: the terrain callable must return a Terrain, got {show(terrain)}")
         return terrain
-    raise ValueError(f"terrain must be a Terrain, a spec string or a callable, got {source!r}")
+    raise InputTypeError(f"terrain must be a Terrain, a spec string or a callable, got {show(source)}")
 
 
 def episode_succeeded(truncated: bool, terminated: bool, distance: float, time: float,
@@ -124,6 +173,36 @@ def episode_succeeded(truncated: bool, terminated: bool, distance: float, time: 
     """An episode walked if it was truncated, not ended, at >= ``SUCCESS_SPEED`` m/s
     average (``distance`` m over ``time`` s)."""
     return truncated and not terminated and distance / max(time, control_dt) >= SUCCESS_SPEED
+
+
+def rng_state(rng: np.random.Generator) -> dict[str, Any]:
+    """A generator's state as plain data (a fresh dict; ``set_rng_state`` restores it)."""
+    return rng.bit_generator.state
+
+
+def set_rng_state(rng: np.random.Generator, state: Mapping[str, Any]) -> None:
+    """Put ``rng`` back at ``state`` (from ``rng_state``), in place."""
+    if not isinstance(state, Mapping) or state.get("bit_generator") != type(rng.bit_generator).__name__:
+        raise ValueError(f"snapshot: an RNG state of {type(rng.bit_generator).__name__} was expected, "
+                         f"got {show(state)}")
+    rng.bit_generator.state = dict(state)
+
+
+def env_config(core: BipedEnvCore, curriculum: Any) -> dict[str, Any]:
+    """The settings a snapshot must match (it restores state, not these)."""
+    return {"n": core.n, "action_mode": core.action_mode, "dt": core.batch.dt, "control_dt": core.control_dt,
+            "params": core.params,
+            "curriculum": None if curriculum is None else tuple(level.name for level in curriculum.levels)}
+
+
+def check_config(saved: Any, mine: Mapping[str, Any]) -> None:
+    """Refuse (``ValueError``) a snapshot whose settings differ from this env's."""
+    if not isinstance(saved, Mapping) or set(saved) != set(mine):
+        raise ValueError("snapshot: its config does not have this env's settings")
+    for key, value in mine.items():
+        if not (saved[key] is value or saved[key] == value):
+            raise ValueError(f"snapshot: {key} = {show(saved[key])} differs from this env's {show(value)} "
+                             "(a snapshot restores state, not settings)")
 
 
 class BipedEnvCore:
@@ -134,38 +213,30 @@ class BipedEnvCore:
         params: the nominal ``BipedParams`` (action 0 means these).
         action_mode: ``"u0"``, ``"u0+gains"`` or ``"u0+gains+hip"``.
         control_dt: seconds per env step (a whole number of ``dt``), default 0.02.
-        dt: RK4 step (s), default ``ENV_DT``.
-        max_episode_steps: truncation (env steps).
+        dt: RK4 step (s), default ``ENV_DT``; in [``DT_MIN``, ``DT_MAX``].
+        max_episode_steps: truncation (env steps); None: never (a wrapper truncates).
         reward: ``RewardWeights``; ``target_speed`` (m/s) overrides its target.
         init_noise: std (rad) of noise on the initial link angles, drawn per reset.
     """
 
     def __init__(self, n: int, *, params: BipedParams = NOMINAL, action_mode: str = "u0+gains",
-                 control_dt: float = 0.02, dt: float = ENV_DT, max_episode_steps: int = 1000,
+                 control_dt: float = 0.02, dt: float = ENV_DT, max_episode_steps: int | None = 1000,
                  reward: RewardWeights | None = None, target_speed: float | None = None,
                  init_noise: float = 0.0) -> None:
         if not isinstance(params, BipedParams):
-            raise ValueError("params must be a BipedParams")
+            raise InputTypeError(f"params must be a BipedParams, got {show(params)}")
         self.n_actions = action_size(action_mode)
         self.action_mode = action_mode
         self.params = params
         self.batch = BipedBatch(params, Flat(), dt=dt, n=n)
-        steps = control_dt / self.batch.dt
-        if not (isinstance(control_dt, (int, float)) and math.isfinite(control_dt) and control_dt > 0
-                and abs(steps - round(steps)) < 1e-6 and round(steps) >= 1):
-            raise ValueError(f"control_dt = {control_dt!r} must be a positive multiple of dt = {dt}")
-        self.substeps = int(round(steps))
+        self.substeps = check_control_dt(control_dt, self.batch.dt)
         self.control_dt = self.substeps * self.batch.dt
-        if not isinstance(max_episode_steps, (int, np.integer)) or max_episode_steps < 1:
-            raise ValueError(f"max_episode_steps must be an integer >= 1, got {max_episode_steps!r}")
-        self.max_episode_steps = int(max_episode_steps)
+        self.max_episode_steps = check_max_episode_steps(max_episode_steps)
         reward = reward if reward is not None else RewardWeights()
         if not isinstance(reward, RewardWeights):
-            raise ValueError("reward_weights must be a RewardWeights")
+            raise InputTypeError(f"reward_weights must be a RewardWeights, got {show(reward)}")
         self.reward = reward if target_speed is None else replace(reward, target_speed=target_speed)
-        if not (isinstance(init_noise, (int, float)) and 0.0 <= init_noise <= 0.2):
-            raise ValueError(f"init_noise must be in [0, 0.2] rad, got {init_noise!r}")
-        self.init_noise = float(init_noise)
+        self.init_noise = real("init_noise", init_noise, 0.0, 0.2)
         self.n = n
         self.nominal_gains = np.asarray(params.feedback.as_tuple())
         self.u0 = np.full(n, params.u0)
@@ -238,17 +309,24 @@ class BipedEnvCore:
         self._ended[i] = False
 
     # --- stepping ---------------------------------------------------------------------
+    def _integrate(self) -> None:
+        # Long control steps (small dt, large batches) go in chunks Ctrl-C can stop.
+        if self.substeps * self.n > INTERRUPT_WORK:
+            self.batch.step_chunked(self.substeps)
+        else:
+            self.batch.step(self.substeps)
+
     def step(self, hold: np.ndarray | None = None) -> None:
         """One control step for every biped; ``hold`` marks bipeds not to integrate."""
         if hold is not None and hold.any():
             active = self.batch.aux_row(AUX_ACTIVE)
             self.batch.set_aux_row(AUX_ACTIVE, np.where(hold, 0.0, active))
-            self.batch.step(self.substeps)
+            self._integrate()
             after = self.batch.aux_row(AUX_ACTIVE)
             self.batch.set_aux_row(AUX_ACTIVE, np.where(hold, active, after))
             self.steps += (~hold).astype(np.int64)
         else:
-            self.batch.step(self.substeps)
+            self._integrate()
             self.steps += 1
 
     def observe(self) -> dict[str, np.ndarray]:
@@ -274,7 +352,9 @@ class BipedEnvCore:
         w = self.reward
         out = np.empty((self.n, N_OUT))
         fastpath.step_outcome(self.batch.state.reshape(-1), self._hip_x_index, self.batch.aux.reshape(-1),
-                              self._aux_index, self.steps, self.max_episode_steps, self.start_x,
+                              self._aux_index, self.steps,
+                              NO_STEP_LIMIT if self.max_episode_steps is None else self.max_episode_steps,
+                              self.start_x,
                               self._prev_x, self._prev_work, self._prev_td, self._ended, self.control_dt,
                               w.forward, w.alive, w.energy, w.fall,
                               math.nan if w.target_speed is None else w.target_speed, out)
@@ -289,6 +369,26 @@ class BipedEnvCore:
                 "energy": out[:, OUT_ENERGY], "distance": out[:, OUT_DISTANCE], "work": out[:, OUT_WORK],
                 "touchdowns": out[:, OUT_TD_RIGHT:OUT_TD_LEFT + 1], "time": out[:, OUT_TIME]}
 
+    def info_row(self, out: np.ndarray, terrain: str) -> dict[str, Any]:
+        """The info of one biped from its outcome row ``(N_OUT,)`` (plain floats, bools,
+        a touchdowns array and the terrain spec string: keys ``INFO_KEYS``)."""
+        o = out.tolist()
+        return {"distance": o[OUT_DISTANCE], "speed": o[OUT_SPEED], "energy": o[OUT_ENERGY],
+                "work": o[OUT_WORK], "touchdowns": np.array([o[OUT_TD_RIGHT], o[OUT_TD_LEFT]]),
+                "time": o[OUT_TIME], "fell": o[OUT_FELL] > 0, "diverged": o[OUT_DIVERGED] > 0,
+                "terrain": terrain}
+
+    def reset_outcome(self) -> np.ndarray:
+        """The outcome matrix ``(N, N_OUT)`` of a fresh episode: all zeros (the infos of
+        ``reset`` carry it, so reset and step infos have the same keys)."""
+        return np.zeros((self.n, N_OUT))
+
+    def cut_success(self, i: int) -> bool:
+        """Success of biped ``i``'s episode cut short by a reset or a wrapper's time limit:
+        judged as a truncation at its last step."""
+        return episode_succeeded(True, False, float(self._prev_x[i] - self.start_x[i]),
+                                 float(self.steps[i] * self.control_dt), self.control_dt)
+
     def success(self, i: int, outcome: dict[str, np.ndarray]) -> bool:
         """Whether biped ``i``'s finished episode walked (for curricula)."""
         return episode_succeeded(bool(outcome["truncated"][i]), bool(outcome["terminated"][i]),
@@ -298,3 +398,29 @@ class BipedEnvCore:
         """(N, 36) states for rendering."""
         return self.batch.state_matrix()
 
+
+    # --- state save and restore -------------------------------------------------------
+    _RUNNING = ("u0", "gain_factors", "hip_drive", "steps", "start_x", "_prev_x", "_prev_work", "_prev_td",
+                "_ended")
+    """The per-biped running values of the core (drives and the step bookkeeping)."""
+
+    def get_state(self, indices: np.ndarray) -> dict[str, Any]:
+        """Snapshot of bipeds ``indices``: the batch's and this core's running values."""
+        snapshot: dict[str, Any] = {"kind": "BipedEnvCore", "batch": self.batch.get_state(indices)}
+        for name in self._RUNNING:
+            snapshot[name.lstrip("_")] = getattr(self, name)[indices].copy()
+        return snapshot
+
+    def set_state(self, snapshot: Mapping[str, Any], indices: np.ndarray) -> None:
+        """Restore a ``get_state`` snapshot into bipeds ``indices`` (checked first: a
+        refused snapshot changes nothing)."""
+        check_snapshot(snapshot, "BipedEnvCore")
+        for name in self._RUNNING:
+            mine, saved = getattr(self, name), snapshot[name.lstrip("_")]
+            if not isinstance(saved, np.ndarray) or saved.shape != (len(indices), *mine.shape[1:]) \
+                    or saved.dtype != mine.dtype:
+                raise ValueError(f"snapshot[{name.lstrip('_')!r}] must be a {mine.dtype} array of shape "
+                                 f"{(len(indices), *mine.shape[1:])}")
+        self.batch.set_state(snapshot["batch"], indices)
+        for name in self._RUNNING:
+            getattr(self, name)[indices] = snapshot[name.lstrip("_")]

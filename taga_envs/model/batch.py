@@ -8,8 +8,9 @@ accessors below return ``(N,)`` / ``(N, k)`` views or copies with named fields.
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
@@ -85,11 +86,15 @@ from .layout import (
     STATE_THIGH_L,
     STATE_THIGH_R,
 )
+from ..validation import InputTypeError, real, show
 from .params import BipedParams, validate_dt
 from .terrain import Flat, Terrain
 
 PARALLEL_MIN_BIPEDS = 4 * LANES
 """Batches at least this large are spread over the numba threads."""
+INTERRUPT_WORK = 200_000
+"""Biped RK4 steps per kernel call in ``step_chunked`` / ``record_chunked`` (about 0.3 s
+for one biped on one core): Python sees Ctrl-C only between kernel calls."""
 
 INITIAL_HIP_HEIGHT = 1.09
 """Hip height (m) above the terrain at x = 0 at the start (spec section 5)."""
@@ -108,10 +113,8 @@ class Push:
     force_y: float = 0.0
 
     def __post_init__(self) -> None:
-        for name in ("force_x", "force_y", "duration", "start"):
-            value = getattr(self, name)
-            if not isinstance(value, (int, float)) or not math.isfinite(value):
-                raise ValueError(f"Push.{name} must be a finite number, got {value!r}")
+        for name in ("force_x", "force_y", "duration", "start"):  # stored as floats, bools refused
+            object.__setattr__(self, name, real(f"Push.{name}", getattr(self, name)))
         if self.duration <= 0.0:
             raise ValueError(f"Push.duration = {self.duration!r} must be > 0 s")
         if self.start < 0.0:
@@ -120,6 +123,8 @@ class Push:
     @classmethod
     def parse(cls, text: str) -> Push:
         """``FX:DUR@T0`` of the CLI, e.g. ``280:0.2@8.3``."""
+        if not isinstance(text, str):
+            raise InputTypeError(f"push must be a string FX:DUR@T0, got {show(text)}")
         try:
             force, rest = text.split(":")
             duration, start = rest.split("@")
@@ -457,3 +462,145 @@ class BipedBatch:
 
     def state_row(self, row: int) -> np.ndarray:
         return self._get(self.state, row)
+
+    # --- long runs in interruptible chunks ------------------------------------------------
+    def step_chunked(self, n_steps: int) -> None:
+        """``step(n_steps)`` in kernel calls of at most ``INTERRUPT_WORK`` biped-steps, so
+        that Ctrl-C (seen between calls only) stops it within about 0.3 s; bit-identical
+        to one call (every lane's clock and counters live in the arrays)."""
+        per_call = max(1, INTERRUPT_WORK // self.n)
+        done = 0
+        while done < n_steps:
+            count = min(per_call, n_steps - done)
+            self.step(count)
+            done += count
+
+    def record_chunked(self, steps_per_record: int, n_records: int, *, stop_when_done: bool = True
+                       ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """``record`` in interruptible kernel calls (see ``step_chunked``); the same
+        samples, shapes and early stop as one ``record`` call."""
+        per_call = max(1, INTERRUPT_WORK // (self.n * max(1, int(steps_per_record))))
+        if n_records <= per_call:
+            return self.record(steps_per_record, n_records, stop_when_done=stop_when_done)
+        out_state = np.zeros((n_records + 1, self.n, N_STATE))
+        out_obs = np.zeros((n_records + 1, N_OBS, self.n))
+        out_aux = np.zeros((n_records + 1, N_AUX, self.n))
+        done = 0
+        while done < n_records:
+            count = min(per_call, n_records - done)
+            S, P, A = self.record(steps_per_record, count, stop_when_done=False)
+            first = 0 if done == 0 else 1  # sample 0 of a later call repeats the last one
+            out_state[done + first:done + count + 1] = S[first:]
+            out_obs[done + first:done + count + 1] = P[first:]
+            out_aux[done + first:done + count + 1] = A[first:]
+            if stop_when_done:
+                stopped = np.nonzero(~A[:, AUX_ACTIVE, :].any(axis=1))[0]
+                if stopped.size:
+                    end = done + int(stopped[0]) + 1
+                    return out_state[:end], out_obs[:end], out_aux[:end]
+            done += count
+        return out_state, out_obs, out_aux
+
+    # --- state save and restore -----------------------------------------------------------
+    def _lanes(self, indices: Sequence[int] | np.ndarray | None, what: str = "indices") -> np.ndarray:
+        """``indices`` as a unique int64 array in ``[0, n)`` (default: all bipeds)."""
+        if indices is None:
+            return np.arange(self.n)
+        if isinstance(indices, (bool, np.bool_)) or not isinstance(indices, (list, tuple, np.ndarray)):
+            raise InputTypeError(f"{what} must be a list or array of biped indices, got {show(indices)}")
+        idx = np.asarray(indices)
+        if idx.ndim != 1 or (idx.size and idx.dtype.kind not in "iu"):
+            raise InputTypeError(f"{what} must be a 1-D list of integers, got {show(indices)}")
+        idx = idx.astype(np.int64)
+        if idx.size and (idx.min() < 0 or idx.max() >= self.n):
+            raise ValueError(f"{what} must be in [0, {self.n}), got {show(indices)}")
+        if len(np.unique(idx)) != len(idx):
+            raise ValueError(f"{what} must not repeat a biped, got {show(indices)}")
+        return idx
+
+    def _columns(self, arr: np.ndarray, rows: int) -> np.ndarray:
+        return self._index(arr, np.arange(rows))
+
+    def get_state(self, indices: Sequence[int] | np.ndarray | None = None) -> dict[str, Any]:
+        """A snapshot of bipeds ``indices`` (default all): a small picklable dict.
+
+        Holds copies of the kernel arrays (``state (k, 36)``, kernel bookkeeping ``aux
+        (k, 20)``: clock, contacts, touchdown counters, work, fall flags; ``params (k,
+        87)``: drives, gains, push windows, terrain rows), the ``Terrain`` and ``Push``
+        objects (frozen dataclasses) and the ``BipedParams``. ``set_state`` restores
+        it; the bipeds then continue bit for bit as from the moment of the snapshot."""
+        idx = self._lanes(indices)
+        flat = self.state.reshape(-1), self.aux.reshape(-1), self.params.reshape(-1)
+        return {
+            "kind": "BipedBatch",
+            "layout": SNAPSHOT_LAYOUT,
+            "dt": self.dt,
+            "n": self.n,
+            "indices": idx.copy(),
+            "state": flat[0][self._columns(self.state, N_STATE)[idx]],
+            "aux": flat[1][self._columns(self.aux, N_AUX)[idx]],
+            "params": flat[2][self._columns(self.params, N_PARAM)[idx]],
+            "terrains": tuple(self.terrains[i] for i in idx),
+            "pushes": tuple(tuple(self._pushes[i]) for i in idx),
+            "biped_params": tuple(self.params_list[i] for i in idx),
+        }
+
+    def set_state(self, snapshot: Mapping[str, Any], indices: Sequence[int] | np.ndarray | None = None
+                  ) -> None:
+        """Restore a ``get_state`` snapshot into bipeds ``indices`` (default: the ones it
+        was taken from). Refused (``ValueError``) if it comes from another kind of
+        object, another kernel layout or ``dt``, or bipeds with other ``BipedParams``;
+        nothing changes then. A biped's terrain table is rewritten only if its terrain
+        changed since the snapshot."""
+        check_snapshot(snapshot, "BipedBatch")
+        if snapshot["layout"] != SNAPSHOT_LAYOUT or snapshot["dt"] != self.dt:
+            raise ValueError(f"snapshot: kernel layout {snapshot['layout']} / dt {snapshot['dt']} differ from "
+                             f"this batch's {SNAPSHOT_LAYOUT} / {self.dt}")
+        source = np.asarray(snapshot["indices"])
+        k = len(source)
+        if indices is None:
+            if source.size and int(source.max()) >= self.n:
+                raise ValueError(f"snapshot: it holds biped {int(source.max())}, this batch has {self.n}")
+            target = self._lanes(source)
+        else:
+            target = self._lanes(indices)
+            if len(target) != k:
+                raise ValueError(f"indices: the snapshot holds {k} biped(s), got {len(target)} indices")
+        for name, width in (("state", N_STATE), ("aux", N_AUX), ("params", N_PARAM)):
+            arr = snapshot[name]
+            if not isinstance(arr, np.ndarray) or arr.shape != (k, width) or arr.dtype != np.float64:
+                raise ValueError(f"snapshot[{name!r}] must be a float64 array of shape {(k, width)}")
+        terrains, pushes, biped_params = snapshot["terrains"], snapshot["pushes"], snapshot["biped_params"]
+        if not (len(terrains) == len(pushes) == len(biped_params) == k):
+            raise ValueError(f"snapshot: terrains, pushes and biped_params must hold {k} entries each")
+        for j, i in enumerate(target):
+            mine = self.params_list[i]
+            if not (mine is biped_params[j] or mine == biped_params[j]):
+                raise ValueError(f"snapshot: biped {int(source[j])} has other BipedParams than biped {int(i)} "
+                                 "of this batch (a snapshot restores state, not parameters)")
+            if not isinstance(terrains[j], Terrain):
+                raise ValueError(f"snapshot: terrains[{j}] is not a Terrain")
+        for j, i in enumerate(target):
+            current = self.terrains[i]
+            if not (current is terrains[j] or current == terrains[j]):
+                self.set_terrain(int(i), terrains[j])  # rewrites the table only when it changed
+        params = snapshot["params"].copy()
+        params[:, P_TABLE_OFFSET] = self._get(self.params, P_TABLE_OFFSET)[target]  # where the table is now
+        self.state.reshape(-1)[self._columns(self.state, N_STATE)[target]] = snapshot["state"]
+        self.aux.reshape(-1)[self._columns(self.aux, N_AUX)[target]] = snapshot["aux"]
+        self.params.reshape(-1)[self._columns(self.params, N_PARAM)[target]] = params
+        self._pad_lanes()
+        for j, i in enumerate(target):
+            self._pushes[i] = list(pushes[j])
+
+
+SNAPSHOT_LAYOUT = (N_STATE, N_AUX, N_PARAM, N_PUSH, N_RAMP, LANES)
+"""The kernel layout a snapshot's arrays are in; a snapshot of another layout is refused."""
+
+
+def check_snapshot(snapshot: Any, kind: str) -> None:
+    """Refuse (``ValueError``) anything but a snapshot dict of ``kind``."""
+    if not isinstance(snapshot, Mapping) or "kind" not in snapshot:
+        raise InputTypeError(f"snapshot must be a dict from get_state(), got {show(snapshot)}")
+    if snapshot["kind"] != kind:
+        raise ValueError(f"snapshot: it is a {snapshot['kind']!r} snapshot, this needs a {kind!r} one")

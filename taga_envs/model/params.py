@@ -22,21 +22,21 @@ import math
 from dataclasses import asdict, dataclass, field, fields, replace
 from typing import Any
 
+from ..validation import InputTypeError, real, show
+
 DT_MAX = 2.0e-4
 """Largest stable RK4 step with the knee stop of spec section 2 (s)."""
+DT_MIN = 1.0e-6
+"""Smallest RK4 step (s): 1/100 of the reference step 1e-4 s, already far below the
+integration error that matters, and the bound that keeps one second of simulated time
+at 1e6 kernel steps (about a second of wall time for one biped)."""
 
 
 def _check(obj: Any, name: str, low: float, high: float, *, low_open: bool = True) -> None:
-    value = getattr(obj, name)
-    cls = type(obj).__name__
-    if not isinstance(value, (int, float)) or isinstance(value, bool):
-        raise ValueError(f"{cls}.{name} must be a real number, got {value!r}")
-    if not math.isfinite(value):
-        raise ValueError(f"{cls}.{name} must be finite, got {value!r}")
-    below = value <= low if low_open else value < low
-    if below or value > high:
-        bracket = "(" if low_open else "["
-        raise ValueError(f"{cls}.{name} = {value!r} is outside the allowed range {bracket}{low}, {high}]")
+    """Check field ``name`` of a frozen dataclass and store it as a float (numpy scalars
+    are accepted and converted, bools refused)."""
+    value = real(f"{type(obj).__name__}.{name}", getattr(obj, name), low, high, low_open=low_open)
+    object.__setattr__(obj, name, value)
 
 
 def _check_all(obj: Any, ranges: dict[str, tuple[float, float, bool]]) -> None:
@@ -183,10 +183,14 @@ class BipedParams:
         """Inverse of ``to_dict``; unknown keys raise ``ValueError`` naming them."""
         parts = {"body": BodyParams, "joints": JointParams, "ground": GroundParams,
                  "neural": NeuralParams, "torque": TorqueGains, "feedback": FeedbackGains}
+        if not isinstance(data, dict):
+            raise InputTypeError(f"BipedParams must be given as a dict, got {show(data)}")
         kwargs: dict[str, Any] = {}
         for key, value in data.items():
             if key in parts:
                 sub = parts[key]
+                if not isinstance(value, dict):
+                    raise InputTypeError(f"BipedParams.{key} must be a dict of fields, got {show(value)}")
                 names = {f.name for f in fields(sub)}
                 unknown = set(value) - names
                 if unknown:
@@ -200,13 +204,13 @@ class BipedParams:
 
 
 def validate_dt(dt: float) -> float:
-    """Return ``dt`` as float if 0 < dt <= DT_MAX, else raise ``ValueError``."""
-    if not isinstance(dt, (int, float)) or isinstance(dt, bool) or not math.isfinite(dt):
-        raise ValueError(f"dt must be a finite number of seconds, got {dt!r}")
-    if not 0.0 < dt <= DT_MAX:
-        raise ValueError(f"dt = {dt!r} is outside the allowed range (0, {DT_MAX}] s "
-                         "(RK4 with the knee stop is unstable above it)")
-    return float(dt)
+    """Return ``dt`` (s) as float if ``DT_MIN <= dt <= DT_MAX``, else raise ``ValueError``
+    (an ``InputTypeError`` for non-numbers)."""
+    value = real("dt", dt)
+    if not DT_MIN <= value <= DT_MAX:
+        raise ValueError(f"dt = {value!r} is outside the allowed range [{DT_MIN}, {DT_MAX}] s "
+                         "(RK4 with the knee stop is unstable above it; below it a run only takes longer)")
+    return value
 
 
 PAPER_1991 = BipedParams()
@@ -233,5 +237,5 @@ def preset(name: str) -> BipedParams:
     """Preset by CLI name: ``nominal``, ``corrected1991`` or ``paper1991``."""
     try:
         return PRESETS[name]
-    except KeyError:
+    except (KeyError, TypeError):  # TypeError: an unhashable name
         raise ValueError(f"params must be one of {sorted(PRESETS)}, got {name!r}") from None

@@ -15,10 +15,12 @@ from __future__ import annotations
 
 import functools
 import math
+import re
 from dataclasses import dataclass
 
 import numpy as np
 
+from ..validation import InputTypeError, integer, real, show
 from .layout import N_RAMP
 
 DEFAULT_START = 3.0
@@ -28,6 +30,8 @@ TABLE_DX = 0.01
 the seed's 8 m / 16 cm sinusoid."""
 DEFAULT_EXTENT = 200.0
 """Length (m) of tabulated profiles past their start."""
+SEED_MAX = 2**64 - 1
+"""Largest ``Irregular`` seed (the generator takes 64-bit seeds here)."""
 
 
 @dataclass(frozen=True, eq=False)
@@ -48,12 +52,16 @@ class TerrainSpec:
         return self.table
 
 
-def _check_number(cls: str, name: str, value: float, low: float, high: float) -> float:
-    if not isinstance(value, (int, float)) or isinstance(value, bool) or not math.isfinite(value):
-        raise ValueError(f"{cls}.{name} must be a finite number, got {value!r}")
-    if not low <= value <= high:
-        raise ValueError(f"{cls}.{name} = {value!r} is outside the allowed range [{low}, {high}]")
-    return float(value)
+def _check_number(terrain: Terrain, name: str, low: float, high: float) -> None:
+    """Check field ``name`` and store it as a float (numpy scalars accepted, bools refused)."""
+    value = real(f"{type(terrain).__name__}.{name}", getattr(terrain, name), low, high)
+    object.__setattr__(terrain, name, value)
+
+
+def _number_text(value: float) -> str:
+    """The shortest text that parses back to the same float, without a ``+`` (which joins
+    the parts of a composite spec)."""
+    return repr(float(value)).replace("e+", "e")
 
 
 class Terrain:
@@ -75,6 +83,14 @@ class Terrain:
     def slope(self, x: np.ndarray | float) -> np.ndarray:
         """dy/dx at ``x``."""
         return _evaluate(self.spec(), np.asarray(x, dtype=np.float64))[1]
+
+    def spec_string(self) -> str:
+        """The terrain as a ``parse_terrain`` spec (``"slope:0.1@3.0"``) that parses back
+        to an equal terrain; a terrain kind outside this module gives its ``repr``."""
+        return repr(self)
+
+    def __str__(self) -> str:
+        return self.spec_string()
 
 
 @functools.lru_cache(maxsize=512)
@@ -109,10 +125,13 @@ class Flat(Terrain):
     height_m: float = 0.0
 
     def __post_init__(self) -> None:
-        _check_number("Flat", "height_m", self.height_m, -100.0, 100.0)
+        _check_number(self, "height_m", -100.0, 100.0)
 
     def _build_spec(self) -> TerrainSpec:
         return TerrainSpec(self.height_m, 0.0, (), ())
+
+    def spec_string(self) -> str:
+        return "flat" if self.height_m == 0.0 else f"flat:{_number_text(self.height_m)}"
 
 
 @dataclass(frozen=True)
@@ -123,11 +142,14 @@ class Slope(Terrain):
     start: float = DEFAULT_START
 
     def __post_init__(self) -> None:
-        _check_number("Slope", "grade", self.grade, -1.0, 1.0)
-        _check_number("Slope", "start", self.start, -1e4, 1e4)
+        _check_number(self, "grade", -1.0, 1.0)
+        _check_number(self, "start", -1e4, 1e4)
 
     def _build_spec(self) -> TerrainSpec:
         return TerrainSpec(0.0, 0.0, (self.start,), (self.grade,))
+
+    def spec_string(self) -> str:
+        return f"slope:{_number_text(self.grade)}@{_number_text(self.start)}"
 
 
 @dataclass(frozen=True)
@@ -141,10 +163,10 @@ class Hill(Terrain):
     up_length: float = 6.0
 
     def __post_init__(self) -> None:
-        _check_number("Hill", "up", self.up, 1e-6, 1.0)
-        _check_number("Hill", "down", self.down, -1.0, -1e-6)
-        _check_number("Hill", "start", self.start, -1e4, 1e4)
-        _check_number("Hill", "up_length", self.up_length, 1e-3, 1e4)
+        _check_number(self, "up", 1e-6, 1.0)
+        _check_number(self, "down", -1.0, -1e-6)
+        _check_number(self, "start", -1e4, 1e4)
+        _check_number(self, "up_length", 1e-3, 1e4)
 
     def _build_spec(self) -> TerrainSpec:
         top = self.start + self.up_length
@@ -152,6 +174,10 @@ class Hill(Terrain):
         end = top + down_length
         return TerrainSpec(0.0, 0.0, (self.start, top, end),
                            (self.up, self.down - self.up, -self.down))
+
+    def spec_string(self) -> str:
+        args = [self.up, self.down] + ([self.up_length] if self.up_length != 6.0 else [])
+        return f"hill:{','.join(map(_number_text, args))}@{_number_text(self.start)}"
 
 
 def _table_spec(x0: float, values: np.ndarray) -> TerrainSpec:
@@ -170,16 +196,20 @@ class Sinusoid(Terrain):
     extent: float = DEFAULT_EXTENT
 
     def __post_init__(self) -> None:
-        _check_number("Sinusoid", "wavelength", self.wavelength, 0.05, 1e4)
-        _check_number("Sinusoid", "amplitude", self.amplitude, 0.0, 5.0)
-        _check_number("Sinusoid", "start", self.start, -1e4, 1e4)
-        _check_number("Sinusoid", "extent", self.extent, 1.0, 2000.0)
+        _check_number(self, "wavelength", 0.05, 1e4)
+        _check_number(self, "amplitude", 0.0, 5.0)
+        _check_number(self, "start", -1e4, 1e4)
+        _check_number(self, "extent", 1.0, 2000.0)
 
     def _build_spec(self) -> TerrainSpec:
         waves = math.ceil(self.extent / self.wavelength)
         n = int(round(waves * self.wavelength / TABLE_DX)) + 1
         x = np.arange(n) * TABLE_DX
         return _table_spec(self.start, self.amplitude * np.sin(2.0 * np.pi * x / self.wavelength))
+
+    def spec_string(self) -> str:
+        args = [self.wavelength, self.amplitude] + ([self.extent] if self.extent != DEFAULT_EXTENT else [])
+        return f"sine:{','.join(map(_number_text, args))}@{_number_text(self.start)}"
 
 
 @dataclass(frozen=True)
@@ -195,12 +225,11 @@ class Irregular(Terrain):
     extent: float = DEFAULT_EXTENT
 
     def __post_init__(self) -> None:
-        if not isinstance(self.seed, (int, np.integer)) or isinstance(self.seed, bool) or self.seed < 0:
-            raise ValueError(f"Irregular.seed must be a non-negative integer, got {self.seed!r}")
-        _check_number("Irregular", "roughness", self.roughness, 0.0, 1.0)
-        _check_number("Irregular", "correlation_length", self.correlation_length, 1.0, 100.0)
-        _check_number("Irregular", "start", self.start, -1e4, 1e4)
-        _check_number("Irregular", "extent", self.extent, 1.0, 2000.0)
+        object.__setattr__(self, "seed", integer("Irregular.seed", self.seed, 0, SEED_MAX))
+        _check_number(self, "roughness", 0.0, 1.0)
+        _check_number(self, "correlation_length", 1.0, 100.0)
+        _check_number(self, "start", -1e4, 1e4)
+        _check_number(self, "extent", 1.0, 2000.0)
 
     def _build_spec(self) -> TerrainSpec:
         n_knots = int(math.ceil(self.extent / self.correlation_length)) + 1
@@ -214,6 +243,14 @@ class Irregular(Terrain):
         smooth = s * s * (3.0 - 2.0 * s)
         return _table_spec(self.start, knots[i] + (knots[i + 1] - knots[i]) * smooth)
 
+    def spec_string(self) -> str:
+        args = [self.roughness]
+        if self.correlation_length != 2.0 or self.extent != DEFAULT_EXTENT:
+            args.append(self.correlation_length)
+        if self.extent != DEFAULT_EXTENT:
+            args.append(self.extent)
+        return f"irregular:{self.seed},{','.join(map(_number_text, args))}@{_number_text(self.start)}"
+
 
 @dataclass(frozen=True)
 class Composite(Terrain):
@@ -222,8 +259,10 @@ class Composite(Terrain):
     parts: tuple[Terrain, ...]
 
     def __post_init__(self) -> None:
-        if not self.parts or not all(isinstance(p, Terrain) for p in self.parts):
+        if not isinstance(self.parts, (tuple, list)) or not self.parts \
+                or not all(isinstance(p, Terrain) for p in self.parts):
             raise ValueError("Composite.parts must be a non-empty tuple of Terrain")
+        object.__setattr__(self, "parts", tuple(self.parts))  # hashable: specs are cached by terrain
         n_ramps = sum(len(p.spec().ramp_x) for p in self.parts)
         if n_ramps > N_RAMP:
             raise ValueError(f"Composite.parts has {n_ramps} slope changes; the kernel allows {N_RAMP}")
@@ -246,41 +285,80 @@ class Composite(Terrain):
             total += _evaluate(only, grid)[0]
         return TerrainSpec(h0, s0, ramp_x, ramp_ds, x0, TABLE_DX, _table_spec(x0, total).table)
 
+    def spec_string(self) -> str:
+        return "+".join(part.spec_string() for part in self.parts)
+
+
+_PLUS = re.compile(r"(?<![0-9.][eE])\+")
+"""``+`` joins composite parts, except inside an exponent (``1e+2``)."""
+TERRAIN_KINDS = ("flat", "slope", "hill", "sine", "irregular")
+
 
 def parse_terrain(text: str) -> Terrain:
-    """Terrain from the CLI syntax of design.md: ``flat``, ``slope:GRADE[@START]``,
-    ``hill:UP,DOWN[@START]``, ``sine:WAVELENGTH,AMPLITUDE[@START]``,
-    ``irregular:SEED[,ROUGHNESS]``; several joined by ``+`` make a composite."""
-    if "+" in text:
-        return Composite(tuple(parse_terrain(part) for part in text.split("+")))
-    kind, _, rest = text.strip().partition(":")
-    body, _, start_text = rest.partition("@")
+    """Terrain from the CLI syntax of design.md: ``flat[:HEIGHT]``,
+    ``slope:GRADE[@START]``, ``hill:UP,DOWN[,UP_LENGTH][@START]``,
+    ``sine:WAVELENGTH,AMPLITUDE[,EXTENT][@START]``,
+    ``irregular:SEED[,ROUGHNESS[,CORRELATION_LENGTH[,EXTENT]]][@START]``; several joined
+    by ``+`` make a composite. Numbers must be finite; ``Terrain.spec_string`` writes
+    this syntax back. Raises ``ValueError`` quoting the spec (``InputTypeError`` for a
+    non-string)."""
+    if not isinstance(text, str):
+        raise InputTypeError(f"terrain must be a spec string such as 'slope:0.1@3', got {show(text)}")
+    parts = _PLUS.split(text)
+    if len(parts) > 1:
+        if any(not part.strip() for part in parts):
+            raise ValueError(f"terrain {show(text)}: an empty part around '+'")
+        return Composite(tuple(_parse_part(part, text) for part in parts))
+    return _parse_part(text, text)
+
+
+def _spec_number(item: str, text: str) -> float:
     try:
-        args = [float(a) for a in body.split(",")] if body else []
-        start = float(start_text) if start_text else DEFAULT_START
+        value = float(item)
     except ValueError:
-        raise ValueError(f"terrain {text!r}: arguments must be numbers") from None
+        raise ValueError(f"terrain {show(text)}: arguments must be numbers, got {show(item)}") from None
+    if not math.isfinite(value):
+        raise ValueError(f"terrain {show(text)}: {show(item)} is not a finite number")
+    return value
 
-    def need(count: tuple[int, ...]) -> None:
-        if len(args) not in count:
-            raise ValueError(f"terrain {text!r}: {kind} takes {' or '.join(map(str, count))} argument(s)")
 
+def _spec_seed(item: str, text: str) -> int:
+    try:
+        return int(item)
+    except ValueError:
+        value = _spec_number(item, text)
+        if not value.is_integer():
+            raise ValueError(f"terrain {show(text)}: irregular SEED must be an integer, got {show(item)}") from None
+        return int(value)
+
+
+def _parse_part(part: str, text: str) -> Terrain:
+    """One terrain of a spec (no ``+``); ``text`` is the whole spec, for messages."""
+    kind, _, rest = part.strip().partition(":")
+    kind = kind.strip()
+    body, at, start_text = rest.partition("@")
+    if kind not in TERRAIN_KINDS:
+        raise ValueError(f"terrain {show(text)}: kind must be one of {', '.join(TERRAIN_KINDS)}, got {show(kind)}")
+    items = [item.strip() for item in body.split(",")] if body.strip() else []
+    if at and not start_text.strip():
+        raise ValueError(f"terrain {show(text)}: nothing after '@' (give START in m, or leave out the '@')")
+    if at and kind == "flat":
+        raise ValueError(f"terrain {show(text)}: flat takes no @START")
+    start = _spec_number(start_text, text) if at else DEFAULT_START
+    counts = {"flat": (0, 1), "slope": (1,), "hill": (2, 3), "sine": (2, 3), "irregular": (1, 2, 3, 4)}[kind]
+    if len(items) not in counts:
+        raise ValueError(f"terrain {show(text)}: {kind} takes {' or '.join(map(str, counts))} argument(s), "
+                         f"got {len(items)}")
+    if kind == "irregular":
+        seed = _spec_seed(items[0], text)
+        rest_args = [_spec_number(item, text) for item in items[1:]]
+        names = ("roughness", "correlation_length", "extent")
+        return Irregular(seed, start=start, **dict(zip(names, rest_args, strict=False)))
+    args = [_spec_number(item, text) for item in items]
     if kind == "flat":
-        need((0,))
-        return Flat()
+        return Flat(*args)
     if kind == "slope":
-        need((1,))
         return Slope(args[0], start)
     if kind == "hill":
-        need((2,))
-        return Hill(args[0], args[1], start)
-    if kind == "sine":
-        need((2,))
-        return Sinusoid(args[0], args[1], start)
-    if kind == "irregular":
-        need((1, 2))
-        if not args[0].is_integer():
-            raise ValueError(f"terrain {text!r}: irregular SEED must be an integer")
-        rough = args[1] if len(args) > 1 else Irregular.roughness
-        return Irregular(int(args[0]), rough, start=start)
-    raise ValueError(f"terrain {text!r}: kind must be one of flat, slope, hill, sine, irregular")
+        return Hill(args[0], args[1], start, *args[2:])
+    return Sinusoid(args[0], args[1], start, *args[2:])

@@ -1,0 +1,156 @@
+"""The input checks shared by the model, the envs and the CLI.
+
+Every check returns the value in its canonical type (``float``, ``int``, ``bool``, a
+float64 array, a list of ``Push``) or raises with a message that starts with the
+field's name:
+
+* ``ValueError`` when the value has the right type but not an allowed value (out of
+  range, not finite, wrong shape);
+* ``InputTypeError`` when the type is wrong (a bool or a string where a number belongs,
+  a dict as an action). It is a ``TypeError`` *and* a ``ValueError``, so code written
+  against either (the envs raised ``ValueError`` for everything before) still catches it.
+
+Bools are not numbers here (``target_speed=True`` is refused); numpy scalars are
+(``np.float32(0.02)``, ``np.int64(500)``); integers beyond the float range give a
+``ValueError``, never an ``OverflowError``.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping, Sequence
+from typing import Any
+
+import numpy as np
+
+__all__ = ["InputTypeError", "action_array", "choice", "flag", "integer", "pushes", "real", "show"]
+
+REAL_TYPES = (int, float, np.integer, np.floating)
+"""Python and numpy real scalars (``bool`` and ``np.bool_`` are refused separately)."""
+_SHOW_CHARS = 80
+
+
+class InputTypeError(TypeError, ValueError):
+    """An input of the wrong type. Both a ``TypeError`` and a ``ValueError``."""
+
+
+def show(value: Any) -> str:
+    """A short ``repr`` for error messages (huge ints and long reprs are abbreviated)."""
+    if isinstance(value, int) and not isinstance(value, bool) and value.bit_length() > 64:
+        return f"an integer of {value.bit_length()} bits"
+    try:
+        text = repr(value)
+    except Exception:  # noqa: BLE001 - a broken __repr__ must not hide the real error
+        text = f"<{type(value).__name__}>"
+    return text if len(text) <= _SHOW_CHARS else text[:_SHOW_CHARS - 3] + "..."
+
+
+def _is_bool(value: Any) -> bool:
+    return isinstance(value, (bool, np.bool_))
+
+
+def real(name: str, value: Any, low: float = -math.inf, high: float = math.inf, *,
+         low_open: bool = False, high_open: bool = False) -> float:
+    """``value`` as a finite float within ``[low, high]`` (ends open when told).
+
+    Raises ``InputTypeError`` for non-numbers (bools included) and ``ValueError`` for
+    non-finite or out-of-range values, both naming ``name``."""
+    if _is_bool(value) or not isinstance(value, REAL_TYPES):
+        raise InputTypeError(f"{name} must be a real number, got {show(value)}")
+    try:
+        number = float(value)
+    except OverflowError:
+        raise ValueError(f"{name} = {show(value)} is beyond the float range") from None
+    if not math.isfinite(number):
+        raise ValueError(f"{name} must be finite, got {show(value)}")
+    below = number <= low if low_open else number < low
+    above = number >= high if high_open else number > high
+    if below or above:
+        raise ValueError(f"{name} = {show(value)} is outside the allowed range "
+                         f"{'(' if low_open else '['}{low}, {high}{')' if high_open else ']'}")
+    return number
+
+
+def integer(name: str, value: Any, low: int | None = None, high: int | None = None) -> int:
+    """``value`` as an int within ``[low, high]``; floats and bools are refused."""
+    if _is_bool(value) or not isinstance(value, (int, np.integer)):
+        raise InputTypeError(f"{name} must be an integer, got {show(value)}")
+    number = int(value)
+    if (low is not None and number < low) or (high is not None and number > high):
+        raise ValueError(f"{name} = {show(number)} is outside the allowed range [{low}, {high}]")
+    return number
+
+
+def flag(name: str, value: Any) -> bool:
+    """``value`` as a bool; only ``True``/``False`` (and numpy bools) are flags."""
+    if not _is_bool(value):
+        raise InputTypeError(f"{name} must be a bool, got {show(value)}")
+    return bool(value)
+
+
+def choice(name: str, value: Any, choices: Sequence[Any]) -> Any:
+    """``value`` if it is one of ``choices`` (compared by type and equality)."""
+    for option in choices:
+        if isinstance(value, type(option)) and not _is_bool(value) and value == option:
+            return option
+    raise ValueError(f"{name} must be one of {tuple(choices)}, got {show(value)}")
+
+
+def _only_reals(value: Any) -> bool:
+    """Whether a nested list/tuple holds real numbers only (no bools, strings, ...)."""
+    if isinstance(value, (list, tuple)):
+        return all(_only_reals(v) for v in value)
+    if isinstance(value, np.ndarray):
+        return value.dtype.kind in "iuf"
+    return isinstance(value, REAL_TYPES) and not _is_bool(value)
+
+
+def action_array(name: str, value: Any, shape: tuple[int, ...], hint: str = "") -> np.ndarray:
+    """An action as a float64 array of ``shape``, never a view the caller could see
+    modified (callers that write into it must copy).
+
+    Accepts numpy arrays of ints or floats and (nested) lists/tuples of real numbers;
+    refuses strings, bools, complex numbers, dicts and other objects
+    (``InputTypeError``) and wrong shapes (``ValueError``; ``hint`` is appended).
+    Finiteness is the caller's check (the vector env ignores some rows)."""
+    if isinstance(value, np.ndarray) and value.dtype.kind in "iuf":
+        arr = value
+    elif isinstance(value, REAL_TYPES) and not _is_bool(value):
+        arr = np.asarray(value)
+    elif isinstance(value, (list, tuple)) and _only_reals(value):
+        try:
+            arr = np.asarray(value, dtype=np.float64)
+        except (ValueError, OverflowError):  # ragged nesting, ints beyond float
+            raise ValueError(f"{name} must be a rectangular array of finite reals, "
+                             f"got {show(value)}") from None
+    else:
+        kind = f"dtype {value.dtype}" if isinstance(value, np.ndarray) else type(value).__name__
+        raise InputTypeError(f"{name} must be an array of real numbers, got {kind}: {show(value)}")
+    if arr.shape != tuple(shape):
+        raise ValueError(f"{name} must have shape {tuple(shape)}{hint}, got {arr.shape}")
+    return arr.astype(np.float64, copy=False)
+
+
+def pushes(name: str, value: Any, max_count: int) -> list[Any]:
+    """A list of ``Push`` from a list/tuple of ``Push`` or ``(force_x, duration, start[,
+    force_y])`` tuples (N, s, s, N), at most ``max_count`` of them."""
+    from .model.batch import Push  # here, not at the top: the model imports this module
+
+    if isinstance(value, (str, bytes, Mapping)) or not isinstance(value, (list, tuple)):
+        raise InputTypeError(f"{name} must be a list of Push or (force_x, duration, start[, force_y]) "
+                             f"tuples, got {show(value)}")
+    if len(value) > max_count:
+        raise ValueError(f"{name}: at most {max_count} pushes per episode, got {len(value)}")
+    out = []
+    for i, item in enumerate(value):
+        if isinstance(item, Push):
+            out.append(item)
+            continue
+        if not isinstance(item, (list, tuple)) or not 3 <= len(item) <= 4:
+            raise InputTypeError(f"{name}[{i}] must be a Push or a (force_x, duration, start[, force_y]) "
+                                 f"tuple, got {show(item)}")
+        try:
+            out.append(Push(*item))
+        except ValueError as err:
+            raise type(err)(f"{name}[{i}]: {err}") from None
+    return out
