@@ -234,8 +234,8 @@ class TagaBipedEnv(gym.Env):
         self.core.step()
         obs = self.core.observe()["obs"][0]
         row = self.core.outcome_matrix()[0]
-        reward, terminated, truncated = float(row[OUT_REWARD]), row[OUT_TERMINATED] > 0, row[OUT_TRUNCATED] > 0
-        terminated, truncated = bool(terminated), bool(truncated)
+        reward = float(row[OUT_REWARD])
+        terminated, truncated = bool(row[OUT_TERMINATED] > 0), bool(row[OUT_TRUNCATED] > 0)
         info = self.core.info_row(row, self._terrain_spec)
         if self.curriculum is not None:
             if terminated or truncated:

@@ -362,7 +362,11 @@ class BipedEnvCore:
 
     def outcome(self) -> dict[str, np.ndarray]:
         """Rewards, terminations, truncations and info pieces since the last call."""
-        out = self.outcome_matrix()
+        return self.outcome_row_dict(self.outcome_matrix())
+
+    @staticmethod
+    def outcome_row_dict(out: np.ndarray) -> dict[str, np.ndarray]:
+        """The outcome matrix ``(N, N_OUT)`` as named ``(N,)`` (touchdowns ``(N, 2)``) columns."""
         return {"reward": out[:, OUT_REWARD], "terminated": out[:, OUT_TERMINATED] > 0,
                 "truncated": out[:, OUT_TRUNCATED] > 0, "fell": out[:, OUT_FELL] > 0,
                 "diverged": out[:, OUT_DIVERGED] > 0, "speed": out[:, OUT_SPEED],

@@ -17,12 +17,32 @@ from gymnasium.utils import seeding
 from gymnasium.vector import AutoresetMode, VectorEnv
 from gymnasium.vector.utils import batch_space
 
-from ..model import NOMINAL, BipedParams, Push
+from ..model import NOMINAL, BipedParams, Push, Terrain
+from ..model.batch import check_snapshot
 from ..model.layout import OBS_CONTACT_L, OBS_CONTACT_R
-from .biped import load_curriculum
-from .core import ENV_DT, OBS_BOUND, OBS_SIZE, BipedEnvCore, RewardWeights, TerrainSource, resolve_terrain
+from ..validation import InputTypeError, action_array, integer, show
+from .biped import env_pushes, load_curriculum
+from .core import (
+    ENV_DT,
+    INFO_KEYS,
+    OBS_BOUND,
+    OBS_SIZE,
+    BipedEnvCore,
+    RewardWeights,
+    TerrainSource,
+    check_config,
+    check_render_mode,
+    env_config,
+    resolve_terrain,
+    rng_state,
+    set_rng_state,
+    terrain_spec,
+)
 
-INFO_KEYS = ("distance", "speed", "energy", "work", "touchdowns", "time", "fell", "diverged")
+__all__ = ["INFO_KEYS", "TagaBipedVectorEnv"]
+MAX_NUM_ENVS = 1 << 20
+"""Most envs in one vector env (a million bipeds take about 1 GB of kernel arrays)."""
+_OUTCOME_INFO = ("distance", "speed", "energy", "work", "touchdowns", "time", "fell", "diverged")
 
 
 class TagaBipedVectorEnv(VectorEnv):
@@ -30,7 +50,23 @@ class TagaBipedVectorEnv(VectorEnv):
 
     ``terrain`` may also be a list of ``num_envs`` terrain sources (per-env terrain),
     and ``curriculum`` is copied per env (each env advances on its own episodes).
-    ``render_mode="rgb_array"`` returns one frame per env.
+    ``render_mode="rgb_array"`` returns one frame per env. ``max_episode_steps``
+    (default 1000; ``gym.make_vec`` passes its kwarg or the registered 1000) truncates.
+
+    Infos after ``reset`` and ``step`` carry the single env's keys (``INFO_KEYS``, plus
+    ``level`` with a curriculum) as arrays of ``num_envs`` entries (``terrain``: an
+    array of spec strings), each with its Gymnasium ``_key`` mask. The caller's action
+    array is never modified.
+
+    ## State save and restore
+
+    ``get_state()`` snapshots every env, ``get_state(index=i)`` env i alone (small
+    picklable dicts of numpy arrays, RNG states, terrains, pending pushes, curriculum
+    positions, pending autoresets). ``set_state(snapshot)`` restores an all-envs
+    snapshot, or a one-env snapshot into the env it came from or, with ``index=j``,
+    into env j; the envs then continue bit for bit. A snapshot of another env kind,
+    ``num_envs``, action mode, ``dt``, ``control_dt``, ``params`` or curriculum is
+    refused with a ``ValueError``.
     """
 
     metadata = {"render_modes": ["rgb_array"], "render_fps": 50, "autoreset_mode": AutoresetMode.NEXT_STEP}
@@ -41,11 +77,10 @@ class TagaBipedVectorEnv(VectorEnv):
                  reward_weights: RewardWeights | None = None, target_speed: float | None = None,
                  init_noise: float = 0.0, pushes: tuple[Push, ...] | list[Push] = (),
                  curriculum: Any = None, render_mode: str | None = None) -> None:
-        if not isinstance(num_envs, (int, np.integer)) or num_envs < 1:
-            raise ValueError(f"num_envs must be an integer >= 1, got {num_envs!r}")
-        if render_mode is not None and render_mode not in self.metadata["render_modes"]:
-            raise ValueError(f"render_mode must be one of {self.metadata['render_modes']} or None")
-        self.num_envs = int(num_envs)
+        render_mode = check_render_mode(render_mode, self.metadata["render_modes"])
+        self.num_envs = integer("num_envs", num_envs, 1, MAX_NUM_ENVS)
+        if max_episode_steps is None:  # a native vector env has no TimeLimit wrapper to defer to
+            raise InputTypeError("max_episode_steps must be an integer for the vector env, got None")
         self.core = BipedEnvCore(self.num_envs, params=params, action_mode=action_mode,
                                  control_dt=control_dt, dt=dt, max_episode_steps=max_episode_steps,
                                  reward=reward_weights, target_speed=target_speed,
@@ -54,10 +89,10 @@ class TagaBipedVectorEnv(VectorEnv):
         if len(sources) != self.num_envs:
             raise ValueError(f"terrain list must have num_envs = {self.num_envs} entries, got {len(sources)}")
         for source in sources:
-            if not callable(source):
+            if not callable(source) or isinstance(source, Terrain):
                 resolve_terrain(source, np.random.default_rng(0))
         self.terrain_sources = sources
-        self.pushes = [p if isinstance(p, Push) else Push(*p) for p in pushes]
+        self.pushes = env_pushes(pushes)
         base = load_curriculum(curriculum)
         self.curricula = [base.copy() for _ in range(self.num_envs)] if base is not None else None
         self.render_mode = render_mode
@@ -68,7 +103,10 @@ class TagaBipedVectorEnv(VectorEnv):
         self.observation_space = batch_space(self.single_observation_space, self.num_envs)
         self._rngs = [seeding.np_random(None)[0] for _ in range(self.num_envs)]
         self._autoreset = np.zeros(self.num_envs, dtype=bool)
+        self._episode_open = np.zeros(self.num_envs, dtype=bool)  # started, not yet ended
         self._terrains: list[Any] = [None] * self.num_envs
+        self._terrain_specs = ["flat"] * self.num_envs
+        self._terrain_info: np.ndarray | None = None  # the spec strings as an array, built lazily
 
     def _reset_env(self, i: int) -> None:
         rng = self._rngs[i]
@@ -77,38 +115,59 @@ class TagaBipedVectorEnv(VectorEnv):
         else:
             terrain, pushes = resolve_terrain(self.terrain_sources[i], rng), self.pushes
         self._terrains[i] = terrain
+        self._terrain_specs[i] = terrain_spec(terrain)
+        self._terrain_info = None
         self.core.reset_biped(i, rng, terrain, pushes)
+        self._episode_open[i] = True
+
+    def _infos(self, out: dict[str, np.ndarray]) -> dict[str, Any]:
+        """The infos of all envs: ``INFO_KEYS`` (and ``level``) with their masks."""
+        if self._terrain_info is None:
+            self._terrain_info = np.array(self._terrain_specs)
+        infos: dict[str, Any] = {}
+        for key in _OUTCOME_INFO:
+            infos[key] = out[key].copy()
+        infos["terrain"] = self._terrain_info.copy()
+        if self.curricula is not None:
+            infos["level"] = np.array([c.level_index for c in self.curricula])
+        for key in list(infos):
+            infos[f"_{key}"] = np.ones(self.num_envs, dtype=bool)
+        return infos
+
+    def _seeds(self, seed: Any) -> list[int | None]:
+        if seed is None:
+            return [None] * self.num_envs
+        if isinstance(seed, (int, np.integer)) and not isinstance(seed, (bool, np.bool_)):
+            return [int(seed) + i for i in range(self.num_envs)]
+        if not isinstance(seed, (list, tuple, np.ndarray)):
+            raise InputTypeError(f"seed must be an int, a list of num_envs ints or None, got {show(seed)}")
+        seeds = list(seed)
+        if len(seeds) != self.num_envs:
+            raise ValueError(f"seed list must have num_envs = {self.num_envs} entries")
+        return [None if s is None else integer(f"seed[{i}]", s, 0) for i, s in enumerate(seeds)]
 
     def reset(self, *, seed: int | list[int | None] | None = None, options: dict | None = None):
-        if seed is None:
-            seeds: list[int | None] = [None] * self.num_envs
-        elif isinstance(seed, (int, np.integer)):
-            seeds = [int(seed) + i for i in range(self.num_envs)]
-        else:
-            seeds = list(seed)
-            if len(seeds) != self.num_envs:
-                raise ValueError(f"seed list must have num_envs = {self.num_envs} entries")
+        seeds = self._seeds(seed)
+        if self.curricula is not None:  # episodes cut by this reset count, judged as truncations
+            for i in np.nonzero(self._episode_open & (self.core.steps > 0))[0]:
+                self.curricula[i].record(self.core.cut_success(int(i)))
         for i, s in enumerate(seeds):
             if s is not None:
                 self._rngs[i] = seeding.np_random(s)[0]
             self._reset_env(i)
         self._autoreset[:] = False
         observed = self.core.observe()
-        info: dict[str, Any] = {}
-        if self.curricula is not None:
-            info["level"] = np.array([c.level_index for c in self.curricula])
-            info["_level"] = np.ones(self.num_envs, dtype=bool)
-        return observed["obs"], info
+        return observed["obs"], self._infos(self.core.outcome_row_dict(self.core.reset_outcome()))
 
     def step(self, actions):
-        a = np.asarray(actions, dtype=np.float64)
         n_act = self.core.n_actions
-        if a.shape != (self.num_envs, n_act):
-            raise ValueError(f"actions must have shape ({self.num_envs}, {n_act}) for action_mode "
-                             f"{self.core.action_mode!r}, got {a.shape}")
+        a = action_array("actions", actions, (self.num_envs, n_act),
+                         f" (num_envs, n_actions) for action_mode {self.core.action_mode!r}")
         restart = self._autoreset.copy()
-        # Ignored actions of restarting envs must not trip the finiteness check.
-        a[restart] = 0.0
+        if restart.any():
+            # Ignored actions of restarting envs must not trip the finiteness check; the
+            # caller's array is never written (np.where makes a new one).
+            a = np.where(restart[:, None], 0.0, a)
         for i in np.nonzero(restart)[0]:
             self._reset_env(int(i))
         self.core.apply_actions(a)
@@ -119,16 +178,12 @@ class TagaBipedVectorEnv(VectorEnv):
         terminated = out["terminated"] & ~restart
         truncated = out["truncated"] & ~restart
         ended = terminated | truncated
-        infos: dict[str, Any] = {}
-        for key in INFO_KEYS:
-            infos[key] = out[key].copy()
-            infos[f"_{key}"] = np.ones(self.num_envs, dtype=bool)
         if self.curricula is not None:
             for i in np.nonzero(ended)[0]:
                 self.curricula[i].record(self.core.success(int(i), out))
-            infos["level"] = np.array([c.level_index for c in self.curricula])
-            infos["_level"] = np.ones(self.num_envs, dtype=bool)
+        infos = self._infos(out)
         self._autoreset = ended
+        self._episode_open &= ~ended
         return observed["obs"], reward, terminated, truncated, infos
 
     def render(self):
@@ -145,3 +200,56 @@ class TagaBipedVectorEnv(VectorEnv):
 
     def close_extras(self, **kwargs: Any) -> None:
         return None
+
+    # --- state save and restore -----------------------------------------------------------
+    def _config(self) -> dict[str, Any]:
+        base = self.curricula[0] if self.curricula is not None else None
+        return env_config(self.core, base)
+
+    def _env_index(self, index: Any) -> int:
+        return integer("index", index, 0, self.num_envs - 1)
+
+    def get_state(self, index: int | None = None) -> dict[str, Any]:
+        """A snapshot of every env, or of env ``index`` alone (see the class docstring)."""
+        envs = np.arange(self.num_envs) if index is None else np.array([self._env_index(index)])
+        return {
+            "kind": "TagaBipedVectorEnv", "config": self._config(),
+            "index": None if index is None else int(envs[0]),
+            "core": self.core.get_state(envs),
+            "rngs": [rng_state(self._rngs[i]) for i in envs],
+            "action_space_rng": rng_state(self.action_space.np_random) if index is None else None,
+            "autoreset": self._autoreset[envs].copy(), "episode_open": self._episode_open[envs].copy(),
+            "terrains": [self._terrains[i] for i in envs],
+            "terrain_specs": [self._terrain_specs[i] for i in envs],
+            "curricula": None if self.curricula is None else [self.curricula[i].state_dict() for i in envs],
+        }
+
+    def set_state(self, snapshot: dict[str, Any], index: int | None = None) -> None:
+        """Restore a ``get_state`` snapshot: an all-envs one (``index`` None), or a one-env
+        one into its own env or env ``index``. Refused (``ValueError``, nothing changed)
+        for a snapshot of another env kind or configuration."""
+        check_snapshot(snapshot, "TagaBipedVectorEnv")
+        check_config(snapshot["config"], self._config())
+        if snapshot["index"] is None:
+            if index is not None:
+                raise ValueError("index: an all-envs snapshot restores all envs; take get_state(index=i) "
+                                 "to move one env")
+            envs = np.arange(self.num_envs)
+        else:
+            envs = np.array([self._env_index(snapshot["index"] if index is None else index)])
+        if self.curricula is not None:  # checked before anything changes
+            for j, i in enumerate(envs):
+                self.curricula[i].copy().load_state_dict(snapshot["curricula"][j])
+        self.core.set_state(snapshot["core"], envs)
+        for j, i in enumerate(envs):
+            self._rngs[i] = np.random.Generator(type(self._rngs[i].bit_generator)())
+            set_rng_state(self._rngs[i], snapshot["rngs"][j])
+            self._terrains[i] = snapshot["terrains"][j]
+            self._terrain_specs[i] = str(snapshot["terrain_specs"][j])
+            if self.curricula is not None:
+                self.curricula[i].load_state_dict(snapshot["curricula"][j])
+        if snapshot["action_space_rng"] is not None:
+            set_rng_state(self.action_space.np_random, snapshot["action_space_rng"])
+        self._autoreset[envs] = snapshot["autoreset"]
+        self._episode_open[envs] = snapshot["episode_open"]
+        self._terrain_info = None

@@ -14,6 +14,7 @@ from typing import Any
 
 import numpy as np
 
+from ..validation import InputTypeError, real, show
 from . import kernel
 from .layout import (
     AUX_ACTIVE,
@@ -86,7 +87,6 @@ from .layout import (
     STATE_THIGH_L,
     STATE_THIGH_R,
 )
-from ..validation import InputTypeError, real, show
 from .params import BipedParams, validate_dt
 from .terrain import Flat, Terrain
 
@@ -554,8 +554,8 @@ class BipedBatch:
         changed since the snapshot."""
         check_snapshot(snapshot, "BipedBatch")
         if snapshot["layout"] != SNAPSHOT_LAYOUT or snapshot["dt"] != self.dt:
-            raise ValueError(f"snapshot: kernel layout {snapshot['layout']} / dt {snapshot['dt']} differ from "
-                             f"this batch's {SNAPSHOT_LAYOUT} / {self.dt}")
+            raise ValueError(f"snapshot: kernel layout {snapshot['layout']} / dt {snapshot['dt']} differ "
+                             f"from this batch's {SNAPSHOT_LAYOUT} / {self.dt}")
         source = np.asarray(snapshot["indices"])
         k = len(source)
         if indices is None:
@@ -576,8 +576,8 @@ class BipedBatch:
         for j, i in enumerate(target):
             mine = self.params_list[i]
             if not (mine is biped_params[j] or mine == biped_params[j]):
-                raise ValueError(f"snapshot: biped {int(source[j])} has other BipedParams than biped {int(i)} "
-                                 "of this batch (a snapshot restores state, not parameters)")
+                raise ValueError(f"snapshot: biped {int(source[j])} has other BipedParams than biped "
+                                 f"{int(i)} of this batch (a snapshot restores state, not parameters)")
             if not isinstance(terrains[j], Terrain):
                 raise ValueError(f"snapshot: terrains[{j}] is not a Terrain")
         for j, i in enumerate(target):

@@ -328,7 +328,8 @@ def _spec_seed(item: str, text: str) -> int:
     except ValueError:
         value = _spec_number(item, text)
         if not value.is_integer():
-            raise ValueError(f"terrain {show(text)}: irregular SEED must be an integer, got {show(item)}") from None
+            raise ValueError(f"terrain {show(text)}: irregular SEED must be an integer, "
+                             f"got {show(item)}") from None
         return int(value)
 
 
@@ -338,7 +339,8 @@ def _parse_part(part: str, text: str) -> Terrain:
     kind = kind.strip()
     body, at, start_text = rest.partition("@")
     if kind not in TERRAIN_KINDS:
-        raise ValueError(f"terrain {show(text)}: kind must be one of {', '.join(TERRAIN_KINDS)}, got {show(kind)}")
+        raise ValueError(f"terrain {show(text)}: kind must be one of {', '.join(TERRAIN_KINDS)}, "
+                         f"got {show(kind)}")
     items = [item.strip() for item in body.split(",")] if body.strip() else []
     if at and not start_text.strip():
         raise ValueError(f"terrain {show(text)}: nothing after '@' (give START in m, or leave out the '@')")
