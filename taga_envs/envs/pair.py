@@ -15,7 +15,6 @@ experiments (pulse sweeps, coupler tuning) use larger K and the very same code.
 
 from __future__ import annotations
 
-import functools
 import math
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, fields
@@ -51,7 +50,21 @@ from ..model.layout import (
     STATE_THIGH_R,
     STATE_VEL,
 )
-from .core import OBS_BOUND, OBS_SIZE, BipedEnvCore, TerrainSource, resolve_terrain
+from ..validation import InputTypeError, action_array, choice, flag, integer, real, show
+from .core import (
+    MAX_EPISODE_STEPS,
+    OBS_BOUND,
+    OBS_SIZE,
+    BipedEnvCore,
+    TerrainSource,
+    check_config,
+    check_render_mode,
+    check_snapshot,
+    resolve_terrain,
+    rng_state,
+    set_rng_state,
+    terrain_spec,
+)
 
 AGENTS = ("biped_0", "biped_1")
 NOMINAL_STRIDE_PERIOD = 1.1
@@ -100,12 +113,7 @@ def wrap_phase(x: np.ndarray | float) -> np.ndarray:
 
 
 def _number(name: str, value: Any, low: float, high: float) -> float:
-    if isinstance(value, bool) or not isinstance(value, (int, float, np.floating, np.integer)):
-        raise ValueError(f"{name} must be a number, got {value!r}")
-    value = float(value)
-    if not (math.isfinite(value) and low <= value <= high):
-        raise ValueError(f"{name} = {value!r} must be finite and in [{low}, {high}]")
-    return value
+    return real(name, value, low, high)
 
 
 def character_params(params: BipedParams, character: Mapping[str, float] | None) -> BipedParams:
@@ -115,10 +123,10 @@ def character_params(params: BipedParams, character: Mapping[str, float] | None)
     if character is None:
         return params
     if not isinstance(character, Mapping):
-        raise ValueError(f"character must be a dict, got {character!r}")
-    unknown = set(character) - set(CHARACTER_RANGES)
+        raise InputTypeError(f"character must be a dict, got {show(character)}")
+    unknown = [show(k) for k in character if not (isinstance(k, str) and k in CHARACTER_RANGES)]
     if unknown:
-        raise ValueError(f"character has unknown key(s) {sorted(unknown)}; "
+        raise ValueError(f"character has unknown key(s) {', '.join(unknown)}; "
                          f"allowed: {sorted(CHARACTER_RANGES)}")
     neutral = {"u0_offset": 0.0, "leg_scale": 1.0, "mass_scale": 1.0}
     c = {k: _number(f"character[{k!r}]", character.get(k, neutral[k]), *CHARACTER_RANGES[k])
@@ -284,6 +292,41 @@ class PairBatch:
         ankle x (m)."""
         return np.asarray(self.events[i][side], dtype=np.float64).reshape(-1, 2)
 
+    # --- state save and restore -----------------------------------------------------------------
+    _BOOKKEEPING = ("hold", "clock_offset", "_counts", "pulse_until", "_pulse_on", "last_touchdown",
+                    "last_period", "_right_count", "pulses_received", "u0_hip", "pulse_amplitude",
+                    "pulse_chunks", "pulse_start")
+    """Every per-biped array of the Python-side bookkeeping (besides ``chunk`` and ``events``)."""
+
+    def get_state(self) -> dict[str, Any]:
+        """A picklable snapshot: the batch's kernel arrays (``BipedBatch.get_state``), the
+        chunk clock, and copies of every bookkeeping array and touchdown event list."""
+        snapshot: dict[str, Any] = {"kind": "PairBatch", "batch": self.batch.get_state(), "chunk": self.chunk,
+                                    "events": [[self.touchdowns(i, side) for side in range(2)]
+                                               for i in range(self.n)]}
+        for name in self._BOOKKEEPING:
+            snapshot[name.lstrip("_")] = getattr(self, name).copy()
+        return snapshot
+
+    def set_state(self, snapshot: Mapping[str, Any]) -> None:
+        """Restore a ``get_state`` snapshot of a ``PairBatch`` of the same size and params
+        (refused with ``ValueError`` otherwise, nothing changed); it then continues bit for bit."""
+        check_snapshot(snapshot, "PairBatch")
+        for name in self._BOOKKEEPING:
+            mine, saved = getattr(self, name), snapshot[name.lstrip("_")]
+            if not isinstance(saved, np.ndarray) or saved.shape != mine.shape or saved.dtype != mine.dtype:
+                raise ValueError(f"snapshot[{name.lstrip('_')!r}] must be a {mine.dtype} array of shape "
+                                 f"{mine.shape}")
+        events = snapshot["events"]
+        if len(events) != self.n or any(len(e) != 2 for e in events):
+            raise ValueError(f"snapshot['events'] must hold 2 event arrays for each of {self.n} bipeds")
+        self.batch.set_state(snapshot["batch"])
+        for name in self._BOOKKEEPING:
+            setattr(self, name, snapshot[name.lstrip("_")].copy())
+        self.chunk = int(snapshot["chunk"])
+        self.events = [[[(float(t), float(x)) for t, x in np.asarray(side).reshape(-1, 2)] for side in biped]
+                       for biped in events]
+
 
 @dataclass(frozen=True)
 class PairRewardWeights:
@@ -383,7 +426,19 @@ class TagaPairEnv(ParallelEnv):
     ``time`` (s), ``hip_x`` (m), ``hip_speed`` (m/s), ``hip_distance`` (other - own, m),
     ``phase_difference`` (other's lag, cycles in [-0.5, 0.5)), ``u0_hip``,
     ``touchdowns`` (right, left in the step), ``pulses_received`` (right, left so far),
-    ``fell``, ``diverged``.
+    ``fell``, ``diverged``, ``terrain`` (the episode's terrain as its spec string). The
+    same keys after ``reset`` and ``step``; numbers, bools, arrays and strings only.
+
+    ## State save and restore
+
+    ``snapshot = env.get_state()`` returns a small picklable dict: both bipeds' kernel
+    arrays and all of ``PairBatch``'s bookkeeping (touchdown counts and events, pulse
+    timers, holds, the chunk clock, last touchdowns and stride periods, u0_hip), the
+    env's step count, live agents, RNG state and the action spaces' RNG states.
+    ``env.set_state(snapshot)`` puts the env back there; it continues bit for bit
+    (pulses and touchdowns included). A snapshot of another env kind or settings
+    (params, character, pulses, action mode, dt, control_dt) is refused with a
+    ``ValueError``. ``PairBatch.get_state`` / ``set_state`` do the same for K pairs.
 
     ## Arguments
 
@@ -420,52 +475,42 @@ class TagaPairEnv(ParallelEnv):
                  terrain: TerrainSource = None, init_noise: float = 0.0,
                  render_mode: str | None = None) -> None:
         if not isinstance(params, BipedParams):
-            raise ValueError(f"params must be a BipedParams, got {type(params).__name__}")
+            raise InputTypeError(f"params must be a BipedParams, got {show(params)}")
         character = DEFAULT_CHARACTER if character is None else character
         self.params = (params, character_params(params, character))
         self.character = dict(character)
-        for name, value in (("pulse", pulse), ("higher_center", higher_center)):
-            if not isinstance(value, (bool, np.bool_)):
-                raise ValueError(f"{name} must be a bool, got {value!r}")
-        self.pulse = bool(pulse)
-        self.higher_center = bool(higher_center)
+        self.pulse = flag("pulse", pulse)
+        self.higher_center = flag("higher_center", higher_center)
         self.pulse_amplitude = _number("pulse_amplitude", pulse_amplitude, -10.0, 10.0)
         self.pulse_duration = _number("pulse_duration", pulse_duration, CHUNK_DT, 1.0)
-        if action_mode not in ACTION_MODES:
-            raise ValueError(f"action_mode must be one of {ACTION_MODES}, got {action_mode!r}")
-        self.action_mode = action_mode
+        self.action_mode = choice("action_mode", action_mode, ACTION_MODES)
         self.phase_offset = _number("phase_offset", phase_offset, -1.0, 1.0)
         self.interaction_start = _number("interaction_start", interaction_start, 0.0, 600.0)
-        if isinstance(max_cycles, bool) or not isinstance(max_cycles, (int, np.integer)) or max_cycles < 1:
-            raise ValueError(f"max_cycles must be an integer >= 1, got {max_cycles!r}")
-        self.max_cycles = int(max_cycles)
+        self.max_cycles = integer("max_cycles", max_cycles, 1, MAX_EPISODE_STEPS)
         control_dt = _number("control_dt", control_dt, CHUNK_DT, 1.0)
         chunks = control_dt / CHUNK_DT
         if abs(chunks - round(chunks)) > 1e-6:
             raise ValueError(f"control_dt = {control_dt!r} must be a multiple of {CHUNK_DT} s")
         self.chunks_per_step = int(round(chunks))
         self.control_dt = self.chunks_per_step * CHUNK_DT
-        if reward_mode not in REWARD_MODES:
-            raise ValueError(f"reward_mode must be one of {REWARD_MODES}, got {reward_mode!r}")
-        self.reward_mode = reward_mode
+        self.reward_mode = choice("reward_mode", reward_mode, REWARD_MODES)
         if reward_weights is None:
             reward_weights = PairRewardWeights()
         elif isinstance(reward_weights, Mapping):
-            unknown = set(reward_weights) - {f.name for f in fields(PairRewardWeights)}
+            names = {f.name for f in fields(PairRewardWeights)}
+            unknown = [show(k) for k in reward_weights if not (isinstance(k, str) and k in names)]
             if unknown:
-                raise ValueError(f"reward_weights has unknown key(s) {sorted(unknown)}")
+                raise ValueError(f"reward_weights has unknown key(s) {', '.join(unknown)}")
             reward_weights = PairRewardWeights(**reward_weights)
         elif not isinstance(reward_weights, PairRewardWeights):
-            raise ValueError("reward_weights must be a PairRewardWeights, a dict or None")
+            raise InputTypeError(f"reward_weights must be a PairRewardWeights, a dict or None, "
+                                 f"got {show(reward_weights)}")
         self.reward_weights = reward_weights
         self.init_noise = _number("init_noise", init_noise, 0.0, 0.2)
         self.terrain_source = terrain
         if not callable(terrain) or isinstance(terrain, Terrain):
             resolve_terrain(terrain, np.random.default_rng(0))  # a bad terrain spec fails here
-        if render_mode is not None and render_mode not in self.metadata["render_modes"]:
-            raise ValueError(f"render_mode must be one of {self.metadata['render_modes']} or None, "
-                             f"got {render_mode!r}")
-        self.render_mode = render_mode
+        self.render_mode = check_render_mode(render_mode, self.metadata["render_modes"])
 
         self.possible_agents = list(AGENTS)
         self.agents: list[str] = []
@@ -482,23 +527,25 @@ class TagaPairEnv(ParallelEnv):
         self.steps = 0
         self._prev_counts = np.zeros((2, 2))
         self._interaction_time = self.interaction_start
+        self._terrain_spec = "flat"
+        # Built once per env, held by the env: a functools.lru_cache on the methods (the
+        # PettingZoo habit) would hold every env ever made, and never free it.
+        self.observation_spaces = {agent: spaces.Box(-OBS_BOUND, OBS_BOUND, (PAIR_OBS_SIZE,), np.float32)
+                                   for agent in AGENTS}
+        self.action_spaces = {agent: spaces.Box(-1.0, 1.0, (1,), np.float32) for agent in AGENTS}
 
     # --- spaces ---------------------------------------------------------------------------
-    @functools.lru_cache(maxsize=None)  # noqa: B019, UP033 - PettingZoo convention
     def observation_space(self, agent: str) -> spaces.Box:
-        self._agent_index(agent, "agent")
-        return spaces.Box(-OBS_BOUND, OBS_BOUND, (PAIR_OBS_SIZE,), np.float32)
+        return self.observation_spaces[AGENTS[self._agent_index(agent, "agent")]]
 
-    @functools.lru_cache(maxsize=None)  # noqa: B019, UP033
     def action_space(self, agent: str) -> spaces.Box:
-        self._agent_index(agent, "agent")
-        return spaces.Box(-1.0, 1.0, (1,), np.float32)
+        return self.action_spaces[AGENTS[self._agent_index(agent, "agent")]]
 
     def _agent_index(self, agent: Any, what: str) -> int:
-        try:
-            return AGENTS.index(agent)
-        except ValueError:
-            raise ValueError(f"{what} must be one of {AGENTS}, got {agent!r}") from None
+        for i, name in enumerate(AGENTS):
+            if isinstance(agent, str) and agent == name:
+                return i
+        raise ValueError(f"{what} must be one of {AGENTS}, got {show(agent)}")
 
     # --- episode --------------------------------------------------------------------------
     def reset(self, seed: int | None = None, options: dict | None = None
@@ -508,6 +555,7 @@ class TagaPairEnv(ParallelEnv):
             for i, agent in enumerate(AGENTS):
                 self.action_space(agent).seed(int(seed) + i)
         terrain = resolve_terrain(self.terrain_source, self._rng)
+        self._terrain_spec = terrain_spec(terrain)
         for i in range(2):
             self.sim.batch.set_terrain(i, terrain)
         states = np.stack([initial_state(p, terrain) for p in self.params])
@@ -530,16 +578,14 @@ class TagaPairEnv(ParallelEnv):
 
     def _actions(self, actions: Mapping[str, Any]) -> np.ndarray:
         if not isinstance(actions, Mapping):
-            raise ValueError(f"actions must be a dict agent -> action, got {type(actions).__name__}")
+            raise InputTypeError(f"actions must be a dict agent -> action, got {show(actions)}")
         for agent in actions:
             self._agent_index(agent, "actions key")
         a = np.zeros(2)
         for i, agent in enumerate(AGENTS):
             if agent not in actions:
                 raise ValueError(f"actions has no entry for live agent {agent!r}")
-            value = np.asarray(actions[agent], dtype=np.float64)
-            if value.shape != (1,):
-                raise ValueError(f"action for {agent} must have shape (1,), got {value.shape}")
+            value = action_array(f"action for {agent}", actions[agent], (1,))
             if not np.isfinite(value).all():
                 raise ValueError(f"action for {agent} must be finite, got {value}")
             a[i] = np.clip(value[0], -1.0, 1.0)
@@ -615,7 +661,7 @@ class TagaPairEnv(ParallelEnv):
                         "hip_distance": float(x[1 - i] - x[i]), "phase_difference": float(dphi[i]),
                         "u0_hip": float(sim.u0_hip[i]), "touchdowns": new_td[i].copy(),
                         "pulses_received": sim.pulses_received[i].astype(np.float64),
-                        "fell": bool(fell[i]), "diverged": bool(diverged[i])}
+                        "fell": bool(fell[i]), "diverged": bool(diverged[i]), "terrain": self._terrain_spec}
                 for i, agent in enumerate(AGENTS)}
 
     # --- rendering ------------------------------------------------------------------------
@@ -658,6 +704,42 @@ class TagaPairEnv(ParallelEnv):
     def touchdowns(self, agent: str, side: str = "right") -> np.ndarray:
         """``(k, 2)`` this episode's touchdowns of ``agent``'s ``side`` ankle: time (s,
         episode time), ankle x (m)."""
-        if side not in ("right", "left"):
-            raise ValueError(f"side must be 'right' or 'left', got {side!r}")
+        side = choice("side", side, ("right", "left"))
         return self.sim.touchdowns(self._agent_index(agent, "agent"), 0 if side == "right" else 1)
+
+    # --- state save and restore -------------------------------------------------------------
+    def _config(self) -> dict[str, Any]:
+        """What a snapshot must match: it restores state, never these settings."""
+        return {"params": self.params, "pulse": self.pulse, "pulse_amplitude": self.pulse_amplitude,
+                "pulse_duration": self.pulse_duration, "higher_center": self.higher_center,
+                "action_mode": self.action_mode, "dt": self.sim.batch.dt, "control_dt": self.control_dt}
+
+    def get_state(self) -> dict[str, Any]:
+        """A small picklable snapshot of the env (see "State save and restore" above)."""
+        return {"kind": "TagaPairEnv", "config": self._config(), "sim": self.sim.get_state(),
+                "rng": rng_state(self._rng),
+                "action_space_rngs": [rng_state(self.action_spaces[a].np_random) for a in AGENTS],
+                "steps": self.steps, "prev_counts": self._prev_counts.copy(),
+                "interaction_time": self._interaction_time, "agents": list(self.agents),
+                "hip_drive": self._core.hip_drive.copy(), "terrain_spec": self._terrain_spec}
+
+    def set_state(self, snapshot: dict[str, Any]) -> None:
+        """Restore a ``get_state`` snapshot; the env continues bit for bit from there.
+        Refused (``ValueError``, the env unchanged) for a snapshot of another env kind or
+        settings."""
+        check_snapshot(snapshot, "TagaPairEnv")
+        check_config(snapshot["config"], self._config())
+        agents = list(snapshot["agents"])
+        if agents not in ([], list(AGENTS)):
+            raise ValueError(f"snapshot['agents'] must be [] or {list(AGENTS)}, got {show(agents)}")
+        self.sim.set_state(snapshot["sim"])
+        self._rng = np.random.Generator(type(self._rng.bit_generator)())
+        set_rng_state(self._rng, snapshot["rng"])
+        for agent, state in zip(AGENTS, snapshot["action_space_rngs"], strict=True):
+            set_rng_state(self.action_spaces[agent].np_random, state)
+        self.steps = int(snapshot["steps"])
+        self._prev_counts = np.array(snapshot["prev_counts"], dtype=np.float64)
+        self._interaction_time = float(snapshot["interaction_time"])
+        self.agents = agents
+        self._core.hip_drive = np.array(snapshot["hip_drive"], dtype=np.float64)
+        self._terrain_spec = str(snapshot["terrain_spec"])
