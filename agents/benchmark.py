@@ -22,7 +22,6 @@ tables), ``biped.csv``, ``pair.csv``, ``success_vs_slope.png``, ``phase_differen
 
 from __future__ import annotations
 
-import argparse
 import csv
 import datetime as _dt
 import math
@@ -33,6 +32,7 @@ from typing import Any
 import numpy as np
 import yaml
 
+from taga_envs.cli import OneLineParser
 from taga_envs.envs.core import episode_succeeded
 from taga_envs.model import NOMINAL, Push
 
@@ -578,7 +578,7 @@ def bench(config: str | Path | Mapping[str, Any] | None = None) -> list[dict[str
 
 def main(argv: Sequence[str] | None = None) -> int:
     """``--config FILE [--out-dir DIR] [--biped-model ZIP] [--pair-model ZIP]``."""
-    parser = argparse.ArgumentParser(prog="agents.benchmark", description=__doc__.split("\n\n")[0])
+    parser = OneLineParser(prog="agents.benchmark", description=__doc__.split("\n\n")[0])
     parser.add_argument("--config", default=None)
     parser.add_argument("--out-dir", default="runs")
     parser.add_argument("--biped-model", default=None)

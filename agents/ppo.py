@@ -37,7 +37,6 @@ A run folder holds ``config.yaml`` (the resolved config), ``tb/`` (TensorBoard),
 
 from __future__ import annotations
 
-import argparse
 import copy
 import datetime as _dt
 import json
@@ -48,6 +47,8 @@ from typing import Any
 
 import numpy as np
 import yaml
+
+from taga_envs.cli import OneLineParser
 
 REPO_ROOT = Path(__file__).resolve().parents[1]
 
@@ -653,7 +654,7 @@ def evaluate(
 
 def main(argv: Sequence[str] | None = None) -> int:
     """``train --config FILE [--set key=value ...]`` or ``evaluate RUN_DIR [--episodes N] [--gif PATH]``."""
-    parser = argparse.ArgumentParser(prog="agents.ppo", description=__doc__.split("\n\n")[0])
+    parser = OneLineParser(prog="agents.ppo", description=__doc__.split("\n\n")[0])
     sub = parser.add_subparsers(dest="command", required=True)
     p_train = sub.add_parser("train", help="train PPO from a YAML config")
     p_train.add_argument("--config", required=True, help="configs/train/*.yaml")

@@ -5,7 +5,8 @@
     taga-envs reproduce fig3|fig4|fig5|fig7|fig8|walkrun|all [--out DIR] [--quick]
     taga-envs train --config FILE | evaluate RUN_DIR | bench --config FILE
 
-Errors go to stderr with exit status 2.
+Errors go to stderr as one line (no traceback) with exit status 2; Ctrl-C stops any
+command within about a second with exit status 130.
 """
 
 from __future__ import annotations
@@ -16,7 +17,40 @@ import math
 import sys
 from collections.abc import Sequence
 
+import yaml
+
 from .model import Push, parse_terrain, preset, simulate
+
+EXIT_USAGE = 2
+"""Exit status of every error: bad flags, bad values, unreadable or unwritable files."""
+EXIT_INTERRUPTED = 130
+"""Exit status after Ctrl-C (128 + SIGINT, the shell convention)."""
+USER_ERRORS = (ValueError, TypeError, OSError, yaml.YAMLError)
+"""What a user's input can cause (a bad value or type, a missing or unwritable file,
+malformed YAML): reported as one line, never as a traceback."""
+
+
+class OneLineParser(argparse.ArgumentParser):
+    """An ``ArgumentParser`` whose errors are one line on stderr (exit status 2)."""
+
+    def error(self, message: str) -> None:  # type: ignore[override]
+        self.exit(EXIT_USAGE, f"{self.prog}: error: {one_line(message)}\n")
+
+
+def one_line(message: object) -> str:
+    """``message`` with its line breaks and runs of spaces collapsed (YAML errors span lines)."""
+    return " ".join(str(message).split())
+
+
+def _report(command: str, err: BaseException) -> int:
+    if isinstance(err, KeyboardInterrupt):
+        print(f"taga-envs {command}: interrupted", file=sys.stderr)
+        return EXIT_INTERRUPTED
+    text = one_line(err) or type(err).__name__
+    if isinstance(err, OSError) and err.filename is not None and str(err.filename) not in text:
+        text = f"{text}: {err.filename}"
+    print(f"taga-envs {command}: error: {text}", file=sys.stderr)
+    return EXIT_USAGE
 
 
 def _round(value: float | None, digits: int = 4) -> float | None:
@@ -93,7 +127,7 @@ def _cmd_agents(args: argparse.Namespace) -> int:
 
 
 def build_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(prog="taga-envs", description=__doc__.split("\n")[0])
+    parser = OneLineParser(prog="taga-envs", description=__doc__.split("\n")[0])
     sub = parser.add_subparsers(dest="command", required=True)
     sim = sub.add_parser("simulate", help="walk one biped and report its gait")
     sim.add_argument("--duration", type=float, default=20.0, help="simulated time (s), default 20")
@@ -132,18 +166,19 @@ def main(argv: Sequence[str] | None = None) -> int:
         args = argparse.Namespace(command=argv[0], rest=argv[1:])
         try:
             return _cmd_agents(args)
-        except ValueError as err:
-            print(f"taga-envs {args.command}: error: {err}", file=sys.stderr)
-            return 2
+        except (*USER_ERRORS, KeyboardInterrupt) as err:
+            return _report(args.command, err)
         except SystemExit as done:  # their parsers exit on --help and on bad input
-            return int(done.code or 0) if isinstance(done.code, int) or done.code is None else 2
+            return int(done.code or 0) if isinstance(done.code, int) or done.code is None else EXIT_USAGE
     parser = build_parser()
-    args = parser.parse_args(argv)
+    try:
+        args = parser.parse_args(argv)
+    except SystemExit as done:  # bad flags (one line, status 2) or --help (status 0)
+        return int(done.code or 0) if isinstance(done.code, int) or done.code is None else EXIT_USAGE
     try:
         return int(args.func(args))
-    except ValueError as err:
-        print(f"taga-envs {args.command}: error: {err}", file=sys.stderr)
-        return 2
+    except (*USER_ERRORS, KeyboardInterrupt) as err:
+        return _report(args.command, err)
 
 
 if __name__ == "__main__":

@@ -128,11 +128,11 @@ def run_pulsed(params: BipedParams | Sequence[BipedParams], pulses: Sequence[Seq
         span = edge_to - edge_from
         n_rec, rest = divmod(span, spr)
         if n_rec:
-            S, _, A = batch.record(spr, n_rec, stop_when_done=False)
+            S, _, A = batch.record_chunked(spr, n_rec, stop_when_done=False)
             aux_chunks.append(A[:, [AUX_TD_COUNT_R, AUX_TD_TIME_R, AUX_FELL], :])
             hip_chunks.append(S[:, :, STATE_HIP_X])
             time_chunks.append((step + spr * np.arange(n_rec + 1)) * dt)
-        batch.step(rest)
+        batch.step_chunked(rest)
         step += span
     final = batch.aux_rows([AUX_TD_COUNT_R, AUX_TD_TIME_R, AUX_FELL]).T[None]
     aux = np.concatenate([*aux_chunks, final], axis=0)
@@ -422,7 +422,7 @@ def simulate_pair(params: BipedParams = NOMINAL, initial: Sequence[float] = (0.3
     snaps: dict[int, tuple[np.ndarray, np.ndarray]] = {}
     done = 0
     for off in offsets:
-        single.step(base + off - done)
+        single.step_chunked(base + off - done)  # interruptible: settle runs tens of seconds
         done = base + off
         snaps[off] = (single.state[0, :, 0].copy(), single.aux[0, :, 0].copy())
     n = 2 * len(initial)

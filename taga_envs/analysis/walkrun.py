@@ -183,7 +183,7 @@ def u0_sweep(params: BipedParams = NOMINAL, u0_values: Sequence[float] = (4.5, 5
     def run(u0: float, direction: str) -> Segment:
         nonlocal t_now
         batch.set_drive(u0=u0)
-        S, P, A = batch.record(spr, n_rec, stop_when_done=False)
+        S, P, A = batch.record_chunked(spr, n_rec, stop_when_done=False)
         t = t_now + np.arange(len(S)) * spr * dt
         fell = bool(A[-1, AUX_FELL, 0] > 0.5 or A[-1, AUX_DIVERGED, 0] > 0.5)
         seg = _classify(u0, direction, t, S[:, 0, STATE_HIP_X], P[:, OBS_ANKLE, 0],

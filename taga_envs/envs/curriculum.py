@@ -60,6 +60,8 @@ import numpy as np
 import yaml
 
 from taga_envs.model import Flat, Hill, Irregular, Push, Sinusoid, Slope, Terrain, parse_terrain
+from taga_envs.model.layout import N_PUSH
+from taga_envs.validation import show
 
 __all__ = ["TERRAIN_KINDS", "Curriculum", "CurriculumError", "Level"]
 
@@ -115,7 +117,7 @@ class CurriculumError(ValueError):
 
 
 def _describe(value: Any) -> str:
-    return f"{value!r} ({type(value).__name__})"
+    return f"{show(value)} ({type(value).__name__})"
 
 
 def _join(path: str, key: str | int) -> str:
@@ -130,9 +132,13 @@ def _number(value: Any, path: str) -> float:
         if isinstance(value, str) and re.fullmatch(r"[-+]?\d+(\.\d*)?[eE][-+]?\d+", value.strip()):
             hint = " (YAML reads 1e-3 as a string: write 1.0e-3)"
         raise CurriculumError(path, f"expected a number, got {_describe(value)}{hint}")
-    if not math.isfinite(value):
+    try:
+        number = float(value)
+    except OverflowError:  # an int beyond the float range
+        raise CurriculumError(path, f"expected a finite number, got {show(value)}") from None
+    if not math.isfinite(number):
         raise CurriculumError(path, f"expected a finite number, got {value!r}")
-    return float(value)
+    return number
 
 
 def _integer(value: Any, path: str, low: int, high: int | None = None) -> int:
@@ -140,7 +146,7 @@ def _integer(value: Any, path: str, low: int, high: int | None = None) -> int:
         raise CurriculumError(path, f"expected an integer, got {_describe(value)}")
     if value < low or (high is not None and value > high):
         bound = f">= {low}" if high is None else f"in [{low}, {high}]"
-        raise CurriculumError(path, f"{value!r} must be {bound}")
+        raise CurriculumError(path, f"{show(value)} must be {bound}")
     return value
 
 
@@ -324,6 +330,8 @@ class Level:
             raise CurriculumError("terrain", f"expected a string or a mapping, got {_describe(self.terrain)}")
         if not isinstance(self.pushes, (list, tuple)):
             raise CurriculumError("pushes", f"expected a list, got {_describe(self.pushes)}")
+        if len(self.pushes) > N_PUSH:  # the kernel holds N_PUSH windows: refuse at load, not at a reset
+            raise CurriculumError("pushes", f"{len(self.pushes)} pushes; at most {N_PUSH} per episode")
         object.__setattr__(self, "_terrain_plan", _terrain_plan(self.terrain))
         object.__setattr__(self, "_push_plans",
                            tuple(_push_plan(p, f"pushes[{i}]") for i, p in enumerate(self.pushes)))
@@ -451,6 +459,10 @@ class Curriculum:
             raise CurriculumError("", f"malformed YAML: {err}", source) from None
         except UnicodeDecodeError as err:
             raise CurriculumError("", f"not UTF-8 text: {err}", source) from None
+        except ValueError as err:  # e.g. an integer of more digits than Python converts
+            raise CurriculumError("", f"unreadable value: {err}", source) from None
+        except OSError as err:  # missing, a folder, unreadable: a ValueError naming the file
+            raise CurriculumError("", f"cannot read the file: {err.strerror or err}", source) from None
         if data is None:
             raise CurriculumError("", "empty file, expected a mapping with levels", source)
         return cls.from_dict(data, source=source)

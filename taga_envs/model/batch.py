@@ -15,6 +15,7 @@ from typing import Any
 import numpy as np
 
 from ..validation import InputTypeError, real, show
+from ..validation import pushes as check_pushes
 from . import kernel
 from .layout import (
     AUX_ACTIVE,
@@ -401,10 +402,9 @@ class BipedBatch:
 
     # --- drives and inputs -------------------------------------------------------------
     def set_pushes(self, i: int, pushes: Sequence[Push]) -> None:
-        """Replace biped ``i``'s external-force windows (at most ``N_PUSH``)."""
-        pushes = list(pushes)
-        if len(pushes) > N_PUSH:
-            raise ValueError(f"at most {N_PUSH} pushes per biped, got {len(pushes)}")
+        """Replace biped ``i``'s external-force windows (at most ``N_PUSH``: ``Push`` or
+        ``(force_x, duration, start[, force_y])`` tuples)."""
+        pushes = check_pushes("pushes", pushes, N_PUSH)
         rows: dict[int, float] = {}
         for w in range(N_PUSH):
             base = P_PUSH + 4 * w

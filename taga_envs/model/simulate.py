@@ -15,6 +15,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from ..validation import pushes as check_pushes
+from ..validation import real, show
 from .batch import BipedBatch, Push
 from .layout import (
     AUX_DIVERGE_TIME,
@@ -29,6 +31,10 @@ from .layout import (
     AUX_TD_X_L,
     AUX_TD_X_R,
     AUX_WORK,
+    N_AUX,
+    N_OBS,
+    N_PUSH,
+    N_STATE,
     OBS_ANKLE,
     OBS_CONTACT_L,
     OBS_CONTACT_R,
@@ -41,6 +47,13 @@ from .params import NOMINAL, BipedParams
 from .terrain import Flat, Terrain
 
 MAX_DURATION = 1.0e5
+"""Longest simulated run (s)."""
+MAX_RECORD_BYTES = 1 << 30
+"""Most memory (bytes) the recorded samples of one ``simulate_batch`` call may take: 1 GiB
+is 1.8 million samples of one biped (5 hours at the default 10 ms). A longer run needs a
+longer ``record_interval``."""
+RECORD_BYTES = 8 * (N_STATE + N_OBS + N_AUX)
+"""Bytes one recorded sample of one biped takes (state, observables, bookkeeping)."""
 
 
 @dataclass(frozen=True)
@@ -154,14 +167,19 @@ class Trajectory:
         return GaitMetrics(period, stride, float(speed), float(ds), distance, n, spread)
 
 
-def _check_duration(duration: float, record_interval: float, dt: float) -> tuple[int, int]:
-    for name, value in (("duration", duration), ("record_interval", record_interval)):
-        if not isinstance(value, (int, float)) or not math.isfinite(value) or value <= 0:
-            raise ValueError(f"{name} must be a positive finite number of seconds, got {value!r}")
-    if duration > MAX_DURATION:
-        raise ValueError(f"duration = {duration!r} is outside the allowed range (0, {MAX_DURATION}] s")
+def _check_duration(duration: float, record_interval: float, dt: float, n: int = 1) -> tuple[int, int]:
+    """Steps per sample and samples of a run of ``duration`` s recorded every
+    ``record_interval`` s for ``n`` bipeds; bounded by ``MAX_DURATION`` and ``MAX_RECORD_BYTES``."""
+    duration = real("duration", duration, 0.0, MAX_DURATION, low_open=True)
+    record_interval = real("record_interval", record_interval, 0.0, MAX_DURATION, low_open=True)
     steps_per_record = max(1, int(round(record_interval / dt)))
     n_records = int(math.ceil(duration / (steps_per_record * dt) - 1e-9))
+    size = (n_records + 1) * n * RECORD_BYTES
+    if size > MAX_RECORD_BYTES:
+        raise ValueError(f"duration = {duration!r} s recorded every {steps_per_record * dt:.4g} s "
+                         f"(record_interval) is {n_records + 1} samples of {n} biped(s), "
+                         f"{size / 2**30:.1f} GiB; at most {MAX_RECORD_BYTES / 2**30:.0f} GiB: "
+                         "shorten the duration or lengthen record_interval")
     return steps_per_record, n_records
 
 
@@ -195,14 +213,15 @@ def simulate_batch(params: Sequence[BipedParams] | BipedParams = NOMINAL,
     """
     batch = BipedBatch(params, terrains if terrains is not None else Flat(), dt=dt, n=n)
     if pushes is not None:
-        if len(pushes) != batch.n:
-            raise ValueError(f"pushes must hold one list per biped ({batch.n}), got {len(pushes)}")
+        if not isinstance(pushes, (list, tuple)) or len(pushes) != batch.n:
+            raise ValueError(f"pushes must hold one list per biped ({batch.n}), got {show(pushes)}")
         for i, biped_pushes in enumerate(pushes):
             batch.set_pushes(i, biped_pushes)
-    steps_per_record, n_records = _check_duration(duration, record_interval, batch.dt)
+    steps_per_record, n_records = _check_duration(duration, record_interval, batch.dt, batch.n)
     batch.record(steps_per_record, 0)  # loads the compiled kernel, so wall_time is the run alone
     wall = time.perf_counter()
-    S, P, A = batch.record(steps_per_record, n_records, stop_when_done=stop_when_all_done)
+    # In kernel calls of ~0.3 s (bit-identical to one call) so that Ctrl-C stops a long run.
+    S, P, A = batch.record_chunked(steps_per_record, n_records, stop_when_done=stop_when_all_done)
     wall = time.perf_counter() - wall
     t_arr = np.arange(len(S)) * (steps_per_record * batch.dt)
     S = S.transpose(1, 0, 2)  # (N, T, 36)
@@ -240,4 +259,5 @@ def simulate(params: BipedParams = NOMINAL, terrain: Terrain | None = None, *,
     if not isinstance(params, BipedParams):
         raise ValueError("params must be a BipedParams (see taga_envs.model.params)")
     return simulate_batch([params], [terrain if terrain is not None else Flat()], duration=duration,
-                          dt=dt, pushes=[list(pushes)], record_interval=record_interval)[0]
+                          dt=dt, pushes=[check_pushes("pushes", pushes, N_PUSH)],
+                          record_interval=record_interval)[0]
