@@ -18,6 +18,8 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from .files import atomic_path
+
 if TYPE_CHECKING:  # pragma: no cover
     from matplotlib.axes import Axes
 
@@ -364,5 +366,6 @@ def plot_walk(trajectory: Trajectory, path: str | Path, *, every: float = 0.1, t
         title = _default_title(trajectory)
     if title:
         fig.text(left / fig_w, 1 - 0.08 / fig_h, title, fontsize=10, ha="left", va="top")
-    fig.savefig(path, dpi=dpi, format="png")
+    with atomic_path(path) as partial:  # Ctrl-C mid-write leaves no truncated PNG
+        fig.savefig(partial, dpi=dpi, format="png")
     return path

@@ -21,6 +21,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from .figures import stick_points_from_state
+from .files import atomic_path
 
 if TYPE_CHECKING:  # pragma: no cover
     import pygame
@@ -339,7 +340,8 @@ def write_gif(
     ]
     if not frames:
         raise ValueError("trajectory has no samples")
-    _save_gif(path, frames, fps)
+    with atomic_path(path) as partial:  # Ctrl-C mid-write leaves no truncated GIF
+        _save_gif(partial, frames, fps)
     return path
 
 

@@ -54,6 +54,7 @@ from .figures import (
     stick_points_from_state,
     trace_indices,
 )
+from .files import atomic_path
 
 if TYPE_CHECKING:  # pragma: no cover
     from matplotlib.axes import Axes
@@ -106,7 +107,8 @@ def _new_figure(name: str) -> Figure:
 
 def _save(fig: Figure, path: Path) -> Path:
     path.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(path, dpi=DPI, format="png")
+    with atomic_path(path) as partial:  # Ctrl-C mid-write leaves no truncated PNG
+        fig.savefig(partial, dpi=DPI, format="png")
     return path
 
 
