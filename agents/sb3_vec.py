@@ -25,8 +25,22 @@ from stable_baselines3.common.vec_env.base_vec_env import VecEnvIndices, VecEnvO
 from taga_envs.envs.core import episode_succeeded
 from taga_envs.envs.pair import AGENTS, TagaPairEnv
 from taga_envs.envs.vector import INFO_KEYS, TagaBipedVectorEnv
+from taga_envs.validation import action_array
 
 __all__ = ["PairSB3VecEnv", "TagaSB3VecEnv"]
+
+
+def _float32_actions(actions: Any, num_envs: int) -> np.ndarray:
+    """SB3's actions as a float32 ``(num_envs, k)`` array; strings, dicts and other
+    non-numbers raise ``InputTypeError`` naming ``actions``."""
+    try:
+        shape = np.shape(actions)
+    except ValueError:  # ragged nesting
+        raise ValueError("actions must be a rectangular array of real numbers") from None
+    arr = action_array("actions", actions, shape).astype(np.float32)
+    if arr.size % num_envs:
+        raise ValueError(f"actions must have num_envs = {num_envs} rows, got shape {shape}")
+    return arr.reshape(num_envs, -1)
 
 
 def _indices(indices: VecEnvIndices, n: int) -> list[int]:
@@ -72,7 +86,7 @@ class TagaSB3VecEnv(VecEnv):
 
     def step_async(self, actions: np.ndarray) -> None:
         """Store the actions ``(num_envs, n_actions)`` for ``step_wait``."""
-        self._actions = np.asarray(actions, dtype=np.float32).reshape(self.num_envs, -1)
+        self._actions = _float32_actions(actions, self.num_envs)
 
     def step_wait(self) -> VecEnvStepReturn:
         """One kernel call for all bipeds; ended bipeds are reset before returning."""
@@ -202,7 +216,7 @@ class PairSB3VecEnv(VecEnv):
 
     def step_async(self, actions: np.ndarray) -> None:
         """Store the ``(2K, 1)`` actions."""
-        self._actions = np.asarray(actions, dtype=np.float32).reshape(self.num_envs, 1)
+        self._actions = _float32_actions(actions, self.num_envs).reshape(self.num_envs, 1)
 
     def step_wait(self) -> VecEnvStepReturn:
         """Step every pair; ended pairs are reset before returning."""
