@@ -144,7 +144,7 @@ def test_the_pair_env_max_cycles_through_the_parallel_and_the_aec_env():
 
 # --- 2. state save and restore ----------------------------------------------------------------
 def _batch_run(batch: BipedBatch, records: int) -> tuple[np.ndarray, np.ndarray]:
-    S, _, A = batch.record(50, records, stop_when_done=False)
+    S, _, A = batch.record(500, records, stop_when_done=False)  # 0.05 s per record
     return S, A
 
 
@@ -454,16 +454,17 @@ def test_the_vector_env_never_writes_into_the_callers_action_array():
     vec = TagaBipedVectorEnv(3, max_episode_steps=2)
     vec.reset(seed=0)
     actions = np.full((3, 9), 0.7)  # float64: the env's own dtype, so no copy by conversion
-    for _ in range(4):  # steps 3 and 4 autoreset: their actions are ignored
+    restarts, ended = 0, np.zeros(3, bool)
+    for _ in range(7):
+        # A step after an end restarts those envs and ignores their actions (even NaN ones),
+        # zeroing them internally; it must not zero them in the caller's array.
+        actions[1, 0] = math.nan if ended[1] else 0.7
+        restarts += int(ended.all())
         before = actions.copy()
-        vec.step(actions)
+        _, _, terminated, truncated, _ = vec.step(actions)
         np.testing.assert_array_equal(actions, before)
-    actions[1, 0] = math.nan  # an ignored row may even be non-finite (step 5 autoresets nothing)
-    vec.step(np.zeros((3, 9)))
-    vec.step(np.zeros((3, 9)))
-    before = actions.copy()
-    vec.step(actions)  # every env restarts here
-    np.testing.assert_array_equal(actions, before)
+        ended = terminated | truncated
+    assert restarts >= 2
 
 
 def test_the_single_pair_and_sb3_envs_leave_caller_arrays_alone():
