@@ -462,7 +462,8 @@ class Curriculum:
         except ValueError as err:  # e.g. an integer of more digits than Python converts
             raise CurriculumError("", f"unreadable value: {err}", source) from None
         except OSError as err:  # missing, a folder, unreadable: a ValueError naming the file
-            raise CurriculumError("", f"cannot read the file: {err.strerror or err}", source) from None
+            detail = f"cannot read the curriculum file: {err.strerror or err}"
+            raise CurriculumError("", detail, source) from None
         if data is None:
             raise CurriculumError("", "empty file, expected a mapping with levels", source)
         return cls.from_dict(data, source=source)

@@ -341,11 +341,8 @@ class PairRewardWeights:
     fall: float = 10.0
 
     def __post_init__(self) -> None:
-        for f in fields(self):
-            value = getattr(self, f.name)
-            if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value) \
-                    or value < 0:
-                raise ValueError(f"reward weight {f.name} must be a finite number >= 0, got {value!r}")
+        for f in fields(self):  # stored as floats; numpy scalars accepted, bools refused
+            object.__setattr__(self, f.name, real(f"reward weight {f.name}", getattr(self, f.name), 0.0))
 
 
 class TagaPairEnv(ParallelEnv):
