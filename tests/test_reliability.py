@@ -585,6 +585,20 @@ def test_bad_actions_name_the_field_in_every_env(action):
         pair.step({"biped_0": action, "biped_1": np.zeros(1)})
 
 
+def test_seeds_are_checked_and_numpy_ints_seed_like_ints():
+    env = TagaBipedEnv(init_noise=0.05)
+    for seed in ("abc", -1, 1.5, True, [1]):
+        with pytest.raises(ValueError, match="seed"):
+            env.reset(seed=seed)
+    assert (env.reset(seed=np.int64(4))[0] == env.reset(seed=4)[0]).all()
+    pair = pair_v0.parallel_env(init_noise=0.05)
+    with pytest.raises(ValueError, match="seed"):
+        pair.reset(seed="abc")
+    assert (pair.reset(seed=np.int64(4))[0]["biped_0"] == pair.reset(seed=4)[0]["biped_0"]).all()
+    with pytest.raises(ValueError, match=r"seed\[1\]"):
+        TagaBipedVectorEnv(2).reset(seed=[0, "x"])
+
+
 @pytest.mark.parametrize("spec", ["flat:@1e999", "slope:0.05@", "slope:nan", "sine:8,inf", "slope:0.1@3@4",
                                   "flat+", "hill:0.1", "irregular:1.5", "irregular:-1"])
 def test_bad_terrain_specs_name_the_terrain(spec):

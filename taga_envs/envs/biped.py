@@ -12,7 +12,7 @@ from gymnasium import spaces
 from ..model import NOMINAL, BipedParams, Push, Terrain
 from ..model.batch import check_snapshot
 from ..model.layout import N_PUSH, OBS_CONTACT_L, OBS_CONTACT_R
-from ..validation import InputTypeError, action_array, show
+from ..validation import InputTypeError, action_array, integer, show
 from ..validation import pushes as check_pushes
 from .core import (
     ENV_DT,
@@ -210,6 +210,7 @@ class TagaBipedEnv(gym.Env):
         return resolve_terrain(self.terrain_source, self.np_random), self.pushes
 
     def reset(self, *, seed: int | None = None, options: dict | None = None):
+        seed = None if seed is None else integer("seed", seed, 0)  # numpy ints too, bools refused
         if self._episode_open and self.curriculum is not None and self.core.steps[0] > 0:
             self.curriculum.record(self.core.cut_success(0))  # cut by a TimeLimit or an early reset
         super().reset(seed=seed)

@@ -548,6 +548,7 @@ class TagaPairEnv(ParallelEnv):
     def reset(self, seed: int | None = None, options: dict | None = None
               ) -> tuple[dict[str, np.ndarray], dict[str, dict]]:
         if seed is not None:
+            seed = integer("seed", seed, 0)
             self._rng = np.random.default_rng(seed)
             for i, agent in enumerate(AGENTS):
                 self.action_space(agent).seed(int(seed) + i)

@@ -14,7 +14,7 @@ from typing import Any
 
 import numpy as np
 
-from ..validation import InputTypeError, real, show
+from ..validation import InputTypeError, integer, real, show
 from ..validation import pushes as check_pushes
 from . import kernel
 from .layout import (
@@ -93,6 +93,8 @@ from .terrain import Flat, Terrain
 
 PARALLEL_MIN_BIPEDS = 4 * LANES
 """Batches at least this large are spread over the numba threads."""
+MAX_BIPEDS = 1 << 24
+"""Most bipeds in one batch (16.7 million: about 19 GB of kernel arrays)."""
 INTERRUPT_WORK = 200_000
 """Biped RK4 steps per kernel call in ``step_chunked`` / ``record_chunked`` (about 0.3 s
 for one biped on one core): Python sees Ctrl-C only between kernel calls."""
@@ -187,6 +189,8 @@ class BipedBatch:
                  terrains: Terrain | Sequence[Terrain] | None = None, *, dt: float = 1e-4,
                  n: int | None = None, freeze_on_fall: bool = True) -> None:
         self.dt = validate_dt(dt)
+        if n is not None:
+            n = integer("n", n, 1, MAX_BIPEDS)
         if n is None and isinstance(params, BipedParams) and terrains is not None \
                 and not isinstance(terrains, Terrain):
             n = len(terrains)
