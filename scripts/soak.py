@@ -7,7 +7,9 @@ random actions on random terrain (slopes up to +-25 %, rough ground), resetting 
 ended episode. The resident set size (RSS) and the number of open file descriptors are
 sampled ``--samples`` times per kind; the table reports them with the steps per second,
 the episodes, the diverged ones and the count of non-finite observations. Memory that
-grows with steps, or open files that pile up, show as an RSS / fd end far above the start.
+grows with steps, or open files that pile up, show as an RSS / fd end far above the
+half-way sample (the start includes one-time loading of compiled code; the terrain spec
+cache fills up to its bound, ``terrain.SPEC_CACHE_BYTES``, 16 MB).
 
 Kinds: ``single`` (TagaBiped-v0), ``vector x8`` (the native vector env, 8 envs),
 ``pair`` (taga_pair_v0), ``single + restore`` (TagaBiped-v0 with ``get_state`` every 10
@@ -136,7 +138,8 @@ def soak(name: str, steps: Iterator[tuple[int, np.ndarray, int, int]], total: in
             break
     wall = time.perf_counter() - start
     return {"kind": name, "steps": tally.steps, "steps/s": tally.steps / wall,
-            "rss_start": tally.rss[0], "rss_end": tally.rss[-1], "rss_max": max(tally.rss),
+            "rss_start": tally.rss[0], "rss_half": tally.rss[len(tally.rss) // 2], "rss_end": tally.rss[-1],
+            "rss_max": max(tally.rss),
             "fd_start": tally.fds[0], "fd_end": tally.fds[-1], "episodes": tally.episodes,
             "diverged": tally.diverged, "non_finite": tally.non_finite, "wall_s": wall}
 
@@ -151,13 +154,13 @@ KINDS: dict[str, tuple[str, Callable[[np.random.Generator], Iterator]]] = {
 
 def table(rows: Sequence[dict]) -> str:
     """The rows as a Markdown table."""
-    head = ("| kind | steps | steps/s | RSS start (MB) | RSS end (MB) | RSS max (MB) | open files start | "
-            "open files end | episodes | diverged | non-finite obs | wall (s) |")
+    head = ("| kind | steps | steps/s | RSS start (MB) | RSS half-way (MB) | RSS end (MB) | RSS max (MB) | "
+            "open files start | open files end | episodes | diverged | non-finite obs | wall (s) |")
     lines = [head, "|" + "---|" * head.count(" | ") + "---|"]
     for r in rows:
-        cells = (r["kind"], r["steps"], f"{r['steps/s']:.0f}", f"{r['rss_start']:.1f}", f"{r['rss_end']:.1f}",
-                 f"{r['rss_max']:.1f}", r["fd_start"], r["fd_end"], r["episodes"], r["diverged"],
-                 r["non_finite"], f"{r['wall_s']:.1f}")
+        cells = (r["kind"], r["steps"], f"{r['steps/s']:.0f}", f"{r['rss_start']:.1f}",
+                 f"{r['rss_half']:.1f}", f"{r['rss_end']:.1f}", f"{r['rss_max']:.1f}", r["fd_start"],
+                 r["fd_end"], r["episodes"], r["diverged"], r["non_finite"], f"{r['wall_s']:.1f}")
         lines.append("| " + " | ".join(map(str, cells)) + " |")
     return "\n".join(lines)
 

@@ -13,9 +13,9 @@ beyond its ends. Composites add their parts. Heights in m, x in m, grades as fra
 
 from __future__ import annotations
 
-import functools
 import math
 import re
+from collections import OrderedDict
 from dataclasses import dataclass
 
 import numpy as np
@@ -93,9 +93,39 @@ class Terrain:
         return self.spec_string()
 
 
-@functools.lru_cache(maxsize=512)
-def _cached_spec(terrain: Terrain) -> TerrainSpec:
-    return terrain._build_spec()
+SPEC_CACHE_BYTES = 16 << 20
+"""Memory (bytes) the cache of built terrain specs may hold. The cache bounds its tables'
+bytes, not its entries: an irregular terrain's table is 160 kB, so 512 entries (the old
+bound) of random rough ground per episode grew the process by 80 MB."""
+
+
+class _SpecCache:
+    """Least-recently-used cache of ``Terrain -> TerrainSpec`` bounded in table bytes."""
+
+    def __init__(self, max_bytes: int) -> None:
+        self.max_bytes = max_bytes
+        self._specs: OrderedDict[Terrain, tuple[TerrainSpec, int]] = OrderedDict()
+        self.nbytes = 0
+
+    def __call__(self, terrain: Terrain) -> TerrainSpec:
+        hit = self._specs.get(terrain)
+        if hit is not None:
+            self._specs.move_to_end(terrain)
+            return hit[0]
+        spec = terrain._build_spec()
+        size = 256 + (spec.table.nbytes if spec.table is not None else 0)
+        self._specs[terrain] = (spec, size)
+        self.nbytes += size
+        while self.nbytes > self.max_bytes and len(self._specs) > 1:
+            _, (_, dropped) = self._specs.popitem(last=False)
+            self.nbytes -= dropped
+        return spec
+
+    def __len__(self) -> int:
+        return len(self._specs)
+
+
+_cached_spec = _SpecCache(SPEC_CACHE_BYTES)
 
 
 def _evaluate(spec: TerrainSpec, x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
