@@ -128,7 +128,8 @@ def action_array(name: str, value: Any, shape: tuple[int, ...], hint: str = "") 
         raise InputTypeError(f"{name} must be an array of real numbers, got {kind}: {show(value)}")
     if arr.shape != tuple(shape):
         raise ValueError(f"{name} must have shape {tuple(shape)}{hint}, got {arr.shape}")
-    return arr.astype(np.float64, copy=False)
+    # One dtype and layout for the numba helpers (another would compile them again).
+    return np.ascontiguousarray(arr, dtype=np.float64)
 
 
 def pushes(name: str, value: Any, max_count: int) -> list[Any]:
