@@ -9,6 +9,7 @@ import gymnasium as gym
 import numpy as np
 from gymnasium import spaces
 
+from ..extras import require_pygame
 from ..model import NOMINAL, BipedParams, Push, Terrain
 from ..model.batch import check_snapshot
 from ..model.layout import N_PUSH, OBS_CONTACT_L, OBS_CONTACT_R
@@ -167,6 +168,8 @@ class TagaBipedEnv(gym.Env):
                  pushes: tuple[Push, ...] | list[Push] = (), curriculum: Any = None,
                  render_mode: str | None = None) -> None:
         render_mode = check_render_mode(render_mode, RENDER_MODES)
+        if render_mode is not None:
+            require_pygame()  # fail here, naming the extra, not at the first frame
         self.core = BipedEnvCore(1, params=params, action_mode=action_mode, control_dt=control_dt,
                                  dt=dt, max_episode_steps=max_episode_steps, reward=reward_weights,
                                  target_speed=target_speed,

@@ -24,6 +24,7 @@ import numpy as np
 from gymnasium import spaces
 from pettingzoo import ParallelEnv
 
+from ..extras import require_pygame
 from ..model import NOMINAL, BipedBatch, BipedParams, BodyParams, Flat, Terrain
 from ..model.batch import INITIAL_HIP_HEIGHT, INITIAL_LEFT_ANGLE, INITIAL_RIGHT_ANGLE
 from ..model.layout import (
@@ -508,6 +509,8 @@ class TagaPairEnv(ParallelEnv):
         if not callable(terrain) or isinstance(terrain, Terrain):
             resolve_terrain(terrain, np.random.default_rng(0))  # a bad terrain spec fails here
         self.render_mode = check_render_mode(render_mode, self.metadata["render_modes"])
+        if render_mode is not None:
+            require_pygame()  # fail here, naming the extra, not at the first frame
 
         self.possible_agents = list(AGENTS)
         self.agents: list[str] = []

@@ -17,6 +17,7 @@ from gymnasium.utils import seeding
 from gymnasium.vector import AutoresetMode, VectorEnv
 from gymnasium.vector.utils import batch_space
 
+from ..extras import require_pygame
 from ..model import NOMINAL, BipedParams, Push, Terrain
 from ..model.batch import check_snapshot
 from ..model.layout import OBS_CONTACT_L, OBS_CONTACT_R
@@ -78,6 +79,8 @@ class TagaBipedVectorEnv(VectorEnv):
                  init_noise: float = 0.0, pushes: tuple[Push, ...] | list[Push] = (),
                  curriculum: Any = None, render_mode: str | None = None) -> None:
         render_mode = check_render_mode(render_mode, self.metadata["render_modes"])
+        if render_mode is not None:
+            require_pygame()  # fail here, naming the extra, not at the first frame
         self.num_envs = integer("num_envs", num_envs, 1, MAX_NUM_ENVS)
         if max_episode_steps is None:  # a native vector env has no TimeLimit wrapper to defer to
             raise InputTypeError("max_episode_steps must be an integer for the vector env, got None")
