@@ -170,6 +170,10 @@ class PairBatch:
         pulse_duration: ``(2K,)`` (or scalar) pulse duration (s), rounded to chunks.
         pulse_start: ``(2K,)`` (or scalar) time (s) before which a biped's touchdowns
             send no pulse to its partner.
+
+    ``get_state()`` / ``set_state(snapshot)`` save and restore the pairs bit for bit: the
+    kernel arrays and every piece of the bookkeeping above (counts, pulse timers, holds,
+    the chunk clock, touchdown events, last touchdowns and periods, u0_hip).
     """
 
     def __init__(self, params: Sequence[BipedParams], terrains: Terrain | Sequence[Terrain], *,

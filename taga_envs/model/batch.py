@@ -187,6 +187,11 @@ class BipedBatch:
         dt: RK4 step (s), 0 < dt <= ``params.DT_MAX``.
         n: number of bipeds when ``params``/``terrains`` are single objects.
         freeze_on_fall: stop integrating a biped once it fell (it stays where it is).
+
+    ``get_state(indices)`` / ``set_state(snapshot, indices)`` save and restore bipeds bit
+    for bit (a small picklable dict; a biped's snapshot may be restored into another
+    lane). ``step_chunked`` / ``record_chunked`` are ``step`` / ``record`` in kernel calls
+    that Ctrl-C can interrupt.
     """
 
     def __init__(self, params: BipedParams | Sequence[BipedParams],
