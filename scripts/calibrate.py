@@ -260,7 +260,11 @@ def main(argv: Sequence[str] | None = None) -> dict[str, Any]:
 
 
 if __name__ == "__main__":
-    result = main()
+    try:
+        result = main()
+    except KeyboardInterrupt:  # the last finished generation is in OUT/state.pkl
+        print("calibrate: interrupted; continue with --resume", file=sys.stderr)
+        sys.exit(130)
     if result:
         print(json.dumps({"score": result["score"], "passed_all": result["passed_all"],
                           "vector": result["vector"], "claims_failed": result["claims_failed"],
