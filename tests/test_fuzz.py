@@ -108,7 +108,7 @@ def test_fuzz_params_from_dict(data):
     try:
         BipedParams.from_dict(data)
     except ERRORS as err:
-        check_error(err, ("BipedParams", "field"))
+        check_error(err, ("BipedParams", "field", *(cls.__name__ + "." for cls in PARAM_CLASSES)))
 
 
 # --- terrain specs --------------------------------------------------------------------------------------
