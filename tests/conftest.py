@@ -11,8 +11,8 @@ import os
 
 from hypothesis import HealthCheck, settings
 
-settings.register_profile("ci", derandomize=True, max_examples=100, deadline=5000, print_blob=True,
+settings.register_profile("ci", derandomize=True, max_examples=100, deadline=10000, print_blob=True,
                           suppress_health_check=[HealthCheck.too_slow])
-settings.register_profile("long", max_examples=1000, deadline=10000, print_blob=True,
+settings.register_profile("long", max_examples=1000, deadline=20000, print_blob=True,
                           suppress_health_check=[HealthCheck.too_slow])
 settings.load_profile(os.environ.get("HYPOTHESIS_PROFILE", "ci"))

@@ -16,6 +16,7 @@ import tempfile
 from typing import Any
 
 import numpy as np
+import pytest
 import yaml
 from hypothesis import event, given, note
 from hypothesis import strategies as st
@@ -46,6 +47,16 @@ from taga_envs.model import (
 )
 
 ERRORS = (ValueError, TypeError)
+
+
+@pytest.fixture(scope="module", autouse=True)
+def _compiled():
+    """Load (or on a cold cache compile) every numba entry point before the first example,
+    so that the profile's per-example deadline measures the example, not the compiler."""
+    from taga_envs.precompile import STAGES
+
+    for _, stage in STAGES:
+        stage()
 TERRAIN_NAMES = ("terrain", "Flat", "Slope", "Hill", "Sinusoid", "Irregular", "Composite")
 
 # --- values a hostile but fair user passes ---------------------------------------------------------
