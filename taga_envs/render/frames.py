@@ -22,6 +22,7 @@ import numpy as np
 
 from ..extras import require_pygame
 from .figures import stick_points_from_state
+from .files import atomic_path
 
 if TYPE_CHECKING:  # pragma: no cover
     import pygame
@@ -337,7 +338,8 @@ def write_gif(
     ]
     if not frames:
         raise ValueError("trajectory has no samples")
-    _save_gif(path, frames, fps)
+    with atomic_path(path) as partial:  # Ctrl-C mid-write leaves no truncated GIF
+        _save_gif(partial, frames, fps)
     return path
 
 
