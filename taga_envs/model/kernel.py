@@ -30,13 +30,15 @@ Why the code looks the way it does:
 * No fast-math: the vectorized lanes and the scalar remainder perform the same IEEE
   operations, so a biped gives bit-identical results alone or in any batch, and the
   pure-Python path (NUMBA_DISABLE_JIT=1) gives the same numbers.
-* One compiled copy of the physics. numba links a callee's optimized LLVM module into
-  every caller and optimizes and code-generates it again there, so code inlined into
-  several entry points is compiled several times. ``_derivative_block`` (the lane loop
-  over the derivative) is therefore a function of its own, called from every RK4 stage
-  and every probe of the single entry point ``run_blocks``; threads for large batches
-  call the same entry point on disjoint blocks (``nogil``) instead of a second,
-  ``parallel=True`` compilation.
+* The physics compiled once. numba links a callee's optimized LLVM module into every
+  caller and optimizes and code-generates it again there, and its ``inline="always"``
+  copies and re-types the callee's IR at every call site, so code inlined into several
+  entry points is compiled several times. ``_derivative_block`` (the lane loop over the
+  derivative) is therefore a function of its own, specialized on the constant
+  ``first`` (two compilations: a step's first evaluation with its bookkeeping, and the
+  other three), called from every RK4 stage and probe of the single entry point
+  ``run_blocks``; threads for large batches call the same entry point on disjoint
+  blocks (``nogil``) instead of a second, ``parallel=True`` compilation.
 """
 
 from __future__ import annotations
@@ -44,7 +46,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
+from numba import literally, njit
 
 from ._noalias import NoAliasCompiler
 
@@ -482,15 +484,23 @@ def _schur_solve(MT, KA, KB, JA, JB, KC, rVx, rVy, raR, rbR, raL, rbL, trig):
 
 
 @njit(pipeline_class=NoAliasCompiler, **_JIT)
-def _derivative_block(ws: np.ndarray, nl: int, tables: np.ndarray) -> None:
-    """Derivative of the ``nl`` live lanes' state at rows ``W_Y`` into rows ``W_K``, and
-    the observables (torques, ground forces, gates, ankles, contacts) into rows ``W_O``.
+def _derivative_block(ws: np.ndarray, nl: int, tables: np.ndarray, first: bool, dt: float,
+                      accumulate: float) -> None:
+    """Derivative of the ``nl`` live lanes' state into rows ``W_K``: at rows ``W_Y`` (RK4
+    stages 2-4), or with ``first`` at rows ``W_S``, a step's first evaluation, which also
+    does the once-per-step bookkeeping of ``_begin_step`` with the ankles it computed
+    anyway, writes the observables (torques, ground forces, gates, ankles, contacts) into
+    rows ``W_O`` and adds the step's metabolic work (weighted by ``accumulate``: 1, or 0
+    for a probe).
 
-    The one compiled copy of the physics: every RK4 stage and every probe calls it. Its
-    lane loop is the loop LLVM vectorizes (the ``noalias`` pipeline lets it prove
-    ``ws`` and ``tables`` apart), so the helpers are inlined into it."""
+    The physics, written once. ``first`` is compiled as a constant (``literally``): two
+    specializations, each compiled once and called from every RK4 stage and probe of
+    the entry point. Its lane loop is the loop LLVM vectorizes (the ``noalias`` pipeline
+    lets it prove ``ws`` and ``tables`` apart)."""
+    literally(first)
+    yo = W_S if first else W_Y
     for l in range(nl):
-        y = W_Y * L + l
+        y = yo * L + l
         p = W_P * L + l
         a = W_A * L + l
         X = ws[y]
@@ -522,6 +532,8 @@ def _derivative_block(ws: np.ndarray, nl: int, tables: np.ndarray) -> None:
         xLd = Xd - l1 * saL * aLd - l2 * sbL * bLd
         yLd = Yd - l1 * caL * aLd - l2 * cbL * bLd
         cR, cL = _contacts(ws, l, tables, xR, yR, xL, yL)
+        if first:  # a constant at each call site: the branch folds away
+            _begin_step(ws, l, tables, dt, accumulate, X, Y, xR, yR, xL, yL, cR, cL)
         FxR, FyR, FxL, FyL = _ground_forces(ws, a, ws[p + P_KG * L], ws[p + P_BG * L], cR, cL,
                                             xR, yR, xL, yL, xRd, yRd, xLd, yLd)
         sR = _step(FyR)
@@ -563,25 +575,30 @@ def _derivative_block(ws: np.ndarray, nl: int, tables: np.ndarray) -> None:
         ws[k + 10 * L] = aLdd
         ws[k + 11 * L] = bLdd
 
-        o = W_O * L + l
-        ws[o + (OBS_TORQUE + 0) * L] = TrhR
-        ws[o + (OBS_TORQUE + 1) * L] = TrhL
-        ws[o + (OBS_TORQUE + 2) * L] = TrkR
-        ws[o + (OBS_TORQUE + 3) * L] = TrkL
-        ws[o + (OBS_TORQUE + 4) * L] = TraR
-        ws[o + (OBS_TORQUE + 5) * L] = TraL
-        ws[o + (OBS_GROUND + 0) * L] = FxR
-        ws[o + (OBS_GROUND + 1) * L] = FyR
-        ws[o + (OBS_GROUND + 2) * L] = FxL
-        ws[o + (OBS_GROUND + 3) * L] = FyL
-        ws[o + OBS_GATE_R * L] = sR
-        ws[o + OBS_GATE_L * L] = sL
-        ws[o + (OBS_ANKLE + 0) * L] = xR
-        ws[o + (OBS_ANKLE + 1) * L] = yR
-        ws[o + (OBS_ANKLE + 2) * L] = xL
-        ws[o + (OBS_ANKLE + 3) * L] = yL
-        ws[o + OBS_CONTACT_R * L] = cR
-        ws[o + OBS_CONTACT_L * L] = cL
+        if first:  # observables for probes and records, and the work
+            o = W_O * L + l
+            ws[o + (OBS_TORQUE + 0) * L] = TrhR
+            ws[o + (OBS_TORQUE + 1) * L] = TrhL
+            ws[o + (OBS_TORQUE + 2) * L] = TrkR
+            ws[o + (OBS_TORQUE + 3) * L] = TrkL
+            ws[o + (OBS_TORQUE + 4) * L] = TraR
+            ws[o + (OBS_TORQUE + 5) * L] = TraL
+            ws[o + (OBS_GROUND + 0) * L] = FxR
+            ws[o + (OBS_GROUND + 1) * L] = FyR
+            ws[o + (OBS_GROUND + 2) * L] = FxL
+            ws[o + (OBS_GROUND + 3) * L] = FyL
+            ws[o + OBS_GATE_R * L] = sR
+            ws[o + OBS_GATE_L * L] = sL
+            ws[o + (OBS_ANKLE + 0) * L] = xR
+            ws[o + (OBS_ANKLE + 1) * L] = yR
+            ws[o + (OBS_ANKLE + 2) * L] = xL
+            ws[o + (OBS_ANKLE + 3) * L] = yL
+            ws[o + OBS_CONTACT_R * L] = cR
+            ws[o + OBS_CONTACT_L * L] = cL
+            # Metabolic work: sum |torque x joint speed| at the step start (h = dt; 0: probe).
+            power = (abs(TrhR * aRd) + abs(TrhL * aLd) + abs(TrkR * (aRd - bRd)) + abs(TrkL * (aLd - bLd))
+                     + abs(TraR * bRd) + abs(TraL * bLd))
+            ws[a + AUX_WORK * L] += accumulate * dt * power * ws[a + AUX_ACTIVE * L]
 
 
 @njit(**_JIT)
@@ -704,68 +721,18 @@ def _rk_finish(ws, width, dt):
 
 
 @njit(inline="always", **_JIT)
-def _accumulate_work(ws: np.ndarray, nl: int, h: float) -> None:
-    """Metabolic work += h * sum |torque x joint speed|, from the observables and rates
-    of the evaluation at the step's start (h = dt; 0 for a probe)."""
-    for l in range(nl):
-        o = W_O * L + l
-        y = W_Y * L + l
-        aRd = ws[y + 8 * L]
-        bRd = ws[y + 9 * L]
-        aLd = ws[y + 10 * L]
-        bLd = ws[y + 11 * L]
-        power = (abs(ws[o] * aRd) + abs(ws[o + L] * aLd)
-                 + abs(ws[o + 2 * L] * (aRd - bRd)) + abs(ws[o + 3 * L] * (aLd - bLd))
-                 + abs(ws[o + 4 * L] * bRd) + abs(ws[o + 5 * L] * bLd))
-        ws[(W_A + AUX_WORK) * L + l] += h * power * ws[(W_A + AUX_ACTIVE) * L + l]
-
-
-@njit(inline="always", **_JIT)
-def _copy_start(ws: np.ndarray, nl: int) -> None:
-    """Y = S: every stage evaluates the derivative at rows ``W_Y``."""
-    for i in range(N_STATE):
-        for l in range(nl):
-            ws[(W_Y + i) * L + l] = ws[(W_S + i) * L + l]
-
-
-@njit(pipeline_class=NoAliasCompiler, **_JIT)
-def _begin_block(ws: np.ndarray, nl: int, tables: np.ndarray, dt: float, accumulate: float) -> None:
-    """Start of a step for the ``nl`` lanes: Y = S, then from that state the ankles and
-    contacts and the once-per-step bookkeeping of ``_begin_step``."""
-    _copy_start(ws, nl)
-    for l in range(nl):
-        y = W_Y * L + l
-        p = W_P * L + l
-        X = ws[y]
-        Y = ws[y + 1 * L]
-        saR, caR, sbR, cbR, saL, caL, sbL, cbL = _link_trig(ws, y)
-        xR, yR, xL, yL = _ankle_positions(X, Y, ws[p + P_L1 * L], ws[p + P_L2 * L],
-                                          saR, caR, sbR, cbR, saL, caL, sbL, cbL)
-        cR, cL = _contacts(ws, l, tables, xR, yR, xL, yL)
-        _begin_step(ws, l, tables, dt, accumulate, X, Y, xR, yR, xL, yL, cR, cL)
-
-
-@njit(inline="always", **_JIT)
-def _first_stage(ws: np.ndarray, nl: int, tables: np.ndarray, dt: float, accumulate: float) -> None:
-    """The step-start bookkeeping, k1 at the step's start, and the work it does."""
-    _begin_block(ws, nl, tables, dt, accumulate)
-    _derivative_block(ws, nl, tables)
-    _accumulate_work(ws, nl, accumulate * dt)
-
-
-@njit(inline="always", **_JIT)
 def _integrate(ws: np.ndarray, nl: int, n_steps: int, dt: float, tables: np.ndarray) -> None:
     """``n_steps`` steps of classic RK4 (ACC collects k1 + 2 k2 + 2 k3 + k4) of the
     ``nl`` live lanes of a loaded workspace."""
     half = 0.5 * dt
     for _ in range(n_steps):
-        _first_stage(ws, nl, tables, dt, 1.0)
+        _derivative_block(ws, nl, tables, True, dt, 1.0)
         _rk_stage_update(ws, nl, half, True)
-        _derivative_block(ws, nl, tables)
+        _derivative_block(ws, nl, tables, False, dt, 1.0)
         _rk_stage_update(ws, nl, half, False)
-        _derivative_block(ws, nl, tables)
+        _derivative_block(ws, nl, tables, False, dt, 1.0)
         _rk_stage_update(ws, nl, dt, False)
-        _derivative_block(ws, nl, tables)
+        _derivative_block(ws, nl, tables, False, dt, 1.0)
         _rk_finish(ws, nl, dt)
 
 
@@ -776,7 +743,7 @@ def _probe(ws: np.ndarray, scratch: np.ndarray, nl: int, tables: np.ndarray, dt:
     (rest points, counters) leaves the live workspace untouched."""
     for i in range(W_ROWS * L):
         scratch[i] = ws[i]
-    _first_stage(scratch, nl, tables, dt, 0.0)
+    _derivative_block(scratch, nl, tables, True, dt, 0.0)
 
 
 OP_STEP = 0
