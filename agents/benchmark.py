@@ -156,9 +156,11 @@ def load_bench_config(config: str | Path | Mapping[str, Any] | None) -> dict[str
 
 
 def _load_model(path: str | Path) -> Any:
-    from stable_baselines3 import PPO
+    """The PPO model at ``path``, behind its frozen ``VecNormalize`` statistics if it was
+    trained with ``normalize`` (``agents.ppo.load_policy``)."""
+    from agents.ppo import load_policy
 
-    return PPO.load(Path(path), device="cpu")
+    return load_policy(path)
 
 
 def _run_config(model_path: str | Path) -> dict[str, Any] | None:

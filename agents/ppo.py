@@ -25,6 +25,10 @@ eval               ``seeds`` (held-out reset seeds, one eval env each), ``terrai
                    one terrain spec per seed, e.g. ``irregular:101,0.04``), ``env`` (overrides
                    of ``env`` for evaluation), ``eval_freq`` (env steps), ``n_eval_episodes``
 checkpoint_freq    env steps between checkpoints (``checkpoints/``)
+normalize          observation (and reward) normalization, SB3 ``VecNormalize``: ``false``
+                   (default), ``true`` (``norm_obs`` and ``norm_reward``, ``clip_obs`` 10) or a
+                   mapping of ``NORMALIZE_KEYS``; its statistics are saved beside every model
+                   (``<model>.vecnormalize.pkl``) and used, frozen, by ``evaluate`` and ``bench``
 progress_bar       SB3's progress bar (needs tqdm and rich), default false
 out_dir            parent of run folders, default ``runs``
 device             torch device, default ``cpu``
@@ -32,7 +36,8 @@ device             torch device, default ``cpu``
 
 A run folder holds ``config.yaml`` (the resolved config), ``tb/`` (TensorBoard),
 ``checkpoints/``, ``eval/`` (``EvalCallback``: ``best_model.zip``, ``evaluations.npz``) and
-``model.zip``.
+``model.zip``; with ``normalize``, ``model.vecnormalize.pkl``, ``eval/best_model.vecnormalize.pkl``
+and ``checkpoints/ppo_vecnormalize_<steps>_steps.pkl`` beside them (``load_policy`` finds them).
 """
 
 from __future__ import annotations
@@ -69,7 +74,12 @@ TOP_KEYS = (
     "out_dir",
     "device",
     "time_limit_minutes",
+    "normalize",
 )
+NORMALIZE_KEYS = ("norm_obs", "norm_reward", "clip_obs", "clip_reward")
+NORMALIZE_DEFAULTS: dict[str, Any] = {"norm_obs": True, "norm_reward": True, "clip_obs": 10.0,
+                                      "clip_reward": 10.0}
+"""``VecNormalize`` settings of ``normalize: true`` (SB3's defaults)."""
 PPO_KEYS = (
     "n_steps",
     "batch_size",
@@ -135,6 +145,7 @@ DEFAULTS: dict[str, Any] = {
     "out_dir": "runs",
     "device": "cpu",
     "time_limit_minutes": None,
+    "normalize": False,
     "ppo": {
         "n_steps": 256,
         "batch_size": 256,
@@ -232,6 +243,27 @@ def _check_keys(source: str, where: str, data: Mapping[str, Any], allowed: Seque
         raise _fail(source, name, f"unknown key (allowed: {', '.join(allowed)})")
 
 
+def _normalize_settings(source: str, value: Any) -> dict[str, Any] | bool:
+    """``normalize`` resolved: ``False`` or the full ``VecNormalize`` settings."""
+    if value is None or value is False:
+        return False
+    if value is True:
+        return dict(NORMALIZE_DEFAULTS)
+    if not isinstance(value, Mapping):
+        raise _fail(source, "normalize", f"must be true, false or a mapping, got {value!r}")
+    _check_keys(source, "normalize", value, NORMALIZE_KEYS)
+    out = {**NORMALIZE_DEFAULTS, **value}
+    for key in ("norm_obs", "norm_reward"):
+        if not isinstance(out[key], bool):
+            raise _fail(source, f"normalize.{key}", f"must be true or false, got {out[key]!r}")
+    for key in ("clip_obs", "clip_reward"):
+        v = out[key]
+        if isinstance(v, bool) or not isinstance(v, (int, float)) or not (math.isfinite(v) and v > 0):
+            raise _fail(source, f"normalize.{key}", f"must be a number > 0, got {v!r}")
+        out[key] = float(v)
+    return out
+
+
 def load_config(
     config: str | Path | Mapping[str, Any], overrides: Mapping[str, Any] | None = None
 ) -> dict[str, Any]:
@@ -278,6 +310,7 @@ def load_config(
         if value is not None:
             _check_number(source, dotted, value)
 
+    cfg["normalize"] = _normalize_settings(source, cfg["normalize"])
     env_keys = BIPED_ENV_KEYS if cfg["kind"] == "biped" else PAIR_ENV_KEYS
     _check_keys(source, "env", cfg["env"], env_keys)
     ppo = cfg["ppo"]
@@ -393,14 +426,19 @@ def make_vec_env(
     curriculum: bool = True,
     **extra: Any,
 ) -> Any:
-    """The training ``VecEnv`` (not monitored): ``TagaSB3VecEnv`` or ``PairSB3VecEnv``."""
+    """The training ``VecEnv`` (not monitored): ``TagaSB3VecEnv`` or, for pairs,
+    ``PairBatchSB3VecEnv`` (all pairs in one batch; ``PairSB3VecEnv``, the same numbers
+    from separate envs, where frames are asked for with ``render_mode``)."""
+    from agents.sb3_pair import PairBatchSB3VecEnv
     from agents.sb3_vec import PairSB3VecEnv, TagaSB3VecEnv
 
     n = cfg["n_envs"] if n is None else n
     kwargs = _env_kwargs(cfg, cfg["env"] if env_kwargs is None else env_kwargs)
     kwargs.update(extra)
     if cfg["kind"] == "pair":
-        return PairSB3VecEnv(n, seeds=seeds, **kwargs)
+        if kwargs.get("render_mode") is not None:
+            return PairSB3VecEnv(n, seeds=seeds, **kwargs)
+        return PairBatchSB3VecEnv(n, seeds=seeds, **kwargs)
     if curriculum and cfg.get("curriculum"):
         kwargs["curriculum"] = cfg["curriculum"]
     return TagaSB3VecEnv(n, seeds=seeds, **kwargs)
@@ -480,6 +518,83 @@ def _curriculum_logger() -> Any:
     return CurriculumLevels()
 
 
+def _save_normalizer_on_best(path: Path) -> Any:
+    """An SB3 callback for ``EvalCallback(callback_on_new_best=...)``: saves the training
+    env's ``VecNormalize`` statistics beside ``eval/best_model.zip``."""
+    from stable_baselines3.common.callbacks import BaseCallback
+
+    class SaveNormalizer(BaseCallback):
+        def _on_step(self) -> bool:
+            env = self.model.get_vec_normalize_env()
+            if env is not None:
+                path.parent.mkdir(parents=True, exist_ok=True)
+                env.save(str(path))
+            return True
+
+    return SaveNormalizer()
+
+
+def _normalized(cfg: Mapping[str, Any], env: Any, *, training: bool) -> Any:
+    """``env`` wrapped in ``VecNormalize`` per ``cfg["normalize"]`` (unchanged if off); the
+    eval env (``training=False``) keeps raw rewards and gets its statistics from training."""
+    norm = cfg.get("normalize")
+    if not norm:
+        return env
+    from stable_baselines3.common.vec_env import VecNormalize
+
+    settings = dict(norm)
+    if not training:
+        settings["norm_reward"] = False
+    return VecNormalize(env, training=training, gamma=cfg["ppo"]["gamma"], **settings)
+
+
+def normalizer_path(model_path: str | Path) -> Path | None:
+    """The ``VecNormalize`` statistics saved with a model, or ``None``: ``<stem>.vecnormalize.pkl``
+    beside ``<stem>.zip``, or for an SB3 checkpoint ``<prefix>_<n>_steps.zip`` its
+    ``<prefix>_vecnormalize_<n>_steps.pkl``."""
+    import re
+
+    path = Path(model_path)
+    candidates = [path.with_name(f"{path.stem}.vecnormalize.pkl")]
+    match = re.fullmatch(r"(.*)_(\d+)_steps", path.stem)
+    if match:
+        candidates.append(path.with_name(f"{match[1]}_vecnormalize_{match[2]}_steps.pkl"))
+    return next((c for c in candidates if c.is_file()), None)
+
+
+class NormalizedPolicy:
+    """A PPO model behind frozen ``VecNormalize`` statistics: ``predict`` normalizes the raw
+    observations as the training env did, then asks the model."""
+
+    def __init__(self, model: Any, normalizer: Any) -> None:
+        self.model = model
+        self.normalizer = normalizer
+        self.normalizer.training = False
+        self.normalizer.norm_reward = False
+
+    def predict(self, observation: np.ndarray, state: Any = None, episode_start: Any = None,
+                deterministic: bool = False) -> tuple[np.ndarray, Any]:
+        """``model.predict`` on ``normalize_obs(observation)``."""
+        obs = self.normalizer.normalize_obs(np.asarray(observation))
+        return self.model.predict(obs, state=state, episode_start=episode_start, deterministic=deterministic)
+
+
+def load_policy(model_path: str | Path) -> Any:
+    """A saved PPO model, wrapped in ``NormalizedPolicy`` when ``normalizer_path`` finds its
+    ``VecNormalize`` statistics (anything with ``predict(obs, deterministic=...)``)."""
+    import pickle
+
+    from stable_baselines3 import PPO
+
+    model = PPO.load(Path(model_path), device="cpu")
+    stats = normalizer_path(model_path)
+    if stats is None:
+        return model
+    with open(stats, "rb") as handle:
+        normalizer = pickle.load(handle)  # noqa: S301 - our own file, written by VecNormalize.save
+    return NormalizedPolicy(model, normalizer)
+
+
 def _run_dir(cfg: Mapping[str, Any]) -> Path:
     stamp = _dt.datetime.now().strftime("%Y%m%d-%H%M%S")
     parent = Path(cfg["out_dir"])
@@ -495,6 +610,13 @@ def _run_dir(cfg: Mapping[str, Any]) -> Path:
 def train(config: str | Path | Mapping[str, Any], overrides: Mapping[str, Any] | None = None) -> Path:
     """Train PPO from a config (YAML path or dict, ``overrides`` merged on top); returns the
     run folder with ``config.yaml``, ``tb/``, ``checkpoints/``, ``eval/`` and ``model.zip``."""
+    return train_run(config, overrides)[0]
+
+
+def train_run(config: str | Path | Mapping[str, Any], overrides: Mapping[str, Any] | None = None
+              ) -> tuple[Path, Any, Any]:
+    """``train``, returning ``(run folder, the trained PPO model, its training VecEnv)`` (the
+    env closed; with ``normalize`` a ``VecNormalize`` whose statistics were saved)."""
     from stable_baselines3 import PPO
     from stable_baselines3.common.callbacks import CallbackList, CheckpointCallback, EvalCallback
     from stable_baselines3.common.vec_env import VecMonitor
@@ -504,9 +626,11 @@ def train(config: str | Path | Mapping[str, Any], overrides: Mapping[str, Any] |
     (run_dir / "config.yaml").write_text(yaml.safe_dump(cfg, sort_keys=False))
 
     # Envs: one kernel call steps all training envs; the eval envs replay held-out seeds.
-    env = VecMonitor(make_vec_env(cfg))
+    # With ``normalize`` both are VecNormalize-wrapped; EvalCallback copies the training
+    # statistics into the eval env before every evaluation.
+    env = _normalized(cfg, VecMonitor(make_vec_env(cfg)), training=True)
     env.seed(cfg["seed"])
-    eval_env = VecMonitor(make_eval_env(cfg))
+    eval_env = _normalized(cfg, VecMonitor(make_eval_env(cfg)), training=False)
     n_sb3 = env.num_envs
 
     # Callbacks count vector steps; the config counts env steps.
@@ -514,6 +638,7 @@ def train(config: str | Path | Mapping[str, Any], overrides: Mapping[str, Any] |
         save_freq=max(cfg["checkpoint_freq"] // n_sb3, 1),
         save_path=str(run_dir / "checkpoints"),
         name_prefix="ppo",
+        save_vecnormalize=bool(cfg["normalize"]),
     )
     evaluation = EvalCallback(
         eval_env,
@@ -523,6 +648,8 @@ def train(config: str | Path | Mapping[str, Any], overrides: Mapping[str, Any] |
         log_path=str(run_dir / "eval"),
         deterministic=True,
         verbose=0,
+        callback_on_new_best=(_save_normalizer_on_best(run_dir / "eval" / "best_model.vecnormalize.pkl")
+                              if cfg["normalize"] else None),
     )
 
     model = PPO(
@@ -550,13 +677,15 @@ def train(config: str | Path | Mapping[str, Any], overrides: Mapping[str, Any] |
     except KeyboardInterrupt:  # an interrupted run keeps what it learned so far
         print(f"interrupted at {model.num_timesteps} steps; saving {run_dir / 'model.zip'}")
     model.save(run_dir / "model.zip")
+    if cfg["normalize"]:
+        env.save(str(run_dir / "model.vecnormalize.pkl"))
     wall = (_dt.datetime.now() - started).total_seconds()
     (run_dir / "training.json").write_text(json.dumps(
         {"steps": int(model.num_timesteps), "wall_clock_s": round(wall, 1),
          "steps_per_s": round(model.num_timesteps / max(wall, 1e-9), 1)}, indent=2))
     env.close()
     eval_env.close()
-    return run_dir
+    return run_dir, model, env
 
 
 # --- 4. evaluate ------------------------------------------------------------------------------
@@ -582,19 +711,18 @@ def evaluate(
     max_steps: int | None = None,
     verbose: bool = True,
 ) -> dict[str, Any]:
-    """Reload a run's model (``model.zip``, else the newest checkpoint; or ``checkpoint``),
-    run ``episodes`` deterministic episodes on the held-out eval envs, print and return the
+    """Reload a run's model (``model.zip``, else the newest checkpoint; or ``checkpoint``)
+    with its ``VecNormalize`` statistics if it was trained with ``normalize`` (frozen, raw
+    rewards), run ``episodes`` deterministic episodes on the held-out eval envs, print and return the
     metrics; with ``gif`` write an animated GIF of the first episode.
 
     Returned keys: ``episodes``, ``mean_return``, ``mean_length``, ``success_rate``,
     ``fall_rate`` and, biped: ``mean_distance``, ``mean_speed``; pair: ``mean_abs_phase_difference``
     (at episode end), ``mean_abs_hip_distance``.
     """
-    from stable_baselines3 import PPO
-
     run_dir = Path(run_dir)
     cfg = load_config(run_dir / "config.yaml")
-    model = PPO.load(_model_path(run_dir, checkpoint), device="cpu")
+    model = load_policy(_model_path(run_dir, checkpoint))
     if isinstance(episodes, bool) or not isinstance(episodes, int) or episodes < 1:
         raise ValueError(f"episodes must be an integer >= 1, got {episodes!r}")
     # biped: one env per episode; pair: one pair per episode (its two agents are two SB3 envs)

@@ -4,12 +4,18 @@ What is measured, in one run (wall-clock, ``time.perf_counter``, best of ``--rep
 runs of about ``--seconds`` each, because shared machines are noisy):
 
 1. **Pair env.** ``pair_v0.parallel_env()`` (two bipeds in one ``BipedBatch`` of 2,
-   kernel stepped in 2 ms chunks for the touchdown pulses), random actions from each
-   agent's seeded ``action_space(agent).sample()``, a seeded first reset and a reset
-   whenever the episode ends (counted in the time); also with ``dt=2e-4`` (the coarsest
-   stable RK4 step) and through the AEC wrapper ``pair_v0.env()`` (one ``env.step`` per
-   agent; the pair advances once per cycle).
-2. **Peer.** ``multiwalker_v9.parallel_env()`` (``pettingzoo.sisl``, Box2D, 3 walkers),
+   dt = 2e-4 s as ``TagaBiped-v0``; touchdown pulses switch at 2 ms chunk boundaries, the
+   kernel runs several chunks per call where no pulse can switch), random actions from
+   each agent's seeded ``action_space(agent).sample()``, a seeded first reset and a reset
+   whenever the episode ends (counted in the time); also with ``dt=1e-4`` (the default
+   before) and through the AEC wrapper ``pair_v0.env()`` (one ``env.step`` per agent; the
+   pair advances once per cycle).
+2. **Batched pairs for training.** ``agents.sb3_pair.PairBatchSB3VecEnv`` with K = 64
+   pairs (one ``PairBatch`` of 128 bipeds, the SB3 adapter training uses), random
+   actions, and for comparison ``agents.sb3_vec.PairSB3VecEnv`` (64 separate pair envs).
+   Their *steps/s* row counts pair steps (vector steps x K), so *x MW* compares simulated
+   pair-seconds with multiwalker's simulated seconds.
+3. **Peer.** ``multiwalker_v9.parallel_env()`` (``pettingzoo.sisl``, Box2D, 3 walkers),
    random actions, seeded reset, reset when all agents are done.
 
 How to read the figures:
@@ -38,14 +44,18 @@ from collections.abc import Callable
 from typing import Any
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+sys.path.insert(1, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))  # agents/
 
 import numpy as np  # noqa: E402
 from bench_core import env_bench_header, env_bench_parser, finish_run  # noqa: E402
 from bench_envs import timed_loop  # noqa: E402
 
+from agents.sb3_pair import PairBatchSB3VecEnv  # noqa: E402
+from agents.sb3_vec import PairSB3VecEnv  # noqa: E402
 from taga_envs import pair_v0  # noqa: E402
 
 CONTROL_FPS = 50  # pair control step 20 ms; multiwalker FPS = 50
+K_PAIRS = 64
 
 
 def _seed_spaces(env: Any, seed: int) -> None:
@@ -117,6 +127,37 @@ def bench_aec(name: str, make: Callable[[], Any], seconds: float, repeats: int, 
             "env_steps_timed": total, "resets": resets, "mean_episode_steps": total / max(resets, 1)}
 
 
+def bench_vector(name: str, make: Callable[[], Any], seconds: float, repeats: int, warmup: int,
+                 seed: int = 0) -> dict[str, Any]:
+    """Random-action SB3 ``VecEnv.step`` calls per second, best of ``repeats``, reported as
+    pair steps (vector steps x pairs) and agent steps (x 2 more)."""
+    venv = make()
+    venv.seed(seed)
+    venv.reset()
+    n_pairs = venv.num_envs // 2
+    rng = np.random.default_rng(seed)
+    resets = 0
+
+    def step() -> int:
+        nonlocal resets
+        _, _, dones, _ = venv.step(rng.uniform(-1.0, 1.0, (venv.num_envs, 1)).astype(np.float32))
+        resets += int(dones.sum()) // 2
+        return n_pairs
+
+    for _ in range(warmup):
+        step()
+    resets = 0
+    runs = [timed_loop(step, 5, seconds) for _ in range(repeats)]
+    venv.close()
+    rates = [n / wall for n, wall in runs]
+    steps_per_s = max(rates)
+    total = sum(n for n, _ in runs)
+    return {"case": name, "agents": 2 * n_pairs, "steps_per_s": steps_per_s, "steps_per_s_all": rates,
+            "agent_steps_per_s": steps_per_s * 2, "rtf": steps_per_s / CONTROL_FPS,
+            "env_steps_timed": total, "resets": resets, "mean_episode_steps": total / max(resets, 1),
+            "vector_steps_per_s": steps_per_s / n_pairs}
+
+
 def print_report(res: dict[str, Any]) -> None:
     m = res["machine"]
     print(f"CPU      : {m['model']} (llvm: {m['llvm_host_cpu']}), "
@@ -139,6 +180,7 @@ def print_report(res: dict[str, Any]) -> None:
     print()
     print("steps/s = parallel env.step calls/s (AEC: full agent cycles/s); both envs step 1/50 simulated s,")
     print("so x MW (= steps/s / multiwalker steps/s) is also the simulated-time ratio. RTF = steps/s / 50.")
+    print("K = 64 rows: steps/s = pair steps/s (vector steps/s x 64), agents = 128, agent-steps/s x 2.")
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -158,8 +200,10 @@ def main(argv: list[str] | None = None) -> int:
     res["taga_pair"] = []
     for name, make, fn in (
             ("pair_v0.parallel_env()", lambda: pair_v0.parallel_env(), bench_parallel),
-            ("pair_v0.parallel_env(dt=2e-4)", lambda: pair_v0.parallel_env(dt=2e-4), bench_parallel),
-            ("pair_v0.env() (AEC cycles)", lambda: pair_v0.env(), bench_aec)):
+            ("pair_v0.parallel_env(dt=1e-4)", lambda: pair_v0.parallel_env(dt=1e-4), bench_parallel),
+            ("pair_v0.env() (AEC cycles)", lambda: pair_v0.env(), bench_aec),
+            (f"PairBatchSB3VecEnv(K={K_PAIRS})", lambda: PairBatchSB3VecEnv(K_PAIRS), bench_vector),
+            (f"PairSB3VecEnv(K={K_PAIRS}, separate)", lambda: PairSB3VecEnv(K_PAIRS), bench_vector)):
         row = fn(name, make, seconds, args.repeats, warmup)
         res["taga_pair"].append(row)
         print(f"  {name}: {row['steps_per_s']:.0f} steps/s", file=sys.stderr, flush=True)

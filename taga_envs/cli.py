@@ -2,8 +2,8 @@
 
     taga-envs simulate [--duration S] [--dt S] [--u0 X] [--params nominal|corrected1991|paper1991]
                        [--terrain SPEC] [--push FX:DUR@T0 ...] [--json] [--plot FILE] [--gif FILE]
-    taga-envs reproduce fig3|fig4|fig5|fig7|fig8|walkrun|all [--out DIR] [--quick]
-    taga-envs train --config FILE | evaluate RUN_DIR | bench --config FILE
+    taga-envs reproduce fig3|fig4|fig5|fig7|fig7map|fig8|walkrun|all [--out DIR] [--quick]
+    taga-envs train --config FILE | evaluate RUN_DIR | bench --config FILE | curves RUN_DIR
 
 Errors go to stderr with exit status 2.
 """
@@ -78,7 +78,7 @@ def _cmd_reproduce(args: argparse.Namespace) -> int:
     return 0
 
 
-AGENT_COMMANDS = ("train", "evaluate", "bench")
+AGENT_COMMANDS = ("train", "evaluate", "bench", "curves")
 
 
 def _cmd_agents(args: argparse.Namespace) -> int:
@@ -87,6 +87,10 @@ def _cmd_agents(args: argparse.Namespace) -> int:
         from agents.benchmark import main as bench_main
 
         return int(bench_main(args.rest) or 0)
+    if args.command == "curves":
+        from agents.curves import main as curves_main
+
+        return int(curves_main(args.rest) or 0)
     from agents.ppo import main as ppo_main
 
     return int(ppo_main([args.command, *args.rest]) or 0)
@@ -112,14 +116,16 @@ def build_parser() -> argparse.ArgumentParser:
                      help="write an animated GIF of the walk (25 frames per simulated second)")
     sim.set_defaults(func=_cmd_simulate)
     rep = sub.add_parser("reproduce", help="recompute the seed paper's figures as PNGs")
-    rep.add_argument("figure", help="fig3 | fig4 | fig5 | fig7 | fig8 | walkrun | all")
+    rep.add_argument("figure", help="fig3 | fig4 | fig5 | fig7 | fig7map | fig8 | walkrun | all "
+                                    "(all: every one but fig7map, which takes minutes)")
     rep.add_argument("--out", default="figures", help="output folder (default ./figures)")
     rep.add_argument("--params", default="nominal", help="nominal | corrected1991 | paper1991")
     rep.add_argument("--quick", action="store_true", help="coarse resolutions (seconds per figure)")
     rep.set_defaults(func=_cmd_reproduce)
     for name, text in (("train", "train a PPO higher center: train --config configs/train/NAME.yaml"),
                        ("evaluate", "replay a run's checkpoint: evaluate RUN_DIR [--gif FILE]"),
-                       ("bench", "fixed CPG / analytic coupler / learned: bench --config FILE")):
+                       ("bench", "fixed CPG / analytic coupler / learned: bench --config FILE"),
+                       ("curves", "learning curves of a run: curves RUN_DIR [--out FILE.png]")):
         cmd = sub.add_parser(name, help=text, add_help=False)
         cmd.add_argument("rest", nargs=argparse.REMAINDER)
         cmd.set_defaults(func=_cmd_agents)

@@ -51,7 +51,7 @@ from ..model.layout import (
     STATE_THIGH_R,
     STATE_VEL,
 )
-from .core import OBS_BOUND, OBS_SIZE, BipedEnvCore, TerrainSource, resolve_terrain
+from .core import ENV_DT, OBS_BOUND, OBS_SIZE, BipedEnvCore, TerrainSource, resolve_terrain
 
 AGENTS = ("biped_0", "biped_1")
 NOMINAL_STRIDE_PERIOD = 1.1
@@ -60,6 +60,8 @@ has made two right touchdowns (the ``CORRECTED_1991`` gait has T = 1.098 s)."""
 CHUNK_DT = 0.002
 """The kernel is stepped in chunks of 2 ms; touchdowns are detected and pulses switched
 at chunk boundaries, so a pulse starts 0-2 ms after the touchdown that triggers it."""
+SPECULATIVE_MAX_BIPEDS = 8
+"""``PairBatch`` speculates (several chunks per kernel call) for at most this many bipeds."""
 PULSE_AMPLITUDE = -1.0
 """Default pulse (added to the hip flexor neuron's input; < 0 inhibitory). Chosen with
 ``PULSE_DURATION`` from the pulse sweep documented in ``agents/analytic_coupler.py``: with
@@ -151,22 +153,29 @@ class PairBatch:
     biped switches on ``pulse_amplitude`` for ``pulse_duration`` on the partner's right
     (left) hip flexor neuron, from the next chunk on. ``hold`` chunks at the start keep a
     biped frozen at its initial condition (a phase offset); such a biped's own clock
-    lags the pair's, and every time reported here is the pair's (global) time in s.
+    lags the pair's, and every time reported here is the pair's episode time in s (since
+    ``reset``, or since the pair's own ``reset_pairs``: pairs of one batch may be
+    restarted on their own, as the batched SB3 adapter does at episode ends).
 
     Args:
         params: 2K ``BipedParams``.
         terrains: one ``Terrain`` for all or 2K of them.
         dt: RK4 step (s); ``CHUNK_DT`` must be a whole number of steps.
-        pulse_amplitude: ``(2K,)`` (or scalar) pulse received by each biped; 0 = none.
+        pulse_amplitude: pulse received by each biped: a scalar, ``(2K,)`` (both hip
+            flexors alike) or ``(2K, 2)`` (right, left hip flexor; 0 = none on that side).
         pulse_duration: ``(2K,)`` (or scalar) pulse duration (s), rounded to chunks.
         pulse_start: ``(2K,)`` (or scalar) time (s) before which a biped's touchdowns
             send no pulse to its partner.
+        speculative: step up to the next known edge in one kernel call and redo it chunk by
+            chunk only around a touchdown that sends a pulse (same numbers, fewer kernel
+            calls); default: on for at most ``SPECULATIVE_MAX_BIPEDS`` bipeds (with many
+            pairs some touchdown sends a pulse in almost every span).
     """
 
     def __init__(self, params: Sequence[BipedParams], terrains: Terrain | Sequence[Terrain], *,
-                 dt: float = 1e-4, pulse_amplitude: np.ndarray | float = PULSE_AMPLITUDE,
+                 dt: float = ENV_DT, pulse_amplitude: np.ndarray | float = PULSE_AMPLITUDE,
                  pulse_duration: np.ndarray | float = PULSE_DURATION,
-                 pulse_start: np.ndarray | float = 0.0) -> None:
+                 pulse_start: np.ndarray | float = 0.0, speculative: bool | None = None) -> None:
         params = list(params)
         if len(params) < 2 or len(params) % 2:
             raise ValueError(f"params must hold an even number (2K >= 2) of BipedParams, got {len(params)}")
@@ -178,33 +187,66 @@ class PairBatch:
             raise ValueError(f"dt = {dt!r} must divide the {CHUNK_DT} s chunk")
         self.chunk_steps = int(round(chunk))
         self.partner = np.arange(self.n) ^ 1
-        self.pulse_amplitude = np.broadcast_to(np.asarray(pulse_amplitude, np.float64), (self.n,)).copy()
+        amplitude = np.asarray(pulse_amplitude, np.float64)
+        if amplitude.ndim == 1:
+            amplitude = amplitude[:, None]
+        self.pulse_amplitude = np.broadcast_to(amplitude, (self.n, 2)).copy()
+        """``(2K, 2)`` pulse received on each biped's right, left hip flexor."""
         duration = np.broadcast_to(np.asarray(pulse_duration, np.float64), (self.n,))
         self.pulse_chunks = np.maximum(1, np.round(duration / CHUNK_DT)).astype(np.int64)
         self.pulse_start = np.broadcast_to(np.asarray(pulse_start, np.float64), (self.n,)).copy()
+        self.speculative = self.n <= SPECULATIVE_MAX_BIPEDS if speculative is None else bool(speculative)
+        """Step several chunks per kernel call where no pulse can switch (``advance``)."""
         self.u0_hip = np.zeros(self.n)
         self.reset()
 
     # --- state ------------------------------------------------------------------------
     def reset(self, states: np.ndarray | None = None, hold: np.ndarray | None = None) -> None:
         """Start all bipeds at ``states`` ``(2K, 36)`` (default: spec section 5, hip
-        height scaled by leg length) and hold biped i frozen for ``hold[i]`` chunks."""
-        if states is None:
-            states = np.stack([initial_state(p, t) for p, t in
-                               zip(self.batch.params_list, self.batch.terrains, strict=True)])
-        self.batch.reset(None, state=states)
-        self.hold = np.zeros(self.n, np.int64) if hold is None else np.asarray(hold, np.int64).copy()
-        self.clock_offset = self.hold * CHUNK_DT
+        height scaled by leg length) and hold biped i frozen for ``hold[i]`` chunks; the
+        pair clock (``chunk``) restarts at 0."""
         self.chunk = 0
+        self._exact_until = 0  # chunk before which advance goes chunk by chunk (speculation failed)
+        self.origin = np.zeros(self.n, np.int64)
+        """``(2K,)`` chunk at which each biped's episode started (``reset_pairs``)."""
+        self.hold = np.zeros(self.n, np.int64)  # chunk (absolute) until which a biped is frozen
+        self.clock_offset = np.zeros(self.n)
         self._counts = np.zeros((self.n, 2))
         self.pulse_until = np.zeros((self.n, 2), np.int64)
         self._pulse_on = np.zeros((self.n, 2), bool)
-        self.last_touchdown = np.zeros((self.n, 2))  # global s; 0 = episode start
+        self.last_touchdown = np.zeros((self.n, 2))  # episode s; 0 = episode start
         self.last_period = np.full(self.n, NOMINAL_STRIDE_PERIOD)
         self._right_count = np.zeros(self.n, np.int64)
         self.events: list[list[list[tuple[float, float]]]] = [[[], []] for _ in range(self.n)]
         self.pulses_received = np.zeros((self.n, 2), np.int64)
-        self.set_u0_hip(np.zeros(self.n))
+        self.u0_hip = np.zeros(self.n)
+        self.reset_pairs(np.arange(self.n // 2), states, hold)
+
+    def reset_pairs(self, pairs: Sequence[int] | np.ndarray, states: np.ndarray | None = None,
+                    hold: np.ndarray | None = None) -> None:
+        """Start pairs ``pairs`` anew now (the others walk on): their bipeds at ``states``
+        ``(2 len(pairs), 36)`` (default: spec section 5), biped i of them held frozen for
+        ``hold[i]`` chunks; their episode clock (``episode_time``) restarts at 0."""
+        idx = (2 * np.asarray(pairs, np.int64)[:, None] + np.arange(2)[None, :]).reshape(-1)
+        if states is None:
+            states = np.stack([initial_state(self.batch.params_list[i], self.batch.terrains[i]) for i in idx])
+        self.batch.reset(idx, state=states)
+        local_hold = np.zeros(len(idx), np.int64) if hold is None else np.asarray(hold, np.int64)
+        self.origin[idx] = self.chunk
+        self.hold[idx] = self.chunk + local_hold
+        self.clock_offset[idx] = local_hold * CHUNK_DT
+        self._counts[idx] = 0.0
+        self.pulse_until[idx] = 0
+        self._pulse_on[idx] = False
+        self.last_touchdown[idx] = 0.0
+        self.last_period[idx] = NOMINAL_STRIDE_PERIOD
+        self._right_count[idx] = 0
+        for i in idx:
+            self.events[i] = [[], []]
+        self.pulses_received[idx] = 0
+        u0_hip = self.u0_hip.copy()
+        u0_hip[idx] = 0.0
+        self.set_u0_hip(u0_hip)
         self._write_pulses()
 
     def set_u0_hip(self, u0_hip: np.ndarray) -> None:
@@ -217,37 +259,108 @@ class PairBatch:
 
     def pulse_input(self) -> np.ndarray:
         """``(2K, 2)`` pulse input now on each biped's right, left hip flexor."""
-        return self._pulse_on * self.pulse_amplitude[:, None]
+        return self._pulse_on * self.pulse_amplitude
 
     @property
     def time(self) -> float:
-        """Pair (global) time (s)."""
+        """Pair (global) time (s) since ``reset``."""
         return self.chunk * CHUNK_DT
+
+    def episode_time(self) -> np.ndarray:
+        """``(2K,)`` time (s) since each biped's pair was last started (``reset_pairs``);
+        equals ``time`` for all when no pair was restarted on its own."""
+        return (self.chunk - self.origin) * CHUNK_DT
 
     # --- stepping -----------------------------------------------------------------------
     def advance(self, n_chunks: int) -> None:
-        """Integrate ``n_chunks`` chunks of 2 ms, with holds and pulses."""
-        batch = self.batch
-        for _ in range(int(n_chunks)):
-            held = self.chunk < self.hold
-            if held.any():
-                active = batch.aux_row(AUX_ACTIVE)
-                batch.set_aux_row(AUX_ACTIVE, np.where(held, 0.0, active))
-                batch.step(self.chunk_steps)
-                batch.set_aux_row(AUX_ACTIVE, np.where(held, active, batch.aux_row(AUX_ACTIVE)))
+        """Integrate ``n_chunks`` chunks of 2 ms, with holds and pulses.
+
+        With ``speculative`` (few bipeds), the chunks up to the next known edge (a pulse
+        ending, a hold ending, the end of the call) go into one kernel call; if a touchdown
+        in them would have started a pulse (or a foot touched down twice), the state is put
+        back and the span is redone chunk by chunk around it. Both ways give the same
+        numbers bit for bit: the kernel is the same RK4 step sequence however it is split,
+        and nothing but a pulse depends on the chunk a touchdown is detected in."""
+        target = self.chunk + int(n_chunks)
+        while self.chunk < target:
+            span = self._quiet_span(target)
+            if self.speculative and span > 1 and self._exact_until <= self.chunk:
+                self._speculate(span)
             else:
-                batch.step(self.chunk_steps)
-            self.chunk += 1
-            rows = batch.aux_rows(PHASE_ROWS)
-            counts = rows[:, 0:2]
-            new = counts > self._counts
-            if new.any():
-                self._touchdowns(np.nonzero(new), rows)
-                self._counts = counts
+                self._advance_chunks(1)
+
+    def _quiet_span(self, target: int) -> int:
+        """Chunks from now to the next edge known in advance (``target``, a pulse or a hold
+        ending): no pulse switches off and no hold ends inside them."""
+        edge = target
+        for ends in (self.pulse_until, self.hold):
+            later = ends[ends > self.chunk]
+            if later.size:
+                edge = min(edge, int(later.min()))
+        return edge - self.chunk
+
+    def _step_kernel(self, n_chunks: int) -> None:
+        """``n_chunks`` chunks of RK4 steps; bipeds still held stay frozen (inactive)."""
+        batch = self.batch
+        held = self.chunk < self.hold
+        if held.any():
+            active = batch.aux_row(AUX_ACTIVE)
+            batch.set_aux_row(AUX_ACTIVE, np.where(held, 0.0, active))
+            batch.step(n_chunks * self.chunk_steps)
+            batch.set_aux_row(AUX_ACTIVE, np.where(held, active, batch.aux_row(AUX_ACTIVE)))
+        else:
+            batch.step(n_chunks * self.chunk_steps)
+
+    def _advance_chunks(self, n_chunks: int) -> None:
+        """``n_chunks`` chunks in one kernel call, then touchdowns and pulse switching (exact
+        for one chunk; for more, only when nothing inside them switches a pulse)."""
+        self._step_kernel(n_chunks)
+        self.chunk += n_chunks
+        rows = self.batch.aux_rows(PHASE_ROWS)
+        counts = rows[:, 0:2]
+        new = counts > self._counts
+        if new.any():
+            self._touchdowns(np.nonzero(new), rows)
+            self._counts = counts
+        on = self.pulse_until > self.chunk
+        if (on != self._pulse_on).any():
+            self._pulse_on = on
+            self._write_pulses()
+
+    def _speculate(self, span: int) -> None:
+        """Try ``span`` chunks in one kernel call; keep them if no touchdown inside would
+        have sent a pulse, else restore and integrate the chunks before that touchdown in
+        one call and the chunks around it one by one (``_exact_until``)."""
+        batch = self.batch
+        saved_state, saved_aux = batch.state.copy(), batch.aux.copy()
+        self._step_kernel(span)
+        rows = batch.aux_rows(PHASE_ROWS)
+        jump = rows[:, 0:2] - self._counts
+        where = np.nonzero(jump > 0)
+        times = rows[where[0], 2 + where[1]] + self.clock_offset[where[0]]
+        sends = (self.pulse_amplitude[self.partner[where[0]], where[1]] != 0.0) \
+            & (times >= self.pulse_start[where[0]])
+        critical = sends | (jump[where] > 1)
+        if not critical.any():
+            self.chunk += span
+            if where[0].size:
+                self._touchdowns(where, rows)
+                self._counts = rows[:, 0:2]
             on = self.pulse_until > self.chunk
             if (on != self._pulse_on).any():
                 self._pulse_on = on
                 self._write_pulses()
+            return
+        batch.state[...], batch.aux[...] = saved_state, saved_aux
+        # Touchdown time -> its chunk, with two chunks of margin either side for rounding
+        # (and for a double touchdown, whose first time is not kept).
+        first = int((self.origin[where[0]] + np.floor(times / CHUNK_DT))[critical].min())
+        if (jump[where][critical] > 1).any():
+            first = self.chunk
+        quiet = first - 2 - self.chunk
+        if quiet > 0:
+            self._advance_chunks(quiet)
+        self._exact_until = max(self.chunk, first) + 3
 
     def _touchdowns(self, where: tuple[np.ndarray, np.ndarray], rows: np.ndarray) -> None:
         for i, side in zip(*where, strict=True):
@@ -259,7 +372,7 @@ class PairBatch:
             self.last_touchdown[i, side] = t
             self.events[i][side].append((float(t), float(rows[i, 4 + side])))
             j = self.partner[i]
-            if self.pulse_amplitude[j] != 0.0 and t >= self.pulse_start[i]:
+            if self.pulse_amplitude[j, side] != 0.0 and t >= self.pulse_start[i]:
                 self.pulse_until[j, side] = self.chunk + self.pulse_chunks[j]
                 self.pulses_received[j, side] += 1
 
@@ -272,7 +385,7 @@ class PairBatch:
     def phase(self) -> np.ndarray:
         """Step phase ``(2K,)``: time since the last right touchdown / last stride period
         (fraction of a cycle; may exceed 1 briefly in a slow stride)."""
-        return (self.time - self.last_touchdown[:, 0]) / self.last_period
+        return (self.episode_time() - self.last_touchdown[:, 0]) / self.last_period
 
     def phase_difference(self) -> np.ndarray:
         """``(2K,)`` partner's phase lag behind this biped, wrapped to [-0.5, 0.5)."""
@@ -390,7 +503,7 @@ class TagaPairEnv(ParallelEnv):
     ``pair_v0.parallel_env(params=NOMINAL, character={"u0_offset": 0.15},
     pulse=True, pulse_amplitude=-1.0, pulse_duration=0.3, higher_center=True,
     action_mode="rate", phase_offset=0.0, interaction_start=3.0, max_cycles=1500,
-    control_dt=0.02, dt=1e-4, reward_mode="shared", reward_weights=None, terrain=None,
+    control_dt=0.02, dt=2e-4, reward_mode="shared", reward_weights=None, terrain=None,
     init_noise=0.0, render_mode=None)``. ``character`` (biped_1 relative to biped_0): ``u0_offset``
     (added to u0), ``leg_scale`` (thigh and shank length), ``mass_scale`` (all masses);
     ``{}`` makes the bipeds identical. ``phase_offset``: biped_1 starts this fraction of
@@ -415,7 +528,7 @@ class TagaPairEnv(ParallelEnv):
                  pulse_duration: float = PULSE_DURATION, higher_center: bool = True,
                  action_mode: str = "rate", phase_offset: float = 0.0,
                  interaction_start: float = INTERACTION_START, max_cycles: int = 1500,
-                 control_dt: float = 0.02, dt: float = 1e-4, reward_mode: str = "shared",
+                 control_dt: float = 0.02, dt: float = ENV_DT, reward_mode: str = "shared",
                  reward_weights: PairRewardWeights | Mapping[str, float] | None = None,
                  terrain: TerrainSource = None, init_noise: float = 0.0,
                  render_mode: str | None = None) -> None:

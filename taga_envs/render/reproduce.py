@@ -11,9 +11,13 @@ for ``figure`` in ``FIGURES`` (or all of them for ``"all"``) and returns the pat
 * ``fig5``: uneven terrain, stick figure every 0.2 s and stride length / duration:
   (A) uphill 9 %, (B) downhill -14 %, (C) hill +9 % / -9 %, (D) sinusoid 8 m / 16 cm,
   (E) irregular ground.
-* ``fig7``: (A) phase response to an inhibitory pulse into the hip flexor(s),
+* ``fig7``: (A) phase response to the pair env's default pulse into the hip flexor(s),
   (B) the graphic solution for two mutually pulsing bipeds, equilibria marked, (C) the
-  change of their phase difference per cycle.
+  change of their phase difference per cycle, (D) the pair engine run from several start
+  differences; ``fig7.json`` beside it: the pulse, and each equilibrium with its stability.
+* ``fig7map`` (not part of ``"all"``: minutes): for ``NOMINAL`` and ``CORRECTED_1991``,
+  which phase relations are stable over pulse amplitude x duration x target
+  (``analysis.pulsemap``), where in-phase is the only one; ``fig7map.json`` beside it.
 * ``walkrun``: u0 stepped up and back down: speed, gait (walk / run / fall) and flight
   time against u0 (the hysteresis loop), and the time course.
 
@@ -29,10 +33,13 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from ..analysis.prc import RIGHT_HIP_FLEXOR, PairMap, pair_map, pulse_phase_response, simulate_pair
+from ..analysis.prc import RIGHT_HIP_FLEXOR, PairMap, pair_map, pulse_phase_response
 from ..analysis.ptc import PTCResult, phase_transition_curve, steady_reference
+from ..analysis.pulsemap import PULSE_CLASSES, classify, equilibria, pulse_map, run_pulse_grid
 from ..analysis.walkrun import u0_sweep
+from ..envs.pair import PULSE_AMPLITUDE, PULSE_DURATION
 from ..model import (
+    CORRECTED_1991,
     NOMINAL,
     BipedParams,
     Flat,
@@ -44,6 +51,7 @@ from ..model import (
     Trajectory,
     simulate_batch,
 )
+from ..model.params import PRESETS
 from .figures import (
     FALL_COLOR,
     GROUND_COLOR,
@@ -60,7 +68,9 @@ if TYPE_CHECKING:  # pragma: no cover
     from matplotlib.figure import Figure
 
 FIGURES: tuple[str, ...] = ("fig3", "fig4", "fig5", "fig7", "fig8", "walkrun")
-"""Figure names accepted by ``reproduce`` (plus ``"all"``)."""
+"""Figure names of ``reproduce("all")``."""
+EXTRA_FIGURES: tuple[str, ...] = ("fig7map",)
+"""Further figure names ``reproduce`` accepts (slow, so not in ``"all"``)."""
 
 DPI = 100.0
 FIGURE_SIZES: dict[str, tuple[float, float]] = {
@@ -68,6 +78,7 @@ FIGURE_SIZES: dict[str, tuple[float, float]] = {
     "fig4": (16.0, 5.5),
     "fig5": (14.0, 20.0),
     "fig7": (14.0, 10.0),
+    "fig7map": (16.0, 10.0),
     "fig8": (14.0, 11.0),
     "walkrun": (15.0, 5.0),
 }
@@ -78,8 +89,13 @@ FIG3_PUSH = (280.0, 0.2)
 FIG3_PUSH_PHASE = 0.45
 """Old phase (cycles from right touchdown) at which the Fig. 3 push starts."""
 FIG4_FORCES = (200.0, 280.0)
-PULSE = (-1.5, 0.05)
-"""Amplitude and duration (s) of the Fig. 7 pulse."""
+PULSE = (PULSE_AMPLITUDE, PULSE_DURATION)
+"""Amplitude and duration (s) of the Fig. 7 pulse: the pair env's default, chosen from
+``fig7map`` so that in-phase walking is the only stable relation."""
+FIG7_STARTS = (0.1, 0.2, 0.3, 0.4, 0.45, 0.48, 0.5)
+"""Start differences (cycles) of the pair runs of Fig. 7D (``analysis.pulsemap``)."""
+FIG7MAP_AMPLITUDES = (-0.25, -0.5, -0.75, -1.0, -1.5, -2.0)
+FIG7MAP_DURATIONS = (0.05, 0.1, 0.15, 0.2, 0.25, 0.3, 0.35, 0.4)
 PTC_GREY = "0.55"
 
 
@@ -438,23 +454,23 @@ def _fig7(params: BipedParams, path: Path, quick: bool) -> Path:
     ax_c.set_ylabel("$d_{n+1} - d_n$ (cycles per cycle)", fontsize=9)
     ax_c.set_title("C  $d_{n+1} - d_n = G(d_n)$: stable where G falls through 0", fontsize=9, loc="left")
     ax_c.legend(fontsize=7, frameon=False, loc="best")
-    # D: the two coupled bipeds simulated (same-side pulses), from several differences.
-    initial, total = ((0.3, 0.45), 12.0) if quick else ((0.1, 0.2, 0.3, 0.42, 0.6, 0.8, 0.9), 60.0)
-    pair = simulate_pair(params, initial, neuron="both", amplitude=amp, duration=dur, total=total,
-                         settle=settle)
+    # D: the pair engine of taga_pair_v0 (same-side pulses), from several start differences.
+    starts, coupled = ((0.25, 0.5), 30.0) if quick else (FIG7_STARTS, 50.0)
+    runs = run_pulse_grid(params, [amp], [dur], ["both"], starts, coupled=coupled)
+    measured = equilibria(runs.starts, runs.final[0], runs.settled[0], runs.fell[0])
     cmap = _colormap("viridis")
-    for k, (t, d) in enumerate(zip(pair.times, pair.difference, strict=True)):
-        color = cmap(k / max(1, len(initial) - 1))
-        ax_d.plot(t, d, ".-", color=color, ms=3, lw=0.8, label=f"start {initial[k]:.2f}"
-                  + (" (fell)" if pair.fell[k] else ""))
-    for eq in pm.equilibria:
-        ax_d.axhline(eq.phase_difference, color="k" if eq.stable else "0.6", lw=0.6, ls="--")
-    ax_d.set_ylim(0, 1)
+    for k, (t, d) in enumerate(runs.traces[0]):
+        color = cmap(k / max(1, len(starts) - 1))
+        ax_d.plot(t, d, ".-", color=color, ms=3, lw=0.8, label=f"start {starts[k]:.2f}"
+                  + (" (fell)" if runs.fell[0, k] else ""))
+    for eq in measured:
+        ax_d.axhline(eq["phase_difference"], color="k" if eq["stable"] else "0.6", lw=0.6, ls="--")
+    ax_d.set_ylim(-0.5, 0.5)
     ax_d.set_xlabel("time (s)", fontsize=9)
-    ax_d.set_ylabel("phase difference d (cycles)", fontsize=9)
-    ax_d.set_title("D  simulation of the coupled pair (same-side pulses); dashed: equilibria of C",
-                   fontsize=9, loc="left")
-    ax_d.legend(fontsize=7, frameon=False, loc="center", bbox_to_anchor=(0.5, 0.76), ncol=4)
+    ax_d.set_ylabel("phase difference (cycles, biped 2 behind)", fontsize=9)
+    ax_d.set_title("D  the pair env's engine (PairBatch), pulses from 3 s after the later start; "
+                   "dashed: equilibria measured (black stable)", fontsize=9, loc="left")
+    ax_d.legend(fontsize=7, frameon=False, loc="lower right", ncol=4)
     for ax in (ax_a, ax_b, ax_c, ax_d):
         ax.grid(True, lw=0.3, alpha=0.5)
         ax.tick_params(labelsize=7)
@@ -465,11 +481,113 @@ def _fig7(params: BipedParams, path: Path, quick: bool) -> Path:
         kinds = ("neutral" if e.neutral else "stable" if e.stable else "unstable" for e in m.equilibria)
         return ", ".join(f"{e.phase_difference:.2f} {k}" for e, k in zip(m.equilibria, kinds, strict=True))
 
+    stable = ", ".join(f"{e['phase_difference']:+.2f}" for e in measured if e["stable"]) or "none"
     fig.suptitle("Fig. 7: two identical bipeds, each pulsing the other's hip flexor at its own touchdown "
                  f"(pulse {amp:+g} for {dur * 1000:.0f} ms, T = {right.period:.3f} s).\n"
-                 f"Equilibria d*, same-side pulses (B, C black, D): {describe(maps.get('both'))}\n"
-                 f"right touchdown -> right hip flexor only (C grey): {describe(maps.get('right'))}",
-                 fontsize=10)
+                 "Equilibria d* of the PRC map, same-side pulses (B, C black): "
+                 f"{describe(maps.get('both'))}; "
+                 f"right touchdown -> right hip flexor only (C grey): {describe(maps.get('right'))}\n"
+                 f"Pair engine (D): stable relation(s) {stable}", fontsize=10)
+    _write_json(path.with_suffix(".json"), {
+        "params": _params_record(params),
+        "pulse": {"amplitude": float(amp), "duration": float(dur), "target": "both"},
+        "equilibria": measured,
+        "class": classify(measured, runs.settled[0], runs.fell[0]),
+        "runs": [{"start": float(st), "initial": _num(runs.initial[0, j]), "final": _num(runs.final[0, j]),
+                  "settled": bool(runs.settled[0, j]), "fell": bool(runs.fell[0, j])}
+                 for j, st in enumerate(runs.starts)],
+        "coupled_s": float(coupled),
+        "prc_equilibria": {key: [{"phase_difference": round(float(wrap_half(e.phase_difference)), 4),
+                                  "stable": bool(e.stable), "neutral": bool(e.neutral),
+                                  "slope": round(float(e.slope), 4)} for e in m.equilibria]
+                           for key, m in maps.items()},
+    })
+    return _save(fig, path)
+
+
+def wrap_half(d: float) -> float:
+    """A phase difference (cycles) wrapped to [-0.5, 0.5)."""
+    return (float(d) + 0.5) % 1.0 - 0.5
+
+
+def _num(value: float) -> float | None:
+    return None if not np.isfinite(value) else round(float(value), 4)
+
+
+def _params_record(params: BipedParams) -> dict[str, Any]:
+    """The params of a figure as JSON: the preset's name (or ``"custom"``) and every value."""
+    import dataclasses
+
+    name = next((k for k, v in PRESETS.items() if v == params), "custom")
+    return {"preset": name, "values": dataclasses.asdict(params)}
+
+
+def _write_json(path: Path, data: dict[str, Any]) -> Path:
+    import json
+
+    path.parent.mkdir(parents=True, exist_ok=True)
+    path.write_text(json.dumps(data, indent=1, sort_keys=False) + "\n")
+    return path
+
+
+# --------------------------------------------------------------------------- fig7map
+
+FIG7MAP_COLORS = {"in-phase only": "#1a9850", "in- and anti-phase": "#fee08b", "other": "#fc8d59",
+                  "unsettled": "#bdbdbd", "fall": "#d73027"}
+
+
+def _fig7map(params: BipedParams, path: Path, quick: bool) -> Path:
+    """Both parameter sets (``params`` is not used: the map compares the two)."""
+    del params
+    if quick:
+        amplitudes, durations, targets, starts, coupled = (-1.0,), (0.05, 0.3), ("both",), (0.3, 0.5), 20.0
+    else:
+        amplitudes, durations, targets = FIG7MAP_AMPLITUDES, FIG7MAP_DURATIONS, ("both", "right")
+        starts, coupled = FIG7_STARTS, 40.0
+    sets = (("NOMINAL", NOMINAL), ("CORRECTED_1991", CORRECTED_1991))
+    maps = {name: pulse_map(p, amplitudes, durations, targets, starts, coupled=coupled) for name, p in sets}
+    fig = _new_figure("fig7map")
+    gs = fig.add_gridspec(len(sets), len(targets), left=0.07, right=0.98, top=0.86, bottom=0.1,
+                          wspace=0.15, hspace=0.35)
+    classes = list(PULSE_CLASSES)
+    from matplotlib.colors import ListedColormap
+    from matplotlib.patches import Patch, Rectangle
+
+    cmap = ListedColormap([FIG7MAP_COLORS[c] for c in classes])
+    for row, (name, _) in enumerate(sets):
+        cells = maps[name]["cells"]
+        for col, target in enumerate(targets):
+            ax = fig.add_subplot(gs[row, col])
+            grid = np.zeros((len(amplitudes), len(durations)))
+            for cell in cells:
+                if cell["target"] != target:
+                    continue
+                i, j = amplitudes.index(cell["amplitude"]), durations.index(cell["duration"])
+                grid[i, j] = classes.index(cell["class"])
+                stable = [e["phase_difference"] for e in cell["equilibria"] if e["stable"]]
+                text = " / ".join(f"{abs(d):.2f}" for d in stable) or "-"
+                ax.text(j, i, text, ha="center", va="center", fontsize=6.5)
+            ax.imshow(grid, cmap=cmap, vmin=-0.5, vmax=len(classes) - 0.5, aspect="auto", origin="upper")
+            if PULSE_AMPLITUDE in amplitudes and PULSE_DURATION in durations and target == "both":
+                corner = (durations.index(PULSE_DURATION) - 0.5, amplitudes.index(PULSE_AMPLITUDE) - 0.5)
+                ax.add_patch(Rectangle(corner, 1, 1, fill=False, lw=2.5, ec="k"))
+            ax.set_xticks(range(len(durations)), [f"{d * 1000:.0f}" for d in durations], fontsize=7)
+            ax.set_yticks(range(len(amplitudes)), [f"{a:+g}" for a in amplitudes], fontsize=7)
+            ax.set_xlabel("pulse duration (ms)", fontsize=9)
+            ax.set_ylabel("pulse amplitude", fontsize=9)
+            where = "right and left touchdowns -> same-side hip flexor" if target == "both" else \
+                "right touchdowns -> right hip flexor only"
+            ax.set_title(f"{name}: {where}", fontsize=9, loc="left")
+    fig.legend(handles=[Patch(color=FIG7MAP_COLORS[c], label=c) for c in classes], loc="lower center",
+               ncol=len(classes), fontsize=8, frameon=False)
+    fig.suptitle("Fig. 7 map: stable phase relations of two identical bipeds pulsing each other (pair env "
+                 f"engine, starts {', '.join(f'{s:g}' for s in starts)} cycles apart, "
+                 f"{coupled:g} s coupled).\n"
+                 "Cell text: the stable phase differences reached (cycles); black box: the pair env's "
+                 f"default pulse ({PULSE_AMPLITUDE:+g} for {PULSE_DURATION * 1000:.0f} ms)", fontsize=10)
+    _write_json(path.with_suffix(".json"), {
+        "default_pulse": {"amplitude": PULSE_AMPLITUDE, "duration": PULSE_DURATION, "target": "both"},
+        "maps": {name: {"params": _params_record(p), **maps[name]} for name, p in sets}})
     return _save(fig, path)
 
 
@@ -567,7 +685,7 @@ def _fig8(params: BipedParams, path: Path, quick: bool) -> Path:
 
 
 _BUILDERS = {"fig3": _fig3, "fig4": _fig4, "fig5": _fig5, "fig7": _fig7, "fig8": _fig8,
-             "walkrun": _walkrun}
+             "walkrun": _walkrun, "fig7map": _fig7map}
 
 
 def reproduce(figure: str, out_dir: str | Path, *, params: BipedParams = NOMINAL, quick: bool = False,
@@ -586,7 +704,8 @@ def reproduce(figure: str, out_dir: str | Path, *, params: BipedParams = NOMINAL
         The paths written, in ``FIGURES`` order. Sizes: ``pixel_size(figure)``.
     """
     if figure != "all" and figure not in _BUILDERS:
-        raise ValueError(f"figure must be one of {', '.join(FIGURES)} or 'all', got {figure!r}")
+        raise ValueError(f"figure must be one of {', '.join(FIGURES + EXTRA_FIGURES)} or 'all', "
+                         f"got {figure!r}")
     if not isinstance(params, BipedParams):
         raise ValueError("params must be a BipedParams")
     out = Path(out_dir)

@@ -1,0 +1,264 @@
+"""``PairBatchSB3VecEnv``: K ``taga_pair_v0`` pairs stepped by one kernel call per chunk.
+
+``agents.sb3_vec.PairSB3VecEnv`` steps K separate ``TagaPairEnv`` in a Python loop (K
+small kernel calls per chunk). This adapter holds all K pairs in one ``PairBatch`` (2K
+bipeds, one ``BipedBatch``) and does what K ``TagaPairEnv`` do -- actions, pulses,
+observations, rewards, infos, episode ends and resets -- on arrays. It gives the same
+numbers bit for bit as K separate envs with the same seeds and actions (tested), so the
+two adapters are interchangeable; training uses this one.
+
+Each pair k is configured by a ``TagaPairEnv`` built from the same kwargs (``character``
+and ``phase_offset`` may be lists, pair k taking entry ``k % len``, as in
+``PairSB3VecEnv``); those envs only validate and hold the settings, they are never
+stepped. Env ``2k + j`` is agent ``AGENTS[j]`` of pair k. An ended pair is restarted at
+once on its own (``PairBatch.reset_pairs``) while the others walk on.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from typing import Any
+
+import numpy as np
+from stable_baselines3.common.vec_env import VecEnv
+from stable_baselines3.common.vec_env.base_vec_env import VecEnvIndices, VecEnvObs, VecEnvStepReturn
+
+from agents.sb3_vec import _indices, _pair_kwargs
+from taga_envs.envs.core import OBS_BOUND, OBS_SIZE, BipedEnvCore, resolve_terrain
+from taga_envs.envs.pair import (
+    AGENTS,
+    CHUNK_DT,
+    LEVEL_SCALE,
+    NOMINAL_STRIDE_PERIOD,
+    PAIR_OBS_SIZE,
+    RATE_SCALE,
+    PairBatch,
+    TagaPairEnv,
+    initial_state,
+)
+from taga_envs.model import Flat
+from taga_envs.model.layout import STATE_HIP_X, STATE_VEL
+
+__all__ = ["PairBatchSB3VecEnv"]
+
+SHARED_SETTINGS = ("pulse", "pulse_amplitude", "pulse_duration", "higher_center", "action_mode",
+                   "interaction_start", "max_cycles", "chunks_per_step", "control_dt", "reward_mode",
+                   "reward_weights", "init_noise")
+"""``TagaPairEnv`` settings that must be the same for all pairs of one batch."""
+
+
+class PairBatchSB3VecEnv(VecEnv):
+    """K pairs as 2K SB3 envs (one per agent, parameter sharing), one ``PairBatch``.
+
+    Args:
+        n_pairs: K.
+        seeds: if given (K ints), every ``reset()`` without explicit seeds reseeds pair k
+            with ``seeds[k]``.
+        **env_kwargs: ``TagaPairEnv`` kwargs; ``character`` and ``phase_offset`` may be
+            lists (pair k takes entry ``k % len``). ``render_mode`` is not supported (use
+            ``PairSB3VecEnv`` for frames).
+    """
+
+    def __init__(self, n_pairs: int = 1, *, seeds: Sequence[int] | None = None, **env_kwargs: Any) -> None:
+        if isinstance(n_pairs, bool) or not isinstance(n_pairs, (int, np.integer)) or n_pairs < 1:
+            raise ValueError(f"n_pairs must be an integer >= 1, got {n_pairs!r}")
+        if env_kwargs.get("render_mode") is not None:
+            raise ValueError("PairBatchSB3VecEnv does not render; use agents.sb3_vec.PairSB3VecEnv")
+        self.n_pairs = int(n_pairs)
+        self.pairs = [TagaPairEnv(**_pair_kwargs(env_kwargs, k)) for k in range(self.n_pairs)]
+        if seeds is not None and len(seeds) != n_pairs:
+            raise ValueError(f"seeds must have n_pairs = {n_pairs} entries, got {len(seeds)}")
+        self.fixed_seeds = None if seeds is None else [int(s) for s in seeds]
+        first = self.pairs[0]
+        for name in SHARED_SETTINGS:
+            if any(getattr(p, name) != getattr(first, name) for p in self.pairs):
+                raise ValueError(f"{name} must be the same for every pair of one batch")
+        self.settings = first
+        params = [p for pair in self.pairs for p in pair.params]
+        dt = first.sim.batch.dt
+        self.sim = PairBatch(params, Flat(), dt=dt,
+                             pulse_amplitude=first.pulse_amplitude if first.pulse else 0.0,
+                             pulse_duration=first.pulse_duration)
+        # The own-biped observation columns come from one core over all 2K bipeds, as
+        # each TagaPairEnv's core reads its own batch.
+        self.core = BipedEnvCore(2 * self.n_pairs, params=first.params[0], action_mode="u0",
+                                 control_dt=first.control_dt, dt=dt)
+        self.core.batch = self.sim.batch
+        self.core.u0 = np.array([p.u0 for p in params])
+        self.rngs = [np.random.default_rng() for _ in range(self.n_pairs)]
+        self.steps = np.zeros(self.n_pairs, np.int64)
+        self.interaction_time = np.full(self.n_pairs, first.interaction_start)
+        self._prev_counts = np.zeros((2 * self.n_pairs, 2))
+        super().__init__(2 * self.n_pairs, first.observation_space(AGENTS[0]), first.action_space(AGENTS[0]))
+        self._actions = np.zeros((self.num_envs, 1), np.float32)
+
+    # --- seeding and reset ----------------------------------------------------------------
+    def seed(self, seed: int | None = None) -> Sequence[None | int]:
+        """Seed pair k with ``seed + k`` at the next ``reset()``."""
+        if seed is None:
+            return [None] * self.num_envs
+        self._seeds = [int(seed) + k for k in range(self.n_pairs)] * 2
+        return self._seeds
+
+    def reset(self) -> VecEnvObs:
+        """Reset every pair; returns ``(2K, 71)`` observations."""
+        for k in range(self.n_pairs):
+            seed = self._seeds[k]
+            if seed is None and self.fixed_seeds is not None:
+                seed = self.fixed_seeds[k]
+            if seed is not None:
+                self.rngs[k] = np.random.default_rng(seed)
+        self.sim.reset()
+        self._restart(np.arange(self.n_pairs))
+        obs = self._observe()
+        infos = self._infos(np.zeros((self.num_envs, 2)), np.zeros(self.num_envs, bool),
+                            np.zeros(self.num_envs, bool))
+        self.reset_infos = infos
+        self._reset_seeds()
+        self._reset_options()
+        return obs
+
+    def _restart(self, pairs: np.ndarray) -> None:
+        """Start ``pairs`` anew as ``TagaPairEnv.reset`` does, each from its own generator."""
+        states, holds = [], []
+        for k in pairs:
+            pair, rng = self.pairs[k], self.rngs[k]
+            terrain = resolve_terrain(pair.terrain_source, rng)
+            for i in (2 * k, 2 * k + 1):
+                self.sim.batch.set_terrain(int(i), terrain)
+            s = np.stack([initial_state(p, terrain) for p in pair.params])
+            if pair.init_noise > 0:
+                s[:, 2:6] += rng.normal(0.0, pair.init_noise, (2, 4))
+            hold_chunks = int(round(abs(pair.phase_offset) * NOMINAL_STRIDE_PERIOD / CHUNK_DT))
+            holds.append([0, hold_chunks] if pair.phase_offset >= 0 else [hold_chunks, 0])
+            self.interaction_time[k] = pair.interaction_start + hold_chunks * CHUNK_DT
+            self.sim.pulse_start[2 * k:2 * k + 2] = self.interaction_time[k]
+            states.append(s)
+        self.sim.reset_pairs(pairs, np.concatenate(states), np.concatenate(holds))
+        bipeds = (2 * pairs[:, None] + np.arange(2)[None, :]).reshape(-1)
+        self.core.hip_drive[bipeds] = 0.0
+        self.steps[pairs] = 0
+        self._prev_counts[bipeds] = 0.0
+
+    # --- stepping -------------------------------------------------------------------------
+    def step_async(self, actions: np.ndarray) -> None:
+        """Store the ``(2K, 1)`` actions."""
+        self._actions = np.asarray(actions, dtype=np.float32).reshape(self.num_envs, 1)
+
+    def _interaction_on(self) -> np.ndarray:
+        """``(K,)`` whether each pair's interaction has started."""
+        return self.sim.episode_time()[0::2] >= self.interaction_time - 1e-9
+
+    def step_wait(self) -> VecEnvStepReturn:
+        """Step all pairs in one ``PairBatch``; ended pairs are restarted before returning."""
+        a = np.asarray(self._actions, dtype=np.float64)[:, 0]
+        if not np.isfinite(a).all():
+            raise ValueError(f"actions must be finite, got {self._actions.ravel()}")
+        a = np.clip(a, -1.0, 1.0)
+        s = self.settings
+        sim = self.sim
+        if s.higher_center:
+            on = np.repeat(self._interaction_on(), 2)
+            if s.action_mode == "rate":
+                target = sim.u0_hip + RATE_SCALE * s.control_dt * a
+            else:
+                target = LEVEL_SCALE * a
+            sim.set_u0_hip(np.where(on, target, sim.u0_hip))
+        self.core.hip_drive = np.repeat(sim.u0_hip[:, None], 2, axis=1)
+        sim.advance(s.chunks_per_step)
+        self.steps += 1
+        fell, diverged = sim.ended()
+        down = fell | diverged
+        ended = down.reshape(-1, 2).any(axis=1)
+        obs = self._observe()
+        rewards = self._rewards(obs, down, ended)
+        counts = np.array([[len(sim.events[i][side]) for side in range(2)] for i in range(self.num_envs)],
+                          float)
+        new_td, self._prev_counts = counts - self._prev_counts, counts
+        infos = self._infos(new_td, fell, diverged)
+        truncated = ~ended & (self.steps >= s.max_cycles)
+        dones = np.repeat(ended | truncated, 2)
+        for i in range(self.num_envs):
+            infos[i]["TimeLimit.truncated"] = bool(truncated[i // 2])
+        done_pairs = np.nonzero(ended | truncated)[0]
+        if done_pairs.size:
+            for k in done_pairs:
+                for i in (2 * k, 2 * k + 1):
+                    infos[i]["terminal_observation"] = obs[i].copy()
+                    infos[i]["is_success"] = bool(truncated[k])
+            self._restart(done_pairs)
+            fresh = self._observe()
+            bipeds = (2 * done_pairs[:, None] + np.arange(2)[None, :]).reshape(-1)
+            obs[bipeds] = fresh[bipeds]
+        return obs, rewards, dones, infos
+
+    # --- pieces (the same arithmetic as TagaPairEnv, on 2K rows) ----------------------------
+    def _observe(self) -> np.ndarray:
+        own = self.core.observe()["obs"].astype(np.float64)
+        sim = self.sim
+        state = sim.batch.state_matrix()
+        x, v = state[:, STATE_HIP_X], state[:, STATE_VEL + STATE_HIP_X]
+        other = sim.partner
+        extra = np.empty((self.num_envs, PAIR_OBS_SIZE - OBS_SIZE))
+        extra[:, 0] = x[other] - x
+        extra[:, 1] = v[other] - v
+        extra[:, 2:4] = sim.episode_time()[:, None] - sim.last_touchdown[other]
+        extra[:, 4] = sim.phase()
+        extra[:, 5:7] = sim.pulse_input()
+        extra[:, 7] = sim.u0_hip
+        extra[:, 8] = np.repeat(self._interaction_on(), 2).astype(np.float64)
+        return np.clip(np.concatenate([own, extra], axis=1), -OBS_BOUND, OBS_BOUND).astype(np.float32)
+
+    def _rewards(self, obs: np.ndarray, down: np.ndarray, ended: np.ndarray) -> np.ndarray:
+        w = self.settings.reward_weights
+        dphi = self.sim.phase_difference()
+        out = np.empty(self.num_envs, np.float32)
+        for k in range(self.n_pairs):
+            o = obs[2 * k].astype(np.float64)
+            shared = w.phase * math.cos(2.0 * math.pi * float(dphi[2 * k])) - w.distance * abs(o[OBS_SIZE]) \
+                - w.speed * abs(o[OBS_SIZE + 1])
+            own = shared + (0.0 if ended[k] else w.alive) - w.fall * down[2 * k:2 * k + 2].astype(np.float64)
+            if self.settings.reward_mode == "shared":
+                own[:] = own.mean()
+            out[2 * k:2 * k + 2] = own
+        return out
+
+    def _infos(self, new_td: np.ndarray, fell: np.ndarray, diverged: np.ndarray) -> list[dict[str, Any]]:
+        sim = self.sim
+        state = sim.batch.state_matrix()
+        x, v = state[:, STATE_HIP_X], state[:, STATE_VEL + STATE_HIP_X]
+        dphi = sim.phase_difference()
+        time = sim.episode_time()
+        other = sim.partner
+        return [{"time": float(time[i]), "hip_x": float(x[i]), "hip_speed": float(v[i]),
+                 "hip_distance": float(x[other[i]] - x[i]), "phase_difference": float(dphi[i]),
+                 "u0_hip": float(sim.u0_hip[i]), "touchdowns": new_td[i].copy(),
+                 "pulses_received": sim.pulses_received[i].astype(np.float64),
+                 "fell": bool(fell[i]), "diverged": bool(diverged[i])} for i in range(self.num_envs)]
+
+    # --- SB3 plumbing ---------------------------------------------------------------------
+    def close(self) -> None:
+        """Nothing to release (no viewer)."""
+
+    def get_attr(self, attr_name: str, indices: VecEnvIndices = None) -> list[Any]:
+        """The setting of the pair behind each index (a ``TagaPairEnv`` attribute)."""
+        return [getattr(self.pairs[i // 2], attr_name) for i in _indices(indices, self.num_envs)]
+
+    def set_attr(self, attr_name: str, value: Any, indices: VecEnvIndices = None) -> None:
+        """Settings are fixed at construction (the batch is built from them)."""
+        raise AttributeError(f"PairBatchSB3VecEnv settings are fixed; cannot set {attr_name!r}")
+
+    def env_method(self, method_name: str, *method_args: Any, indices: VecEnvIndices = None,
+                   **method_kwargs: Any) -> list[Any]:
+        """Methods of the per-pair settings envs (they are never stepped)."""
+        return [getattr(self.pairs[i // 2], method_name)(*method_args, **method_kwargs)
+                for i in _indices(indices, self.num_envs)]
+
+    def env_is_wrapped(self, wrapper_class: type, indices: VecEnvIndices = None) -> list[bool]:
+        """No wrappers inside: always False."""
+        return [False for _ in _indices(indices, self.num_envs)]
+
+    def get_images(self) -> Sequence[np.ndarray | None]:
+        """No frames (``PairSB3VecEnv`` renders)."""
+        return [None] * self.num_envs

@@ -1,0 +1,55 @@
+"""PPO training speed: pair training agent steps/s against biped training steps/s, same run.
+
+Trains ``configs/train/pair_sync.yaml`` and ``configs/train/biped_terrain.yaml`` (their
+env counts, PPO settings and networks) for ``--minutes`` of wall-clock each, one after
+the other, with evaluation and checkpoints pushed past the end (they would cost the same
+wall time in both), and reports SB3 env steps per second of ``learn`` from each run's
+``training.json`` (pair: agent steps, 2 per pair step). The runs go to a temporary folder.
+
+    python benchmarks/bench_training.py [--minutes 1.5] [--json out.json]
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import sys
+import tempfile
+from pathlib import Path
+
+sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))  # agents/
+
+from agents import ppo  # noqa: E402
+
+TRAIN = Path(__file__).resolve().parents[1] / "configs" / "train"
+CONFIGS = ("biped_terrain", "pair_sync")
+
+
+def measure(name: str, minutes: float, out_dir: Path) -> dict[str, float]:
+    """Train ``name`` for ``minutes``; its ``training.json`` (steps, wall s, steps/s)."""
+    run_dir = ppo.train(TRAIN / f"{name}.yaml", overrides={
+        "time_limit_minutes": minutes, "out_dir": str(out_dir), "total_timesteps": 10**9,
+        "checkpoint_freq": 10**9, "eval": {"eval_freq": 10**9}})
+    return json.loads((run_dir / "training.json").read_text())
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--minutes", type=float, default=1.5, help="wall-clock per training (default 1.5)")
+    ap.add_argument("--json", default=None, help="also write the figures to this JSON file")
+    args = ap.parse_args(argv)
+    with tempfile.TemporaryDirectory() as tmp:
+        res = {name: measure(name, args.minutes, Path(tmp)) for name in CONFIGS}
+    res["pair_over_biped"] = res["pair_sync"]["steps_per_s"] / res["biped_terrain"]["steps_per_s"]
+    for name in CONFIGS:
+        r = res[name]
+        print(f"{name:<14} {r['steps']:>9d} steps in {r['wall_clock_s']:6.1f} s = {r['steps_per_s']:8.1f} steps/s")
+    print(f"pair / biped training steps/s: {res['pair_over_biped']:.2f}")
+    if args.json:
+        Path(args.json).write_text(json.dumps(res, indent=2))
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

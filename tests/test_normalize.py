@@ -1,0 +1,87 @@
+"""Observation normalization (VecNormalize) saved and loaded with a model; learning curves."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+from stable_baselines3.common.vec_env import VecNormalize
+
+from agents import ppo
+from agents.curves import CURVE_TAGS, learning_curves
+from agents.curves import main as curves_main
+
+ROOT = Path(__file__).resolve().parents[1]
+TRAIN = ROOT / "configs" / "train"
+
+
+@pytest.fixture(scope="module")
+def normalized_run(tmp_path_factory):
+    out = tmp_path_factory.mktemp("norm")
+    return ppo.train_run(TRAIN / "tiny_biped.yaml", overrides={"out_dir": str(out), "normalize": True})
+
+
+def test_vecnormalize_statistics_round_trip_with_the_model(normalized_run):
+    run_dir, model, env = normalized_run
+    assert isinstance(env, VecNormalize) and env.obs_rms.count > 2048
+    assert (run_dir / "model.vecnormalize.pkl").is_file()
+    assert list((run_dir / "checkpoints").glob("ppo_vecnormalize_*_steps.pkl"))
+    policy = ppo.load_policy(run_dir / "model.zip")
+    assert isinstance(policy, ppo.NormalizedPolicy)
+    np.testing.assert_array_equal(policy.normalizer.obs_rms.mean, env.obs_rms.mean)
+    # Raw observations of the eval envs: the loaded policy acts as the in-memory model on the
+    # in-memory normalization, and not as the model on raw observations.
+    cfg = ppo.load_config(run_dir / "config.yaml")
+    venv = ppo.make_eval_env(cfg, n=4)
+    raw = venv.reset()
+    for _ in range(20):
+        raw, _, _, _ = venv.step(np.random.default_rng(0).uniform(-1, 1, (4, 9)).astype(np.float32))
+    env.training = False
+    expected, _ = model.predict(env.normalize_obs(raw), deterministic=True)
+    got, _ = policy.predict(raw, deterministic=True)
+    np.testing.assert_array_equal(got, expected)
+    unnormalized, _ = model.predict(raw, deterministic=True)
+    assert not np.array_equal(got, unnormalized)
+    ckpt = sorted((run_dir / "checkpoints").glob("ppo_*_steps.zip"))[0]
+    assert isinstance(ppo.load_policy(ckpt), ppo.NormalizedPolicy)
+
+
+def test_evaluate_uses_the_saved_normalization(normalized_run, tmp_path):
+    run_dir = normalized_run[0]
+    with_stats = ppo.evaluate(run_dir, episodes=2, max_steps=40, verbose=False)
+    assert with_stats == ppo.evaluate(run_dir, episodes=2, max_steps=40, verbose=False)
+    stats = run_dir / "model.vecnormalize.pkl"
+    moved = tmp_path / "stats.pkl"
+    stats.rename(moved)
+    try:
+        without = ppo.evaluate(run_dir, episodes=2, max_steps=40, verbose=False)
+    finally:
+        moved.rename(stats)
+    assert without["mean_return"] != with_stats["mean_return"]
+
+
+def test_normalize_config_is_validated(tmp_path):
+    base = ppo.load_config(TRAIN / "tiny_biped.yaml")
+    assert base["normalize"] is False
+    cfg = ppo.load_config(TRAIN / "tiny_biped.yaml", {"normalize": {"norm_reward": False}})
+    assert cfg["normalize"] == {**ppo.NORMALIZE_DEFAULTS, "norm_reward": False}
+    with pytest.raises(ValueError, match="normalize.clip_ob"):
+        ppo.load_config(TRAIN / "tiny_biped.yaml", {"normalize": {"clip_obs": -1}})
+    with pytest.raises(ValueError, match="normalize.norm_ob"):
+        ppo.load_config(TRAIN / "tiny_biped.yaml", {"normalize": {"norm_obs": "yes"}})
+
+
+def test_learning_curves_from_a_tiny_run(normalized_run, tmp_path):
+    run_dir = normalized_run[0]
+    curves = learning_curves(run_dir)
+    assert {"train_reward", "eval_reward", "eval_success"} <= set(curves) <= set(CURVE_TAGS)
+    steps, values = curves["eval_reward"]
+    assert len(steps) >= 1 and np.all(np.diff(steps) > 0) and np.isfinite(values).all()
+    assert np.all((curves["eval_success"][1] >= 0) & (curves["eval_success"][1] <= 1))
+    assert curves["train_reward"][0][-1] <= 2048 + 1024
+    png, js = tmp_path / "curves.png", tmp_path / "curves.json"
+    assert curves_main([str(run_dir), "--out", str(png), "--json", str(js)]) == 0
+    assert png.stat().st_size > 5_000 and js.stat().st_size > 50
+    with pytest.raises(SystemExit):
+        curves_main([str(tmp_path / "missing")])

@@ -1,0 +1,87 @@
+"""The batched pair engine: speculative stepping and the batched SB3 pair adapter give the
+same numbers bit for bit as chunk-by-chunk stepping and as K separate pair envs."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from agents.sb3_pair import PairBatchSB3VecEnv
+from agents.sb3_vec import PairSB3VecEnv
+from taga_envs.envs.pair import PairBatch
+from taga_envs.model import CORRECTED_1991, Flat
+
+# Short episodes with an early interaction, so that pulses, actions and several episode
+# ends (truncations) all happen within a few hundred steps.
+PAIR_KWARGS = {"params": CORRECTED_1991, "interaction_start": 0.4, "max_cycles": 70, "init_noise": 0.02,
+               "character": [{"u0_offset": 0.2}, {"mass_scale": 1.1}, {}, {"leg_scale": 0.97}, {}],
+               "phase_offset": [0.3, -0.25, 0.45, 0.1, -0.5]}
+
+
+def _run(venv, actions: np.ndarray) -> list[tuple]:
+    venv.seed(7)
+    out = [(venv.reset(),)]
+    for a in actions:
+        venv.step_async(a)
+        out.append(venv.step_wait())
+    return out
+
+
+def _same(a, b, where: str) -> None:
+    if isinstance(a, dict):
+        assert a.keys() == b.keys(), where
+        for key in a:
+            _same(a[key], b[key], f"{where}.{key}")
+    elif isinstance(a, (list, tuple)):
+        assert len(a) == len(b), where
+        for i, (x, y) in enumerate(zip(a, b, strict=True)):
+            _same(x, y, f"{where}[{i}]")
+    elif isinstance(a, np.ndarray):
+        assert a.dtype == np.asarray(b).dtype and np.array_equal(a, b), where
+    else:
+        assert type(a) is type(b) and a == b, where
+
+
+@pytest.mark.parametrize(("n_pairs", "action_mode"), [(2, "rate"), (5, "level")])
+def test_batched_adapter_equals_separate_pair_envs_bit_for_bit(n_pairs, action_mode):
+    """2 pairs (4 bipeds: the batch speculates) and 5 pairs (10 bipeds: chunk by chunk),
+    200 steps = 2 episode ends per pair; random actions in [-1.2, 1.2] (clipped)."""
+    kwargs = {**PAIR_KWARGS, "action_mode": action_mode}
+    actions = np.random.default_rng(3).uniform(-1.2, 1.2, (200, 2 * n_pairs, 1)).astype(np.float32)
+    batched = PairBatchSB3VecEnv(n_pairs, **kwargs)
+    separate = PairSB3VecEnv(n_pairs, **kwargs)
+    assert batched.sim.speculative == (n_pairs <= 4)
+    got, want = _run(batched, actions), _run(separate, actions)
+    ends = sum(int(step[2].sum()) for step in want[1:])
+    assert ends == 2 * n_pairs * 2, "every pair ended twice (the comparison crosses episode ends)"
+    pulses = max(info["pulses_received"].sum() for info in want[-1][3])
+    assert pulses > 0, "pulses were sent"
+    _same(got, want, "run")
+
+
+def test_fixed_seeds_replay_and_unseeded_pairs_differ():
+    venv = PairBatchSB3VecEnv(2, seeds=[11, 11], **{**PAIR_KWARGS, "character": {}, "phase_offset": 0.2})
+    first = venv.reset()
+    assert np.array_equal(first[0:2], first[2:4]), "same seed, same settings -> same start"
+    again = venv.reset()
+    assert np.array_equal(first, again)
+
+
+def test_speculative_pair_batch_equals_chunk_by_chunk():
+    """Holds (phase offsets), pulses into both sides and into the right side only, 12 s."""
+    params = [CORRECTED_1991] * 4
+    amplitude = np.array([[-1.0, -1.0], [-1.0, -1.0], [-0.8, 0.0], [-0.8, 0.0]])
+    runs = []
+    for speculative in (True, False):
+        sim = PairBatch(params, Flat(), pulse_amplitude=amplitude, pulse_duration=0.25, pulse_start=1.0,
+                        speculative=speculative)
+        sim.reset(hold=np.array([0, 150, 220, 0]))
+        for n in (7, 10, 10, 333, 10, 5000, 1):
+            sim.advance(n)
+        runs.append(sim)
+    fast, slow = runs
+    assert np.array_equal(fast.batch.state, slow.batch.state)
+    assert np.array_equal(fast.batch.aux, slow.batch.aux)
+    assert fast.events == slow.events and np.array_equal(fast.pulses_received, slow.pulses_received)
+    assert fast.pulses_received.min() > 0 or amplitude[:, 1].min() == 0.0
+    assert fast.pulses_received[:, 0].min() > 5
