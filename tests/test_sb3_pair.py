@@ -76,12 +76,16 @@ def test_speculative_pair_batch_equals_chunk_by_chunk():
         sim = PairBatch(params, Flat(), pulse_amplitude=amplitude, pulse_duration=0.25, pulse_start=1.0,
                         speculative=speculative)
         sim.reset(hold=np.array([0, 150, 220, 0]))
+        calls = []
+        step = sim.batch.step
+        sim.batch.step = lambda n, step=step, calls=calls: (calls.append(n), step(n))[1]
         for n in (7, 10, 10, 333, 10, 5000, 1):
             sim.advance(n)
-        runs.append(sim)
-    fast, slow = runs
+        runs.append((sim, len(calls)))
+    (fast, fast_calls), (slow, slow_calls) = runs
     assert np.array_equal(fast.batch.state, slow.batch.state)
     assert np.array_equal(fast.batch.aux, slow.batch.aux)
     assert fast.events == slow.events and np.array_equal(fast.pulses_received, slow.pulses_received)
-    assert fast.pulses_received.min() > 0 or amplitude[:, 1].min() == 0.0
-    assert fast.pulses_received[:, 0].min() > 5
+    assert fast.pulses_received[:, 0].min() > 5 and fast.pulses_received[:2, 1].min() > 0
+    assert fast.pulses_received[2:, 1].max() == 0, "right-only pulses"
+    assert slow_calls == 5371 and fast_calls < 0.6 * slow_calls, (fast_calls, slow_calls)

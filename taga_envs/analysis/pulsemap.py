@@ -3,8 +3,8 @@ of pulses (the seed paper's Fig. 7 claim, "the in-phase relationship is the only
 state", checked pulse by pulse).
 
 The measurement runs the pair env's own engine (``PairBatch``: touchdown pulses switched
-at 2 ms chunk boundaries, biped 1 held at the initial condition for ``start * 1.1`` s to
-start it ``start`` cycles behind, pulses from ``interaction_start`` s after the later
+at 2 ms chunk boundaries, biped 1 held at the initial condition for ``start`` of the
+steady stride period to start it ``start`` cycles behind, pulses from ``interaction_start`` s after the later
 start, exactly as ``taga_pair_v0``). Every candidate pulse x every start difference is
 one pair of one ``PairBatch``, so a whole map is one batched run.
 
@@ -32,8 +32,9 @@ from typing import Any
 
 import numpy as np
 
-from ..envs.pair import CHUNK_DT, INTERACTION_START, NOMINAL_STRIDE_PERIOD, PairBatch, wrap_phase
+from ..envs.pair import CHUNK_DT, INTERACTION_START, PairBatch, wrap_phase
 from ..model import BipedParams, Flat
+from .ptc import steady_reference
 
 TARGETS = ("both", "right")
 """Where a touchdown's pulse goes. ``"both"``: a right (left) touchdown pulses the other
@@ -116,7 +117,10 @@ def run_pulse_grid(params: BipedParams, amplitudes: Sequence[float], durations: 
     sides = np.array([_amplitude_sides(a, t) for a, t in zip(amps, targets, strict=True)])
     pulse = np.repeat(np.repeat(sides, n_s, axis=0), 2, axis=0)  # (2 P S, 2)
     duration = np.repeat(np.repeat(durs, n_s), 2)
-    hold_chunks = np.round(starts_arr * NOMINAL_STRIDE_PERIOD / CHUNK_DT).astype(np.int64)
+    # The hold is ``start`` of the biped's own steady stride period, so that the phase
+    # difference the pulses meet is ``start`` (the env's phase_offset counts 1.1 s strides).
+    period = steady_reference(params, dt=dt).period
+    hold_chunks = np.round(starts_arr * period / CHUNK_DT).astype(np.int64)
     hold = np.zeros(2 * n_pairs, np.int64)
     hold[1::2] = np.tile(hold_chunks, n_p)
     # As in the env: both partners' pulses wait for interaction_start after the later start.

@@ -62,6 +62,9 @@ CHUNK_DT = 0.002
 at chunk boundaries, so a pulse starts 0-2 ms after the touchdown that triggers it."""
 SPECULATIVE_MAX_BIPEDS = 8
 """``PairBatch`` speculates (several chunks per kernel call) for at most this many bipeds."""
+MAX_SPAN_CHUNKS = 50
+"""Longest speculative span (chunks; 0.1 s, well under a step, so a foot touches down at
+most once in it and a failed span wastes little)."""
 PULSE_AMPLITUDE = -1.0
 """Default pulse (added to the hip flexor neuron's input; < 0 inhibitory). Chosen with
 ``PULSE_DURATION`` from the pulse sweep documented in ``agents/analytic_coupler.py``: with
@@ -291,8 +294,8 @@ class PairBatch:
 
     def _quiet_span(self, target: int) -> int:
         """Chunks from now to the next edge known in advance (``target``, a pulse or a hold
-        ending): no pulse switches off and no hold ends inside them."""
-        edge = target
+        ending), at most ``MAX_SPAN_CHUNKS``: no pulse switches off and no hold ends inside."""
+        edge = min(target, self.chunk + MAX_SPAN_CHUNKS)
         for ends in (self.pulse_until, self.hold):
             later = ends[ends > self.chunk]
             if later.size:
@@ -352,15 +355,15 @@ class PairBatch:
                 self._write_pulses()
             return
         batch.state[...], batch.aux[...] = saved_state, saved_aux
-        # Touchdown time -> its chunk, with two chunks of margin either side for rounding
-        # (and for a double touchdown, whose first time is not kept).
+        if (jump[where] > 1).any():  # a foot touched down twice: its first time is lost
+            self._exact_until = self.chunk + span
+            return
+        # Touchdown time -> its chunk, with a chunk of margin either side for rounding.
         first = int((self.origin[where[0]] + np.floor(times / CHUNK_DT))[critical].min())
-        if (jump[where][critical] > 1).any():
-            first = self.chunk
-        quiet = first - 2 - self.chunk
+        quiet = first - 1 - self.chunk
         if quiet > 0:
             self._advance_chunks(quiet)
-        self._exact_until = max(self.chunk, first) + 3
+        self._exact_until = max(self.chunk, first) + 2
 
     def _touchdowns(self, where: tuple[np.ndarray, np.ndarray], rows: np.ndarray) -> None:
         for i, side in zip(*where, strict=True):
