@@ -11,12 +11,19 @@ x the hip x (m), on top of the touchdown pulses of section 4.1. In ``taga_pair_v
 (5) is a stateless function of the observation (obs 62 = x_j - x_i, obs 63 = x_j' - x_i'),
 acting through exactly the interface a learned policy uses.
 
-Chosen constants (the papers give none; spec ``taga-model.md`` section 7) -- all
-measured with ``CLAIM_PARAMS = CORRECTED_1991``, flat ground, dt = 1e-4 s:
+Chosen constants (the papers give none; spec ``taga-model.md`` section 7) -- measured
+with ``CLAIM_PARAMS = CORRECTED_1991``, flat ground, dt = 1e-4 s (the pair env's dt was
+1e-4 then; it is 2e-4 s now, as ``TagaBiped-v0``, and ``tests/test_pair.py`` checks the
+claims there):
 
-* **Pulse: -1.0 for 0.3 s** into the other biped's same-side hip flexor
-  (``taga_envs.envs.pair.PULSE_AMPLITUDE``, ``PULSE_DURATION``), sent from 3 s after the
-  later biped started (``INTERACTION_START``: pulses during the first two strides made
+* **Pulse: -0.75 for 0.4 s** (issue 14; before: -1.0 for 0.3 s) into the other biped's
+  same-side hip flexor (``taga_envs.envs.pair.PULSE_AMPLITUDE``, ``PULSE_DURATION``),
+  chosen from the pulse map ``taga-envs reproduce fig7map`` (``analysis.pulsemap``, the
+  pair env's engine, dt 2e-4, starts 0.1-0.5 cycles apart, 40 s coupled): it is inside
+  the region where in-phase is the only stable relation for both ``NOMINAL`` (the env's
+  default params) and ``CORRECTED_1991``, whereas -1.0 for 0.3 s leaves anti-phase
+  stable for ``NOMINAL`` (starts 0.48 and 0.5 stay there). The pulses are sent from 3 s
+  after the later biped started (``INTERACTION_START``: pulses during the first two strides made
   the later biped fall for every pulse tried). Sweep, ``PairBatch`` of up to 36 pairs,
   identical bipeds: phase difference (cycles) 10 s / 30 s / 58 s after a start 0.3
   apart, and where starts 0.45-0.5 apart end:
@@ -38,8 +45,10 @@ measured with ``CLAIM_PARAMS = CORRECTED_1991``, flat ground, dt = 1e-4 s:
 
   Short pulses reproduce the spec's workshop runs (a fast fall to ~0.11, then a slow
   creep) but leave a second stable relation near anti-phase; 0.3 s pulses make in-phase
-  walking the only stable relation (claim 6, the seed's Fig. 7B) and lock within ~15 s
-  from either side. Without pulses the difference stays where it started.
+  walking the only stable relation for ``CORRECTED_1991`` (claim 6, the seed's Fig. 7B)
+  and lock within ~15 s from either side. Without pulses the difference stays where it
+  started. (This table and the equation (5) checks below were measured with the earlier
+  -1.0 for 0.3 s pulse.)
 
 * **Equation (5): tau0 = 1.0 s, c1 = 0.5 /m, c2 = 2.0 s/m**, rate limited to
   |du0_hip/dt| <= 0.5 /s by the action bound, u0_hip within +-1. Linearised, with

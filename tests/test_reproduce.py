@@ -2,10 +2,14 @@
 
 from __future__ import annotations
 
+import json
+
 import numpy as np
 import pytest
 
-from taga_envs.render.reproduce import FIGURE_SIZES, FIGURES, pixel_size, reproduce
+from taga_envs.analysis.pulsemap import PULSE_CLASSES
+from taga_envs.envs.pair import PULSE_AMPLITUDE, PULSE_DURATION
+from taga_envs.render.reproduce import EXTRA_FIGURES, FIGURE_SIZES, FIGURES, pixel_size, reproduce
 
 
 @pytest.fixture(scope="module")
@@ -31,7 +35,45 @@ def test_reproduce_all_writes_every_png(all_quick):
 
 def test_figure_names_and_sizes():
     assert FIGURES == ("fig3", "fig4", "fig5", "fig7", "fig8", "walkrun")
-    assert set(FIGURE_SIZES) == set(FIGURES)
+    assert EXTRA_FIGURES == ("fig7map",)
+    assert set(FIGURE_SIZES) == set(FIGURES) | set(EXTRA_FIGURES)
+
+
+def test_fig7_json_default_pulse_has_exactly_one_stable_equilibrium_at_zero(all_quick):
+    """The pair env's default pulse, NOMINAL (the env's default params), pair runs started
+    0.25 and 0.5 cycles apart: both settle in phase, so in-phase is the one stable relation."""
+    out, _ = all_quick
+    data = json.loads((out / "fig7.json").read_text())
+    assert data["pulse"] == {"amplitude": PULSE_AMPLITUDE, "duration": PULSE_DURATION, "target": "both"}
+    assert data["params"]["preset"] == "nominal"
+    stable = [e for e in data["equilibria"] if e["stable"]]
+    assert len(stable) == 1 and abs(stable[0]["phase_difference"]) < 0.01, data["equilibria"]
+    assert all(r["settled"] and not r["fell"] for r in data["runs"]) and data["class"] == "in-phase only"
+    assert any(abs(r["initial"]) > 0.4 for r in data["runs"]), "one run starts near anti-phase"
+    assert {"phase_difference": -0.5, "stable": False, "basin": []} in data["equilibria"]
+
+
+def test_fig7map_quick_writes_png_and_json(tmp_path):
+    import matplotlib.image as mpimg
+
+    (path,) = reproduce("fig7map", tmp_path, quick=True)
+    assert path == tmp_path / "fig7map.png"
+    width, height = pixel_size("fig7map")
+    assert mpimg.imread(str(path)).shape[:2] == (height, width)
+    data = json.loads((tmp_path / "fig7map.json").read_text())
+    assert data["default_pulse"] == {"amplitude": PULSE_AMPLITUDE, "duration": PULSE_DURATION, "target": "both"}
+    assert set(data["maps"]) == {"NOMINAL", "CORRECTED_1991"}
+    for name, m in data["maps"].items():
+        cells = {(c["amplitude"], c["duration"]): c for c in m["cells"]}
+        assert len(cells) == len(m["amplitudes"]) * len(m["durations"]) == 2
+        for cell in cells.values():
+            assert cell["class"] in PULSE_CLASSES and len(cell["runs"]) == len(m["starts"])
+            assert all(isinstance(e["stable"], bool) for e in cell["equilibria"])
+        default = cells[(PULSE_AMPLITUDE, PULSE_DURATION)]
+        assert default["class"] == "in-phase only", (name, default)
+        # The seed's 50 ms pulse: some start ends away from in-phase (the map's point).
+        short = cells[(PULSE_AMPLITUDE, 0.05)]
+        assert short["class"] != "in-phase only" and any(abs(r["final"]) > 0.05 for r in short["runs"]), short
 
 
 def test_reproduce_rejects_unknown_figure(tmp_path):

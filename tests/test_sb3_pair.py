@@ -89,3 +89,29 @@ def test_speculative_pair_batch_equals_chunk_by_chunk():
     assert fast.pulses_received[:, 0].min() > 5 and fast.pulses_received[:2, 1].min() > 0
     assert fast.pulses_received[2:, 1].max() == 0, "right-only pulses"
     assert slow_calls == 5371 and fast_calls < 0.6 * slow_calls, (fast_calls, slow_calls)
+
+
+def test_batched_adapter_sb3_contract():
+    """Through VecMonitor and VecCheckNan: shapes, dtypes, the terminal observation and
+    the episode info at each end, reset observations after an end."""
+    from stable_baselines3.common.vec_env import VecCheckNan, VecMonitor
+
+    venv = VecMonitor(VecCheckNan(PairBatchSB3VecEnv(2, max_cycles=12), raise_exception=True))
+    venv.seed(3)
+    obs = venv.reset()
+    assert obs.shape == (4, 71) and obs.dtype == np.float32
+    ended = 0
+    for _ in range(26):
+        obs, rew, dones, infos = venv.step(np.zeros((4, 1), np.float32))
+        assert rew.shape == (4,) and dones.shape == (4,) and len(infos) == 4
+        for i in np.nonzero(dones)[0]:
+            ended += 1
+            assert infos[i]["terminal_observation"].shape == (71,)
+            assert infos[i]["is_success"] and not infos[i]["fell"] and "episode" in infos[i]
+            assert not np.array_equal(infos[i]["terminal_observation"], obs[i])
+            assert obs[i][70] == 0.0 and infos[i]["time"] == pytest.approx(0.24)
+    assert ended == 8
+    with pytest.raises(ValueError, match="render"):
+        PairBatchSB3VecEnv(1, render_mode="rgb_array")
+    with pytest.raises(ValueError, match="max_cycles"):
+        PairBatchSB3VecEnv(2, max_cycles=[12, 13])

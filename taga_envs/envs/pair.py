@@ -65,11 +65,14 @@ SPECULATIVE_MAX_BIPEDS = 8
 MAX_SPAN_CHUNKS = 50
 """Longest speculative span (chunks; 0.1 s, well under a step, so a foot touches down at
 most once in it and a failed span wastes little)."""
-PULSE_AMPLITUDE = -1.0
+PULSE_AMPLITUDE = -0.75
 """Default pulse (added to the hip flexor neuron's input; < 0 inhibitory). Chosen with
-``PULSE_DURATION`` from the pulse sweep documented in ``agents/analytic_coupler.py``: with
-it in-phase walking is the only stable relation of two identical bipeds."""
-PULSE_DURATION = 0.3
+``PULSE_DURATION`` from the pulse map (``taga-envs reproduce fig7map``,
+``analysis.pulsemap``): for ``NOMINAL`` (the env's default params) and ``CORRECTED_1991``
+in-phase walking is the only stable relation of two identical bipeds, started 0.1-0.5
+cycles apart, and every neighbouring cell of the map (-0.5 / -1.0, 0.35 s) is so too.
+(The earlier -1.0 for 0.3 s leaves anti-phase stable for ``NOMINAL``.)"""
+PULSE_DURATION = 0.4
 """Default pulse duration (s); rounded to whole 2 ms chunks."""
 INTERACTION_START = 3.0
 """Pulses and the agents' actions take effect this long (s) after the later biped started
@@ -435,7 +438,8 @@ class TagaPairEnv(ParallelEnv):
       touches down, ``pulse_amplitude`` is added for ``pulse_duration`` to the input of
       the *other* biped's right (left) hip flexor neuron (neuron 1 / 3). The kernel runs
       in 2 ms chunks; a pulse starts at the first chunk boundary after the touchdown.
-      Defaults -1.0 for 0.3 s: with them two identical bipeds always end in phase.
+      Defaults -0.75 for 0.4 s: with them two identical bipeds always end in phase
+      (``taga-envs reproduce fig7map`` maps other pulses).
     * **the higher center** (the agents): each agent sets its biped's hip-only tonic
       drive ``u0_hip`` (added to u0 on neurons 1-4, both hips). In ``action_mode="rate"``
       the action is d(u0_hip)/dt, so equation (5), ``tau0 du0_hip/dt = c1 dx + c2 dv``,
@@ -504,7 +508,7 @@ class TagaPairEnv(ParallelEnv):
     ## Arguments
 
     ``pair_v0.parallel_env(params=NOMINAL, character={"u0_offset": 0.15},
-    pulse=True, pulse_amplitude=-1.0, pulse_duration=0.3, higher_center=True,
+    pulse=True, pulse_amplitude=-0.75, pulse_duration=0.4, higher_center=True,
     action_mode="rate", phase_offset=0.0, interaction_start=3.0, max_cycles=1500,
     control_dt=0.02, dt=2e-4, reward_mode="shared", reward_weights=None, terrain=None,
     init_noise=0.0, render_mode=None)``. ``character`` (biped_1 relative to biped_0): ``u0_offset``

@@ -540,7 +540,9 @@ def _fig7map(params: BipedParams, path: Path, quick: bool) -> Path:
     """Both parameter sets (``params`` is not used: the map compares the two)."""
     del params
     if quick:
-        amplitudes, durations, targets, starts, coupled = (-1.0,), (0.05, 0.3), ("both",), (0.3, 0.5), 20.0
+        # The default pulse and the seed's 50 ms one, from 0.3 and 0.5 cycles apart.
+        amplitudes, durations, targets = (PULSE_AMPLITUDE,), (0.05, PULSE_DURATION), ("both",)
+        starts, coupled = (0.3, 0.5), 25.0
     else:
         amplitudes, durations, targets = FIG7MAP_AMPLITUDES, FIG7MAP_DURATIONS, ("both", "right")
         starts, coupled = FIG7_STARTS, 40.0
