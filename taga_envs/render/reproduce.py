@@ -468,8 +468,8 @@ def _fig7(params: BipedParams, path: Path, quick: bool) -> Path:
     ax_d.set_ylim(-0.5, 0.5)
     ax_d.set_xlabel("time (s)", fontsize=9)
     ax_d.set_ylabel("phase difference (cycles, biped 2 behind)", fontsize=9)
-    ax_d.set_title("D  the pair env's engine (PairBatch), pulses from 3 s after the later start; "
-                   "dashed: equilibria measured (black stable)", fontsize=9, loc="left")
+    ax_d.set_title("D  pair env engine, pulses from 3 s after the later start (dashed: measured "
+                   "equilibria, black stable)", fontsize=9, loc="left")
     ax_d.legend(fontsize=7, frameon=False, loc="lower right", ncol=4)
     for ax in (ax_a, ax_b, ax_c, ax_d):
         ax.grid(True, lw=0.3, alpha=0.5)
