@@ -44,7 +44,8 @@ def main(argv: list[str] | None = None) -> int:
     res["pair_over_biped"] = res["pair_sync"]["steps_per_s"] / res["biped_terrain"]["steps_per_s"]
     for name in CONFIGS:
         r = res[name]
-        print(f"{name:<14} {r['steps']:>9d} steps in {r['wall_clock_s']:6.1f} s = {r['steps_per_s']:8.1f} steps/s")
+        print(f"{name:<14} {r['steps']:>9d} steps in {r['wall_clock_s']:6.1f} s "
+              f"= {r['steps_per_s']:8.1f} steps/s")
     print(f"pair / biped training steps/s: {res['pair_over_biped']:.2f}")
     if args.json:
         Path(args.json).write_text(json.dumps(res, indent=2))

@@ -1,7 +1,8 @@
 """taga_pair_v0 (two coupled bipeds): PettingZoo API, the seed paper's claims 6 and 7, errors.
 
 The claim tests run with ``agents.analytic_coupler.CLAIM_PARAMS`` (= ``CORRECTED_1991``)
-and the default pulse (-0.75 for 0.4 s, ``PULSE_AMPLITUDE``, ``PULSE_DURATION``) and equation (5) gains, via ``make_contender``.
+and the default pulse (-0.75 for 0.4 s: ``PULSE_AMPLITUDE``, ``PULSE_DURATION``) and
+equation (5) gains, via ``make_contender``.
 Each rollout is 20-60 s of simulated walking (1-3 s of wall time).
 """
 

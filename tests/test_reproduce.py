@@ -61,7 +61,8 @@ def test_fig7map_quick_writes_png_and_json(tmp_path):
     width, height = pixel_size("fig7map")
     assert mpimg.imread(str(path)).shape[:2] == (height, width)
     data = json.loads((tmp_path / "fig7map.json").read_text())
-    assert data["default_pulse"] == {"amplitude": PULSE_AMPLITUDE, "duration": PULSE_DURATION, "target": "both"}
+    default_pulse = {"amplitude": PULSE_AMPLITUDE, "duration": PULSE_DURATION, "target": "both"}
+    assert data["default_pulse"] == default_pulse
     assert set(data["maps"]) == {"NOMINAL", "CORRECTED_1991"}
     for name, m in data["maps"].items():
         cells = {(c["amplitude"], c["duration"]): c for c in m["cells"]}
