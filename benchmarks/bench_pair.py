@@ -158,6 +158,23 @@ def bench_vector(name: str, make: Callable[[], Any], seconds: float, repeats: in
             "vector_steps_per_s": steps_per_s / n_pairs}
 
 
+def one_thread(bench: Callable[..., dict[str, Any]]) -> Callable[..., dict[str, Any]]:
+    """``bench`` with numba's parallel kernel on one thread (128 bipeds use the parallel
+    kernel; its threads wait for each other at every call, so a core taken by another
+    process slows all of them: this row shows the batch without that)."""
+    import numba
+
+    def run(*args: Any, **kwargs: Any) -> dict[str, Any]:
+        threads = numba.get_num_threads()
+        numba.set_num_threads(1)
+        try:
+            return bench(*args, **kwargs)
+        finally:
+            numba.set_num_threads(threads)
+
+    return run
+
+
 def print_report(res: dict[str, Any]) -> None:
     m = res["machine"]
     print(f"CPU      : {m['model']} (llvm: {m['llvm_host_cpu']}), "
@@ -203,6 +220,8 @@ def main(argv: list[str] | None = None) -> int:
             ("pair_v0.parallel_env(dt=1e-4)", lambda: pair_v0.parallel_env(dt=1e-4), bench_parallel),
             ("pair_v0.env() (AEC cycles)", lambda: pair_v0.env(), bench_aec),
             (f"PairBatchSB3VecEnv(K={K_PAIRS})", lambda: PairBatchSB3VecEnv(K_PAIRS), bench_vector),
+            (f"PairBatchSB3VecEnv(K={K_PAIRS}), 1 thread", lambda: PairBatchSB3VecEnv(K_PAIRS),
+             one_thread(bench_vector)),
             (f"PairSB3VecEnv(K={K_PAIRS}, separate)", lambda: PairSB3VecEnv(K_PAIRS), bench_vector)):
         row = fn(name, make, seconds, args.repeats, warmup)
         res["taga_pair"].append(row)
