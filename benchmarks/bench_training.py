@@ -6,7 +6,7 @@ the other, with evaluation and checkpoints pushed past the end (they would cost 
 wall time in both), and reports SB3 env steps per second of ``learn`` from each run's
 ``training.json`` (pair: agent steps, 2 per pair step). The runs go to a temporary folder.
 
-    python benchmarks/bench_training.py [--minutes 1.5] [--json out.json]
+    python benchmarks/bench_training.py [--minutes 1.5] [--pair-first] [--json out.json]
 """
 
 from __future__ import annotations
@@ -38,9 +38,11 @@ def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--minutes", type=float, default=1.5, help="wall-clock per training (default 1.5)")
     ap.add_argument("--json", default=None, help="also write the figures to this JSON file")
+    ap.add_argument("--pair-first", action="store_true", help="train the pair config first")
     args = ap.parse_args(argv)
+    order = CONFIGS[::-1] if args.pair_first else CONFIGS
     with tempfile.TemporaryDirectory() as tmp:
-        res = {name: measure(name, args.minutes, Path(tmp)) for name in CONFIGS}
+        res: dict = {name: measure(name, args.minutes, Path(tmp)) for name in order}
     res["pair_over_biped"] = res["pair_sync"]["steps_per_s"] / res["biped_terrain"]["steps_per_s"]
     for name in CONFIGS:
         r = res[name]

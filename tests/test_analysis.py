@@ -196,3 +196,24 @@ def test_u0_sweep_finds_running_at_high_drive():
     assert r.transition("up", "run") == 7.5
     with pytest.raises(ValueError):
         u0_sweep(CORRECTED_1991, (6.0, 5.0))
+
+
+def test_pulse_map_equilibria_and_classes_from_run_outcomes():
+    """``analysis.pulsemap``: settled ends cluster into stable equilibria, neighbouring
+    starts ending apart mark an unstable one, and 0 / 0.5 are added as unstable by symmetry."""
+    from taga_envs.analysis.pulsemap import classify, equilibria
+
+    starts = np.array([0.1, 0.3, 0.45, 0.5])
+    ok, none = np.ones(4, bool), np.zeros(4, bool)
+    eqs = equilibria(starts, np.array([0.001, -0.002, 0.49, -0.498]), ok, none)
+    assert [(e["phase_difference"], e["stable"]) for e in eqs] == [(-0.0005, True), (0.375, False),
+                                                                  (0.496, True)]
+    assert eqs[-1]["basin"] == [0.45, 0.5] and classify(eqs, ok, none) == "in- and anti-phase"
+    only = equilibria(starts, np.zeros(4), ok, none)
+    assert [(e["phase_difference"], e["stable"]) for e in only] == [(0.0, True), (-0.5, False)]
+    assert classify(only, ok, none) == "in-phase only"
+    assert classify(only, ok, np.array([False, True, False, False])) == "fall"
+    assert classify(only, np.array([True, False, True, True]), none) == "unsettled"
+    creep = equilibria(starts, np.array([0.1, 0.11, 0.47, 0.48]), ok, none)
+    assert classify(creep, ok, none) == "other" and not any(e["stable"] for e in creep
+                                                            if abs(e["phase_difference"]) < 0.05)
