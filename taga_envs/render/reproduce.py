@@ -522,11 +522,11 @@ def _params_record(params: BipedParams) -> dict[str, Any]:
     return {"preset": name, "values": dataclasses.asdict(params)}
 
 
-def _write_json(path: Path, data: dict[str, Any]) -> Path:
+def _write_json(path: Path, data: dict[str, Any], indent: int | None = 1) -> Path:
     import json
 
     path.parent.mkdir(parents=True, exist_ok=True)
-    path.write_text(json.dumps(data, indent=1, sort_keys=False) + "\n")
+    path.write_text(json.dumps(data, indent=indent, sort_keys=False) + "\n")
     return path
 
 
@@ -589,7 +589,8 @@ def _fig7map(params: BipedParams, path: Path, quick: bool) -> Path:
                  f"default pulse ({PULSE_AMPLITUDE:+g} for {PULSE_DURATION * 1000:.0f} ms)", fontsize=10)
     _write_json(path.with_suffix(".json"), {
         "default_pulse": {"amplitude": PULSE_AMPLITUDE, "duration": PULSE_DURATION, "target": "both"},
-        "maps": {name: {"params": _params_record(p), **maps[name]} for name, p in sets}})
+        "maps": {name: {"params": _params_record(p), **maps[name]} for name, p in sets}},
+        indent=None)  # 192 cells x 7 runs: one line
     return _save(fig, path)
 
 
