@@ -156,17 +156,18 @@ def load_bench_config(config: str | Path | Mapping[str, Any] | None) -> dict[str
 
 
 def _load_model(path: str | Path) -> Any:
-    """An SB3 ``model.zip``, or an RLlib checkpoint (its folder, or a run folder holding
-    one): both answer ``predict(obs, deterministic=True)`` and have ``action_space``."""
+    """An SB3 ``model.zip`` (behind its frozen ``VecNormalize`` statistics if it was
+    trained with ``normalize``: ``agents.ppo.load_policy``), or an RLlib checkpoint (its
+    folder, or a run folder holding one): all answer ``predict(obs, deterministic=True)``
+    and have ``action_space``."""
     from agents import rllib_backend
+    from agents.ppo import load_policy
 
     path = Path(path)
     if path.is_dir():
         return rllib_backend.RLlibPolicy(path / rllib_backend.CHECKPOINT_DIR
                                          if rllib_backend.is_rllib_run(path) else path)
-    from stable_baselines3 import PPO
-
-    return PPO.load(path, device="cpu")
+    return load_policy(path)
 
 
 def _run_config(model_path: str | Path) -> dict[str, Any] | None:
