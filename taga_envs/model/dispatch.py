@@ -42,9 +42,14 @@ def block_ranges(n_blocks: int, n_parts: int) -> list[tuple[int, int]]:
     return [(a, b) for a, b in zip(edges[:-1], edges[1:], strict=True) if b > a]
 
 
+CHUNKS_PER_THREAD = 4
+"""Block ranges per thread: more ranges than threads, so that when another process holds
+one core the free thread takes over the ranges that would have waited for it."""
+
+
 def run_blocks(op: int, n_blocks: int, args: tuple, *, threaded: bool) -> None:
     """``kernel.run_blocks(op, first, end, *args)`` over all ``n_blocks`` blocks."""
-    ranges = block_ranges(n_blocks, n_threads() if threaded else 1)
+    ranges = block_ranges(n_blocks, CHUNKS_PER_THREAD * n_threads() if threaded else 1)
     if len(ranges) == 1:
         kernel.run_blocks(op, 0, n_blocks, *args)
         return
