@@ -25,7 +25,7 @@ from stable_baselines3.common.vec_env import VecEnv
 from stable_baselines3.common.vec_env.base_vec_env import VecEnvIndices, VecEnvObs, VecEnvStepReturn
 
 from agents.sb3_vec import _indices, _pair_kwargs
-from taga_envs.envs.core import OBS_BOUND, OBS_SIZE, BipedEnvCore, resolve_terrain
+from taga_envs.envs.core import OBS_BOUND, OBS_SIZE, BipedEnvCore, resolve_terrain, terrain_spec
 from taga_envs.envs.pair import (
     AGENTS,
     CHUNK_DT,
@@ -90,6 +90,7 @@ class PairBatchSB3VecEnv(VecEnv):
         self.steps = np.zeros(self.n_pairs, np.int64)
         self.interaction_time = np.full(self.n_pairs, first.interaction_start)
         self._prev_counts = np.zeros((2 * self.n_pairs, 2))
+        self._terrain_specs = ["flat"] * self.n_pairs  # each pair's terrain, for the infos
         super().__init__(2 * self.n_pairs, first.observation_space(AGENTS[0]), first.action_space(AGENTS[0]))
         self._actions = np.zeros((self.num_envs, 1), np.float32)
 
@@ -125,6 +126,7 @@ class PairBatchSB3VecEnv(VecEnv):
         for k in pairs:
             pair, rng = self.pairs[k], self.rngs[k]
             terrain = resolve_terrain(pair.terrain_source, rng)
+            self._terrain_specs[k] = terrain_spec(terrain)
             for i in (2 * k, 2 * k + 1):
                 self.sim.batch.set_terrain(int(i), terrain)
             s = np.stack([initial_state(p, terrain) for p in pair.params])
@@ -235,7 +237,8 @@ class PairBatchSB3VecEnv(VecEnv):
                  "hip_distance": float(x[other[i]] - x[i]), "phase_difference": float(dphi[i]),
                  "u0_hip": float(sim.u0_hip[i]), "touchdowns": new_td[i].copy(),
                  "pulses_received": sim.pulses_received[i].astype(np.float64),
-                 "fell": bool(fell[i]), "diverged": bool(diverged[i])} for i in range(self.num_envs)]
+                 "fell": bool(fell[i]), "diverged": bool(diverged[i]),
+                 "terrain": self._terrain_specs[i // 2]} for i in range(self.num_envs)]
 
     # --- SB3 plumbing ---------------------------------------------------------------------
     def close(self) -> None:
