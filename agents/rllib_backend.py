@@ -77,7 +77,9 @@ def ppo_config(cfg: Mapping[str, Any], env_config: Mapping[str, Any]) -> Any:
 
 
 def _init_ray(cfg: Mapping[str, Any]) -> None:
-    import ray
+    from taga_envs.extras import require_ray
+
+    ray = require_ray()
 
     if not ray.is_initialized():
         num_cpus = (cfg.get("rllib") or {}).get("num_cpus") or os.cpu_count()
@@ -107,8 +109,8 @@ def train(cfg: Mapping[str, Any], env_config: Mapping[str, Any], run_dir: Path,
 
     if cfg["kind"] != "biped":
         raise ValueError("backend: rllib supports kind: biped (the pair comes next)")
+    _init_ray(cfg)  # first: without the extra this says which one is missing
     compile_all(progress=False)  # env runners load the cache instead of compiling
-    _init_ray(cfg)
     algo = ppo_config(cfg, env_config).build_algo()
     limit_s = 60.0 * cfg["time_limit_minutes"] if cfg["time_limit_minutes"] is not None else float("inf")
     writer = SummaryWriter(str(run_dir / "tb"))

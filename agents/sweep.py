@@ -178,7 +178,9 @@ def _scheduler(sweep: Mapping[str, Any]) -> Any:
 
 def run_sweep(config: str | Path, out_dir: str | Path) -> Path:
     """Run (or resume) a sweep; return ``out_dir`` with the result files."""
-    import ray
+    from taga_envs.extras import require_ray
+
+    ray = require_ray()
     from ray import tune
 
     sweep = load_sweep(config)

@@ -22,13 +22,14 @@ from collections.abc import Sequence
 
 import yaml
 
+from .extras import MissingExtraError
 from .model import Push, parse_terrain, preset, simulate
 
 EXIT_USAGE = 2
 """Exit status of every error: bad flags, bad values, unreadable or unwritable files."""
 EXIT_INTERRUPTED = 130
 """Exit status after Ctrl-C (128 + SIGINT, the shell convention)."""
-USER_ERRORS = (ValueError, TypeError, OSError, yaml.YAMLError)
+USER_ERRORS = (ValueError, TypeError, OSError, yaml.YAMLError, MissingExtraError)
 """What a user's input can cause (a bad value or type, a missing or unwritable file,
 malformed YAML): reported as one line, never as a traceback."""
 

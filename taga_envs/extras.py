@@ -6,6 +6,12 @@ import os
 from types import ModuleType
 
 RENDER_EXTRA_HINT = 'rendering needs pygame-ce: pip install "taga_envs[render]"'
+RAY_EXTRA_HINT = ('this needs Ray (RLlib, Tune): pip install "taga_envs[ray]", in a virtualenv of its '
+                  'own (Ray pins gymnasium; see the README, "Scaling out")')
+
+
+class MissingExtraError(ModuleNotFoundError):
+    """An optional dependency is not installed; the message names the extra."""
 
 
 def require_pygame() -> ModuleType:
@@ -15,5 +21,14 @@ def require_pygame() -> ModuleType:
     try:
         import pygame
     except ImportError as err:
-        raise ModuleNotFoundError(f"{RENDER_EXTRA_HINT} ({err})", name="pygame") from None
+        raise MissingExtraError(f"{RENDER_EXTRA_HINT} ({err})", name="pygame") from None
     return pygame
+
+
+def require_ray() -> ModuleType:
+    """Import ray, or raise ``MissingExtraError`` naming the ``ray`` extra."""
+    try:
+        import ray
+    except ImportError as err:
+        raise MissingExtraError(f"{RAY_EXTRA_HINT} ({err})", name="ray") from None
+    return ray

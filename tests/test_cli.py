@@ -70,3 +70,15 @@ def test_train_and_evaluate_commands_run_a_tiny_config(tmp_path):
     assert len(runs) == 1 and (runs[0] / "config.yaml").exists()
     assert main(["evaluate", str(runs[0]), "--episodes", "1"]) == 0
     assert main(["train", "--config", str(tmp_path / "missing.yaml")]) == 2
+
+
+def test_ray_commands_without_the_extra_name_it(tmp_path, monkeypatch, capsys):
+    import sys
+
+    from taga_envs.cli import main
+
+    monkeypatch.setitem(sys.modules, "ray", None)  # as in a virtualenv without the extra
+    assert main(["sweep", "--config", "configs/sweep/tiny.yaml", "--out-dir", str(tmp_path)]) == 2
+    assert main(["reproduce", "fig4", "--quick", "--ray", "local", "--out", str(tmp_path)]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 2 and all('pip install "taga_envs[ray]"' in line for line in err)

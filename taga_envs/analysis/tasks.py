@@ -40,7 +40,9 @@ class TaskRunner:
         return self.address is not None
 
     def _ray(self) -> Any:
-        import ray
+        from ..extras import require_ray
+
+        ray = require_ray()
 
         if not ray.is_initialized():
             if self.address == "local":
