@@ -96,3 +96,20 @@ def test_fig4_writes_its_numbers_beside_the_png(tmp_path):
     for curve in numbers["curves"]:
         assert len(curve["shift"]) == len(curve["old_phase"]) == len(curve["fell"]) == 5
         assert all((s is None) == f for s, f in zip(curve["shift"], curve["fell"], strict=True))
+
+
+def test_figures_write_their_numbers_and_two_runs_agree_byte_for_byte(tmp_path):
+    import json
+
+    from taga_envs.render.reproduce import reproduce
+
+    for name in ("fig3", "fig5", "walkrun"):
+        reproduce(name, tmp_path / "a", quick=True)
+        numbers = json.loads((tmp_path / "a" / f"{name}.json").read_text())
+        assert numbers["figure"] == name
+    reproduce("fig3", tmp_path / "b", quick=True)
+    assert (tmp_path / "a" / "fig3.json").read_bytes() == (tmp_path / "b" / "fig3.json").read_bytes()
+    fig3 = json.loads((tmp_path / "a" / "fig3.json").read_text())
+    assert fig3["run"]["right_touchdown_times"] and fig3["push"]["force"] == 280.0
+    fig5 = json.loads((tmp_path / "a" / "fig5.json").read_text())
+    assert len(fig5["terrains"]) >= 3 and all("fell" in t["run"] for t in fig5["terrains"])

@@ -236,6 +236,9 @@ def _fig3(params: BipedParams, path: Path, quick: bool) -> Path:
     for ax, letter in ((ax_a, "A"), (ax_b, "B"), (ax_c, "C")):
         _label(ax, letter)
     status = f"fell at {run.fall_time:.2f} s" if run.fell else "recovered"
+    write_numbers(path, {"figure": "fig3", "quick": quick, "reference_period": ref.period,
+                         "push": {"force": force, "duration": duration, "start": t_push,
+                                  "old_phase": FIG3_PUSH_PHASE}, "run": _run_numbers(run)})
     fig.suptitle(f"Fig. 3: {force:.0f} N forward push on the head for {duration:g} s at t = {t_push:.2f} s "
                  f"(old phase {FIG3_PUSH_PHASE:g}, T = {ref.period:.3f} s): {status}. "
                  "A stick figure every 0.1 s, B neuron inner states u_i, C strides", fontsize=10)
@@ -260,12 +263,23 @@ def _ptc_numbers(result: PTCResult) -> dict[str, Any]:
 def write_numbers(path: Path, numbers: dict[str, Any]) -> Path:
     """``<figure>.json`` beside the PNG: the figure's numbers only (no timestamps or
     timings), so that two runs compare byte for byte; written whole or not at all."""
-    json_path = path.with_suffix(".json")
-    json_path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = json_path.with_suffix(".json.tmp")
-    tmp.write_text(json.dumps(numbers, indent=1, sort_keys=True) + "\n")
-    tmp.replace(json_path)
-    return json_path
+    return _write_json(path.with_suffix(".json"), numbers)
+
+
+def _number(value: float | None) -> float | None:
+    """A finite float, or None (JSON has no NaN)."""
+    return None if value is None or not np.isfinite(value) else float(value)
+
+
+def _run_numbers(run: Trajectory) -> dict[str, Any]:
+    """One run's figures: end state, right touchdowns and the gait of its last half."""
+    m = run.metrics()
+    return {"fell": run.fell, "fall_time": _number(run.fall_time), "diverged": run.diverged,
+            "distance": float(run.hip_x[-1] - run.hip_x[0]),
+            "right_touchdown_times": run.right_touchdown_times.tolist(),
+            "right_touchdown_x": run.right_touchdown_x.tolist(),
+            "period": _number(m.period), "stride_length": _number(m.stride_length),
+            "speed": _number(m.speed), "double_support": _number(m.double_support)}
 
 
 def _fig4(params: BipedParams, path: Path, quick: bool, tasks: TaskRunner = LOCAL) -> Path:
@@ -399,6 +413,9 @@ def _fig5(params: BipedParams, path: Path, quick: bool) -> Path:
         _draw_strides(ax_t, run, (0.0, duration))
         status = f"fell at {run.fall_time:.1f} s" if run.fell else f"walked {duration:g} s"
         ax_s.set_title(f"{letter}  {title}: {status}", fontsize=9, loc="left")
+    write_numbers(path, {"figure": "fig5", "quick": quick, "duration": duration,
+                         "terrains": [{"panel": letter, "title": title, "run": _run_numbers(run)}
+                                      for (letter, title, _), run in zip(FIG5_TERRAINS, runs, strict=True)]})
     fig.suptitle(f"Fig. 5: walking over uneven terrain (stick figure every 0.2 s; terrain changes at "
                  f"x = {FIG5_START:g} m, after steady walking on flat ground; stride length and duration "
                  "of the right leg)", fontsize=10)
@@ -547,10 +564,11 @@ def _params_record(params: BipedParams) -> dict[str, Any]:
 
 
 def _write_json(path: Path, data: dict[str, Any], indent: int | None = 1) -> Path:
-    import json
-
+    """``data`` as JSON at ``path``, written whole or not at all (a temporary file renamed)."""
     path.parent.mkdir(parents=True, exist_ok=True)
-    path.write_text(json.dumps(data, indent=indent, sort_keys=False) + "\n")
+    tmp = path.with_suffix(path.suffix + ".tmp")
+    tmp.write_text(json.dumps(data, indent=indent, sort_keys=False) + "\n")
+    tmp.replace(path)
     return path
 
 
@@ -633,6 +651,10 @@ def _walkrun(params: BipedParams, path: Path, quick: bool) -> Path:
         values = tuple(float(v) for v in sorted(grid))
         hold = 10.0
     res = u0_sweep(params, values, hold=hold)
+    write_numbers(path, {"figure": "walkrun", "quick": quick, "hold": hold, "segments": [
+        {"u0": seg.u0, "direction": seg.direction, "gait": seg.gait, "speed": _number(seg.speed),
+         "period": _number(seg.period), "stride_length": _number(seg.stride_length)}
+        for seg in res.segments]})
 
     fig = _new_figure("walkrun")
     gs = fig.add_gridspec(1, 3, width_ratios=[1.0, 1.0, 1.4], left=0.05, right=0.95, top=0.84, bottom=0.13,
