@@ -217,3 +217,48 @@ def test_pulse_map_equilibria_and_classes_from_run_outcomes():
     creep = equilibria(starts, np.array([0.1, 0.11, 0.47, 0.48]), ok, none)
     assert classify(creep, ok, none) == "other" and not any(e["stable"] for e in creep
                                                             if abs(e["phase_difference"]) < 0.05)
+
+
+class _ChunksHere:
+    """A TaskRunner stand-in that cuts the list into 3 chunks and runs them one by one
+    here: what Ray tasks do, without Ray (tests/test_ray.py runs the real thing)."""
+
+    def map(self, fn, items):
+        items = list(items)
+        edges = [len(items) * k // 3 for k in range(4)]
+        out = []
+        for a, b in zip(edges[:-1], edges[1:], strict=True):
+            if b > a:
+                out.extend(fn(items[a:b]))
+        return out
+
+
+def _same_arrays(a, b):
+    import dataclasses
+
+    for f in dataclasses.fields(a):
+        x, y = getattr(a, f.name), getattr(b, f.name)
+        if isinstance(x, tuple):
+            assert len(x) == len(y), f.name
+            assert all(np.array_equal(u, v, equal_nan=True) for u, v in zip(x, y, strict=True)), f.name
+        elif isinstance(x, np.ndarray):
+            assert np.array_equal(x, y, equal_nan=True), f.name
+        else:
+            assert x == y or (x != x and y != y), f.name
+
+
+def test_analyses_cut_into_chunks_give_the_same_numbers_as_one_batch():
+    from taga_envs.analysis.limits import grades_walked
+    from taga_envs.analysis.prc import pulse_phase_response
+    from taga_envs.analysis.ptc import phase_transition_curve
+    from taga_envs.model import NOMINAL
+
+    phases = [0.0, 0.2, 0.4, 0.6, 0.8]
+    kw = dict(phases=phases, settle=5.0, after=4.0)
+    _same_arrays(phase_transition_curve(force=400.0, **kw),
+                 phase_transition_curve(force=400.0, tasks=_ChunksHere(), **kw))
+    _same_arrays(pulse_phase_response(amplitude=-1.5, duration=0.1, **kw),
+                 pulse_phase_response(amplitude=-1.5, duration=0.1, tasks=_ChunksHere(), **kw))
+    grades = [0.0, 0.12, -0.2, 0.3, -0.35]
+    assert grades_walked(NOMINAL, grades, duration=6.0) == grades_walked(NOMINAL, grades, duration=6.0,
+                                                                          tasks=_ChunksHere())

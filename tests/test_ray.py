@@ -113,3 +113,17 @@ def test_fig4_on_ray_tasks_writes_the_same_numbers_as_the_local_run(local_ray, t
     local = (tmp_path / "local" / "fig4.json").read_bytes()
     assert local == (tmp_path / "ray" / "fig4.json").read_bytes()
     assert b'"shift"' in local and b"nan" not in local.lower()
+
+
+def test_prc_and_slope_limits_on_ray_tasks_equal_the_local_run(local_ray):
+    from taga_envs.analysis.limits import slope_limits
+    from taga_envs.analysis.prc import pulse_phase_response
+    from taga_envs.analysis.tasks import TaskRunner
+
+    ray_tasks = TaskRunner("local", chunks=2)
+    kw = dict(amplitude=-1.5, duration=0.1, phases=[0.0, 0.25, 0.5, 0.75], settle=5.0, after=4.0)
+    here, there = pulse_phase_response(**kw), pulse_phase_response(tasks=ray_tasks, **kw)
+    assert np.array_equal(here.shift, there.shift, equal_nan=True)
+    assert all(np.array_equal(a, b) for a, b in zip(here.advances, there.advances, strict=True))
+    limits = dict(iterations=1, duration=6.0)
+    assert slope_limits(**limits) == slope_limits(tasks=ray_tasks, **limits)

@@ -28,6 +28,7 @@ import numpy as np
 from ..model import NOMINAL, BipedParams, Flat, Slope, Terrain, simulate_batch
 from ..model.terrain import DEFAULT_START
 from .gait import walked
+from .tasks import LOCAL, TaskRunner
 
 
 @dataclass(frozen=True)
@@ -58,18 +59,25 @@ def _terrain(grade: float, start: float) -> Terrain:
 
 
 def grades_walked(params: BipedParams, grades: list[float], *, duration: float = 20.0,
-                  start: float = DEFAULT_START, dt: float = 1e-4, min_speed: float = 0.6) -> list[bool]:
-    """Whether the biped walks each grade (fraction) for ``duration`` s, one batch."""
+                  start: float = DEFAULT_START, dt: float = 1e-4, min_speed: float = 0.6,
+                  tasks: TaskRunner = LOCAL) -> list[bool]:
+    """Whether the biped walks each grade (fraction) for ``duration`` s: one batch, or
+    chunks of grades on Ray tasks (``tasks``; the same answers: a chunk ends early only
+    when all of its bipeds fell, and a fallen biped has not walked either way)."""
     if not grades:
         return []
-    runs = simulate_batch([params] * len(grades), [_terrain(g, start) for g in grades], duration=duration,
-                          dt=dt, record_interval=0.02)
-    return [walked(r, min_speed=min_speed) for r in runs]
+
+    def walk(part: list[float]) -> list[bool]:
+        runs = simulate_batch([params] * len(part), [_terrain(g, start) for g in part], duration=duration,
+                              dt=dt, record_interval=0.02)
+        return [walked(r, min_speed=min_speed) for r in runs]
+
+    return tasks.map(walk, list(grades))
 
 
 def slope_limits(params: BipedParams = NOMINAL, lo: float = -0.30, hi: float = 0.20, iterations: int = 6,
                  *, per_iteration: int = 1, duration: float = 20.0, start: float = DEFAULT_START,
-                 dt: float = 1e-4, min_speed: float = 0.6) -> SlopeLimits:
+                 dt: float = 1e-4, min_speed: float = 0.6, tasks: TaskRunner = LOCAL) -> SlopeLimits:
     """Steepest uphill and downhill grades walked, by bisection in [0, ``hi``] and [``lo``, 0].
 
     Args:
@@ -83,6 +91,7 @@ def slope_limits(params: BipedParams = NOMINAL, lo: float = -0.30, hi: float = 0
         start: x (m) where the slope begins.
         dt: integration step (s).
         min_speed: forward speed (m/s) over the last 5 s below which it did not walk.
+        tasks: where each round's grades run (here, or Ray tasks; the same result).
 
     Assumes walking fails monotonically with steepness; where it does not, the result
     is a grade that walked next to one that failed (see ``tested`` for every run).
@@ -91,7 +100,7 @@ def slope_limits(params: BipedParams = NOMINAL, lo: float = -0.30, hi: float = 0
         raise ValueError(f"need finite lo < 0 < hi, got lo={lo!r}, hi={hi!r}")
     if iterations < 0 or per_iteration < 1:
         raise ValueError("iterations must be >= 0 and per_iteration >= 1")
-    kw = dict(duration=duration, start=start, dt=dt, min_speed=min_speed)
+    kw = dict(duration=duration, start=start, dt=dt, min_speed=min_speed, tasks=tasks)
     flat, up_ok, down_ok = grades_walked(params, [0.0, hi, lo], **kw)
     tested = [(0.0, flat), (hi, up_ok), (lo, down_ok)]
     if not flat:

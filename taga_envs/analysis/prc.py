@@ -53,6 +53,7 @@ from .ptc import (
     phase_advances,
     steady_reference,
 )
+from .tasks import LOCAL, TaskRunner
 
 RIGHT_HIP_FLEXOR = 0
 """Neuron index (0-based) of the right hip flexor (neuron 1 of spec section 4)."""
@@ -92,7 +93,8 @@ class PulsedRuns:
 
 
 def run_pulsed(params: BipedParams | Sequence[BipedParams], pulses: Sequence[Sequence[Pulse]],
-               duration: float, *, dt: float = 1e-4, sample_interval: float = 0.01) -> PulsedRuns:
+               duration: float, *, dt: float = 1e-4, sample_interval: float = 0.01,
+               edge_pulses: Sequence[Sequence[Pulse]] | None = None) -> PulsedRuns:
     """Run one biped per entry of ``pulses`` (flat ground, from the initial condition)
     for ``duration`` s in one batch, switching each biped's pulses on and off exactly
     at their steps (the kernel is stepped from one pulse edge to the next).
@@ -103,6 +105,9 @@ def run_pulsed(params: BipedParams | Sequence[BipedParams], pulses: Sequence[Seq
         duration: simulated time (s).
         dt: integration step (s).
         sample_interval: spacing (s) of the recorded hip x; touchdowns are exact anyway.
+        edge_pulses: the pulses whose edges cut the run into spans (default ``pulses``);
+            a part of a larger run passes the whole run's pulses, so that its samples
+            fall at the same times as in the whole run.
     """
     n = len(pulses)
     plist = [params] * n if isinstance(params, BipedParams) else list(params)
@@ -114,7 +119,10 @@ def run_pulsed(params: BipedParams | Sequence[BipedParams], pulses: Sequence[Seq
     # Pulse edges as step indices; the kernel runs whole record blocks between edges.
     windows = [(i, p.neuron, p.amplitude, int(round(p.start / dt)), int(round((p.start + p.duration) / dt)))
                for i, ps in enumerate(pulses) for p in ps]
-    edges = sorted({0, total, *[e for w in windows for e in w[3:] if e < total]})
+    cuts = windows if edge_pulses is None else [
+        (0, 0, 0.0, int(round(p.start / dt)), int(round((p.start + p.duration) / dt)))
+        for ps in edge_pulses for p in ps]
+    edges = sorted({0, total, *[e for w in cuts for e in w[3:] if e < total]})
     aux_chunks: list[np.ndarray] = []
     hip_chunks: list[np.ndarray] = []
     time_chunks: list[np.ndarray] = []
@@ -145,6 +153,18 @@ def run_pulsed(params: BipedParams | Sequence[BipedParams], pulses: Sequence[Seq
     return PulsedRuns(tuple(tds), aux[-1, 2, :] > 0.5, times, hip)
 
 
+def _join_pulsed(parts: Sequence[PulsedRuns]) -> PulsedRuns:
+    """One ``PulsedRuns`` from parts that each start with the same reference biped."""
+    first = parts[0]
+    if any(not np.array_equal(p.times, first.times) for p in parts):
+        raise RuntimeError("the parts of a pulsed run were sampled at different times")
+    return PulsedRuns(
+        (first.right_touchdowns[0], *[td for p in parts for td in p.right_touchdowns[1:]]),
+        np.concatenate([first.fell[:1], *[p.fell[1:] for p in parts]]),
+        first.times,
+        np.concatenate([first.hip_x[:, :1], *[p.hip_x[:, 1:] for p in parts]], axis=1))
+
+
 @dataclass(frozen=True)
 class PRCResult(PhaseResponse):
     """Phase response curve of a neural pulse (see ``PhaseResponse`` for the fields):
@@ -169,7 +189,7 @@ def pulse_phase_response(params: BipedParams = NOMINAL, neuron: int | str = RIGH
                          amplitude: float = -1.5, duration: float = 0.05,
                          phases: Sequence[float] | np.ndarray = DEFAULT_PHASES,
                          settle: float = 8.0, after: float = 10.0, *, dt: float = 1e-4,
-                         n_average: int = 3) -> PRCResult:
+                         n_average: int = 3, tasks: TaskRunner = LOCAL) -> PRCResult:
     """Phase response curve of a rectangular pulse into a hip flexor (seed Fig. 7A).
 
     Args:
@@ -184,8 +204,11 @@ def pulse_phase_response(params: BipedParams = NOMINAL, neuron: int | str = RIGH
         after: walking time (s) after the last pulse for re-convergence.
         dt: integration step (s).
         n_average: the converged advance is the mean of the last this many.
+        tasks: here in one batch (default), or the pulsed runs spread over Ray tasks
+            (``TaskRunner``), each with the unpulsed reference and the whole run's pulse
+            edges, so that every number is the same.
 
-    Returns a ``PRCResult`` (``shift`` = phase advance, cycles); one batch for all phases.
+    Returns a ``PRCResult`` (``shift`` = phase advance, cycles).
     """
     phases = check_phases(phases)
     ref = steady_reference(params, settle, dt=dt)
@@ -193,7 +216,9 @@ def pulse_phase_response(params: BipedParams = NOMINAL, neuron: int | str = RIGH
     starts = ref.t0 + phases * T
     end = ref.t0 + 1.5 * T + duration + after
     pulses = [[]] + [_pulses_for(neuron, float(amplitude), float(s), float(duration), T) for s in starts]
-    runs = run_pulsed(params, pulses, end, dt=dt)
+    parts = tasks.map(lambda part: [run_pulsed(params, [[]] + list(part), end, dt=dt, edge_pulses=pulses)],
+                      pulses[1:])
+    runs = _join_pulsed(parts)
     ref_td = runs.right_touchdowns[0]
     last = runs.times >= runs.times[-1] - min(5.0, 0.5 * after)
     shifts, fell, conv, adv = [], [], [], []

@@ -424,13 +424,13 @@ def _fig5(params: BipedParams, path: Path, quick: bool) -> Path:
 
 # --------------------------------------------------------------------------- fig7
 
-def _fig7(params: BipedParams, path: Path, quick: bool) -> Path:
+def _fig7(params: BipedParams, path: Path, quick: bool, tasks: TaskRunner = LOCAL) -> Path:
     n = 6 if quick else 20
     phases = np.arange(n) / n
     settle, after = (6.0, 5.0) if quick else (8.0, 10.0)
     amp, dur = PULSE
-    right = pulse_phase_response(params, RIGHT_HIP_FLEXOR, amp, dur, phases, settle, after)
-    both = pulse_phase_response(params, "both", amp, dur, phases, settle, after)
+    right = pulse_phase_response(params, RIGHT_HIP_FLEXOR, amp, dur, phases, settle, after, tasks=tasks)
+    both = pulse_phase_response(params, "both", amp, dur, phases, settle, after, tasks=tasks)
     maps: dict[str, PairMap] = {}
     for key, r in (("both", both), ("right", right)):
         if np.count_nonzero(np.isfinite(r.shift)) >= 3:  # else too few recovered phases for a curve
@@ -735,7 +735,7 @@ def _fig8(params: BipedParams, path: Path, quick: bool) -> Path:
 
 _BUILDERS = {"fig3": _fig3, "fig4": _fig4, "fig5": _fig5, "fig7": _fig7, "fig8": _fig8,
              "walkrun": _walkrun, "fig7map": _fig7map}
-_DISTRIBUTED = ("fig4",)
+_DISTRIBUTED = ("fig4", "fig7")
 """Figures whose builders take a ``TaskRunner`` (their batched runs can go to Ray)."""
 
 
@@ -751,7 +751,7 @@ def reproduce(figure: str, out_dir: str | Path, *, params: BipedParams = NOMINAL
         quick: coarse resolutions and short runs (for tests; seconds per figure).
         progress: show a tqdm progress bar for ``"all"``.
         tasks: where batched runs go (``TaskRunner``: here, or Ray tasks); the PTCs of
-            ``fig4`` use it so far.
+            ``fig4`` and the PRCs of ``fig7`` use it so far.
 
     Returns:
         The paths written, in ``FIGURES`` order. Sizes: ``pixel_size(figure)``.
