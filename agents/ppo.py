@@ -306,7 +306,9 @@ def load_config(
         raise _fail(source, "kind", f"must be one of {KINDS}, got {cfg['kind']!r}")
     if cfg["backend"] not in BACKENDS:
         raise _fail(source, "backend", f"must be one of {BACKENDS}, got {cfg['backend']!r}")
-    _check_keys(source, "rllib", cfg["rllib"], ("num_env_runners", "num_cpus"))
+    from agents.rllib_backend import RLLIB_KEYS
+
+    _check_keys(source, "rllib", cfg["rllib"], RLLIB_KEYS)
     if not isinstance(cfg["name"], str) or not cfg["name"] or "/" in cfg["name"]:
         raise _fail(source, "name", f"must be a non-empty string without '/', got {cfg['name']!r}")
     for key in ("progress_bar",):

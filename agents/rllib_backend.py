@@ -33,7 +33,7 @@ CHECKPOINT_DIR = "rllib"
 MODULE_PATH = ("learner_group", "learner", "rl_module", "default_policy")
 """Where the RLModule sits inside an RLlib algorithm checkpoint."""
 RLLIB_KEYS = ("num_env_runners", "num_cpus")
-_ACTIVATIONS = {"tanh": "tanh", "relu": "relu", "elu": "elu", "leaky_relu": "leaky_relu"}
+"""The keys of a train YAML's ``rllib`` section."""
 
 
 def ppo_config(cfg: Mapping[str, Any], env_config: Mapping[str, Any]) -> Any:
@@ -62,7 +62,7 @@ def ppo_config(cfg: Mapping[str, Any], env_config: Mapping[str, Any]) -> Any:
         training["grad_clip"] = ppo["max_grad_norm"]
     model: dict[str, Any] = {"fcnet_hiddens": list(policy.get("net_arch", [64, 64]))}
     if "activation_fn" in policy:
-        model["fcnet_activation"] = _ACTIVATIONS[policy["activation_fn"]]
+        model["fcnet_activation"] = policy["activation_fn"]  # RLlib takes the same names
     return (
         PPOConfig()
         .environment(ENV_ID, env_config=dict(env_config))

@@ -147,7 +147,8 @@ def _trial(params: dict[str, Any], *, train_config: str, runs_dir: str) -> None:
     from agents import ppo
 
     trial = tune.get_context().get_trial_id()
-    overrides = _merge_nested(_nest(params), {"out_dir": str(Path(runs_dir) / trial), "progress_bar": False})
+    # agents.ppo.train merges these into the train config, nested keys included.
+    overrides = {**_nest(params), "out_dir": str(Path(runs_dir) / trial), "progress_bar": False}
 
     def report(metrics: Mapping[str, Any]) -> None:
         value = metrics.get(METRIC)
@@ -155,14 +156,6 @@ def _trial(params: dict[str, Any], *, train_config: str, runs_dir: str) -> None:
                      METRIC: float(value) if value is not None else float("nan")})
 
     ppo.train(train_config, overrides, report=report)
-
-
-def _merge_nested(a: Mapping[str, Any], b: Mapping[str, Any]) -> dict[str, Any]:
-    out = dict(a)
-    for key, value in b.items():
-        out[key] = _merge_nested(out[key], value) if isinstance(value, Mapping) and isinstance(
-            out.get(key), Mapping) else value
-    return out
 
 
 def _scheduler(sweep: Mapping[str, Any]) -> Any:

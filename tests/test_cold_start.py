@@ -105,10 +105,6 @@ def test_installed_copy_caches_beside_itself_and_read_only_in_the_user_folder(tm
     assert warm["digest"] == cold["digest"] == writable["digest"]
 
 
-def _signature_count(dispatcher) -> int:
-    return len(dispatcher.signatures)
-
-
 def test_numpy_scalars_ints_and_floats_compile_no_new_specialization():
     actions = np.zeros(9, np.float32)
     for value in (1, 1.0, np.float32(1.0), np.float64(1.0), np.int64(1)):
@@ -122,7 +118,7 @@ def test_numpy_scalars_ints_and_floats_compile_no_new_specialization():
         batch.record(steps, 2)
     for dispatcher in (kernel.run_blocks, kernel.terrain_blocks, fastpath.apply_actions,
                        fastpath.step_outcome, fastpath.assemble_observation, fastpath.profile_points):
-        assert _signature_count(dispatcher) == 1, (dispatcher.py_func.__name__, dispatcher.signatures)
+        assert len(dispatcher.signatures) == 1, (dispatcher.py_func.__name__, dispatcher.signatures)
 
 
 def test_rendering_without_pygame_names_the_extra(monkeypatch):
