@@ -103,17 +103,15 @@ from taga_envs.envs.pair import (
     PULSE_AMPLITUDE,
     PULSE_DURATION,
     RATE_SCALE,
+    equation5_action,
 )
+from taga_envs.envs.pair import EQ5_C1 as C1
+from taga_envs.envs.pair import EQ5_C2 as C2
+from taga_envs.envs.pair import EQ5_TAU0 as TAU0
 from taga_envs.model import CORRECTED_1991, BipedParams
 
 CLAIM_PARAMS: BipedParams = CORRECTED_1991
 """Parameter set of the claim 6 / 7 experiments and tests (never changes, unlike NOMINAL)."""
-TAU0 = 1.0
-"""Time constant of equation (5) (s)."""
-C1 = 0.5
-"""Position gain of equation (5) (1/m)."""
-C2 = 2.0
-"""Speed gain of equation (5) (s/m)."""
 DX_INDEX = OBS_SIZE
 """Observation index of x_other - x_self (m)."""
 DV_INDEX = OBS_SIZE + 1
@@ -181,8 +179,8 @@ class AnalyticCoupler:
         out: Actions = {}
         for agent, obs in observations.items():
             o = np.asarray(obs, dtype=np.float64)
-            a = self.rate(float(o[DX_INDEX]), float(o[DV_INDEX])) / self.rate_scale
-            out[agent] = np.array([np.clip(a, -1.0, 1.0)], np.float32)
+            a = equation5_action(o[DX_INDEX], o[DV_INDEX], self.tau0, self.c1, self.c2, self.rate_scale)
+            out[agent] = np.array([a], np.float32)
         return out
 
     __call__ = act

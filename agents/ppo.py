@@ -841,6 +841,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     p_train.add_argument("--config", required=True, help="configs/train/*.yaml")
     p_train.add_argument("--total-timesteps", type=int, default=None)
     p_train.add_argument("--out-dir", default=None)
+    p_train.add_argument("--seed", type=int, default=None, help="overrides the config's seed")
     p_eval = sub.add_parser("evaluate", help="reload a run and measure it")
     p_eval.add_argument("run_dir")
     p_eval.add_argument("--episodes", type=int, default=3)
@@ -854,6 +855,8 @@ def main(argv: Sequence[str] | None = None) -> int:
                 overrides["total_timesteps"] = args.total_timesteps
             if args.out_dir is not None:
                 overrides["out_dir"] = args.out_dir
+            if args.seed is not None:
+                overrides["seed"] = args.seed
             print(train(args.config, overrides or None))
         else:
             evaluate(args.run_dir, episodes=args.episodes, gif=args.gif, checkpoint=args.checkpoint)

@@ -29,12 +29,11 @@ from taga_envs.envs.core import OBS_BOUND, OBS_SIZE, BipedEnvCore, resolve_terra
 from taga_envs.envs.pair import (
     AGENTS,
     CHUNK_DT,
-    LEVEL_SCALE,
     NOMINAL_STRIDE_PERIOD,
     PAIR_OBS_SIZE,
-    RATE_SCALE,
     PairBatch,
     TagaPairEnv,
+    hip_drive_target,
     initial_state,
 )
 from taga_envs.model import Flat
@@ -90,6 +89,9 @@ class PairBatchSB3VecEnv(VecEnv):
         self.steps = np.zeros(self.n_pairs, np.int64)
         self.interaction_time = np.full(self.n_pairs, first.interaction_start)
         self._prev_counts = np.zeros((2 * self.n_pairs, 2))
+        self._last_dx = np.zeros(2 * self.n_pairs)
+        self._last_dv = np.zeros(2 * self.n_pairs)
+        self._last_action = np.zeros(2 * self.n_pairs)
         self._terrain_specs = ["flat"] * self.n_pairs  # each pair's terrain, for the infos
         super().__init__(2 * self.n_pairs, first.observation_space(AGENTS[0]), first.action_space(AGENTS[0]))
         self._actions = np.zeros((self.num_envs, 1), np.float32)
@@ -118,6 +120,7 @@ class PairBatchSB3VecEnv(VecEnv):
         self.reset_infos = infos
         self._reset_seeds()
         self._reset_options()
+        self._remember(obs)
         return obs
 
     def _restart(self, pairs: np.ndarray) -> None:
@@ -158,14 +161,13 @@ class PairBatchSB3VecEnv(VecEnv):
         if not np.isfinite(a).all():
             raise ValueError(f"actions must be finite, got {self._actions.ravel()}")
         a = np.clip(a, -1.0, 1.0)
+        self._last_action = a
         s = self.settings
         sim = self.sim
         if s.higher_center:
             on = np.repeat(self._interaction_on(), 2)
-            if s.action_mode == "rate":
-                target = sim.u0_hip + RATE_SCALE * s.control_dt * a
-            else:
-                target = LEVEL_SCALE * a
+            target = hip_drive_target(s.action_mode, sim.u0_hip, a, self._last_dx, self._last_dv,
+                                      s.control_dt)
             sim.set_u0_hip(np.where(on, target, sim.u0_hip))
         self.core.hip_drive = np.repeat(sim.u0_hip[:, None], 2, axis=1)
         sim.advance(s.chunks_per_step)
@@ -193,7 +195,13 @@ class PairBatchSB3VecEnv(VecEnv):
             fresh = self._observe()
             bipeds = (2 * done_pairs[:, None] + np.arange(2)[None, :]).reshape(-1)
             obs[bipeds] = fresh[bipeds]
+        self._remember(obs)
         return obs, rewards, dones, infos
+
+    def _remember(self, obs: np.ndarray) -> None:
+        """Keep the dx, dv columns the agents see: ``residual`` mode's equation (5) reads them."""
+        self._last_dx = obs[:, OBS_SIZE].astype(np.float64)
+        self._last_dv = obs[:, OBS_SIZE + 1].astype(np.float64)
 
     # --- pieces (the same arithmetic as TagaPairEnv, on 2K rows) ----------------------------
     def _observe(self) -> np.ndarray:
@@ -221,6 +229,8 @@ class PairBatchSB3VecEnv(VecEnv):
             shared = w.phase * math.cos(2.0 * math.pi * float(dphi[2 * k])) - w.distance * abs(o[OBS_SIZE]) \
                 - w.speed * abs(o[OBS_SIZE + 1])
             own = shared + (0.0 if ended[k] else w.alive) - w.fall * down[2 * k:2 * k + 2].astype(np.float64)
+            if w.action > 0.0:
+                own = own - w.action * np.square(self._last_action[2 * k:2 * k + 2])
             if self.settings.reward_mode == "shared":
                 own[:] = own.mean()
             out[2 * k:2 * k + 2] = own

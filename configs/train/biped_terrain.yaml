@@ -1,18 +1,22 @@
-# PPO higher center for the Taga biped on a curriculum that ends beyond the fixed CPG's
-# limits (configs/terrain/beyond.yaml: +-22 % slopes, 450 N pushes; half the episodes
-# replay earlier levels). The budget is wall-clock: training stops after 30 minutes
-# (time_limit_minutes) or total_timesteps, whichever comes first; one kernel call steps
-# all 16 bipeds, PPO's updates take most of the time.
+# PPO higher center for the Taga biped on randomized terrain of every family
+# (configs/terrain/randomized.yaml: slopes to +-24 %, hills, sinusoids 2-16 m x 2-20 cm,
+# irregular ground, composites, forward and backward pushes of random size and phase;
+# every episode draws one family uniformly). The action is a residual on the nominal CPG
+# (action 0 walks by itself) and costs action * mean(a**2) per step, so the policy leaves
+# the CPG only where that pays (where the CPG alone would fall). Observations are
+# normalized (VecNormalize, saved with the model). The budget is wall-clock: training stops
+# after 30 minutes (time_limit_minutes) or total_timesteps, whichever comes first.
 name: biped_terrain
 kind: biped
 seed: 0
 n_envs: 16
 total_timesteps: 20000000        # more than 30 minutes allow (~7000 steps/s measured alone)
 time_limit_minutes: 30
-curriculum: configs/terrain/beyond.yaml
+curriculum: configs/terrain/randomized.yaml
+normalize: true
 env:
   action_mode: u0+gains
-  max_episode_steps: 750        # 15 s: past the push window (5-10 s) of the push levels
+  max_episode_steps: 1000       # 20 s, as the benchmark's runs; pushes land at 3-16 s
   init_noise: 0.01
   # Reward for walking on, not for speed: track 1.3 m/s (about the nominal gait's 1.26)
   # with an alive bonus larger than the largest tracking penalty, so that standing up
@@ -21,7 +25,7 @@ env:
   # and plain forward reward (energy 0.0005) drove the policy to ~2.5 m/s and frequent
   # falls, stuck at the +-10 % slopes level after 2M steps.
   target_speed: 1.3
-  reward_weights: {forward: 1.0, alive: 2.0, energy: 0.0005, fall: 10.0}
+  reward_weights: {forward: 1.0, alive: 2.0, energy: 0.0005, fall: 10.0, action: 0.5}
 ppo:
   n_steps: 256                  # x 16 envs = 4096 per rollout
   batch_size: 512

@@ -1,14 +1,17 @@
 # PPO coordinator for taga_pair_v0: one parameter-shared policy is both higher centers
-# (each agent one SB3 env). The pulses stay on; the policy sets the hip drive u0_hip
-# directly (action_mode: level, |u0_hip| <= 1 as for equation 5, which integrates a rate):
-# a hand-made phase controller measured that the level channel can pull the phases
-# together within a few strides. Budget: 30 minutes of wall-clock (time_limit_minutes).
+# (each agent one SB3 env, all pairs in one PairBatch). The pulses stay on; the policy
+# acts as a residual on equation (5) (action_mode: residual: d(u0_hip)/dt = 0.5 clip(e + a),
+# e equation 5's rate action), so action 0 is the analytic coupler, which equalizes the
+# step lengths, and the residual pays action * a**2 per step: it is used to lock faster
+# and to close what equation (5) leaves (leg length x 1.03 settles at 0.05 cycles).
+# Observations are normalized (VecNormalize). Budget: 30 minutes of wall-clock.
 name: pair_sync
 kind: pair
 seed: 0
 n_envs: 16                      # pairs -> 32 SB3 envs
 total_timesteps: 8000000         # more than 30 minutes allow
 time_limit_minutes: 30
+normalize: true
 env:
   params: claim                 # CORRECTED_1991, as the analytic coupler's experiments
   # One mismatch and start phase per pair (pair k takes entry k), none of them the
@@ -21,12 +24,12 @@ env:
               {mass_scale: 1.08}, {mass_scale: 1.13}, {mass_scale: 0.9}, {leg_scale: 1.04},
               {leg_scale: 0.96}, {u0_offset: 0.35}, {u0_offset: -0.35}, {mass_scale: 1.12}]
   pulse: true
-  action_mode: level
+  action_mode: residual
   phase_offset: [0.2, -0.25, 0.35, -0.4, 0.5, 0.25, -0.35, 0.4,
                  0.48, -0.42, 0.4, -0.48, 0.15, 0.38, -0.2, 0.5]
   max_cycles: 1500              # 30 s
   reward_mode: shared
-  reward_weights: {phase: 2.0}  # phase locking first; distance and speed terms as default
+  reward_weights: {phase: 2.0, action: 0.5}  # phase first; distance, speed as default
 ppo:
   n_steps: 256                  # x 32 envs = 8192 per rollout
   batch_size: 512

@@ -115,16 +115,18 @@ def terrain_spec(terrain: Terrain) -> str:
 @dataclass(frozen=True)
 class RewardWeights:
     """Reward = forward * (dx/dt, or -|dx/dt - target_speed|) + alive
-    - energy * (sum |torque x joint speed|, W) - fall (once, on a fall or divergence)."""
+    - energy * (sum |torque x joint speed|, W) - fall (once, on a fall or divergence)
+    - action * mean(a**2) (the clipped action: a price for leaving the nominal CPG, 0 by default)."""
 
     forward: float = 1.0
     alive: float = 0.5
     energy: float = 0.002
     fall: float = 10.0
     target_speed: float | None = None
+    action: float = 0.0
 
     def __post_init__(self) -> None:
-        for name in ("forward", "alive", "energy", "fall"):  # stored as floats, bools refused
+        for name in ("forward", "alive", "energy", "fall", "action"):  # stored as floats, bools refused
             object.__setattr__(self, name, real(f"reward weight {name}", getattr(self, name), 0.0))
         if self.target_speed is not None:
             object.__setattr__(self, "target_speed", real("target_speed", self.target_speed, 0.0, 5.0,
@@ -248,6 +250,7 @@ class BipedEnvCore:
         self._prev_work = np.zeros(n)
         self._prev_td = np.zeros((n, 2))
         self._ended = np.zeros(n, dtype=bool)
+        self._action_cost = np.zeros(n)  # mean squared clipped action of the last step
         self._bound: BipedBatch | None = None  # the batch the index arrays below belong to
 
     # --- flat indices of this core's batch (the pair env swaps the batch in) ------------
@@ -282,6 +285,8 @@ class BipedEnvCore:
                                       self.nominal_gains, self.u0, self.gain_factors, self.hip_drive,
                                       self.batch.params.reshape(-1), self._drive_index):
             raise ValueError("action must be finite (got NaN or inf)")
+        if self.reward.action > 0.0:
+            np.mean(np.square(np.clip(a, -1.0, 1.0)), axis=1, out=self._action_cost)
 
     def _write_drives(self) -> None:
         self._bind()
@@ -309,6 +314,7 @@ class BipedEnvCore:
         self._prev_work[i] = 0.0
         self._prev_td[i] = 0.0
         self._ended[i] = False
+        self._action_cost[i] = 0.0
 
     # --- stepping ---------------------------------------------------------------------
     def _integrate(self) -> None:
@@ -360,6 +366,8 @@ class BipedEnvCore:
                               float(self.control_dt), float(w.forward), float(w.alive), float(w.energy),
                               float(w.fall), math.nan if w.target_speed is None else float(w.target_speed),
                               out)
+        if self.reward.action > 0.0:  # only then, so that a zero weight leaves rewards bit for bit
+            out[:, OUT_REWARD] -= self.reward.action * self._action_cost
         return out
 
     def outcome(self) -> dict[str, np.ndarray]:

@@ -33,7 +33,8 @@ The environment calls :meth:`Curriculum.sample` at every reset and
           - {force: 280, duration: 0.2, start: [6.0, 9.0]}        # N, s, s of episode time
 
 A numeric field given as ``[low, high]`` is drawn uniformly per episode. Terrain mapping
-kinds and their fields: ``flat`` (height_m), ``slope`` (grade, start), ``hill`` (up, down,
+kinds and their fields (``composite``: ``parts``, a list of such mappings or strings whose
+heights add): ``flat`` (height_m), ``slope`` (grade, start), ``hill`` (up, down,
 start, up_length), ``sine`` (wavelength, amplitude, start, extent), ``irregular`` (seed,
 roughness, correlation_length, start, extent; ``seed`` omitted or null = drawn from the
 episode's rng). Push fields: ``force`` (N, + forward), ``duration`` (s), ``start`` (s),
@@ -59,8 +60,8 @@ from typing import Any
 import numpy as np
 import yaml
 
-from taga_envs.model import Flat, Hill, Irregular, Push, Sinusoid, Slope, Terrain, parse_terrain
-from taga_envs.model.layout import N_PUSH
+from taga_envs.model import Composite, Flat, Hill, Irregular, Push, Sinusoid, Slope, Terrain, parse_terrain
+from taga_envs.model.layout import N_PUSH, N_RAMP
 from taga_envs.validation import show
 
 __all__ = ["TERRAIN_KINDS", "Curriculum", "CurriculumError", "Level"]
@@ -234,10 +235,13 @@ class _TerrainPlan:
     draws: Mapping[str, _Draw] = field(default_factory=dict)
     seed: int | None = None
     draw_seed: bool = False
+    parts: tuple[_TerrainPlan, ...] = ()
 
     def sample(self, rng: np.random.Generator) -> Terrain:
         if self.fixed is not None:
             return self.fixed
+        if self.parts:
+            return Composite(tuple(part.sample(rng) for part in self.parts))
         assert self.cls is not None
         kwargs: dict[str, Any] = {}
         for f in dataclasses.fields(self.cls):
@@ -259,8 +263,10 @@ def _terrain_plan(spec: Any, path: str = "terrain") -> _TerrainPlan:
     data = _mapping(spec, path)
     if "kind" not in data:
         raise CurriculumError(_join(path, "kind"),
-                              f"missing required key (one of {', '.join(TERRAIN_KINDS)})")
+                              f"missing required key (one of {', '.join(TERRAIN_KINDS)}, composite)")
     kind = data["kind"]
+    if kind == "composite":
+        return _composite_plan(data, path)
     if not isinstance(kind, str) or kind not in TERRAIN_KINDS:
         raise CurriculumError(_join(path, "kind"), f"{kind!r} is not one of {', '.join(TERRAIN_KINDS)}")
     cls = TERRAIN_KINDS[kind]
@@ -284,6 +290,23 @@ def _terrain_plan(spec: Any, path: str = "terrain") -> _TerrainPlan:
     fixed = {"seed": seed if seed is not None else 0} if "seed" in names else None
     _check_endpoints(cls, draws, {n: n for n in names}, path, fixed)
     return _TerrainPlan(cls=cls, draws=draws, seed=seed, draw_seed=draw_seed)
+
+
+def _composite_plan(data: Mapping[str, Any], path: str) -> _TerrainPlan:
+    """``{kind: composite, parts: [terrain, ...]}``: the heights of the parts added, each
+    part drawn as a terrain of its own (ranges and seeds per episode)."""
+    _check_keys(data, path, ["kind", "parts"], [])
+    parts = data["parts"]
+    where = _join(path, "parts")
+    if not isinstance(parts, (list, tuple)) or not parts:
+        raise CurriculumError(where, f"expected a non-empty list of terrains, got {_describe(parts)}")
+    plans = tuple(_terrain_plan(part, _join(where, i)) for i, part in enumerate(parts))
+    if any(plan.parts for plan in plans):
+        raise CurriculumError(where, "a composite part cannot itself be a composite")
+    n_ramps = sum(len(plan.sample(np.random.default_rng(0)).spec().ramp_x) for plan in plans)
+    if n_ramps > N_RAMP:
+        raise CurriculumError(where, f"{n_ramps} slope changes; the kernel allows {N_RAMP}")
+    return _TerrainPlan(parts=plans)
 
 
 @dataclass(frozen=True)

@@ -109,12 +109,40 @@ faster with 0.6 % longer strides, so without interaction the two drift apart (0.
 30 s, 0.73 m after 58 s) and out of phase (-0.03 -> -0.17 cycles)."""
 CHARACTER_RANGES: dict[str, tuple[float, float]] = {
     "u0_offset": (-2.0, 2.0), "leg_scale": (0.8, 1.25), "mass_scale": (0.5, 2.0)}
-ACTION_MODES = ("rate", "level")
+EQ5_TAU0 = 1.0
+"""Time constant of equation (5) (s); constants measured in ``docs/pair-coupling.md``."""
+EQ5_C1 = 0.5
+"""Position gain of equation (5) (1/m)."""
+EQ5_C2 = 2.0
+"""Speed gain of equation (5) (s/m)."""
+ACTION_MODES = ("rate", "level", "residual")
 REWARD_MODES = ("shared", "individual")
 PAIR_OBS_SIZE = OBS_SIZE + 9
 PHASE_ROWS = (AUX_TD_COUNT_R, AUX_TD_COUNT_L, AUX_TD_TIME_R, AUX_TD_TIME_L, AUX_TD_X_R, AUX_TD_X_L)
 _HIP_ROWS = np.array([P_U0_HIP_R, P_U0_HIP_L])
 _PULSE_ROWS = np.array([P_EXTRA + PULSE_NEURONS[0], P_EXTRA + PULSE_NEURONS[1]])
+
+
+def equation5_action(dx: np.ndarray, dv: np.ndarray, tau0: float = EQ5_TAU0, c1: float = EQ5_C1,
+                     c2: float = EQ5_C2, rate_scale: float = RATE_SCALE) -> np.ndarray:
+    """Equation (5) as a ``rate`` action: ``(c1 dx + c2 dv) / tau0 / rate_scale`` clipped to
+    [-1, 1] and rounded to float32 (an action's type), for hip distances ``dx`` (m) and
+    speed differences ``dv`` (m/s) read from float32 observations."""
+    rate = (c1 * np.asarray(dx, dtype=np.float64) + c2 * np.asarray(dv, dtype=np.float64)) / tau0
+    return np.clip(rate / rate_scale, -1.0, 1.0).astype(np.float32).astype(np.float64)
+
+
+def hip_drive_target(mode: str, u0_hip: np.ndarray, action: np.ndarray, obs_dx: np.ndarray,
+                     obs_dv: np.ndarray, control_dt: float) -> np.ndarray:
+    """u0_hip after one control step of ``action`` (clipped to [-1, 1]) in ``mode``:
+    ``rate`` integrates ``RATE_SCALE * a``, ``level`` sets ``LEVEL_SCALE * a``, ``residual``
+    integrates equation (5)'s rate action (from the last observation's dx, dv) plus ``a``,
+    the sum clipped to [-1, 1] (the same rate bound as equation 5 alone)."""
+    if mode == "level":
+        return LEVEL_SCALE * action
+    if mode == "residual":
+        action = np.clip(equation5_action(obs_dx, obs_dv) + action, -1.0, 1.0)
+    return u0_hip + RATE_SCALE * control_dt * action
 
 
 def wrap_phase(x: np.ndarray | float) -> np.ndarray:
@@ -460,13 +488,16 @@ class PairBatch:
 class PairRewardWeights:
     """Per-agent reward = ``phase * cos(2 pi dphi) - distance * |dx| - speed * |dv| + alive``
     ``- fall`` (once, when the episode ends by a fall or divergence); dphi the phase
-    difference (cycles), dx the hip x difference (m), dv the hip speed difference (m/s)."""
+    difference (cycles), dx the hip x difference (m), dv the hip speed difference (m/s);
+    ``- action * a**2`` with a the agent's own clipped action (0 by default: a price for
+    a residual's departure from equation 5)."""
 
     phase: float = 1.0
     distance: float = 0.5
     speed: float = 0.5
     alive: float = 0.5
     fall: float = 10.0
+    action: float = 0.0
 
     def __post_init__(self) -> None:
         for f in fields(self):  # stored as floats; numpy scalars accepted, bools refused
@@ -507,6 +538,7 @@ class TagaPairEnv(ParallelEnv):
     |---|---|
     | ``"rate"`` (default) | d(u0_hip)/dt = 0.5 a (1/s), u0_hip kept in +-1 |
     | ``"level"`` | u0_hip = 1.0 a |
+    | ``"residual"`` | d(u0_hip)/dt = 0.5 clip(e + a, -1, 1), e = equation (5)'s rate action (obs 62-63) |
 
     Actions are checked but ignored (u0_hip stays 0) with ``higher_center=False`` and
     until the interaction starts (obs 70).
@@ -656,6 +688,9 @@ class TagaPairEnv(ParallelEnv):
         self._prev_counts = np.zeros((2, 2))
         self._interaction_time = self.interaction_start
         self._terrain_spec = "flat"
+        self._last_dx = np.zeros(2)  # the last observation's dx, dv (residual mode's equation 5)
+        self._last_dv = np.zeros(2)
+        self._last_action = np.zeros(2)
         # Built once per env, held by the env: a functools.lru_cache on the methods (the
         # PettingZoo habit) would hold every env ever made, and never free it.
         self.observation_spaces = {agent: spaces.Box(-OBS_BOUND, OBS_BOUND, (PAIR_OBS_SIZE,), np.float32)
@@ -724,11 +759,10 @@ class TagaPairEnv(ParallelEnv):
         if not self.agents:
             raise RuntimeError("call reset() before step(), and again after the episode ended")
         a = self._actions(actions)
+        self._last_action = a
         if self.higher_center and self._interaction_on():
-            if self.action_mode == "rate":
-                self.sim.set_u0_hip(self.sim.u0_hip + RATE_SCALE * self.control_dt * a)
-            else:
-                self.sim.set_u0_hip(LEVEL_SCALE * a)
+            self.sim.set_u0_hip(hip_drive_target(self.action_mode, self.sim.u0_hip, a, self._last_dx,
+                                                 self._last_dv, self.control_dt))
         self._core.hip_drive = np.repeat(self.sim.u0_hip[:, None], 2, axis=1)
         self.sim.advance(self.chunks_per_step)
         self.steps += 1
@@ -767,6 +801,8 @@ class TagaPairEnv(ParallelEnv):
         extra[:, 7] = sim.u0_hip
         extra[:, 8] = float(self._interaction_on())
         obs = np.clip(np.concatenate([own, extra], axis=1), -OBS_BOUND, OBS_BOUND).astype(np.float32)
+        self._last_dx = obs[:, OBS_SIZE].astype(np.float64)  # what equation (5) reads, as a policy would
+        self._last_dv = obs[:, OBS_SIZE + 1].astype(np.float64)
         return {agent: obs[i] for i, agent in enumerate(AGENTS)}
 
     def _rewards(self, obs: dict[str, np.ndarray], down: np.ndarray, ended: bool) -> dict[str, float]:
@@ -777,6 +813,8 @@ class TagaPairEnv(ParallelEnv):
             - w.speed * abs(o[OBS_SIZE + 1])
         # ``ended`` happens once per episode (the agents leave), so the fall term is paid once.
         own = shared + (0.0 if ended else w.alive) - w.fall * down.astype(np.float64)
+        if w.action > 0.0:
+            own = own - w.action * np.square(self._last_action)
         if self.reward_mode == "shared":
             own[:] = own.mean()
         return {agent: float(own[i]) for i, agent in enumerate(AGENTS)}
@@ -850,7 +888,8 @@ class TagaPairEnv(ParallelEnv):
                 "action_space_rngs": [rng_state(self.action_spaces[a].np_random) for a in AGENTS],
                 "steps": self.steps, "prev_counts": self._prev_counts.copy(),
                 "interaction_time": self._interaction_time, "agents": list(self.agents),
-                "hip_drive": self._core.hip_drive.copy(), "terrain_spec": self._terrain_spec}
+                "hip_drive": self._core.hip_drive.copy(), "terrain_spec": self._terrain_spec,
+                "last_dx": self._last_dx.copy(), "last_dv": self._last_dv.copy()}
 
     def set_state(self, snapshot: dict[str, Any]) -> None:
         """Restore a ``get_state`` snapshot; the env continues bit for bit from there.
@@ -872,3 +911,5 @@ class TagaPairEnv(ParallelEnv):
         self.agents = agents
         self._core.hip_drive = np.array(snapshot["hip_drive"], dtype=np.float64)
         self._terrain_spec = str(snapshot["terrain_spec"])
+        self._last_dx = np.array(snapshot["last_dx"], dtype=np.float64).reshape(2)
+        self._last_dv = np.array(snapshot["last_dv"], dtype=np.float64).reshape(2)
