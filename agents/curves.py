@@ -6,7 +6,11 @@ last 100; ``eval/mean_reward``, ``eval/success_rate``: the held-out eval envs,
 ``EvalCallback``), with ``eval/evaluations.npz`` as the eval source where the events hold
 no eval scalars. Steps are SB3 env steps over all envs (pair: agent steps).
 
-    taga-envs curves RUN_DIR [--out FILE.png] [--json FILE.json]
+    taga-envs curves RUN_DIR [RUN_DIR ...] [--out FILE.png] [--json FILE.json]
+
+With several run folders (seeds of one config) each run is drawn thin and their mean
+(on the union of their logged steps, each run interpolated, within the steps all reached)
+bold, with the min-max band.
 """
 
 from __future__ import annotations
@@ -99,22 +103,73 @@ def plot_curves(curves: dict[str, tuple[np.ndarray, np.ndarray]], path: str | Pa
     return path
 
 
+def seed_band(runs: Sequence[tuple[np.ndarray, np.ndarray]]) -> tuple[np.ndarray, np.ndarray, np.ndarray,
+                                                                       np.ndarray]:
+    """``(steps, mean, low, high)`` of one curve over several runs: every run interpolated
+    onto the union of their steps up to the last step all runs reached."""
+    end = min(int(steps[-1]) for steps, _ in runs)
+    grid = np.unique(np.concatenate([steps[steps <= end] for steps, _ in runs]))
+    values = np.stack([np.interp(grid, steps, vals) for steps, vals in runs])
+    return grid, values.mean(axis=0), values.min(axis=0), values.max(axis=0)
+
+
+def plot_seed_curves(runs: Sequence[dict[str, tuple[np.ndarray, np.ndarray]]], labels: Sequence[str],
+                     path: str | Path, title: str = "") -> Path:
+    """Reward and success against env steps for several runs of one config (seeds): each
+    run thin, the mean bold with the min-max band (training curves; eval curves dotted)."""
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
+
+    fig = Figure(figsize=(11.0, 4.0), dpi=100)
+    FigureCanvasAgg(fig)
+    ax_r, ax_s = fig.subplots(1, 2)
+    for ax, kind, label in ((ax_r, "reward", "episode return"), (ax_s, "success", "success rate")):
+        for split, color in (("train", "C0"), ("eval", "C3")):
+            name = f"{split}_{kind}"
+            present = [(run[name], lab) for run, lab in zip(runs, labels, strict=True) if name in run]
+            for (steps, values), _ in present:
+                ax.plot(steps, values, color=color, lw=0.6, alpha=0.45)
+            if present:
+                grid, mean, low, high = seed_band([curve for curve, _ in present])
+                ax.fill_between(grid, low, high, color=color, alpha=0.15, lw=0)
+                held_out = " (held-out)" if split == "eval" else ""
+                ax.plot(grid, mean, color=color, lw=1.8, label=f"{split}: mean of {len(present)} seeds{held_out}")
+        ax.set_xlabel("env steps", fontsize=9)
+        ax.set_ylabel(label, fontsize=9)
+        ax.grid(True, lw=0.3, alpha=0.5)
+        if ax.lines:
+            ax.legend(fontsize=8, frameon=False)
+    ax_s.set_ylim(-0.05, 1.05)
+    fig.suptitle(title, fontsize=10)
+    fig.tight_layout()
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(path, format="png")
+    return path
+
+
 def main(argv: Sequence[str] | None = None) -> int:
-    """``curves RUN_DIR [--out PNG] [--json FILE]``."""
+    """``curves RUN_DIR [RUN_DIR ...] [--out PNG] [--json FILE]``."""
     parser = argparse.ArgumentParser(prog="taga-envs curves", description=__doc__.split("\n\n")[0])
-    parser.add_argument("run_dir")
-    parser.add_argument("--out", default=None, help="PNG path (default RUN_DIR/curves.png)")
+    parser.add_argument("run_dir", nargs="+", help="one run folder, or several (seeds of one config)")
+    parser.add_argument("--out", default=None, help="PNG path (default FIRST_RUN_DIR/curves.png)")
     parser.add_argument("--json", default=None, help="also write the curves as JSON")
     args = parser.parse_args(argv)
-    run_dir = Path(args.run_dir)
+    run_dirs = [Path(d) for d in args.run_dir]
     try:
-        curves = learning_curves(run_dir)
+        runs = [learning_curves(d) for d in run_dirs]
     except ValueError as exc:
         parser.exit(2, f"error: {exc}\n")
-    out = plot_curves(curves, args.out or run_dir / "curves.png", title=run_dir.name)
+    target = args.out or run_dirs[0] / "curves.png"
+    if len(runs) == 1:
+        out = plot_curves(runs[0], target, title=run_dirs[0].name)
+    else:
+        out = plot_seed_curves(runs, [d.name for d in run_dirs], target,
+                               title=f"{len(runs)} runs: " + ", ".join(d.name for d in run_dirs))
     if args.json:
-        Path(args.json).write_text(json.dumps(
-            {k: {"steps": s.tolist(), "values": v.tolist()} for k, (s, v) in curves.items()}, indent=1))
+        data = {d.name: {k: {"steps": s.tolist(), "values": v.tolist()} for k, (s, v) in run.items()}
+                for d, run in zip(run_dirs, runs, strict=True)}
+        Path(args.json).write_text(json.dumps(data if len(runs) > 1 else data[run_dirs[0].name], indent=1))
     print(out)
     return 0
 

@@ -65,7 +65,9 @@ def ppo_config(cfg: Mapping[str, Any], env_config: Mapping[str, Any]) -> Any:
         model["fcnet_activation"] = policy["activation_fn"]  # RLlib takes the same names
     return (
         PPOConfig()
-        .environment(ENV_ID, env_config=dict(env_config))
+        # The env clips its actions to its own Box(-1, 1): RLlib's per-env unsquash / clip
+        # connector (a Python call per env and step) would compute the identity.
+        .environment(ENV_ID, env_config=dict(env_config), normalize_actions=False, clip_actions=False)
         .env_runners(num_env_runners=num_env_runners,
                      num_envs_per_env_runner=cfg["n_envs"],
                      gym_env_vectorize_mode="vector_entry_point",

@@ -43,20 +43,23 @@ TAGA = "taga_envs:TagaBiped-v0"
 """The module prefix makes every Ray worker import taga_envs, which registers the env."""
 
 
-def _config(env_id: str, n_envs: int, mode: str, runners: int = 0) -> Any:
+def _config(env_id: str, n_envs: int, mode: str, runners: int = 0, plain: bool = False) -> Any:
+    """The sampling config; ``plain``: RLlib's defaults, else ``agents.rllib_backend``'s
+    settings (no per-env action unsquash / clip: both envs clip to their own Box(-1, 1))."""
     from ray.rllib.algorithms.ppo import PPOConfig
 
+    env_settings = {} if plain else {"normalize_actions": False, "clip_actions": False}
     return (PPOConfig()
-            .environment(env_id)
+            .environment(env_id, **env_settings)
             .env_runners(num_env_runners=runners, num_envs_per_env_runner=n_envs,
                          gym_env_vectorize_mode=mode, rollout_fragment_length=64)
             .training(train_batch_size_per_learner=64 * n_envs * max(1, runners), minibatch_size=64)
             .rl_module(model_config={"fcnet_hiddens": [64, 64]}))
 
 
-def _sample_rate(env_id: str, n_envs: int, mode: str, steps: int, repeats: int) -> float:
+def _sample_rate(env_id: str, n_envs: int, mode: str, steps: int, repeats: int, plain: bool = False) -> float:
     """Env steps per second of one local env runner's ``sample``."""
-    algo = _config(env_id, n_envs, mode).build_algo()
+    algo = _config(env_id, n_envs, mode, plain=plain).build_algo()
     try:
         runner = algo.env_runner
         runner.sample(num_timesteps=n_envs * 4, random_actions=False)  # warm up
@@ -134,11 +137,15 @@ def _ptc_times(n_phases: int) -> dict[str, float]:
 
 def run(sizes: tuple[int, ...], steps_per_env: int, repeats: int, train_steps: int) -> dict[str, Any]:
     import ray
+    import torch
 
     import taga_envs  # noqa: F401  (registers TagaBiped-v0)
     from taga_envs.precompile import compile_all
 
     compile_all(progress=False)
+    # The local env runner's forward passes are small (N x 62 -> 64 -> 64): one torch
+    # thread each beats two that contend (remote runners get OMP_NUM_THREADS=1 from Ray).
+    torch.set_num_threads(1)
     ray.init(num_cpus=os.cpu_count(), include_dashboard=False, log_to_driver=False)
     rows: list[dict[str, Any]] = []
     try:
@@ -146,11 +153,15 @@ def run(sizes: tuple[int, ...], steps_per_env: int, repeats: int, train_steps: i
             steps = n * steps_per_env
             native = _sample_rate(TAGA, n, "vector_entry_point", steps, repeats)
             default = _sample_rate(TAGA, n, "sync", steps, repeats)
+            plain_native = _sample_rate(TAGA, n, "vector_entry_point", steps, repeats, plain=True)
+            plain_default = _sample_rate(TAGA, n, "sync", steps, repeats, plain=True)
             peer = _sample_rate("BipedalWalker-v3", n, "sync", steps, repeats)
             env_only = _env_only_rate(n, steps)
             rows.append({"envs_per_runner": n, "native_steps_per_s": native, "default_steps_per_s": default,
                          "ratio": native / default, "peer_steps_per_s": peer, "native_vs_peer": native / peer,
-                         "env_share": native / env_only})
+                         "env_share": native / env_only, "plain_native_steps_per_s": plain_native,
+                         "plain_default_steps_per_s": plain_default,
+                         "plain_ratio": plain_native / plain_default})
         n = sizes[0]
         runner_rates = {k: _remote_rate(n, k, n * steps_per_env, repeats) for k in (1, 2)}
         with tempfile.TemporaryDirectory() as tmp:
@@ -176,12 +187,13 @@ def main() -> None:
     result = run(sizes, 16 if args.quick else 64, 1 if args.quick else args.repeats, train_steps)
     print(f"cpus={os.cpu_count()}  load avg {load:.2f} -> {os.getloadavg()[0]:.2f}")
     print(f"{'envs/runner':>11} {'native/s':>10} {'default/s':>10} {'ratio':>6} {'env share':>9} "
-          f"{'BW-v3/s':>9} {'vs BW':>6}")
+          f"{'BW-v3/s':>9} {'vs BW':>6} {'plain native/s':>14} {'plain default/s':>15} {'ratio':>6}")
     for r in result["rows"]:
         print(f"{r['envs_per_runner']:>11} {r['native_steps_per_s']:>10.0f} "
               f"{r['default_steps_per_s']:>10.0f} "
               f"{r['ratio']:>5.2f}x {100 * r['env_share']:>8.0f}% {r['peer_steps_per_s']:>9.0f} "
-              f"{r['native_vs_peer']:>5.2f}x")
+              f"{r['native_vs_peer']:>5.2f}x {r['plain_native_steps_per_s']:>14.0f} "
+              f"{r['plain_default_steps_per_s']:>15.0f} {r['plain_ratio']:>5.2f}x")
     rr = result["remote_runners"]
     print(f"remote env runners ({rr['envs_per_runner']} envs each, native): 1 runner {rr['1']:.0f} steps/s, "
           f"2 runners {rr['2']:.0f} steps/s ({rr['2'] / rr['1']:.2f}x)")
@@ -194,6 +206,7 @@ def main() -> None:
           f"(overhead {p['overhead']:.1f} s); expected on 2 / 4 / 8 such machines: "
           f"{p['speedup_2_machines']:.1f}x / {p['speedup_4_machines']:.1f}x / {p['speedup_8_machines']:.1f}x")
     print("env share = the time the env alone needs for the same steps / the sample time (the rest is RLlib)")
+    print("plain = RLlib's default env settings (per-env action unsquash / clip), same torch thread")
     if args.json:
         Path(args.json).write_text(json.dumps(result, indent=1))
 

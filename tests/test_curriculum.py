@@ -56,7 +56,7 @@ def test_configs_exist():
 def test_every_config_loads_and_samples_every_level(path):
     cur = Curriculum.from_yaml(path)
     assert cur.n_levels >= 1
-    assert cur.level_index == 0
+    assert cur.level_index == (cur.n_levels - 1 if path.name == "randomized.yaml" else 0)  # a mixture
     rng = np.random.default_rng(0)
     for i in range(cur.n_levels):
         cur.set_level(i)
@@ -457,3 +457,38 @@ def test_from_dict_does_not_alias_its_input():
     rng = np.random.default_rng(0)
     cur.set_level(1)
     assert 0.02 <= cur.sample(rng)[0].grade <= 0.05
+
+
+def test_composite_terrain_draws_each_part_and_adds_their_heights():
+    level = Level(name="slope + sine", terrain={"kind": "composite", "parts": [
+        {"kind": "slope", "grade": [-0.1, 0.1], "start": 2.0},
+        {"kind": "sine", "wavelength": [4.0, 8.0], "amplitude": 0.05}]})
+    rng = np.random.default_rng(5)
+    terrain, pushes = level.sample(rng)
+    assert pushes == [] and type(terrain).__name__ == "Composite"
+    slope, sine = terrain.parts
+    assert isinstance(slope, Slope) and isinstance(sine, Sinusoid) and -0.1 <= slope.grade <= 0.1
+    x = np.linspace(0.0, 20.0, 41)
+    assert np.allclose(terrain.height(x), slope.height(x) + sine.height(x))
+    again, _ = level.sample(np.random.default_rng(5))
+    assert again == terrain, "one rng state, one terrain"
+
+
+@pytest.mark.parametrize(("parts", "where"), [
+    ([], "terrain.parts"),
+    ([{"kind": "slope", "grade": 2.0}], "terrain.parts[0].grade"),
+    ([{"kind": "composite", "parts": ["flat"]}], "terrain.parts"),
+    ([{"kind": "hill", "up": 0.1, "down": -0.1}] * 3, "terrain.parts"),  # 6 slope changes > 4
+])
+def test_bad_composite_names_the_part(parts, where):
+    with pytest.raises(CurriculumError, match=re.escape(where)):
+        Level(name="bad", terrain={"kind": "composite", "parts": parts})
+
+
+def test_randomized_config_draws_every_family_uniformly():
+    curriculum = Curriculum.from_yaml(CONFIG_DIR / "randomized.yaml")
+    rng = np.random.default_rng(0)
+    names = [type(curriculum.sample(rng)[0]).__name__ for _ in range(1400)]
+    counts = {name: names.count(name) for name in set(names)}
+    assert set(counts) == {"Flat", "Slope", "Hill", "Sinusoid", "Irregular", "Composite"}
+    assert 60 < counts["Hill"] < 145 and 60 < counts["Sinusoid"] < 145  # one level each of 14: ~100

@@ -308,3 +308,23 @@ def test_random_actions_never_diverge_at_the_default_step():
             episodes += 1
             env.reset()
     assert episodes >= 3
+
+
+def test_action_price_is_paid_per_step_and_zero_by_default():
+    """``RewardWeights.action`` subtracts action * mean(clip(a)**2) from each step's reward;
+    the default weight 0 leaves the rewards bit for bit."""
+    from taga_envs.envs.core import RewardWeights
+
+    plain = TagaBipedEnv()
+    priced = TagaBipedEnv(reward_weights=RewardWeights(action=0.5))
+    plain.reset(seed=1)
+    priced.reset(seed=1)
+    action = np.linspace(-1.5, 1.5, 9).astype(np.float32)  # some beyond the box: clipped
+    price = 0.5 * np.mean(np.clip(action.astype(np.float64), -1, 1) ** 2)
+    for _ in range(20):
+        _, r_plain, *_ = plain.step(action)
+        _, r_priced, *_ = priced.step(action)
+        assert np.isclose(r_plain - r_priced, price, rtol=1e-12, atol=1e-12)
+    assert RewardWeights().action == 0.0
+    with pytest.raises(ValueError, match="action"):
+        RewardWeights(action=-1.0)

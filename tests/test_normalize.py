@@ -85,3 +85,24 @@ def test_learning_curves_from_a_tiny_run(normalized_run, tmp_path):
     assert png.stat().st_size > 5_000 and js.stat().st_size > 50
     with pytest.raises(SystemExit):
         curves_main([str(tmp_path / "missing")])
+
+
+def test_seed_band_is_the_mean_and_range_of_the_runs_within_the_steps_all_reached():
+    from agents.curves import seed_band
+
+    a = (np.array([0, 10, 20]), np.array([0.0, 1.0, 2.0]))
+    b = (np.array([0, 5, 15]), np.array([2.0, 2.0, 4.0]))
+    grid, mean, low, high = seed_band([a, b])
+    assert grid.tolist() == [0, 5, 10, 15]  # b stops at 15: nothing past the shortest run
+    assert np.allclose(mean, [1.0, 1.25, 1.75, 2.25])  # a at 5 is 0.5, b at 10 is 3.0
+    assert np.allclose(low, [0.0, 0.5, 1.0, 1.5]) and np.allclose(high, [2.0, 2.0, 3.0, 3.0])
+
+
+def test_curves_of_several_runs_draw_one_figure_and_keep_each_run_in_the_json(normalized_run, tmp_path):
+    import json
+
+    run_dir = normalized_run[0]
+    png, js = tmp_path / "seeds.png", tmp_path / "seeds.json"
+    assert curves_main([str(run_dir), str(run_dir), "--out", str(png), "--json", str(js)]) == 0
+    assert png.stat().st_size > 5_000
+    assert list(json.loads(js.read_text())) == [run_dir.name]  # the same folder twice: one key

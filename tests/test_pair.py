@@ -299,3 +299,32 @@ def test_invalid_actions_raise_value_error(actions, field):
         env.step(actions)
     with pytest.raises(ValueError, match="agent"):
         env.observation_space("biped_7")
+
+
+def test_residual_mode_with_zero_action_is_the_analytic_coupler_bit_for_bit():
+    """``action_mode="residual"``: a = 0 leaves equation (5) acting alone (the same
+    observations as the pulse+eq5 contender, step by step), a != 0 moves u0_hip
+    away from it, and the residual's price (``reward_weights.action``) is paid."""
+    kwargs, coupler = make_contender("pulse+eq5")
+    common = {**kwargs, "character": {"leg_scale": 1.03}, "phase_offset": 0.3, "max_cycles": 400}
+    analytic = pair_v0.parallel_env(**common)
+    residual = pair_v0.parallel_env(**{**common, "action_mode": "residual"})
+    priced = pair_v0.parallel_env(**{**common, "action_mode": "residual", "reward_weights": {"action": 0.5}})
+    obs_a, _ = analytic.reset(seed=4)
+    obs_r, _ = residual.reset(seed=4)
+    priced.reset(seed=4)
+    zero = {agent: np.zeros(1, np.float32) for agent in obs_r}
+    push = {agent: np.full(1, 0.4, np.float32) for agent in obs_r}
+    for _ in range(300):
+        obs_a, rew_a, *_ = analytic.step(coupler(obs_a))
+        obs_r, rew_r, *_ = residual.step(zero)
+        assert all(np.array_equal(obs_a[k], obs_r[k]) for k in obs_a) and rew_a == rew_r
+        _, rew_p, _, _, info_p = priced.step(push)
+    _, _, _, _, info_r = residual.step(zero)
+    assert min(info_p[k]["u0_hip"] for k in info_p) > max(info_r[k]["u0_hip"] for k in info_r) + 0.1, \
+        "a positive residual raised u0_hip above equation (5)'s"
+    unpriced = pair_v0.parallel_env(**{**common, "action_mode": "residual"})
+    unpriced.reset(seed=4)
+    for _ in range(300):
+        _, rew_u, *_ = unpriced.step(push)
+    assert np.isclose(rew_u["biped_0"] - rew_p["biped_0"], 0.5 * 0.4 ** 2, rtol=1e-5)

@@ -42,7 +42,7 @@ def _same(a, b, where: str) -> None:
         assert type(a) is type(b) and a == b, where
 
 
-@pytest.mark.parametrize(("n_pairs", "action_mode"), [(2, "rate"), (5, "level")])
+@pytest.mark.parametrize(("n_pairs", "action_mode"), [(2, "rate"), (5, "level"), (3, "residual")])
 def test_batched_adapter_equals_separate_pair_envs_bit_for_bit(n_pairs, action_mode):
     """2 pairs (4 bipeds: the batch speculates) and 5 pairs (10 bipeds: chunk by chunk),
     200 steps = 2 episode ends per pair; random actions in [-1.2, 1.2] (clipped)."""
