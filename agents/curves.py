@@ -132,8 +132,10 @@ def plot_seed_curves(runs: Sequence[dict[str, tuple[np.ndarray, np.ndarray]]], l
             if present:
                 grid, mean, low, high = seed_band([curve for curve, _ in present])
                 ax.fill_between(grid, low, high, color=color, alpha=0.15, lw=0)
-                held_out = " (held-out)" if split == "eval" else ""
-                ax.plot(grid, mean, color=color, lw=1.8, label=f"{split}: mean of {len(present)} seeds{held_out}")
+                label_text = f"{split}: mean of {len(present)} seeds"
+                if split == "eval":
+                    label_text += " (held-out)"
+                ax.plot(grid, mean, color=color, lw=1.8, label=label_text)
         ax.set_xlabel("env steps", fontsize=9)
         ax.set_ylabel(label, fontsize=9)
         ax.grid(True, lw=0.3, alpha=0.5)

@@ -63,7 +63,7 @@ def test_evaluate_uses_the_saved_normalization(normalized_run, tmp_path):
 
 def test_normalize_config_is_validated(tmp_path):
     base = ppo.load_config(TRAIN / "tiny_biped.yaml")
-    assert base["normalize"] is False
+    assert base["normalize"] == ppo.NORMALIZE_DEFAULTS  # biped_terrain.yaml (its base) says true
     cfg = ppo.load_config(TRAIN / "tiny_biped.yaml", {"normalize": {"norm_reward": False}})
     assert cfg["normalize"] == {**ppo.NORMALIZE_DEFAULTS, "norm_reward": False}
     with pytest.raises(ValueError, match="normalize.clip_ob"):
@@ -94,8 +94,8 @@ def test_seed_band_is_the_mean_and_range_of_the_runs_within_the_steps_all_reache
     b = (np.array([0, 5, 15]), np.array([2.0, 2.0, 4.0]))
     grid, mean, low, high = seed_band([a, b])
     assert grid.tolist() == [0, 5, 10, 15]  # b stops at 15: nothing past the shortest run
-    assert np.allclose(mean, [1.0, 1.25, 1.75, 2.25])  # a at 5 is 0.5, b at 10 is 3.0
-    assert np.allclose(low, [0.0, 0.5, 1.0, 1.5]) and np.allclose(high, [2.0, 2.0, 3.0, 3.0])
+    assert np.allclose(mean, [1.0, 1.25, 2.0, 2.75])  # a at 5 is 0.5, b at 10 is 3.0
+    assert np.allclose(low, [0.0, 0.5, 1.0, 1.5]) and np.allclose(high, [2.0, 2.0, 3.0, 4.0])
 
 
 def test_curves_of_several_runs_draw_one_figure_and_keep_each_run_in_the_json(normalized_run, tmp_path):
