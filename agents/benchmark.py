@@ -448,6 +448,9 @@ def summarize(rows: Sequence[Mapping[str, Any]]) -> list[dict[str, Any]]:
                                 if r["step_length_difference"] is not None
                             ]
                         ),
+                        "max_abs_step_length_difference": max(
+                            (abs(r["step_length_difference"]) for r in sel
+                             if r["step_length_difference"] is not None), default=None),
                         "falls": int(sum(r["falls"] for r in sel)),
                     }
                 )
@@ -490,6 +493,7 @@ def head_to_head(rows: Sequence[Mapping[str, Any]]) -> list[dict[str, Any]]:
                     "time_to_lock": _mean([c["time_to_lock"] for c, _ in both]),
                     "reference_time_to_lock": _mean([r["time_to_lock"] for _, r in both]),
                     "faster": sum(c["time_to_lock"] < r["time_to_lock"] for c, r in both),
+                    "not_later": sum(c["time_to_lock"] <= r["time_to_lock"] for c, r in both),
                     "only_contender_locks": len(only_c), "only_reference_locks": len(only_r),
                 })
             out.append(row)

@@ -163,8 +163,10 @@ def test_head_to_head_compares_the_same_runs() -> None:
             biped("fixed_cpg", "b", 1, False), biped("learned", "b", 1, True),
             pair("analytic", 0.3, True, 10.0), pair("learned", 0.3, True, 8.0),
             pair("analytic", 0.45, True, 9.0), pair("learned", 0.45, True, 12.0),
+            pair("analytic", 0.5, True, 6.0), pair("learned", 0.5, True, 6.0),
             pair("analytic", -0.3, False, None), pair("learned", -0.3, True, 7.0)]
     (b,), (p,) = ([h for h in benchmark.head_to_head(rows) if h["suite"] == s] for s in ("biped", "pair"))
     assert (b["runs"], b["wins"], b["losses"], b["won_on"], b["lost_on"]) == (3, 2, 1, "b", "a")
-    assert (p["both_lock"], p["faster"], p["only_contender_locks"], p["only_reference_locks"]) == (2, 1, 1, 0)
-    assert p["time_to_lock"] == pytest.approx(10.0) and p["reference_time_to_lock"] == pytest.approx(9.5)
+    assert (p["both_lock"], p["faster"], p["not_later"], p["only_contender_locks"],
+            p["only_reference_locks"]) == (3, 1, 2, 1, 0)
+    assert p["time_to_lock"] == pytest.approx(26 / 3) and p["reference_time_to_lock"] == pytest.approx(25 / 3)
