@@ -4,7 +4,7 @@
   semantics: an env that ends is reset inside ``step_wait``, its last observation goes to
   ``infos[i]["terminal_observation"]`` and ``infos[i]["TimeLimit.truncated"]`` tells a time
   limit from a fall. The Gymnasium vector env autoresets one step later (``NEXT_STEP``); the
-  adapter resets the ended env at once (``_reset_env``) and clears its pending autoreset, so
+  adapter resets the ended env at once (``reset_env``), which clears its pending autoreset, so
   the next kernel call integrates the fresh biped like every other.
 * ``PairSB3VecEnv``: K ``taga_pair_v0`` envs, each agent one SB3 env (2K envs, env ``2k + j``
   = pair k, agent ``AGENTS[j]``), for one parameter-shared policy over both higher centers.
@@ -110,8 +110,7 @@ class TagaSB3VecEnv(VecEnv):
                 infos[i]["is_success"] = episode_succeeded(
                     bool(truncated[i]), bool(terminated[i]), float(info["distance"][i]),
                     float(info["time"][i]), self.venv.core.control_dt)
-                self.venv._reset_env(i)  # noqa: SLF001 - SB3 needs the reset obs in this step
-                self.venv._autoreset[i] = False  # noqa: SLF001
+                self.venv.reset_env(i)  # SB3 needs the reset obs in this step
             fresh = self.venv.core.observe()["obs"]
             obs[ended] = fresh[ended]
         return obs, reward.astype(np.float32), dones, infos

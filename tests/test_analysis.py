@@ -17,7 +17,8 @@ from taga_envs.analysis.prc import (
     run_pulsed,
     simulate_pair,
 )
-from taga_envs.analysis.ptc import circular_mean, phase_advances, phase_transition_curve, wrap_phase
+from taga_envs.analysis.phase import wrap_phase
+from taga_envs.analysis.ptc import circular_mean, phase_advances, phase_transition_curve
 from taga_envs.analysis.walkrun import u0_sweep
 from taga_envs.model import CORRECTED_1991
 
@@ -27,8 +28,9 @@ PHASES = np.arange(20) / 20
 # --------------------------------------------------------------------------- helpers
 
 def test_wrap_and_circular_mean():
-    assert wrap_phase(0.5) == pytest.approx(0.5)
-    assert wrap_phase(-0.5) == pytest.approx(0.5)
+    assert wrap_phase(0.5, include_upper=True) == pytest.approx(0.5)
+    assert wrap_phase(-0.5, include_upper=True) == pytest.approx(0.5)
+    assert wrap_phase(0.5) == pytest.approx(-0.5) and wrap_phase(-0.5) == pytest.approx(-0.5)
     assert wrap_phase(0.75) == pytest.approx(-0.25)
     assert wrap_phase(1.1) == pytest.approx(0.1)
     assert circular_mean(np.array([0.49, -0.49])) == pytest.approx(0.5, abs=1e-9)

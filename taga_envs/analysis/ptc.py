@@ -24,6 +24,7 @@ import numpy as np
 
 from ..model import NOMINAL, BipedParams, Flat, Push, Trajectory, simulate, simulate_batch
 from .gait import walked
+from .phase import wrap_phase
 from .tasks import LOCAL, TaskRunner
 
 DEFAULT_PHASES: tuple[float, ...] = tuple(float(x) for x in np.linspace(0.0, 1.0, 20, endpoint=False))
@@ -32,18 +33,14 @@ CONVERGED_TOL = 0.02
 """Largest spread (in cycles) of the last phase advances for a phase to count as converged."""
 
 
-def wrap_phase(x: np.ndarray | float) -> np.ndarray:
-    """Phase difference wrapped to (-0.5, 0.5] (cycles)."""
-    return 0.5 - np.mod(0.5 - np.asarray(x, dtype=np.float64), 1.0)
-
-
 def circular_mean(x: np.ndarray) -> float:
     """Mean of phases (cycles) on the circle, wrapped to (-0.5, 0.5]; nan if empty."""
     x = np.asarray(x, dtype=np.float64)
     if x.size == 0:
         return float("nan")
     angle = np.angle(np.mean(np.exp(2j * np.pi * x)))
-    return float(wrap_phase(angle / (2.0 * np.pi)))
+    # (-0.5, 0.5]: the PTC's convention since its first figures; kept bit for bit.
+    return float(wrap_phase(angle / (2.0 * np.pi), include_upper=True))
 
 
 @dataclass(frozen=True)
@@ -114,7 +111,7 @@ def phase_advances(reference_td: np.ndarray, perturbed_td: np.ndarray, period: f
     j = np.clip(np.searchsorted(ref, pert), 0, len(ref) - 1)
     before = np.clip(j - 1, 0, None)
     j = np.where(np.abs(ref[before] - pert) < np.abs(ref[j] - pert), before, j)
-    return wrap_phase((ref[j] - pert) / period)
+    return wrap_phase((ref[j] - pert) / period, include_upper=True)  # a half-cycle shift reads +0.5
 
 
 @dataclass(frozen=True)
@@ -163,7 +160,7 @@ def converged_shift(advances: np.ndarray, n_average: int) -> tuple[float, bool]:
     if len(last) == 0:
         return float("nan"), False
     mean = circular_mean(last)
-    spread = float(np.max(np.abs(wrap_phase(last - mean))))
+    spread = float(np.max(np.abs(wrap_phase(last - mean, include_upper=True))))
     return mean, bool(len(last) >= min(n_average, 2) and spread <= CONVERGED_TOL)
 
 

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-from pathlib import Path
 from typing import Any
 
 import gymnasium as gym
@@ -10,12 +9,12 @@ import numpy as np
 from gymnasium import spaces
 
 from ..extras import require_pygame
-from ..model import NOMINAL, BipedParams, Push, Terrain
+from ..model import MAX_PUSHES, NOMINAL, BipedParams, Push, Terrain
 from ..model.batch import check_snapshot
-from ..model.layout import N_PUSH, OBS_CONTACT_L, OBS_CONTACT_R
-from ..validation import InputTypeError, action_array, integer, show
+from ..validation import action_array, integer
 from ..validation import pushes as check_pushes
 from .core import (
+    CONTROL_DT,
     ENV_DT,
     OBS_BOUND,
     OBS_SIZE,
@@ -32,27 +31,16 @@ from .core import (
     set_rng_state,
     terrain_spec,
 )
+from .curriculum import load_curriculum  # noqa: F401 - its old home, kept importable
 from .fastpath import OUT_REWARD, OUT_TERMINATED, OUT_TRUNCATED
+from .observation import BIPED_OBSERVATION
 
 RENDER_MODES = ("human", "rgb_array")
 
 
-def load_curriculum(curriculum: Any) -> Any:
-    """A ``Curriculum`` from a Curriculum, a YAML path, or None."""
-    if curriculum is None:
-        return None
-    from .curriculum import Curriculum
-
-    if isinstance(curriculum, Curriculum):
-        return curriculum
-    if isinstance(curriculum, (str, Path)) and str(curriculum).strip():
-        return Curriculum.from_yaml(curriculum)
-    raise InputTypeError(f"curriculum must be a Curriculum or a YAML path, got {show(curriculum)}")
-
-
 def env_pushes(pushes: Any) -> list[Push]:
-    """The ``pushes`` kwarg as a list of ``Push`` (at most ``N_PUSH`` per episode)."""
-    return check_pushes("pushes", pushes, N_PUSH)
+    """The ``pushes`` kwarg as a list of ``Push`` (at most ``MAX_PUSHES`` per episode)."""
+    return check_pushes("pushes", pushes, MAX_PUSHES)
 
 
 class TagaBipedEnv(gym.Env):
@@ -79,23 +67,9 @@ class TagaBipedEnv(gym.Env):
 
     ## Observation space
 
-    ``Box(-1e4, 1e4, (62,), float32)`` (clipped to the bounds):
+    ``Box(-1e4, 1e4, (62,), float32)`` (clipped to the bounds; ``envs.observation``):
 
-    | index | observation | unit |
-    |---|---|---|
-    | 0 | hip height above the terrain under it | m |
-    | 1-2 | hip velocity x, y | m/s |
-    | 3-6 | link angles - pi/2: thigh R, shank R, thigh L, shank L | rad |
-    | 7-10 | their angular velocities | rad/s |
-    | 11-12 | knee angle (thigh - shank) R, L; > 0 hyperextended | rad |
-    | 13-14 | ankle height above the terrain R, L | m |
-    | 15-16 | ankle contact R, L | 0/1 |
-    | 17-28 | neuron outputs y_1..y_12 | - |
-    | 29-40 | adaptation v_1..v_12 | - |
-    | 41 | current u0 | - |
-    | 42-49 | current gain factors on a1..a8 | - |
-    | 50-51 | current hip drives R, L | - |
-    | 52-61 | terrain height 0.3, 0.6, ..., 3.0 m ahead of the hip, relative to under it | m |
+    {observation_table}
 
     ## Rewards
 
@@ -162,7 +136,7 @@ class TagaBipedEnv(gym.Env):
     _spec: Any = None
 
     def __init__(self, terrain: TerrainSource = None, *, action_mode: str = "u0+gains",
-                 control_dt: float = 0.02, dt: float = ENV_DT, params: BipedParams = NOMINAL,
+                 control_dt: float = CONTROL_DT, dt: float = ENV_DT, params: BipedParams = NOMINAL,
                  max_episode_steps: int | None = 1000, reward_weights: RewardWeights | None = None,
                  target_speed: float | None = None, init_noise: float = 0.0,
                  pushes: tuple[Push, ...] | list[Push] = (), curriculum: Any = None,
@@ -260,11 +234,10 @@ class TagaBipedEnv(gym.Env):
 
         state = self.core.frame_states()[0]
         body = self.core.params.body
-        probe = self.core.batch.probe()
         frame = render_frame(state, self.core.batch.terrains[0], body.thigh_length, body.shank_length,
-                             contacts=probe[[OBS_CONTACT_R, OBS_CONTACT_L], 0] > 0.5,
+                             contacts=self.core.batch.contacts()[0],
                              text=f"t = {self.core.steps[0] * self.core.control_dt:5.2f} s  "
-                                  f"x = {state[0]:5.2f} m")
+                                  f"x = {self.core.batch.hip_x[0]:5.2f} m")
         if self.render_mode == "rgb_array":
             return frame
         if self._viewer is None:
@@ -305,3 +278,7 @@ class TagaBipedEnv(gym.Env):
             self.curriculum.load_state_dict(snapshot["curriculum"])
         self._episode_open = bool(snapshot["episode_open"])
         self._terrain_spec = str(snapshot["terrain_spec"])
+
+
+TagaBipedEnv.__doc__ = TagaBipedEnv.__doc__.replace(
+    "{observation_table}", BIPED_OBSERVATION.table().replace("\n", "\n    "))

@@ -15,25 +15,10 @@ from typing import Any
 
 import numpy as np
 
+from ..analysis.gait import MIN_WALKING_SPEED
 from ..model import NOMINAL, BipedBatch, BipedParams, Flat, Push, Terrain, parse_terrain
 from ..model.batch import INTERRUPT_WORK, check_snapshot
-from ..model.layout import (
-    AUX_ACTIVE,
-    AUX_DIVERGED,
-    AUX_FELL,
-    AUX_TD_COUNT_L,
-    AUX_TD_COUNT_R,
-    AUX_WORK,
-    N_OBS,
-    N_STATE,
-    OBS_ANKLE,
-    OBS_CONTACT_L,
-    OBS_CONTACT_R,
-    P_A,
-    P_U0,
-    P_U0_HIP_L,
-    P_U0_HIP_R,
-)
+from ..model.fields import PROBE_FIELDS, perturb_link_angles
 from ..validation import InputTypeError, choice, integer, real, show
 from . import fastpath
 from .fastpath import (
@@ -51,13 +36,13 @@ from .fastpath import (
     OUT_TRUNCATED,
     OUT_WORK,
 )
+from .observation import BIPED_OBSERVATION, PROBE_INPUTS, STATE_INPUTS, fastpath_columns
 
 ACTION_MODES = ("u0", "u0+gains", "u0+gains+hip")
 ENV_DT = 2e-4
-"""RK4 step of the envs (s): the stable bound of spec section 5. NOMINAL's gait there
-agrees with dt = 1e-4 to 0.1 % (period 1.1844 vs 1.1846 s, stride 1.4958 vs 1.4946 m)
-at half the cost; pass ``dt=1e-4`` for the reference step. Measured: no divergence in
-20 000 random-action steps (29 episodes); a test runs 5 000."""
+"""RK4 step of the envs (s): the stable bound of spec section 5 (why: ``docs/env-notes.md``)."""
+CONTROL_DT = 0.02
+"""Default control step of every env (s): one action per 20 ms, 100 RK4 steps of ``ENV_DT``."""
 U0_RANGE = 1.5
 """Action +-1 moves the tonic drive u0 by +-1.5 around the nominal value."""
 GAIN_OCTAVES = 1.0
@@ -68,12 +53,15 @@ PROFILE_POINTS = 10
 PROFILE_AHEAD = 3.0
 """The terrain profile samples 10 heights from 0.3 m to 3.0 m ahead of the hip."""
 PROFILE_OFFSETS = np.linspace(PROFILE_AHEAD / PROFILE_POINTS, PROFILE_AHEAD, PROFILE_POINTS)
-OBS_SIZE = 62
+OBS_SIZE = BIPED_OBSERVATION.size
+"""Length of the biped observation (62; ``observation.BIPED_OBSERVATION``)."""
 OBS_BOUND = 1.0e4
 """Observations are clipped to +-OBS_BOUND (only a diverged biped could reach it)."""
-DRIVE_ROWS = np.array([P_U0, P_U0_HIP_R, P_U0_HIP_L, *range(P_A, P_A + 8)])
-OUTCOME_ROWS = (AUX_FELL, AUX_DIVERGED, AUX_WORK, AUX_TD_COUNT_R, AUX_TD_COUNT_L)
-SUCCESS_SPEED = 0.6
+DRIVE_INPUTS = ("u0", "u0_hip_right", "u0_hip_left", *(f"gain_{k + 1}" for k in range(8)))
+"""The drive fields ``fastpath.write_drives`` writes, in its column order."""
+OUTCOME_INPUTS = ("fell", "diverged", "work", "td_count_right", "td_count_left")
+"""The bookkeeping fields ``fastpath.step_outcome`` reads, in its column order."""
+SUCCESS_SPEED = MIN_WALKING_SPEED
 """An episode succeeds (for curricula) if it is truncated, not ended, and the biped
 averaged at least this speed (m/s): standing still is not walking."""
 CONTROL_DT_MAX = 1.0
@@ -83,6 +71,9 @@ MAX_EPISODE_STEPS = 10**9
 NO_STEP_LIMIT = 2**62
 """The step limit handed to the kernel helpers when the env itself does not truncate
 (``max_episode_steps=None``: a ``TimeLimit`` wrapper does)."""
+
+_PROBE_ROWS = np.array([PROBE_FIELDS[name] for name in PROBE_INPUTS], dtype=np.int64)
+_OBS_COLUMNS = np.array(fastpath_columns(), dtype=np.int64)
 
 TerrainSource = Terrain | str | Callable[[np.random.Generator], Terrain] | None
 INFO_KEYS = ("distance", "speed", "energy", "work", "touchdowns", "time", "fell", "diverged", "terrain")
@@ -214,7 +205,7 @@ class BipedEnvCore:
         n: number of bipeds.
         params: the nominal ``BipedParams`` (action 0 means these).
         action_mode: ``"u0"``, ``"u0+gains"`` or ``"u0+gains+hip"``.
-        control_dt: seconds per env step (a whole number of ``dt``), default 0.02.
+        control_dt: seconds per env step (a whole number of ``dt``), default ``CONTROL_DT``.
         dt: RK4 step (s), default ``ENV_DT``; in [``DT_MIN``, ``DT_MAX``].
         max_episode_steps: truncation (env steps); None: never (a wrapper truncates).
         reward: ``RewardWeights``; ``target_speed`` (m/s) overrides its target.
@@ -222,15 +213,15 @@ class BipedEnvCore:
     """
 
     def __init__(self, n: int, *, params: BipedParams = NOMINAL, action_mode: str = "u0+gains",
-                 control_dt: float = 0.02, dt: float = ENV_DT, max_episode_steps: int | None = 1000,
+                 control_dt: float = CONTROL_DT, dt: float = ENV_DT, max_episode_steps: int | None = 1000,
                  reward: RewardWeights | None = None, target_speed: float | None = None,
-                 init_noise: float = 0.0) -> None:
+                 init_noise: float = 0.0, batch: BipedBatch | None = None) -> None:
         if not isinstance(params, BipedParams):
             raise InputTypeError(f"params must be a BipedParams, got {show(params)}")
         self.n_actions = action_size(action_mode)
         self.action_mode = action_mode
         self.params = params
-        self.batch = BipedBatch(params, Flat(), dt=dt, n=n)
+        self.batch = BipedBatch(params, Flat(), dt=dt, n=n) if batch is None else batch
         self.substeps = check_control_dt(control_dt, self.batch.dt)
         self.control_dt = self.substeps * self.batch.dt
         self.max_episode_steps = check_max_episode_steps(max_episode_steps)
@@ -253,17 +244,32 @@ class BipedEnvCore:
         self._action_cost = np.zeros(n)  # mean squared clipped action of the last step
         self._bound: BipedBatch | None = None  # the batch the index arrays below belong to
 
-    # --- flat indices of this core's batch (the pair env swaps the batch in) ------------
+    @classmethod
+    def over_batch(cls, batch: BipedBatch, *, params: BipedParams = NOMINAL,
+                   u0: np.ndarray | None = None, control_dt: float = CONTROL_DT) -> BipedEnvCore:
+        """A core over an existing ``batch`` (the pair engine's), for its observation
+        columns: ``params`` are the nominal ones (action 0), ``u0 (N,)`` the tonic drive
+        each biped's observation reports (default ``params.u0``). Action mode ``"u0"``,
+        no truncation of its own; the owner steps the batch and sets ``hip_drive``."""
+        if not isinstance(batch, BipedBatch):
+            raise InputTypeError(f"batch must be a BipedBatch, got {show(batch)}")
+        core = cls(batch.n, params=params, action_mode="u0", control_dt=control_dt, dt=batch.dt,
+                   batch=batch)
+        if u0 is not None:
+            core.u0 = np.array(u0, dtype=np.float64).reshape(batch.n)
+        return core
+
+    # --- flat indices of this core's batch ------------------------------------------------
     def _bind(self) -> None:
         """Index arrays and buffers for the numba helpers, built once per batch."""
         batch = self.batch
         if self._bound is batch:
             return
-        self._state_index = np.ascontiguousarray(batch._index(batch.state, np.arange(N_STATE)))
-        self._hip_x_index = np.ascontiguousarray(self._state_index[:, 0])
-        self._aux_index = np.ascontiguousarray(batch._index(batch.aux, np.asarray(OUTCOME_ROWS)))
-        self._drive_index = np.ascontiguousarray(batch._index(batch.params, DRIVE_ROWS))
-        self._probe = np.zeros((N_OBS, self.n))
+        self._state_index = batch.flat_index("state", STATE_INPUTS)
+        self._hip_x_index = np.ascontiguousarray(batch.flat_index("state", ("hip_x",))[:, 0])
+        self._aux_index = batch.flat_index("aux", OUTCOME_INPUTS)
+        self._drive_index = batch.flat_index("params", DRIVE_INPUTS)
+        self._probe = np.zeros((len(PROBE_FIELDS), self.n))
         self._points = np.zeros((self.n, 3 + PROFILE_POINTS))
         self._ground = np.zeros_like(self._points)
         self._slope = np.zeros_like(self._points)
@@ -300,16 +306,16 @@ class BipedEnvCore:
         self.batch.set_terrain(i, terrain)
         self.batch.reset([i])
         if self.init_noise > 0:
-            state = self.batch.state_matrix()[i]
-            state[2:6] += rng.normal(0.0, self.init_noise, 4)
-            self.batch.reset([i], state=state[None, :])
+            state = self.batch.state_matrix()[i:i + 1]
+            perturb_link_angles(state, rng.normal(0.0, self.init_noise, 4))
+            self.batch.reset([i], state=state)
         self.batch.set_pushes(i, pushes)
         self.u0[i] = self.params.u0
         self.gain_factors[i] = 1.0
         self.hip_drive[i] = 0.0
         self._write_drives()
         self.steps[i] = 0
-        x = self.batch.state_matrix()[i, 0]
+        x = self.batch.hip_x[i]
         self.start_x[i] = self._prev_x[i] = x
         self._prev_work[i] = 0.0
         self._prev_td[i] = 0.0
@@ -327,11 +333,10 @@ class BipedEnvCore:
     def step(self, hold: np.ndarray | None = None) -> None:
         """One control step for every biped; ``hold`` marks bipeds not to integrate."""
         if hold is not None and hold.any():
-            active = self.batch.aux_row(AUX_ACTIVE)
-            self.batch.set_aux_row(AUX_ACTIVE, np.where(hold, 0.0, active))
+            active = self.batch.active
+            self.batch.active = active & ~hold
             self._integrate()
-            after = self.batch.aux_row(AUX_ACTIVE)
-            self.batch.set_aux_row(AUX_ACTIVE, np.where(hold, active, after))
+            self.batch.active = np.where(hold, active, self.batch.active)
             self.steps += (~hold).astype(np.int64)
         else:
             self._integrate()
@@ -344,13 +349,13 @@ class BipedEnvCore:
         self._bind()
         state = self.batch.state.reshape(-1)
         self.batch.probe(self._probe)
-        fastpath.profile_points(state, self._hip_x_index, self._probe, OBS_ANKLE, PROFILE_OFFSETS,
+        fastpath.profile_points(state, self._hip_x_index, self._probe, _PROBE_ROWS, PROFILE_OFFSETS,
                                 self._points)
         self.batch.terrain_at(self._points, out=(self._ground, self._slope))
         obs = np.empty((self.n, OBS_SIZE), dtype=np.float32)
-        fastpath.assemble_observation(state, self._state_index, self._probe, self._ground, self.u0,
-                                      self.gain_factors, self.hip_drive, OBS_ANKLE, OBS_CONTACT_R,
-                                      OBS_CONTACT_L, OBS_BOUND, obs)
+        fastpath.assemble_observation(state, self._state_index, _OBS_COLUMNS, self._probe, _PROBE_ROWS,
+                                      self._ground, self.u0, self.gain_factors, self.hip_drive, OBS_BOUND,
+                                      obs)
         return {"obs": obs}
 
     def outcome_matrix(self) -> np.ndarray:

@@ -60,8 +60,9 @@ from typing import Any
 import numpy as np
 import yaml
 
+from taga_envs.model import MAX_PUSHES as N_PUSH
+from taga_envs.model import MAX_SLOPE_CHANGES as N_RAMP
 from taga_envs.model import Composite, Flat, Hill, Irregular, Push, Sinusoid, Slope, Terrain, parse_terrain
-from taga_envs.model.layout import N_PUSH, N_RAMP
 from taga_envs.validation import show
 
 __all__ = ["TERRAIN_KINDS", "Curriculum", "CurriculumError", "Level"]
@@ -641,3 +642,14 @@ class Curriculum:
         return (f"Curriculum({self.source!r}, level {self._index}/{self.n_levels - 1} "
                 f"{self.level.name!r}, window={self._window}, advance>={self._advance}, "
                 f"fallback<{self._fallback})")
+
+
+def load_curriculum(curriculum: Curriculum | str | Path | None) -> Curriculum | None:
+    """A ``Curriculum`` from a Curriculum, a YAML path, or None (the envs' ``curriculum`` kwarg)."""
+    from taga_envs.validation import InputTypeError
+
+    if curriculum is None or isinstance(curriculum, Curriculum):
+        return curriculum
+    if isinstance(curriculum, (str, Path)) and str(curriculum).strip():
+        return Curriculum.from_yaml(curriculum)
+    raise InputTypeError(f"curriculum must be a Curriculum or a YAML path, got {show(curriculum)}")

@@ -4,8 +4,8 @@ One env step used to spend more time in small numpy operations on arrays of one 
 (clip, map, gather, stack, compare: ~40 us) than the kernel needs for the 100 RK4
 steps it integrates; these loops do the same arithmetic in a few microseconds.
 
-The functions take *flat index arrays* (``BipedBatch._index``) and row numbers as
-arguments instead of importing the kernel's layout constants: numba's on-disk cache
+The functions take *flat index arrays* (``BipedBatch.flat_index`` of named fields) and
+probe rows as arguments instead of importing the kernel's layout constants: numba's on-disk cache
 of this file keys on this file alone, so a layout edit in ``kernel.py`` can never
 leave stale offsets compiled in here.
 
@@ -78,53 +78,86 @@ def apply_actions(actions, u0_nominal, u0_range, gain_octaves, hip_range, nomina
     return True
 
 
+# Positions in the ``probe_rows`` argument (``observation.PROBE_INPUTS``).
+P_ANKLE_X_R = 0
+P_ANKLE_Y_R = 1
+P_ANKLE_X_L = 2
+P_ANKLE_Y_L = 3
+P_CONTACT_R = 4
+P_CONTACT_L = 5
+# Positions in ``assemble_observation``'s ``state_index`` columns (``observation.STATE_INPUTS``).
+S_HIP_Y = 0
+S_HIP_V = 1  # x, y
+S_ANGLES = 3  # thigh R, shank R, thigh L, shank L
+S_RATES = 7
+S_U = 11  # u_1..u_12
+S_V = 23  # v_1..v_12
+# Positions in its ``columns`` (``observation.FASTPATH_BLOCKS``): first observation column of a block.
+C_HIP_HEIGHT = 0
+C_HIP_VEL = 1
+C_ANGLES = 2
+C_RATES = 3
+C_KNEE = 4
+C_ANKLE_HEIGHT = 5
+C_CONTACT = 6
+C_Y = 7
+C_V = 8
+C_U0 = 9
+C_GAINS = 10
+C_HIP_DRIVE = 11
+C_PROFILE = 12
+
+
 @njit(**_JIT)
-def profile_points(state, hip_x_index, probe, ankle_row, offsets, points):
+def profile_points(state, hip_x_index, probe, probe_rows, offsets, points):
     """Where the observation needs the terrain: under the hip, under both ankles and
-    ``offsets`` (m) ahead of the hip; ``points (N, 3 + len(offsets))``."""
+    ``offsets`` (m) ahead of the hip; ``points (N, 3 + len(offsets))``. ``probe_rows``:
+    the probe rows of ``PROBE_INPUTS`` order."""
     for i in range(points.shape[0]):
         x = state[hip_x_index[i]]
         points[i, 0] = x
-        points[i, 1] = probe[ankle_row, i]
-        points[i, 2] = probe[ankle_row + 2, i]
+        points[i, 1] = probe[probe_rows[P_ANKLE_X_R], i]
+        points[i, 2] = probe[probe_rows[P_ANKLE_X_L], i]
         for j in range(offsets.shape[0]):
             points[i, 3 + j] = x + offsets[j]
 
 
 @njit(**_JIT)
-def assemble_observation(state, state_index, probe, ground, u0, gains, hip, ankle_row,
-                         contact_right_row, contact_left_row, bound, obs):
-    """The 62 observation columns (table in ``TagaBipedEnv``) into ``obs (N, 62)``
-    float32, each clipped to +-bound. ``ground (N, 13)`` is the terrain height at
-    ``profile_points``."""
+def assemble_observation(state, state_index, columns, probe, probe_rows, ground, u0, gains, hip, bound,
+                         obs):
+    """The observation columns (``observation.BIPED_OBSERVATION``) into ``obs (N, 62)``
+    float32, each clipped to +-bound. ``state_index (N, 35)``: flat offsets of the state
+    fields ``observation.STATE_INPUTS``; ``columns``: the first column of each block of
+    ``observation.FASTPATH_BLOCKS``; ``probe_rows`` as in ``profile_points``. ``ground (N,
+    13)`` is the terrain height at ``profile_points``."""
     half_pi = 0.5 * np.pi
     n_profile = ground.shape[1] - 3
     for i in range(obs.shape[0]):
         s = state_index[i]
         hip_ground = ground[i, 0]
         row = np.empty(obs.shape[1])
-        row[0] = state[s[1]] - hip_ground
-        row[1] = state[s[6]]
-        row[2] = state[s[7]]
+        row[columns[C_HIP_HEIGHT]] = state[s[S_HIP_Y]] - hip_ground
+        row[columns[C_HIP_VEL]] = state[s[S_HIP_V]]
+        row[columns[C_HIP_VEL] + 1] = state[s[S_HIP_V + 1]]
         for j in range(4):
-            row[3 + j] = state[s[2 + j]] - half_pi
-            row[7 + j] = state[s[8 + j]]
-        row[11] = state[s[2]] - state[s[3]]
-        row[12] = state[s[4]] - state[s[5]]
-        row[13] = probe[ankle_row + 1, i] - ground[i, 1]
-        row[14] = probe[ankle_row + 3, i] - ground[i, 2]
-        row[15] = probe[contact_right_row, i]
-        row[16] = probe[contact_left_row, i]
+            row[columns[C_ANGLES] + j] = state[s[S_ANGLES + j]] - half_pi
+            row[columns[C_RATES] + j] = state[s[S_RATES + j]]
+        row[columns[C_KNEE]] = state[s[S_ANGLES]] - state[s[S_ANGLES + 1]]
+        row[columns[C_KNEE] + 1] = state[s[S_ANGLES + 2]] - state[s[S_ANGLES + 3]]
+        row[columns[C_ANKLE_HEIGHT]] = probe[probe_rows[P_ANKLE_Y_R], i] - ground[i, 1]
+        row[columns[C_ANKLE_HEIGHT] + 1] = probe[probe_rows[P_ANKLE_Y_L], i] - ground[i, 2]
+        row[columns[C_CONTACT]] = probe[probe_rows[P_CONTACT_R], i]
+        row[columns[C_CONTACT] + 1] = probe[probe_rows[P_CONTACT_L], i]
         for j in range(12):
-            row[17 + j] = max(state[s[12 + j]], 0.0)
-            row[29 + j] = state[s[24 + j]]
-        row[41] = u0[i]
+            row[columns[C_Y] + j] = max(state[s[S_U + j]], 0.0)
+            row[columns[C_V] + j] = state[s[S_V + j]]
+        row[columns[C_U0]] = u0[i]
         for j in range(8):
-            row[42 + j] = gains[i, j]
-        row[50] = hip[i, 0]
-        row[51] = hip[i, 1]
+            row[columns[C_GAINS] + j] = gains[i, j]
+        row[columns[C_HIP_DRIVE]] = hip[i, 0]
+        row[columns[C_HIP_DRIVE] + 1] = hip[i, 1]
         for j in range(n_profile):
-            row[52 + j] = ground[i, 3 + j] - hip_ground
+            row[columns[C_PROFILE] + j] = ground[i, 3 + j] - hip_ground
         for j in range(obs.shape[1]):
             v = row[j]
             obs[i, j] = np.float32(-bound if v < -bound else (bound if v > bound else v))

@@ -20,10 +20,10 @@ from gymnasium.vector.utils import batch_space
 from ..extras import require_pygame
 from ..model import NOMINAL, BipedParams, Push, Terrain
 from ..model.batch import check_snapshot
-from ..model.layout import OBS_CONTACT_L, OBS_CONTACT_R
 from ..validation import InputTypeError, action_array, integer, show
-from .biped import env_pushes, load_curriculum
+from .biped import env_pushes
 from .core import (
+    CONTROL_DT,
     ENV_DT,
     INFO_KEYS,
     OBS_BOUND,
@@ -39,6 +39,7 @@ from .core import (
     set_rng_state,
     terrain_spec,
 )
+from .curriculum import load_curriculum
 
 __all__ = ["INFO_KEYS", "TagaBipedVectorEnv"]
 MAX_NUM_ENVS = 1 << 20
@@ -73,7 +74,7 @@ class TagaBipedVectorEnv(VectorEnv):
     metadata = {"render_modes": ["rgb_array"], "render_fps": 50, "autoreset_mode": AutoresetMode.NEXT_STEP}
 
     def __init__(self, num_envs: int = 1, terrain: TerrainSource | list[TerrainSource] = None, *,
-                 action_mode: str = "u0+gains", control_dt: float = 0.02, dt: float = ENV_DT,
+                 action_mode: str = "u0+gains", control_dt: float = CONTROL_DT, dt: float = ENV_DT,
                  params: BipedParams = NOMINAL, max_episode_steps: int = 1000,
                  reward_weights: RewardWeights | None = None, target_speed: float | None = None,
                  init_noise: float = 0.0, pushes: tuple[Push, ...] | list[Push] = (),
@@ -122,6 +123,15 @@ class TagaBipedVectorEnv(VectorEnv):
         self._terrain_info = None
         self.core.reset_biped(i, rng, terrain, pushes)
         self._episode_open[i] = True
+
+    def reset_env(self, i: int) -> None:
+        """Start env ``i``'s next episode now, from its own generator (terrain, pushes,
+        noise), and drop its pending autoreset: its next ``step`` integrates it like any
+        other env. For adapters that return the reset observation in the step an episode
+        ended (SB3); read it with ``core.observe()``."""
+        i = integer("i", i, 0, self.num_envs - 1)
+        self._reset_env(i)
+        self._autoreset[i] = False
 
     def _infos(self, out: dict[str, np.ndarray]) -> dict[str, Any]:
         """The infos of all envs: ``INFO_KEYS`` (and ``level``) with their masks."""
@@ -195,10 +205,10 @@ class TagaBipedVectorEnv(VectorEnv):
         from ..render.frames import render_frame
 
         states = self.core.frame_states()
-        probe = self.core.batch.probe()
+        contacts = self.core.batch.contacts()
         body = self.core.params.body
         return tuple(render_frame(states[i], self._terrains[i], body.thigh_length, body.shank_length,
-                                  contacts=probe[[OBS_CONTACT_R, OBS_CONTACT_L], i] > 0.5)
+                                  contacts=contacts[i])
                      for i in range(self.num_envs))
 
     def close_extras(self, **kwargs: Any) -> None:

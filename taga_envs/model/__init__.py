@@ -1,6 +1,7 @@
 """The Taga biped simulator: parameters, terrain, the batched kernel, ``simulate``."""
 
-from .batch import BipedBatch, Push
+from .batch import BipedBatch, Push, Recording
+from .fields import MAX_PUSHES, MAX_SLOPE_CHANGES
 from .jit import install_compile_notice
 from .params import (
     CORRECTED_1991,
@@ -23,7 +24,8 @@ from .terrain import Composite, Flat, Hill, Irregular, Sinusoid, Slope, Terrain,
 __all__ = [
     "CORRECTED_1991", "DT_MAX", "NOMINAL", "PAPER_1991", "BipedBatch", "BipedParams", "BodyParams",
     "Composite", "FeedbackGains", "Flat", "GaitMetrics", "GroundParams", "Hill", "Irregular",
-    "JointParams", "NeuralParams", "Push", "Sinusoid", "Slope", "Terrain", "TorqueGains",
+    "JointParams", "MAX_PUSHES", "MAX_SLOPE_CHANGES", "NeuralParams", "Push", "Recording", "Sinusoid",
+    "Slope", "Terrain", "TorqueGains",
     "Trajectory", "parse_terrain", "preset", "simulate", "simulate_batch", "validate_dt",
 ]
 

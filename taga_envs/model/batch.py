@@ -18,14 +18,25 @@ from ..validation import InputTypeError, integer, real, show
 from ..validation import pushes as check_pushes
 from . import kernel
 from .dispatch import run_blocks
+from .fields import AUX_FIELDS, DRIVE_FIELDS, N_FEEDBACK_GAINS, STATE_FIELDS
 from .layout import (
     AUX_ACTIVE,
     AUX_CONTACT_L,
     AUX_CONTACT_R,
+    AUX_DIVERGED,
+    AUX_FELL,
     AUX_REST_X_L,
     AUX_REST_X_R,
     AUX_REST_Y_L,
     AUX_REST_Y_R,
+    AUX_STEPS,
+    AUX_TD_COUNT_L,
+    AUX_TD_COUNT_R,
+    AUX_TD_TIME_L,
+    AUX_TD_TIME_R,
+    AUX_TD_X_L,
+    AUX_TD_X_R,
+    AUX_WORK,
     LANES,
     N_AUX,
     N_NEURONS,
@@ -34,6 +45,9 @@ from .layout import (
     N_PUSH,
     N_RAMP,
     N_STATE,
+    OBS_ANKLE,
+    OBS_CONTACT_L,
+    OBS_CONTACT_R,
     P_A,
     P_B1,
     P_B2,
@@ -88,6 +102,7 @@ from .layout import (
     STATE_SHANK_R,
     STATE_THIGH_L,
     STATE_THIGH_R,
+    STATE_VEL,
 )
 from .params import BipedParams, validate_dt
 from .terrain import Flat, Terrain
@@ -102,6 +117,9 @@ for one biped on one core): Python sees Ctrl-C only between kernel calls."""
 
 _NO_OUTPUT = np.zeros((1, 1, 1))
 """The kernel's output arguments for an op that writes none (same type as real ones)."""
+
+_LINK_ROWS = np.array([STATE_THIGH_R, STATE_SHANK_R, STATE_THIGH_L, STATE_SHANK_L])
+_HIP_ROWS = np.array([P_U0_HIP_R, P_U0_HIP_L])
 
 INITIAL_HIP_HEIGHT = 1.09
 """Hip height (m) above the terrain at x = 0 at the start (spec section 5)."""
@@ -481,6 +499,175 @@ class BipedBatch:
     def state_row(self, row: int) -> np.ndarray:
         return self._get(self.state, row)
 
+    # --- named views (copies; the setters validate and write the kernel arrays) ------------
+    def flat_index(self, array: str, fields: Sequence[str] | None = None) -> np.ndarray:
+        """Flat offsets ``(N, k)`` of named fields of every biped into ``getattr(self,
+        array).reshape(-1)``: ``array`` is ``"state"`` (``fields.STATE_FIELDS``, default all 36
+        in row order), ``"aux"`` (``AUX_FIELDS``) or ``"params"`` (``DRIVE_FIELDS``). For numba
+        helpers that gather and scatter many bipeds at once (``envs.fastpath``)."""
+        tables = {"state": (self.state, STATE_FIELDS), "aux": (self.aux, AUX_FIELDS),
+                  "params": (self.params, DRIVE_FIELDS)}
+        if array not in tables:
+            raise ValueError(f"array must be one of {sorted(tables)}, got {array!r}")
+        arr, table = tables[array]
+        names = tuple(table) if fields is None else tuple(fields)
+        unknown = [name for name in names if name not in table]
+        if unknown:
+            raise ValueError(f"unknown {array} field(s) {unknown}; known: {list(table)}")
+        return np.ascontiguousarray(self._index(arr, np.array([table[name] for name in names])))
+
+    def _aux_pair(self, right: int, left: int) -> np.ndarray:
+        return self.aux.reshape(-1)[self._index(self.aux, np.array([right, left]))]
+
+    @property
+    def hip_x(self) -> np.ndarray:
+        """``(N,)`` hip x (m)."""
+        return self._get(self.state, STATE_HIP_X)
+
+    @property
+    def hip_y(self) -> np.ndarray:
+        """``(N,)`` hip height y (m, absolute, not above the terrain)."""
+        return self._get(self.state, STATE_HIP_Y)
+
+    @property
+    def hip_velocity(self) -> np.ndarray:
+        """``(N, 2)`` hip velocity x, y (m/s)."""
+        return self.state.reshape(-1)[self._index(self.state, np.array([STATE_VEL + STATE_HIP_X,
+                                                                        STATE_VEL + STATE_HIP_Y]))]
+
+    @property
+    def hip_vx(self) -> np.ndarray:
+        """``(N,)`` hip x velocity (m/s)."""
+        return self._get(self.state, STATE_VEL + STATE_HIP_X)
+
+    @property
+    def link_angles(self) -> np.ndarray:
+        """``(N, 4)`` link angles (rad; ``fields.LINKS`` order: thigh R, shank R, thigh L,
+        shank L; pi/2 = hanging down)."""
+        return self.state.reshape(-1)[self._index(self.state, _LINK_ROWS)]
+
+    @property
+    def link_rates(self) -> np.ndarray:
+        """``(N, 4)`` link angular velocities (rad/s), ``link_angles`` order."""
+        return self.state.reshape(-1)[self._index(self.state, _LINK_ROWS + STATE_VEL)]
+
+    @property
+    def fell(self) -> np.ndarray:
+        """``(N,)`` bool: the hip dropped below ``fall_height`` above the terrain."""
+        return self._get(self.aux, AUX_FELL) > 0.5
+
+    @property
+    def diverged(self) -> np.ndarray:
+        """``(N,)`` bool: the integration blew up (state beyond the kernel's bounds)."""
+        return self._get(self.aux, AUX_DIVERGED) > 0.5
+
+    @property
+    def active(self) -> np.ndarray:
+        """``(N,)`` bool: the biped integrates (not frozen after a fall, not diverged).
+        Setting it freezes (False) or releases (True) bipeds for the next steps."""
+        return self._get(self.aux, AUX_ACTIVE) > 0.5
+
+    @active.setter
+    def active(self, value: np.ndarray) -> None:
+        flags = np.broadcast_to(np.asarray(value, dtype=bool), (self.n,))
+        self._put(self.aux, AUX_ACTIVE, flags.astype(np.float64))
+
+    @property
+    def touchdown_counts(self) -> np.ndarray:
+        """``(N, 2)`` touchdowns so far, right and left (float64 counts)."""
+        return self._aux_pair(AUX_TD_COUNT_R, AUX_TD_COUNT_L)
+
+    @property
+    def touchdown_times(self) -> np.ndarray:
+        """``(N, 2)`` time (s, the biped's own clock ``clock``) of the last touchdown, right
+        and left (0 before the first)."""
+        return self._aux_pair(AUX_TD_TIME_R, AUX_TD_TIME_L)
+
+    @property
+    def touchdown_x(self) -> np.ndarray:
+        """``(N, 2)`` ankle x (m) at the last touchdown, right and left."""
+        return self._aux_pair(AUX_TD_X_R, AUX_TD_X_L)
+
+    @property
+    def work(self) -> np.ndarray:
+        """``(N,)`` work sum |torque x joint speed| dt since reset (J)."""
+        return self._get(self.aux, AUX_WORK)
+
+    @property
+    def clock(self) -> np.ndarray:
+        """``(N,)`` each biped's own time since its reset (s): RK4 steps integrated x dt
+        (a frozen biped's clock stands still)."""
+        return self._get(self.aux, AUX_STEPS) * self.dt
+
+    @property
+    def u0(self) -> np.ndarray:
+        """``(N,)`` tonic drive u0 of all 12 neurons; set with a scalar or ``(N,)``."""
+        return self._get(self.params, P_U0)
+
+    @u0.setter
+    def u0(self, value: np.ndarray | float) -> None:
+        self.set_drive(u0=value)
+
+    @property
+    def u0_hip(self) -> np.ndarray:
+        """``(N, 2)`` hip-only drives right (neurons 1-2), left (3-4), added to u0; set
+        with a scalar, ``(N,)`` (both sides alike) or ``(N, 2)``."""
+        return self.params.reshape(-1)[self._index(self.params, _HIP_ROWS)]
+
+    @u0_hip.setter
+    def u0_hip(self, value: np.ndarray | float) -> None:
+        arr = np.asarray(value, dtype=np.float64)
+        if arr.ndim == 1:
+            arr = arr[:, None]
+        both = _finite_array("u0_hip", arr, (self.n, 2))
+        self.set_drive(u0_hip_right=both[:, 0], u0_hip_left=both[:, 1])
+
+    @property
+    def feedback_gains(self) -> np.ndarray:
+        """``(N, 8)`` sensory feedback gains a1..a8 now in force."""
+        return self.params.reshape(-1)[self._index(self.params, np.arange(P_A, P_A + N_FEEDBACK_GAINS))]
+
+    @feedback_gains.setter
+    def feedback_gains(self, value: np.ndarray) -> None:
+        self.set_drive(feedback=value)
+
+    @property
+    def extra_input(self) -> np.ndarray:
+        """``(N, 12)`` extra input added to each neuron (pulses, the pair's coupling)."""
+        return self.params.reshape(-1)[self._index(self.params, np.arange(P_EXTRA, P_EXTRA + N_NEURONS))]
+
+    @extra_input.setter
+    def extra_input(self, value: np.ndarray) -> None:
+        self.set_drive(extra=value)
+
+    def pushes(self, i: int) -> tuple[Push, ...]:
+        """Biped ``i``'s external-force windows (``set_pushes``)."""
+        return tuple(self._pushes[i])
+
+    def contacts(self) -> np.ndarray:
+        """``(N, 2)`` bool: ankle right, left below the terrain now (a ``probe``)."""
+        return self.probe()[[OBS_CONTACT_R, OBS_CONTACT_L]].T > 0.5
+
+    def dynamics(self, indices: Sequence[int] | np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
+        """Copies of what the kernel integrates for bipeds ``indices`` (default all): state
+        ``(k, 36)`` and bookkeeping ``(k, 20)`` (clock, contacts, touchdowns, work, flags).
+        ``set_dynamics`` puts them back (into the same or other bipeds of equal params);
+        unlike ``get_state`` it leaves drives, pushes and terrain as they are."""
+        idx = self._lanes(indices)
+        return (self.state.reshape(-1)[self._columns(self.state, N_STATE)[idx]],
+                self.aux.reshape(-1)[self._columns(self.aux, N_AUX)[idx]])
+
+    def set_dynamics(self, dynamics: tuple[np.ndarray, np.ndarray],
+                     indices: Sequence[int] | np.ndarray | None = None) -> None:
+        """Write ``dynamics()`` output back into bipeds ``indices`` (default all)."""
+        idx = self._lanes(indices)
+        state, aux = dynamics
+        if np.shape(state) != (len(idx), N_STATE) or np.shape(aux) != (len(idx), N_AUX):
+            raise ValueError(f"dynamics must be arrays of shape {(len(idx), N_STATE)} and "
+                             f"{(len(idx), N_AUX)}")
+        self.state.reshape(-1)[self._columns(self.state, N_STATE)[idx]] = state
+        self.aux.reshape(-1)[self._columns(self.aux, N_AUX)[idx]] = aux
+
     # --- long runs in interruptible chunks ------------------------------------------------
     def step_chunked(self, n_steps: int) -> None:
         """``step(n_steps)`` in kernel calls of at most ``INTERRUPT_WORK`` biped-steps, so
@@ -622,3 +809,49 @@ def check_snapshot(snapshot: Any, kind: str) -> None:
         raise InputTypeError(f"snapshot must be a dict from get_state(), got {show(snapshot)}")
     if snapshot["kind"] != kind:
         raise ValueError(f"snapshot: it is a {snapshot['kind']!r} snapshot, this needs a {kind!r} one")
+
+
+@dataclass(frozen=True)
+class Recording:
+    """What ``BipedBatch.record`` / ``record_chunked`` return, with named views.
+
+    ``Recording(*batch.record(...))``; R samples of N bipeds. The raw arrays keep the
+    kernel's layout: ``state (R, N, 36)`` (columns ``fields.STATE_FIELDS``), ``obs (R,
+    N_OBS, N)`` (rows ``PROBE_FIELDS``), ``aux (R, 20, N)`` (rows ``AUX_FIELDS``)."""
+
+    state: np.ndarray
+    obs: np.ndarray
+    aux: np.ndarray
+
+    def state_field(self, name: str) -> np.ndarray:
+        """``(R, N)`` one state field (``fields.STATE_FIELDS``)."""
+        return self.state[:, :, STATE_FIELDS[name]]
+
+    def aux_field(self, name: str) -> np.ndarray:
+        """``(R, N)`` one bookkeeping field (``fields.AUX_FIELDS``)."""
+        return self.aux[:, AUX_FIELDS[name], :]
+
+    @property
+    def hip_x(self) -> np.ndarray:
+        """``(R, N)`` hip x (m)."""
+        return self.state[:, :, STATE_HIP_X]
+
+    @property
+    def ankle_x_right(self) -> np.ndarray:
+        """``(R, N)`` right ankle x (m)."""
+        return self.obs[:, OBS_ANKLE, :]
+
+    @property
+    def contacts(self) -> np.ndarray:
+        """``(R, 2, N)`` bool: right, left ankle in contact."""
+        return self.obs[:, [OBS_CONTACT_R, OBS_CONTACT_L], :] > 0.5
+
+    @property
+    def fell(self) -> np.ndarray:
+        """``(R, N)`` bool fell flags."""
+        return self.aux[:, AUX_FELL, :] > 0.5
+
+    @property
+    def diverged(self) -> np.ndarray:
+        """``(R, N)`` bool diverged flags."""
+        return self.aux[:, AUX_DIVERGED, :] > 0.5
