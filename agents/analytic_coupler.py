@@ -99,7 +99,8 @@ import numpy as np
 
 from taga_envs.envs.pair import (
     AGENTS,
-    OBS_SIZE,
+    DV_INDEX,
+    DX_INDEX,
     PULSE_AMPLITUDE,
     PULSE_DURATION,
     RATE_SCALE,
@@ -112,10 +113,6 @@ from taga_envs.model import CORRECTED_1991, BipedParams
 
 CLAIM_PARAMS: BipedParams = CORRECTED_1991
 """Parameter set of the claim 6 / 7 experiments and tests (never changes, unlike NOMINAL)."""
-DX_INDEX = OBS_SIZE
-"""Observation index of x_other - x_self (m)."""
-DV_INDEX = OBS_SIZE + 1
-"""Observation index of x_other' - x_self' (m/s)."""
 
 Observations = Mapping[str, np.ndarray]
 Actions = dict[str, np.ndarray]

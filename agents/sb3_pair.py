@@ -16,7 +16,6 @@ once on its own (``PairBatch.reset_pairs``) while the others walk on.
 
 from __future__ import annotations
 
-import math
 from collections.abc import Sequence
 from typing import Any
 
@@ -24,20 +23,23 @@ import numpy as np
 from stable_baselines3.common.vec_env import VecEnv
 from stable_baselines3.common.vec_env.base_vec_env import VecEnvIndices, VecEnvObs, VecEnvStepReturn
 
-from agents.sb3_vec import _indices, _pair_kwargs
-from taga_envs.envs.core import OBS_BOUND, OBS_SIZE, BipedEnvCore, resolve_terrain, terrain_spec
+from agents.sb3_vec import env_indices, pair_kwargs
+from taga_envs.envs.core import BipedEnvCore, resolve_terrain, terrain_spec
 from taga_envs.envs.pair import (
     AGENTS,
     CHUNK_DT,
+    DV_INDEX,
+    DX_INDEX,
     NOMINAL_STRIDE_PERIOD,
-    PAIR_OBS_SIZE,
-    PairBatch,
     TagaPairEnv,
     hip_drive_target,
-    initial_state,
+    pair_observation,
+    pair_phase_difference,
+    pair_rewards,
 )
 from taga_envs.model import Flat
-from taga_envs.model.layout import STATE_HIP_X, STATE_VEL
+from taga_envs.model.fields import perturb_link_angles
+from taga_envs.model.group import PairBatch, initial_state
 
 __all__ = ["PairBatchSB3VecEnv"]
 
@@ -65,7 +67,7 @@ class PairBatchSB3VecEnv(VecEnv):
         if env_kwargs.get("render_mode") is not None:
             raise ValueError("PairBatchSB3VecEnv does not render; use agents.sb3_vec.PairSB3VecEnv")
         self.n_pairs = int(n_pairs)
-        self.pairs = [TagaPairEnv(**_pair_kwargs(env_kwargs, k)) for k in range(self.n_pairs)]
+        self.pairs = [TagaPairEnv(**pair_kwargs(env_kwargs, k)) for k in range(self.n_pairs)]
         if seeds is not None and len(seeds) != n_pairs:
             raise ValueError(f"seeds must have n_pairs = {n_pairs} entries, got {len(seeds)}")
         self.fixed_seeds = None if seeds is None else [int(s) for s in seeds]
@@ -81,10 +83,8 @@ class PairBatchSB3VecEnv(VecEnv):
                              pulse_duration=first.pulse_duration)
         # The own-biped observation columns come from one core over all 2K bipeds, as
         # each TagaPairEnv's core reads its own batch.
-        self.core = BipedEnvCore(2 * self.n_pairs, params=first.params[0], action_mode="u0",
-                                 control_dt=first.control_dt, dt=dt)
-        self.core.batch = self.sim.batch
-        self.core.u0 = np.array([p.u0 for p in params])
+        self.core = BipedEnvCore.over_batch(self.sim.batch, params=first.params[0], u0=[p.u0 for p in params],
+                                            control_dt=first.control_dt)
         self.rngs = [np.random.default_rng() for _ in range(self.n_pairs)]
         self.steps = np.zeros(self.n_pairs, np.int64)
         self.interaction_time = np.full(self.n_pairs, first.interaction_start)
@@ -134,7 +134,7 @@ class PairBatchSB3VecEnv(VecEnv):
                 self.sim.batch.set_terrain(int(i), terrain)
             s = np.stack([initial_state(p, terrain) for p in pair.params])
             if pair.init_noise > 0:
-                s[:, 2:6] += rng.normal(0.0, pair.init_noise, (2, 4))
+                perturb_link_angles(s, rng.normal(0.0, pair.init_noise, (2, 4)))
             hold_chunks = int(round(abs(pair.phase_offset) * NOMINAL_STRIDE_PERIOD / CHUNK_DT))
             holds.append([0, hold_chunks] if pair.phase_offset >= 0 else [hold_chunks, 0])
             self.interaction_time[k] = pair.interaction_start + hold_chunks * CHUNK_DT
@@ -200,47 +200,22 @@ class PairBatchSB3VecEnv(VecEnv):
 
     def _remember(self, obs: np.ndarray) -> None:
         """Keep the dx, dv columns the agents see: ``residual`` mode's equation (5) reads them."""
-        self._last_dx = obs[:, OBS_SIZE].astype(np.float64)
-        self._last_dv = obs[:, OBS_SIZE + 1].astype(np.float64)
+        self._last_dx = obs[:, DX_INDEX].astype(np.float64)
+        self._last_dv = obs[:, DV_INDEX].astype(np.float64)
 
     # --- pieces (the same arithmetic as TagaPairEnv, on 2K rows) ----------------------------
     def _observe(self) -> np.ndarray:
-        own = self.core.observe()["obs"].astype(np.float64)
-        sim = self.sim
-        state = sim.batch.state_matrix()
-        x, v = state[:, STATE_HIP_X], state[:, STATE_VEL + STATE_HIP_X]
-        other = sim.partner
-        extra = np.empty((self.num_envs, PAIR_OBS_SIZE - OBS_SIZE))
-        extra[:, 0] = x[other] - x
-        extra[:, 1] = v[other] - v
-        extra[:, 2:4] = sim.episode_time()[:, None] - sim.last_touchdown[other]
-        extra[:, 4] = sim.phase()
-        extra[:, 5:7] = sim.pulse_input()
-        extra[:, 7] = sim.u0_hip
-        extra[:, 8] = np.repeat(self._interaction_on(), 2).astype(np.float64)
-        return np.clip(np.concatenate([own, extra], axis=1), -OBS_BOUND, OBS_BOUND).astype(np.float32)
+        return pair_observation(self.core, self.sim, np.repeat(self._interaction_on(), 2))
 
     def _rewards(self, obs: np.ndarray, down: np.ndarray, ended: np.ndarray) -> np.ndarray:
-        w = self.settings.reward_weights
-        dphi = self.sim.phase_difference()
-        out = np.empty(self.num_envs, np.float32)
-        for k in range(self.n_pairs):
-            o = obs[2 * k].astype(np.float64)
-            shared = w.phase * math.cos(2.0 * math.pi * float(dphi[2 * k])) - w.distance * abs(o[OBS_SIZE]) \
-                - w.speed * abs(o[OBS_SIZE + 1])
-            own = shared + (0.0 if ended[k] else w.alive) - w.fall * down[2 * k:2 * k + 2].astype(np.float64)
-            if w.action > 0.0:
-                own = own - w.action * np.square(self._last_action[2 * k:2 * k + 2])
-            if self.settings.reward_mode == "shared":
-                own[:] = own.mean()
-            out[2 * k:2 * k + 2] = own
-        return out
+        s = self.settings
+        return pair_rewards(s.reward_weights, obs, pair_phase_difference(self.sim), down, ended,
+                            self._last_action, s.reward_mode).astype(np.float32)
 
     def _infos(self, new_td: np.ndarray, fell: np.ndarray, diverged: np.ndarray) -> list[dict[str, Any]]:
         sim = self.sim
-        state = sim.batch.state_matrix()
-        x, v = state[:, STATE_HIP_X], state[:, STATE_VEL + STATE_HIP_X]
-        dphi = sim.phase_difference()
+        x, v = sim.batch.hip_x, sim.batch.hip_vx
+        dphi = pair_phase_difference(sim)
         time = sim.episode_time()
         other = sim.partner
         return [{"time": float(time[i]), "hip_x": float(x[i]), "hip_speed": float(v[i]),
@@ -256,7 +231,7 @@ class PairBatchSB3VecEnv(VecEnv):
 
     def get_attr(self, attr_name: str, indices: VecEnvIndices = None) -> list[Any]:
         """The setting of the pair behind each index (a ``TagaPairEnv`` attribute)."""
-        return [getattr(self.pairs[i // 2], attr_name) for i in _indices(indices, self.num_envs)]
+        return [getattr(self.pairs[i // 2], attr_name) for i in env_indices(indices, self.num_envs)]
 
     def set_attr(self, attr_name: str, value: Any, indices: VecEnvIndices = None) -> None:
         """Settings are fixed at construction (the batch is built from them)."""
@@ -266,11 +241,11 @@ class PairBatchSB3VecEnv(VecEnv):
                    **method_kwargs: Any) -> list[Any]:
         """Methods of the per-pair settings envs (they are never stepped)."""
         return [getattr(self.pairs[i // 2], method_name)(*method_args, **method_kwargs)
-                for i in _indices(indices, self.num_envs)]
+                for i in env_indices(indices, self.num_envs)]
 
     def env_is_wrapped(self, wrapper_class: type, indices: VecEnvIndices = None) -> list[bool]:
         """No wrappers inside: always False."""
-        return [False for _ in _indices(indices, self.num_envs)]
+        return [False for _ in env_indices(indices, self.num_envs)]
 
     def get_images(self) -> Sequence[np.ndarray | None]:
         """No frames (``PairSB3VecEnv`` renders)."""

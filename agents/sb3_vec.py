@@ -43,7 +43,7 @@ def _float32_actions(actions: Any, num_envs: int) -> np.ndarray:
     return arr.reshape(num_envs, -1)
 
 
-def _indices(indices: VecEnvIndices, n: int) -> list[int]:
+def env_indices(indices: VecEnvIndices, n: int) -> list[int]:
     if indices is None:
         return list(range(n))
     if isinstance(indices, (int, np.integer)):
@@ -122,7 +122,7 @@ class TagaSB3VecEnv(VecEnv):
     # --- SB3 plumbing ---------------------------------------------------------------------
     def get_attr(self, attr_name: str, indices: VecEnvIndices = None) -> list[Any]:
         """The vector env's attribute, once per index (all envs share one object)."""
-        return [getattr(self.venv, attr_name) for _ in _indices(indices, self.num_envs)]
+        return [getattr(self.venv, attr_name) for _ in env_indices(indices, self.num_envs)]
 
     def set_attr(self, attr_name: str, value: Any, indices: VecEnvIndices = None) -> None:
         """Set an attribute on the shared vector env (all indices at once)."""
@@ -133,11 +133,11 @@ class TagaSB3VecEnv(VecEnv):
     ) -> list[Any]:
         """Call a vector env method once; the result is repeated per index."""
         result = getattr(self.venv, method_name)(*method_args, **method_kwargs)
-        return [result for _ in _indices(indices, self.num_envs)]
+        return [result for _ in env_indices(indices, self.num_envs)]
 
     def env_is_wrapped(self, wrapper_class: type, indices: VecEnvIndices = None) -> list[bool]:
         """No Gymnasium wrappers inside: always False."""
-        return [False for _ in _indices(indices, self.num_envs)]
+        return [False for _ in env_indices(indices, self.num_envs)]
 
     def get_images(self) -> Sequence[np.ndarray | None]:
         """One RGB frame per env (``render_mode="rgb_array"``)."""
@@ -148,7 +148,7 @@ class TagaSB3VecEnv(VecEnv):
 PER_PAIR_KEYS = ("character", "phase_offset")
 
 
-def _pair_kwargs(env_kwargs: Mapping[str, Any], k: int) -> dict[str, Any]:
+def pair_kwargs(env_kwargs: Mapping[str, Any], k: int) -> dict[str, Any]:
     """Pair k's kwargs: list values of ``PER_PAIR_KEYS`` resolved to entry ``k % len``."""
     out = dict(env_kwargs)
     for key in PER_PAIR_KEYS:
@@ -178,7 +178,7 @@ class PairSB3VecEnv(VecEnv):
     def __init__(self, n_pairs: int = 1, *, seeds: Sequence[int] | None = None, **env_kwargs: Any) -> None:
         if not isinstance(n_pairs, (int, np.integer)) or n_pairs < 1:
             raise ValueError(f"n_pairs must be an integer >= 1, got {n_pairs!r}")
-        self.pairs = [TagaPairEnv(**_pair_kwargs(env_kwargs, k)) for k in range(int(n_pairs))]
+        self.pairs = [TagaPairEnv(**pair_kwargs(env_kwargs, k)) for k in range(int(n_pairs))]
         if seeds is not None and len(seeds) != n_pairs:
             raise ValueError(f"seeds must have n_pairs = {n_pairs} entries, got {len(seeds)}")
         self.fixed_seeds = None if seeds is None else [int(s) for s in seeds]
@@ -249,11 +249,11 @@ class PairSB3VecEnv(VecEnv):
 
     def get_attr(self, attr_name: str, indices: VecEnvIndices = None) -> list[Any]:
         """Attribute of the pair env behind each index."""
-        return [getattr(self.pairs[i // 2], attr_name) for i in _indices(indices, self.num_envs)]
+        return [getattr(self.pairs[i // 2], attr_name) for i in env_indices(indices, self.num_envs)]
 
     def set_attr(self, attr_name: str, value: Any, indices: VecEnvIndices = None) -> None:
         """Set an attribute on the pair envs behind the indices."""
-        for i in _indices(indices, self.num_envs):
+        for i in env_indices(indices, self.num_envs):
             setattr(self.pairs[i // 2], attr_name, value)
 
     def env_method(
@@ -262,12 +262,12 @@ class PairSB3VecEnv(VecEnv):
         """Call a method of the pair env behind each index."""
         return [
             getattr(self.pairs[i // 2], method_name)(*method_args, **method_kwargs)
-            for i in _indices(indices, self.num_envs)
+            for i in env_indices(indices, self.num_envs)
         ]
 
     def env_is_wrapped(self, wrapper_class: type, indices: VecEnvIndices = None) -> list[bool]:
         """No wrappers inside: always False."""
-        return [False for _ in _indices(indices, self.num_envs)]
+        return [False for _ in env_indices(indices, self.num_envs)]
 
     def get_images(self) -> Sequence[np.ndarray | None]:
         """One frame per index (the pair's frame for both of its agents)."""

@@ -120,8 +120,7 @@ def _cmd_reproduce(args: argparse.Namespace) -> int:
 
 
 def _cmd_compile(args: argparse.Namespace) -> int:
-    from .model.jit import cache_dir
-    from .model.kernel import run_blocks
+    from .model.jit import kernel_cache_dir
     from .precompile import compile_all
 
     start = time.perf_counter()
@@ -129,7 +128,7 @@ def _cmd_compile(args: argparse.Namespace) -> int:
     for name, value in seconds.items():
         print(f"{name:>16}: {value:.1f} s")
     print(f"{'total':>16}: {time.perf_counter() - start:.1f} s")
-    print(f"{'cache':>16}: {cache_dir(run_blocks)}")
+    print(f"{'cache':>16}: {kernel_cache_dir()}")
     return 0
 
 

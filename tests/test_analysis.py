@@ -8,6 +8,7 @@ import numpy as np
 import pytest
 
 from taga_envs.analysis.limits import grade_table, slope_limits
+from taga_envs.analysis.phase import wrap_phase
 from taga_envs.analysis.prc import (
     Pulse,
     pair_map,
@@ -17,7 +18,6 @@ from taga_envs.analysis.prc import (
     run_pulsed,
     simulate_pair,
 )
-from taga_envs.analysis.phase import wrap_phase
 from taga_envs.analysis.ptc import circular_mean, phase_advances, phase_transition_curve
 from taga_envs.analysis.walkrun import u0_sweep
 from taga_envs.model import CORRECTED_1991

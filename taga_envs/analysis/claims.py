@@ -55,7 +55,7 @@ from ..model import (
     Trajectory,
     simulate_batch,
 )
-from .gait import stride_spread, walked
+from .gait import MIN_WALKING_SPEED, stride_spread, walked
 
 PARAM_NAMES: tuple[str, ...] = ("p_af", "p_ae", "u0", "a1", "a2", "a3", "a4", "a5", "a6", "a7", "a8")
 """Calibrated quantities: ankle flexor/extensor gains (N m), u0, multipliers on a1..a8."""
@@ -88,7 +88,7 @@ class Suite:
     big_post_push: float = 4.0  # run this long after the big push ends
     n_big_phases: int = 4
     walk_window: float = 5.0  # ``walked``'s window
-    min_speed: float = 0.6
+    min_speed: float = MIN_WALKING_SPEED
     irregular_seed: int = 1
     uphill: float = 0.10
     downhill: float = -0.15

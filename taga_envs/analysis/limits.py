@@ -27,7 +27,7 @@ import numpy as np
 
 from ..model import NOMINAL, BipedParams, Flat, Slope, Terrain, simulate_batch
 from ..model.terrain import DEFAULT_START
-from .gait import walked
+from .gait import MIN_WALKING_SPEED, walked
 from .tasks import LOCAL, TaskRunner
 
 
@@ -59,7 +59,7 @@ def _terrain(grade: float, start: float) -> Terrain:
 
 
 def grades_walked(params: BipedParams, grades: list[float], *, duration: float = 20.0,
-                  start: float = DEFAULT_START, dt: float = 1e-4, min_speed: float = 0.6,
+                  start: float = DEFAULT_START, dt: float = 1e-4, min_speed: float = MIN_WALKING_SPEED,
                   tasks: TaskRunner = LOCAL) -> list[bool]:
     """Whether the biped walks each grade (fraction) for ``duration`` s: one batch, or
     chunks of grades on Ray tasks (``tasks``; the same answers: a chunk ends early only
@@ -77,7 +77,8 @@ def grades_walked(params: BipedParams, grades: list[float], *, duration: float =
 
 def slope_limits(params: BipedParams = NOMINAL, lo: float = -0.30, hi: float = 0.20, iterations: int = 6,
                  *, per_iteration: int = 1, duration: float = 20.0, start: float = DEFAULT_START,
-                 dt: float = 1e-4, min_speed: float = 0.6, tasks: TaskRunner = LOCAL) -> SlopeLimits:
+                 dt: float = 1e-4, min_speed: float = MIN_WALKING_SPEED, tasks: TaskRunner = LOCAL
+                 ) -> SlopeLimits:
     """Steepest uphill and downhill grades walked, by bisection in [0, ``hi``] and [``lo``, 0].
 
     Args:

@@ -33,18 +33,10 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..model import NOMINAL, BipedBatch, BipedParams, Flat
-from ..model.layout import (
-    AUX_FELL,
-    AUX_STEPS,
-    AUX_TD_COUNT_L,
-    AUX_TD_COUNT_R,
-    AUX_TD_TIME_L,
-    AUX_TD_TIME_R,
-    LANES,
-    N_NEURONS,
-    STATE_HIP_X,
-)
+from ..model import NOMINAL, BipedBatch, BipedParams, Flat, Recording
+from ..model.fields import NEURONS as N_NEURONS
+from ..model.group import HIP_FLEXOR_NEURONS, CouplingGraph
+from .gait import MIN_WALKING_SPEED
 from .ptc import (
     DEFAULT_PHASES,
     PhaseResponse,
@@ -55,9 +47,9 @@ from .ptc import (
 )
 from .tasks import LOCAL, TaskRunner
 
-RIGHT_HIP_FLEXOR = 0
+RIGHT_HIP_FLEXOR = HIP_FLEXOR_NEURONS[0]
 """Neuron index (0-based) of the right hip flexor (neuron 1 of spec section 4)."""
-LEFT_HIP_FLEXOR = 2
+LEFT_HIP_FLEXOR = HIP_FLEXOR_NEURONS[1]
 """Neuron index (0-based) of the left hip flexor (neuron 3)."""
 
 
@@ -136,15 +128,17 @@ def run_pulsed(params: BipedParams | Sequence[BipedParams], pulses: Sequence[Seq
         span = edge_to - edge_from
         n_rec, rest = divmod(span, spr)
         if n_rec:
-            S, _, A = batch.record_chunked(spr, n_rec, stop_when_done=False)
-            aux_chunks.append(A[:, [AUX_TD_COUNT_R, AUX_TD_TIME_R, AUX_FELL], :])
-            hip_chunks.append(S[:, :, STATE_HIP_X])
+            rec = Recording(*batch.record_chunked(spr, n_rec, stop_when_done=False))
+            aux_chunks.append(np.stack([rec.aux_field("td_count_right"), rec.aux_field("td_time_right"),
+                                        rec.aux_field("fell")], axis=1))
+            hip_chunks.append(rec.hip_x)
             time_chunks.append((step + spr * np.arange(n_rec + 1)) * dt)
         batch.step_chunked(rest)
         step += span
-    final = batch.aux_rows([AUX_TD_COUNT_R, AUX_TD_TIME_R, AUX_FELL]).T[None]
+    final = np.stack([batch.touchdown_counts[:, 0], batch.touchdown_times[:, 0],
+                      batch.fell.astype(np.float64)])[None]
     aux = np.concatenate([*aux_chunks, final], axis=0)
-    hip = np.concatenate([*hip_chunks, batch.state_matrix()[None, :, STATE_HIP_X]], axis=0)
+    hip = np.concatenate([*hip_chunks, batch.hip_x[None, :]], axis=0)
     times = np.concatenate([*time_chunks, [step * dt]])
     tds = []
     for i in range(n):
@@ -228,7 +222,8 @@ def pulse_phase_response(params: BipedParams = NOMINAL, neuron: int | str = RIGH
         a = phase_advances(ref_td, td, T, last_end)
         hip = runs.hip_x[last, k + 1]
         speed = (hip[-1] - hip[0]) / max(runs.times[last][-1] - runs.times[last][0], 1e-9)
-        down = bool(runs.fell[k + 1]) or speed < 0.6 or np.count_nonzero(td > runs.times[last][0]) < 2
+        down = bool(runs.fell[k + 1]) or speed < MIN_WALKING_SPEED \
+            or np.count_nonzero(td > runs.times[last][0]) < 2
         s, ok = converged_shift(a, n_average)
         shifts.append(np.nan if down else s)
         fell.append(down)
@@ -449,17 +444,19 @@ def simulate_pair(params: BipedParams = NOMINAL, initial: Sequence[float] = (0.3
     for off in offsets:
         single.step_chunked(base + off - done)  # interruptible: settle runs tens of seconds
         done = base + off
-        snaps[off] = (single.state[0, :, 0].copy(), single.aux[0, :, 0].copy())
+        snaps[off] = single.dynamics([0])
     n = 2 * len(initial)
     batch = BipedBatch([params] * n, Flat(), dt=dt)
     for k, d in enumerate(initial):
         for i, off in ((2 * k, int(round(d * T / dt))), (2 * k + 1, 0)):
-            b, lane = divmod(i, LANES)
-            batch.state[b, :, lane], batch.aux[b, :, lane] = snaps[off]
-    start_time = batch.aux_row(AUX_STEPS) * dt  # each lane's own clock at the start
-    partner = np.arange(n) ^ 1
-    rows = [AUX_TD_COUNT_R, AUX_TD_COUNT_L, AUX_TD_TIME_R, AUX_TD_TIME_L]
-    last = batch.aux_rows(rows)
+            batch.set_dynamics(snaps[off], [i])
+    start_time = batch.clock  # each lane's own clock at the start
+    targets = CouplingGraph.pair().targets(len(initial))  # the pair env's routing, one pulse each
+
+    def touchdowns() -> np.ndarray:  # counts right, left, last times right, left
+        return np.concatenate([batch.touchdown_counts, batch.touchdown_times], axis=1)
+
+    last = touchdowns()
     pulses: list[tuple[int, int, float]] = []  # (target, neuron, on time in the common clock)
     tds: list[list[float]] = [[] for _ in range(n)]
     t = 0.0
@@ -472,16 +469,16 @@ def simulate_pair(params: BipedParams = NOMINAL, initial: Sequence[float] = (0.3
         batch.set_drive(extra=extra)
         batch.step(chunk)
         t += chunk * dt
-        now = batch.aux_rows(rows)
+        now = touchdowns()
         for i in np.flatnonzero(now[:, 0] > last[:, 0]):
             t_td = float(now[i, 2] - start_time[i])
             tds[i].append(t_td)
-            pulses.append((int(partner[i]), RIGHT_HIP_FLEXOR, t_td))
+            pulses += [(int(j), RIGHT_HIP_FLEXOR, t_td) for j in targets[i]]
         if neuron == "both":
             for i in np.flatnonzero(now[:, 1] > last[:, 1]):
-                pulses.append((int(partner[i]), LEFT_HIP_FLEXOR, float(now[i, 3] - start_time[i])))
+                pulses += [(int(j), LEFT_HIP_FLEXOR, float(now[i, 3] - start_time[i])) for j in targets[i]]
         last = now
-    fell = batch.aux_row(AUX_FELL) > 0.5
+    fell = batch.fell
     times, diffs = [], []
     for k in range(len(initial)):
         t1, t2 = np.asarray(tds[2 * k]), np.asarray(tds[2 * k + 1])

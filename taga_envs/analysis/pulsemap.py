@@ -32,8 +32,9 @@ from typing import Any
 
 import numpy as np
 
-from ..envs.pair import CHUNK_DT, INTERACTION_START, PairBatch, wrap_phase
 from ..model import BipedParams, Flat
+from ..model.group import CHUNK_DT, INTERACTION_START, PairBatch
+from .phase import wrap_phase
 from .ptc import steady_reference
 
 TARGETS = ("both", "right")
@@ -118,7 +119,8 @@ def run_pulse_grid(params: BipedParams, amplitudes: Sequence[float], durations: 
     pulse = np.repeat(np.repeat(sides, n_s, axis=0), 2, axis=0)  # (2 P S, 2)
     duration = np.repeat(np.repeat(durs, n_s), 2)
     # The hold is ``start`` of the biped's own steady stride period, so that the phase
-    # difference the pulses meet is ``start`` (the env's phase_offset counts 1.1 s strides).
+    # difference the pulses meet is ``start`` (the env's phase_offset counts strides of
+    # ``analysis.gait.NOMINAL_STRIDE_PERIOD``).
     period = steady_reference(params, dt=dt).period
     hold_chunks = np.round(starts_arr * period / CHUNK_DT).astype(np.int64)
     hold = np.zeros(2 * n_pairs, np.int64)

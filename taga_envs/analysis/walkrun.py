@@ -23,15 +23,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..model import NOMINAL, BipedBatch, BipedParams, Flat, Terrain
-from ..model.layout import (
-    AUX_DIVERGED,
-    AUX_FELL,
-    OBS_ANKLE,
-    OBS_CONTACT_L,
-    OBS_CONTACT_R,
-    STATE_HIP_X,
-)
+from ..model import NOMINAL, BipedBatch, BipedParams, Flat, Recording, Terrain
 
 GAITS = ("walk", "run", "stand", "fall")
 """Segment classes of ``u0_sweep``."""
@@ -183,14 +175,14 @@ def u0_sweep(params: BipedParams = NOMINAL, u0_values: Sequence[float] = (4.5, 5
     def run(u0: float, direction: str) -> Segment:
         nonlocal t_now
         batch.set_drive(u0=u0)
-        S, P, A = batch.record_chunked(spr, n_rec, stop_when_done=False)
-        t = t_now + np.arange(len(S)) * spr * dt
-        fell = bool(A[-1, AUX_FELL, 0] > 0.5 or A[-1, AUX_DIVERGED, 0] > 0.5)
-        seg = _classify(u0, direction, t, S[:, 0, STATE_HIP_X], P[:, OBS_ANKLE, 0],
-                        P[:, [OBS_CONTACT_R, OBS_CONTACT_L], 0] > 0.5, fell, t_now, measure,
-                        min_speed, flight_min, min_stance)
+        rec = Recording(*batch.record_chunked(spr, n_rec, stop_when_done=False))
+        t = t_now + np.arange(len(rec.state)) * spr * dt
+        fell = bool(rec.fell[-1, 0] or rec.diverged[-1, 0])
+        hip_x = rec.hip_x[:, 0]
+        seg = _classify(u0, direction, t, hip_x, rec.ankle_x_right[:, 0], rec.contacts[:, :, 0], fell, t_now,
+                        measure, min_speed, flight_min, min_stance)
         keep = slice(0, None, max(1, int(round(0.01 / (spr * dt)))))
-        series.setdefault(direction, []).append(np.stack([t[keep], S[keep, 0, STATE_HIP_X],
+        series.setdefault(direction, []).append(np.stack([t[keep], hip_x[keep],
                                                           np.full(len(t[keep]), u0)]))
         t_now = float(t[-1])
         return seg
@@ -201,10 +193,9 @@ def u0_sweep(params: BipedParams = NOMINAL, u0_values: Sequence[float] = (4.5, 5
         segments.append(seg)
         if seg.gait == "fall":
             break
-        snapshot, top = (batch.state.copy(), batch.aux.copy()), k
+        snapshot, top = batch.dynamics(), k
     if down and snapshot is not None and top > 0:
-        batch.state[...] = snapshot[0]
-        batch.aux[...] = snapshot[1]
+        batch.set_dynamics(snapshot)
         t_now = segments[top].t_end
         for u0 in reversed(values[:top]):
             seg = run(u0, "down")

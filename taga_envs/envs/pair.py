@@ -16,7 +16,7 @@ experiments (pulse sweeps, coupler tuning) use larger K and the very same code.
 from __future__ import annotations
 
 import math
-from collections.abc import Mapping, Sequence
+from collections.abc import Mapping
 from dataclasses import dataclass, fields
 from typing import Any
 
@@ -24,39 +24,32 @@ import numpy as np
 from gymnasium import spaces
 from pettingzoo import ParallelEnv
 
+from ..analysis.phase import wrap_phase
 from ..extras import require_pygame
-from ..model import NOMINAL, BipedBatch, BipedParams, BodyParams, Flat, Terrain
-from ..model.batch import INITIAL_HIP_HEIGHT, INITIAL_LEFT_ANGLE, INITIAL_RIGHT_ANGLE
-from ..model.layout import (
-    AUX_ACTIVE,
-    AUX_DIVERGED,
-    AUX_FELL,
-    AUX_TD_COUNT_L,
-    AUX_TD_COUNT_R,
-    AUX_TD_TIME_L,
-    AUX_TD_TIME_R,
-    AUX_TD_X_L,
-    AUX_TD_X_R,
-    N_STATE,
-    OBS_CONTACT_L,
-    OBS_CONTACT_R,
-    P_EXTRA,
-    P_U0_HIP_L,
-    P_U0_HIP_R,
-    STATE_HIP_X,
-    STATE_HIP_Y,
-    STATE_SHANK_L,
-    STATE_SHANK_R,
-    STATE_THIGH_L,
-    STATE_THIGH_R,
-    STATE_VEL,
+from ..model import NOMINAL, BipedParams, Flat, Terrain
+from ..model.fields import perturb_link_angles
+from ..model.group import (  # noqa: F401 - the engine's names, importable from here as before it moved
+    CHARACTER_RANGES,
+    CHUNK_DT,
+    INITIAL_STRIDE_PERIOD,
+    INTERACTION_START,
+    MAX_SPAN_CHUNKS,
+    PULSE_AMPLITUDE,
+    PULSE_DURATION,
+    SPECULATIVE_MAX_BIPEDS,
+    U0_HIP_LIMIT,
+    PairBatch,
+    character_params,
+    initial_state,
 )
+from ..model.group import HIP_FLEXOR_NEURONS as PULSE_NEURONS  # noqa: F401
 from ..validation import InputTypeError, action_array, choice, flag, integer, real, show
 from .core import (
+    CONTROL_DT,
     ENV_DT,
     MAX_EPISODE_STEPS,
     OBS_BOUND,
-    OBS_SIZE,
+    OBS_SIZE,  # noqa: F401 - re-exported
     BipedEnvCore,
     TerrainSource,
     check_config,
@@ -67,48 +60,19 @@ from .core import (
     set_rng_state,
     terrain_spec,
 )
+from .observation import PAIR_EXTRA, PAIR_OBS_SIZE, PAIR_OWN_ROW
 
 AGENTS = ("biped_0", "biped_1")
-NOMINAL_STRIDE_PERIOD = 1.1
-"""Stride period T (s) used for ``phase_offset`` and as the stride period before a biped
-has made two right touchdowns (the ``CORRECTED_1991`` gait has T = 1.098 s)."""
-CHUNK_DT = 0.002
-"""The kernel is stepped in chunks of 2 ms; touchdowns are detected and pulses switched
-at chunk boundaries, so a pulse starts 0-2 ms after the touchdown that triggers it."""
-SPECULATIVE_MAX_BIPEDS = 8
-"""``PairBatch`` speculates (several chunks per kernel call) for at most this many bipeds."""
-MAX_SPAN_CHUNKS = 50
-"""Longest speculative span (chunks; 0.1 s, well under a step, so a foot touches down at
-most once in it and a failed span wastes little)."""
-PULSE_AMPLITUDE = -0.75
-"""Default pulse (added to the hip flexor neuron's input; < 0 inhibitory). Chosen with
-``PULSE_DURATION`` from the pulse map (``taga-envs reproduce fig7map``,
-``analysis.pulsemap``): for ``NOMINAL`` (the env's default params) and ``CORRECTED_1991``
-in-phase walking is the only stable relation of two identical bipeds, started 0.1-0.5
-cycles apart, and every neighbouring cell of the map (-0.5 / -1.0, 0.35 s) is so too.
-(The earlier -1.0 for 0.3 s leaves anti-phase stable for ``NOMINAL``.)"""
-PULSE_DURATION = 0.4
-"""Default pulse duration (s); rounded to whole 2 ms chunks."""
-INTERACTION_START = 3.0
-"""Pulses and the agents' actions take effect this long (s) after the later biped started
-walking: both are past the start transient then (a pulse or a u0_hip change during the
-first two strides can make a biped fall)."""
-PULSE_NEURONS = (0, 2)
-"""A right (left) touchdown pulses the other biped's right (left) hip flexor: neuron 1
-(3) of spec section 4, index 0 (2) of ``extra``."""
+NOMINAL_STRIDE_PERIOD = INITIAL_STRIDE_PERIOD
+"""Stride period T (s) that ``phase_offset`` counts in."""
 RATE_SCALE = 0.5
 """``action_mode="rate"``: d(u0_hip)/dt = RATE_SCALE * a (1/s), a in [-1, 1]."""
 LEVEL_SCALE = 1.0
 """``action_mode="level"``: u0_hip = LEVEL_SCALE * a, a in [-1, 1]."""
-U0_HIP_LIMIT = 1.0
-"""u0_hip is kept within +-U0_HIP_LIMIT (it adds to u0 on neurons 1-4; +-0.1 changes the
-speed by about +-0.011 m/s, the stride length by about +-0.009 m)."""
 DEFAULT_CHARACTER: dict[str, float] = {"u0_offset": 0.15, "leg_scale": 1.0, "mass_scale": 1.0}
 """biped_1's default difference from biped_0: u0 + 0.15 (``CORRECTED_1991``) walks 1.4 cm/s
 faster with 0.6 % longer strides, so without interaction the two drift apart (0.34 m after
 30 s, 0.73 m after 58 s) and out of phase (-0.03 -> -0.17 cycles)."""
-CHARACTER_RANGES: dict[str, tuple[float, float]] = {
-    "u0_offset": (-2.0, 2.0), "leg_scale": (0.8, 1.25), "mass_scale": (0.5, 2.0)}
 EQ5_TAU0 = 1.0
 """Time constant of equation (5) (s); constants measured in ``docs/pair-coupling.md``."""
 EQ5_C1 = 0.5
@@ -117,10 +81,10 @@ EQ5_C2 = 2.0
 """Speed gain of equation (5) (s/m)."""
 ACTION_MODES = ("rate", "level", "residual")
 REWARD_MODES = ("shared", "individual")
-PAIR_OBS_SIZE = OBS_SIZE + 9
-PHASE_ROWS = (AUX_TD_COUNT_R, AUX_TD_COUNT_L, AUX_TD_TIME_R, AUX_TD_TIME_L, AUX_TD_X_R, AUX_TD_X_L)
-_HIP_ROWS = np.array([P_U0_HIP_R, P_U0_HIP_L])
-_PULSE_ROWS = np.array([P_EXTRA + PULSE_NEURONS[0], P_EXTRA + PULSE_NEURONS[1]])
+DX_INDEX = PAIR_EXTRA.start("hip_distance")
+"""Observation column of the hip distance dx (other - own, m) that equation (5) reads."""
+DV_INDEX = PAIR_EXTRA.start("hip_speed_difference")
+"""Observation column of the hip speed difference dv (other - own, m/s)."""
 
 
 def equation5_action(dx: np.ndarray, dv: np.ndarray, tau0: float = EQ5_TAU0, c1: float = EQ5_C1,
@@ -145,343 +109,58 @@ def hip_drive_target(mode: str, u0_hip: np.ndarray, action: np.ndarray, obs_dx: 
     return u0_hip + RATE_SCALE * control_dt * action
 
 
-def wrap_phase(x: np.ndarray | float) -> np.ndarray:
-    """Wrap a phase (fraction of a cycle) to [-0.5, 0.5)."""
-    return (np.asarray(x, dtype=np.float64) + 0.5) % 1.0 - 0.5
-
-
 def _number(name: str, value: Any, low: float, high: float) -> float:
     return real(name, value, low, high)
 
 
-def character_params(params: BipedParams, character: Mapping[str, float] | None) -> BipedParams:
-    """``params`` changed by a character dict: ``u0_offset`` (added to u0), ``leg_scale``
-    (multiplies thigh and shank length), ``mass_scale`` (multiplies all three masses).
-    Missing keys take their neutral value (0, 1, 1); unknown keys raise ``ValueError``."""
-    if character is None:
-        return params
-    if not isinstance(character, Mapping):
-        raise InputTypeError(f"character must be a dict, got {show(character)}")
-    unknown = [show(k) for k in character if not (isinstance(k, str) and k in CHARACTER_RANGES)]
-    if unknown:
-        raise ValueError(f"character has unknown key(s) {', '.join(unknown)}; "
-                         f"allowed: {sorted(CHARACTER_RANGES)}")
-    neutral = {"u0_offset": 0.0, "leg_scale": 1.0, "mass_scale": 1.0}
-    c = {k: _number(f"character[{k!r}]", character.get(k, neutral[k]), *CHARACTER_RANGES[k])
-         for k in CHARACTER_RANGES}
-    b = params.body
-    body = BodyParams(hip_mass=b.hip_mass * c["mass_scale"], thigh_mass=b.thigh_mass * c["mass_scale"],
-                   shank_mass=b.shank_mass * c["mass_scale"], thigh_length=b.thigh_length * c["leg_scale"],
-                   shank_length=b.shank_length * c["leg_scale"], gravity=b.gravity)
-    return params.with_(body=body, u0=params.u0 + c["u0_offset"])
+def pair_phase_difference(sim: PairBatch) -> np.ndarray:
+    """``(2K,)`` each partner's phase lag behind its biped (cycles, wrapped to [-0.5, 0.5))."""
+    ph = sim.phase()
+    return wrap_phase(ph - ph[sim.partner])
 
 
-def initial_state(params: BipedParams, terrain: Terrain) -> np.ndarray:
-    """The initial condition of spec section 5 ``(36,)``, with the hip height scaled by
-    the leg length (so that longer legs do not start below the ground)."""
-    s = np.zeros(N_STATE)
-    legs = params.body.thigh_length + params.body.shank_length
-    spec_legs = BodyParams().thigh_length + BodyParams().shank_length
-    s[STATE_HIP_X] = 0.0
-    s[STATE_HIP_Y] = INITIAL_HIP_HEIGHT * legs / spec_legs + float(terrain.height(0.0))
-    s[STATE_THIGH_R] = s[STATE_SHANK_R] = INITIAL_RIGHT_ANGLE
-    s[STATE_THIGH_L] = s[STATE_SHANK_L] = INITIAL_LEFT_ANGLE
-    return s
+def pair_observation(core: BipedEnvCore, sim: PairBatch, interaction_on: np.ndarray) -> np.ndarray:
+    """``(2K, 71)`` float32 observations of every biped of ``sim`` (``PAIR_OBSERVATION``):
+    the biped columns from ``core`` (over ``sim.batch``), then the pair columns;
+    ``interaction_on (2K,)`` bool. The one implementation of the env and the batched
+    SB3 adapter."""
+    own = core.observe()["obs"].astype(np.float64)
+    x, v = sim.batch.hip_x, sim.batch.hip_vx
+    other = sim.partner
+    extra = np.empty((sim.n, PAIR_EXTRA.size - PAIR_EXTRA.first))
+    first = PAIR_EXTRA.first
+    extra[:, PAIR_EXTRA.start("hip_distance") - first] = x[other] - x
+    extra[:, PAIR_EXTRA.start("hip_speed_difference") - first] = v[other] - v
+    ages = sim.episode_time()[:, None] - sim.last_touchdown[other]
+    extra[:, PAIR_EXTRA.start("other_right_touchdown_age") - first] = ages[:, 0]
+    extra[:, PAIR_EXTRA.start("other_left_touchdown_age") - first] = ages[:, 1]
+    extra[:, PAIR_EXTRA.start("own_phase") - first] = sim.phase()
+    pulses = sim.pulse_input()
+    extra[:, PAIR_EXTRA.start("pulse_right") - first] = pulses[:, 0]
+    extra[:, PAIR_EXTRA.start("pulse_left") - first] = pulses[:, 1]
+    extra[:, PAIR_EXTRA.start("u0_hip") - first] = sim.u0_hip
+    extra[:, PAIR_EXTRA.start("interaction_on") - first] = np.asarray(interaction_on, dtype=np.float64)
+    return np.clip(np.concatenate([own, extra], axis=1), -OBS_BOUND, OBS_BOUND).astype(np.float32)
 
 
-class PairBatch:
-    """K pairs of bipeds in one ``BipedBatch``: biped ``2k`` and ``2k + 1`` form pair k.
-
-    Time advances in 2 ms chunks (``advance``). After each chunk new touchdowns are read
-    from the kernel's counters (exact to the RK4 step); a right (left) touchdown of one
-    biped switches on ``pulse_amplitude`` for ``pulse_duration`` on the partner's right
-    (left) hip flexor neuron, from the next chunk on. ``hold`` chunks at the start keep a
-    biped frozen at its initial condition (a phase offset); such a biped's own clock
-    lags the pair's, and every time reported here is the pair's episode time in s (since
-    ``reset``, or since the pair's own ``reset_pairs``: pairs of one batch may be
-    restarted on their own, as the batched SB3 adapter does at episode ends).
-
-    Args:
-        params: 2K ``BipedParams``.
-        terrains: one ``Terrain`` for all or 2K of them.
-        dt: RK4 step (s); ``CHUNK_DT`` must be a whole number of steps.
-        pulse_amplitude: pulse received by each biped: a scalar, ``(2K,)`` (both hip
-            flexors alike) or ``(2K, 2)`` (right, left hip flexor; 0 = none on that side).
-        pulse_duration: ``(2K,)`` (or scalar) pulse duration (s), rounded to chunks.
-        pulse_start: ``(2K,)`` (or scalar) time (s) before which a biped's touchdowns
-            send no pulse to its partner.
-        speculative: step up to the next known edge in one kernel call and redo it chunk by
-            chunk only around a touchdown that sends a pulse (same numbers, fewer kernel
-            calls); default: on for at most ``SPECULATIVE_MAX_BIPEDS`` bipeds (with many
-            pairs some touchdown sends a pulse in almost every span).
-
-    ``get_state()`` / ``set_state(snapshot)`` save and restore the pairs bit for bit: the
-    kernel arrays and every piece of the bookkeeping above (counts, pulse timers, holds,
-    the chunk clock, touchdown events, last touchdowns and periods, u0_hip).
-    """
-
-    def __init__(self, params: Sequence[BipedParams], terrains: Terrain | Sequence[Terrain], *,
-                 dt: float = ENV_DT, pulse_amplitude: np.ndarray | float = PULSE_AMPLITUDE,
-                 pulse_duration: np.ndarray | float = PULSE_DURATION,
-                 pulse_start: np.ndarray | float = 0.0, speculative: bool | None = None) -> None:
-        params = list(params)
-        if len(params) < 2 or len(params) % 2:
-            raise ValueError(f"params must hold an even number (2K >= 2) of BipedParams, got {len(params)}")
-        self.n = len(params)
-        self.batch = BipedBatch(params, terrains if isinstance(terrains, Terrain) else list(terrains),
-                                dt=dt, n=self.n)
-        chunk = CHUNK_DT / self.batch.dt
-        if abs(chunk - round(chunk)) > 1e-6:
-            raise ValueError(f"dt = {dt!r} must divide the {CHUNK_DT} s chunk")
-        self.chunk_steps = int(round(chunk))
-        self.partner = np.arange(self.n) ^ 1
-        amplitude = np.asarray(pulse_amplitude, np.float64)
-        if amplitude.ndim == 1:
-            amplitude = amplitude[:, None]
-        self.pulse_amplitude = np.broadcast_to(amplitude, (self.n, 2)).copy()
-        """``(2K, 2)`` pulse received on each biped's right, left hip flexor."""
-        duration = np.broadcast_to(np.asarray(pulse_duration, np.float64), (self.n,))
-        self.pulse_chunks = np.maximum(1, np.round(duration / CHUNK_DT)).astype(np.int64)
-        self.pulse_start = np.broadcast_to(np.asarray(pulse_start, np.float64), (self.n,)).copy()
-        self.speculative = self.n <= SPECULATIVE_MAX_BIPEDS if speculative is None else bool(speculative)
-        """Step several chunks per kernel call where no pulse can switch (``advance``)."""
-        self.u0_hip = np.zeros(self.n)
-        self.reset()
-
-    # --- state ------------------------------------------------------------------------
-    def reset(self, states: np.ndarray | None = None, hold: np.ndarray | None = None) -> None:
-        """Start all bipeds at ``states`` ``(2K, 36)`` (default: spec section 5, hip
-        height scaled by leg length) and hold biped i frozen for ``hold[i]`` chunks; the
-        pair clock (``chunk``) restarts at 0."""
-        self.chunk = 0
-        self._exact_until = 0  # chunk before which advance goes chunk by chunk (speculation failed)
-        self.origin = np.zeros(self.n, np.int64)
-        """``(2K,)`` chunk at which each biped's episode started (``reset_pairs``)."""
-        self.hold = np.zeros(self.n, np.int64)  # chunk (absolute) until which a biped is frozen
-        self.clock_offset = np.zeros(self.n)
-        self._counts = np.zeros((self.n, 2))
-        self.pulse_until = np.zeros((self.n, 2), np.int64)
-        self._pulse_on = np.zeros((self.n, 2), bool)
-        self.last_touchdown = np.zeros((self.n, 2))  # episode s; 0 = episode start
-        self.last_period = np.full(self.n, NOMINAL_STRIDE_PERIOD)
-        self._right_count = np.zeros(self.n, np.int64)
-        self.events: list[list[list[tuple[float, float]]]] = [[[], []] for _ in range(self.n)]
-        self.pulses_received = np.zeros((self.n, 2), np.int64)
-        self.u0_hip = np.zeros(self.n)
-        self.reset_pairs(np.arange(self.n // 2), states, hold)
-
-    def reset_pairs(self, pairs: Sequence[int] | np.ndarray, states: np.ndarray | None = None,
-                    hold: np.ndarray | None = None) -> None:
-        """Start pairs ``pairs`` anew now (the others walk on): their bipeds at ``states``
-        ``(2 len(pairs), 36)`` (default: spec section 5), biped i of them held frozen for
-        ``hold[i]`` chunks; their episode clock (``episode_time``) restarts at 0."""
-        idx = (2 * np.asarray(pairs, np.int64)[:, None] + np.arange(2)[None, :]).reshape(-1)
-        if states is None:
-            states = np.stack([initial_state(self.batch.params_list[i], self.batch.terrains[i]) for i in idx])
-        self.batch.reset(idx, state=states)
-        local_hold = np.zeros(len(idx), np.int64) if hold is None else np.asarray(hold, np.int64)
-        self.origin[idx] = self.chunk
-        self.hold[idx] = self.chunk + local_hold
-        self.clock_offset[idx] = local_hold * CHUNK_DT
-        self._counts[idx] = 0.0
-        self.pulse_until[idx] = 0
-        self._pulse_on[idx] = False
-        self.last_touchdown[idx] = 0.0
-        self.last_period[idx] = NOMINAL_STRIDE_PERIOD
-        self._right_count[idx] = 0
-        for i in idx:
-            self.events[i] = [[], []]
-        self.pulses_received[idx] = 0
-        u0_hip = self.u0_hip.copy()
-        u0_hip[idx] = 0.0
-        self.set_u0_hip(u0_hip)
-        self._write_pulses()
-
-    def set_u0_hip(self, u0_hip: np.ndarray) -> None:
-        """Hip-only tonic drive ``(2K,)`` (both hips, neurons 1-4), clipped to +-U0_HIP_LIMIT."""
-        self.u0_hip = np.clip(np.asarray(u0_hip, np.float64), -U0_HIP_LIMIT, U0_HIP_LIMIT)
-        self.batch.put_rows(self.batch.params, _HIP_ROWS, np.repeat(self.u0_hip[:, None], 2, axis=1))
-
-    def _write_pulses(self) -> None:
-        self.batch.put_rows(self.batch.params, _PULSE_ROWS, self.pulse_input())
-
-    def pulse_input(self) -> np.ndarray:
-        """``(2K, 2)`` pulse input now on each biped's right, left hip flexor."""
-        return self._pulse_on * self.pulse_amplitude
-
-    @property
-    def time(self) -> float:
-        """Pair (global) time (s) since ``reset``."""
-        return self.chunk * CHUNK_DT
-
-    def episode_time(self) -> np.ndarray:
-        """``(2K,)`` time (s) since each biped's pair was last started (``reset_pairs``);
-        equals ``time`` for all when no pair was restarted on its own."""
-        return (self.chunk - self.origin) * CHUNK_DT
-
-    # --- stepping -----------------------------------------------------------------------
-    def advance(self, n_chunks: int) -> None:
-        """Integrate ``n_chunks`` chunks of 2 ms, with holds and pulses.
-
-        With ``speculative`` (few bipeds), the chunks up to the next known edge (a pulse
-        ending, a hold ending, the end of the call) go into one kernel call; if a touchdown
-        in them would have started a pulse (or a foot touched down twice), the state is put
-        back and the span is redone chunk by chunk around it. Both ways give the same
-        numbers bit for bit: the kernel is the same RK4 step sequence however it is split,
-        and nothing but a pulse depends on the chunk a touchdown is detected in."""
-        target = self.chunk + int(n_chunks)
-        while self.chunk < target:
-            span = self._quiet_span(target)
-            if self.speculative and span > 1 and self._exact_until <= self.chunk:
-                self._speculate(span)
-            else:
-                self._advance_chunks(1)
-
-    def _quiet_span(self, target: int) -> int:
-        """Chunks from now to the next edge known in advance (``target``, a pulse or a hold
-        ending), at most ``MAX_SPAN_CHUNKS``: no pulse switches off and no hold ends inside."""
-        edge = min(target, self.chunk + MAX_SPAN_CHUNKS)
-        for ends in (self.pulse_until, self.hold):
-            later = ends[ends > self.chunk]
-            if later.size:
-                edge = min(edge, int(later.min()))
-        return edge - self.chunk
-
-    def _step_kernel(self, n_chunks: int) -> None:
-        """``n_chunks`` chunks of RK4 steps; bipeds still held stay frozen (inactive)."""
-        batch = self.batch
-        held = self.chunk < self.hold
-        if held.any():
-            active = batch.aux_row(AUX_ACTIVE)
-            batch.set_aux_row(AUX_ACTIVE, np.where(held, 0.0, active))
-            batch.step(n_chunks * self.chunk_steps)
-            batch.set_aux_row(AUX_ACTIVE, np.where(held, active, batch.aux_row(AUX_ACTIVE)))
-        else:
-            batch.step(n_chunks * self.chunk_steps)
-
-    def _advance_chunks(self, n_chunks: int) -> None:
-        """``n_chunks`` chunks in one kernel call, then touchdowns and pulse switching (exact
-        for one chunk; for more, only when nothing inside them switches a pulse)."""
-        self._step_kernel(n_chunks)
-        self.chunk += n_chunks
-        rows = self.batch.aux_rows(PHASE_ROWS)
-        counts = rows[:, 0:2]
-        new = counts > self._counts
-        if new.any():
-            self._touchdowns(np.nonzero(new), rows)
-            self._counts = counts
-        on = self.pulse_until > self.chunk
-        if (on != self._pulse_on).any():
-            self._pulse_on = on
-            self._write_pulses()
-
-    def _speculate(self, span: int) -> None:
-        """Try ``span`` chunks in one kernel call; keep them if no touchdown inside would
-        have sent a pulse, else restore and integrate the chunks before that touchdown in
-        one call and the chunks around it one by one (``_exact_until``)."""
-        batch = self.batch
-        saved_state, saved_aux = batch.state.copy(), batch.aux.copy()
-        self._step_kernel(span)
-        rows = batch.aux_rows(PHASE_ROWS)
-        jump = rows[:, 0:2] - self._counts
-        where = np.nonzero(jump > 0)
-        times = rows[where[0], 2 + where[1]] + self.clock_offset[where[0]]
-        sends = (self.pulse_amplitude[self.partner[where[0]], where[1]] != 0.0) \
-            & (times >= self.pulse_start[where[0]])
-        critical = sends | (jump[where] > 1)
-        if not critical.any():
-            self.chunk += span
-            if where[0].size:
-                self._touchdowns(where, rows)
-                self._counts = rows[:, 0:2]
-            on = self.pulse_until > self.chunk
-            if (on != self._pulse_on).any():
-                self._pulse_on = on
-                self._write_pulses()
-            return
-        batch.state[...], batch.aux[...] = saved_state, saved_aux
-        if (jump[where] > 1).any():  # a foot touched down twice: its first time is lost
-            self._exact_until = self.chunk + span
-            return
-        # Touchdown time -> its chunk, with a chunk of margin either side for rounding.
-        first = int((self.origin[where[0]] + np.floor(times / CHUNK_DT))[critical].min())
-        quiet = first - 1 - self.chunk
-        if quiet > 0:
-            self._advance_chunks(quiet)
-        self._exact_until = max(self.chunk, first) + 2
-
-    def _touchdowns(self, where: tuple[np.ndarray, np.ndarray], rows: np.ndarray) -> None:
-        for i, side in zip(*where, strict=True):
-            t = rows[i, 2 + side] + self.clock_offset[i]
-            if side == 0:
-                if self._right_count[i] > 0:
-                    self.last_period[i] = t - self.last_touchdown[i, 0]
-                self._right_count[i] += 1
-            self.last_touchdown[i, side] = t
-            self.events[i][side].append((float(t), float(rows[i, 4 + side])))
-            j = self.partner[i]
-            if self.pulse_amplitude[j, side] != 0.0 and t >= self.pulse_start[i]:
-                self.pulse_until[j, side] = self.chunk + self.pulse_chunks[j]
-                self.pulses_received[j, side] += 1
-
-    # --- reading ------------------------------------------------------------------------
-    def ended(self) -> tuple[np.ndarray, np.ndarray]:
-        """``(fell, diverged)`` booleans ``(2K,)``."""
-        rows = self.batch.aux_rows((AUX_FELL, AUX_DIVERGED))
-        return rows[:, 0] > 0, rows[:, 1] > 0
-
-    def phase(self) -> np.ndarray:
-        """Step phase ``(2K,)``: time since the last right touchdown / last stride period
-        (fraction of a cycle; may exceed 1 briefly in a slow stride)."""
-        return (self.episode_time() - self.last_touchdown[:, 0]) / self.last_period
-
-    def phase_difference(self) -> np.ndarray:
-        """``(2K,)`` partner's phase lag behind this biped, wrapped to [-0.5, 0.5)."""
-        ph = self.phase()
-        return wrap_phase(ph - ph[self.partner])
-
-    def touchdowns(self, i: int, side: int = 0) -> np.ndarray:
-        """``(k, 2)`` touchdowns of biped ``i`` (side 0 right, 1 left): global time (s),
-        ankle x (m)."""
-        return np.asarray(self.events[i][side], dtype=np.float64).reshape(-1, 2)
-
-    # --- state save and restore -----------------------------------------------------------------
-    _BOOKKEEPING = ("hold", "clock_offset", "_counts", "pulse_until", "_pulse_on", "last_touchdown",
-                    "last_period", "_right_count", "pulses_received", "u0_hip", "pulse_amplitude",
-                    "pulse_chunks", "pulse_start", "origin")
-    """Every per-biped array of the Python-side bookkeeping (besides ``chunk``,
-    ``_exact_until`` and ``events``)."""
-
-    def get_state(self) -> dict[str, Any]:
-        """A picklable snapshot: the batch's kernel arrays (``BipedBatch.get_state``), the
-        chunk clock, and copies of every bookkeeping array and touchdown event list."""
-        snapshot: dict[str, Any] = {"kind": "PairBatch", "batch": self.batch.get_state(), "chunk": self.chunk,
-                                    "exact_until": self._exact_until,
-                                    "events": [[self.touchdowns(i, side) for side in range(2)]
-                                               for i in range(self.n)]}
-        for name in self._BOOKKEEPING:
-            snapshot[name.lstrip("_")] = getattr(self, name).copy()
-        return snapshot
-
-    def set_state(self, snapshot: Mapping[str, Any]) -> None:
-        """Restore a ``get_state`` snapshot of a ``PairBatch`` of the same size and params
-        (refused with ``ValueError`` otherwise, nothing changed); it then continues bit for bit."""
-        check_snapshot(snapshot, "PairBatch")
-        for name in self._BOOKKEEPING:
-            mine, saved = getattr(self, name), snapshot[name.lstrip("_")]
-            if not isinstance(saved, np.ndarray) or saved.shape != mine.shape or saved.dtype != mine.dtype:
-                raise ValueError(f"snapshot[{name.lstrip('_')!r}] must be a {mine.dtype} array of shape "
-                                 f"{mine.shape}")
-        events = snapshot["events"]
-        if len(events) != self.n or any(len(e) != 2 for e in events):
-            raise ValueError(f"snapshot['events'] must hold 2 event arrays for each of {self.n} bipeds")
-        self.batch.set_state(snapshot["batch"])
-        for name in self._BOOKKEEPING:
-            setattr(self, name, snapshot[name.lstrip("_")].copy())
-        self.chunk = int(snapshot["chunk"])
-        self._exact_until = int(snapshot["exact_until"])
-        self.events = [[[(float(t), float(x)) for t, x in np.asarray(side).reshape(-1, 2)] for side in biped]
-                       for biped in events]
+def pair_rewards(w: PairRewardWeights, obs: np.ndarray, dphi: np.ndarray, down: np.ndarray,
+                 ended: np.ndarray, last_action: np.ndarray, reward_mode: str) -> np.ndarray:
+    """``(2K,)`` rewards of every agent (``PairRewardWeights``) from the observations
+    ``(2K, 71)``, phase differences ``dphi (2K,)``, per-biped ``down`` flags, per-pair
+    ``ended (K,)`` and the clipped actions; ``"shared"`` mode gives both agents the mean."""
+    out = np.empty(len(obs))
+    for k in range(len(obs) // 2):
+        o = obs[2 * k].astype(np.float64)
+        shared = w.phase * math.cos(2.0 * math.pi * float(dphi[2 * k])) - w.distance * abs(o[DX_INDEX]) \
+            - w.speed * abs(o[DV_INDEX])
+        # ``ended`` happens once per episode (the agents leave), so the fall term is paid once.
+        own = shared + (0.0 if ended[k] else w.alive) - w.fall * down[2 * k:2 * k + 2].astype(np.float64)
+        if w.action > 0.0:
+            own = own - w.action * np.square(last_action[2 * k:2 * k + 2])
+        if reward_mode == "shared":
+            own[:] = own.mean()
+        out[2 * k:2 * k + 2] = own
+    return out
 
 
 @dataclass(frozen=True)
@@ -545,20 +224,9 @@ class TagaPairEnv(ParallelEnv):
 
     ## Observation space (per agent)
 
-    ``Box(-1e4, 1e4, (71,), float32)``:
+    ``Box(-1e4, 1e4, (71,), float32)`` (``envs.observation``):
 
-    | index | observation | unit |
-    |---|---|---|
-    | 0-61 | own biped: the 62 columns of ``TagaBiped-v0`` (41: u0, 42-49: gains, 1) | see there |
-    | 62 | other's hip x - own hip x | m |
-    | 63 | other's hip x velocity - own | m/s |
-    | 64 | time since the other's last right touchdown | s |
-    | 65 | time since the other's last left touchdown | s |
-    | 66 | own step phase: time since own last right touchdown / own last stride period | cycles |
-    | 67 | pulse input now on own right hip flexor (neuron 1) | - |
-    | 68 | pulse input now on own left hip flexor (neuron 3) | - |
-    | 69 | own u0_hip | - |
-    | 70 | interaction on: pulses sent and actions applied (from ``interaction_start``) | 0/1 |
+    {observation_table}
 
     Columns 50-51 (hip drives right, left) both hold u0_hip. Times before the first
     touchdown count from the episode start; the stride period
@@ -628,7 +296,7 @@ class TagaPairEnv(ParallelEnv):
                  pulse_duration: float = PULSE_DURATION, higher_center: bool = True,
                  action_mode: str = "rate", phase_offset: float = 0.0,
                  interaction_start: float = INTERACTION_START, max_cycles: int = 1500,
-                 control_dt: float = 0.02, dt: float = ENV_DT, reward_mode: str = "shared",
+                 control_dt: float = CONTROL_DT, dt: float = ENV_DT, reward_mode: str = "shared",
                  reward_weights: PairRewardWeights | Mapping[str, float] | None = None,
                  terrain: TerrainSource = None, init_noise: float = 0.0,
                  render_mode: str | None = None) -> None:
@@ -677,11 +345,9 @@ class TagaPairEnv(ParallelEnv):
         self.sim = PairBatch(self.params, Flat(), dt=dt,
                              pulse_amplitude=self.pulse_amplitude if self.pulse else 0.0,
                              pulse_duration=self.pulse_duration)
-        # The observation columns of TagaBiped-v0 come from the shared core, pointed at
-        # this pair's batch (it reads batch, u0, gain_factors and hip_drive only).
-        self._core = BipedEnvCore(2, params=params, action_mode="u0", control_dt=control_dt, dt=dt)
-        self._core.batch = self.sim.batch
-        self._core.u0 = np.array([p.u0 for p in self.params])
+        # The observation columns of TagaBiped-v0 come from a core over this pair's batch.
+        self._core = BipedEnvCore.over_batch(self.sim.batch, params=params, u0=[p.u0 for p in self.params],
+                                             control_dt=self.control_dt)
         self._rng = np.random.default_rng()
         self._viewer: Any = None
         self.steps = 0
@@ -724,7 +390,7 @@ class TagaPairEnv(ParallelEnv):
             self.sim.batch.set_terrain(i, terrain)
         states = np.stack([initial_state(p, terrain) for p in self.params])
         if self.init_noise > 0:
-            states[:, 2:6] += self._rng.normal(0.0, self.init_noise, (2, 4))
+            perturb_link_angles(states, self._rng.normal(0.0, self.init_noise, (2, 4)))
         hold_chunks = int(round(abs(self.phase_offset) * NOMINAL_STRIDE_PERIOD / CHUNK_DT))
         hold = np.array([0, hold_chunks] if self.phase_offset >= 0 else [hold_chunks, 0])
         self._interaction_time = self.interaction_start + hold_chunks * CHUNK_DT
@@ -787,43 +453,21 @@ class TagaPairEnv(ParallelEnv):
         return self.sim.time >= self._interaction_time - 1e-9
 
     def _observe(self) -> dict[str, np.ndarray]:
-        own = self._core.observe()["obs"].astype(np.float64)
-        sim = self.sim
-        state = sim.batch.state_matrix()
-        x, v = state[:, STATE_HIP_X], state[:, STATE_VEL + STATE_HIP_X]
-        other = sim.partner
-        extra = np.empty((2, PAIR_OBS_SIZE - OBS_SIZE))
-        extra[:, 0] = x[other] - x
-        extra[:, 1] = v[other] - v
-        extra[:, 2:4] = sim.time - sim.last_touchdown[other]
-        extra[:, 4] = sim.phase()
-        extra[:, 5:7] = sim.pulse_input()
-        extra[:, 7] = sim.u0_hip
-        extra[:, 8] = float(self._interaction_on())
-        obs = np.clip(np.concatenate([own, extra], axis=1), -OBS_BOUND, OBS_BOUND).astype(np.float32)
-        self._last_dx = obs[:, OBS_SIZE].astype(np.float64)  # what equation (5) reads, as a policy would
-        self._last_dv = obs[:, OBS_SIZE + 1].astype(np.float64)
+        obs = pair_observation(self._core, self.sim, np.full(2, self._interaction_on()))
+        self._last_dx = obs[:, DX_INDEX].astype(np.float64)  # what equation (5) reads, as a policy would
+        self._last_dv = obs[:, DV_INDEX].astype(np.float64)
         return {agent: obs[i] for i, agent in enumerate(AGENTS)}
 
     def _rewards(self, obs: dict[str, np.ndarray], down: np.ndarray, ended: bool) -> dict[str, float]:
-        w = self.reward_weights
-        o = obs[AGENTS[0]].astype(np.float64)
-        dphi = float(self.sim.phase_difference()[0])
-        shared = w.phase * math.cos(2.0 * math.pi * dphi) - w.distance * abs(o[OBS_SIZE]) \
-            - w.speed * abs(o[OBS_SIZE + 1])
-        # ``ended`` happens once per episode (the agents leave), so the fall term is paid once.
-        own = shared + (0.0 if ended else w.alive) - w.fall * down.astype(np.float64)
-        if w.action > 0.0:
-            own = own - w.action * np.square(self._last_action)
-        if self.reward_mode == "shared":
-            own[:] = own.mean()
+        stacked = np.stack([obs[agent] for agent in AGENTS])
+        own = pair_rewards(self.reward_weights, stacked, pair_phase_difference(self.sim), down,
+                           np.array([ended]), self._last_action, self.reward_mode)
         return {agent: float(own[i]) for i, agent in enumerate(AGENTS)}
 
     def _infos(self, new_td: np.ndarray, fell: np.ndarray, diverged: np.ndarray) -> dict[str, dict]:
         sim = self.sim
-        state = sim.batch.state_matrix()
-        x, v = state[:, STATE_HIP_X], state[:, STATE_VEL + STATE_HIP_X]
-        dphi = sim.phase_difference()
+        x, v = sim.batch.hip_x, sim.batch.hip_vx
+        dphi = pair_phase_difference(sim)
         return {agent: {"time": sim.time, "hip_x": float(x[i]), "hip_speed": float(v[i]),
                         "hip_distance": float(x[1 - i] - x[i]), "phase_difference": float(dphi[i]),
                         "u0_hip": float(sim.u0_hip[i]), "touchdowns": new_td[i].copy(),
@@ -844,14 +488,14 @@ class TagaPairEnv(ParallelEnv):
 
         sim = self.sim
         states = sim.batch.state_matrix()
-        probe = sim.batch.probe()
+        x = sim.batch.hip_x
         bodies = [p.body for p in self.params]
-        dphi = float(sim.phase_difference()[0])
+        dphi = float(pair_phase_difference(sim)[0])
         frame = render_frame(states, sim.batch.terrains[0], [b.thigh_length for b in bodies],
                              [b.shank_length for b in bodies],
-                             contacts=probe[[OBS_CONTACT_R, OBS_CONTACT_L]].T > 0.5,
-                             colors=PALETTE[:2], camera_x=float(states[:, 0].mean()),
-                             text=f"t = {sim.time:5.2f} s  dx = {states[1, 0] - states[0, 0]:+5.2f} m\n"
+                             contacts=sim.batch.contacts(),
+                             colors=PALETTE[:2], camera_x=float(x.mean()),
+                             text=f"t = {sim.time:5.2f} s  dx = {x[1] - x[0]:+5.2f} m\n"
                                   f"phase diff = {dphi:+5.2f}")
         if self.render_mode == "rgb_array":
             return frame
@@ -913,3 +557,7 @@ class TagaPairEnv(ParallelEnv):
         self._terrain_spec = str(snapshot["terrain_spec"])
         self._last_dx = np.array(snapshot["last_dx"], dtype=np.float64).reshape(2)
         self._last_dv = np.array(snapshot["last_dv"], dtype=np.float64).reshape(2)
+
+
+TagaPairEnv.__doc__ = TagaPairEnv.__doc__.replace(
+    "{observation_table}", PAIR_EXTRA.table(head=[PAIR_OWN_ROW]).replace("\n", "\n    "))

@@ -40,6 +40,13 @@ def cache_dir(dispatcher: object) -> str:
     return os.environ.get("NUMBA_CACHE_DIR") or "numba's default cache folder"
 
 
+def kernel_cache_dir() -> str:
+    """The folder numba caches the physics kernel's machine code in."""
+    from .kernel import run_blocks
+
+    return cache_dir(run_blocks)
+
+
 def _is_ours(dispatcher: object) -> bool:
     module = getattr(getattr(dispatcher, "py_func", None), "__module__", "") or ""
     return module.startswith("taga_envs.")

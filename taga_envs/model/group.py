@@ -1,0 +1,491 @@
+"""Groups of bipeds coupled by touchdown pulses: the engine under the pair env.
+
+``GroupBatch`` holds K groups of M bipeds in one ``BipedBatch`` (biped ``M k + j`` is
+member j of group k) and a ``CouplingGraph``: when a member touches down with its right
+(left) foot, every member it points to receives ``pulse_amplitude`` on its right (left)
+hip flexor neuron for ``pulse_duration``. ``PairBatch`` is M = 2 with each biped pulsing
+its partner (the seed paper's section 4, ``taga_pair_v0``); a walking group builds on
+``GroupBatch`` with a ring or any other graph. ``CouplingGraph.targets`` is the one
+routing rule, also used by ``analysis.prc.simulate_pair``.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from ..validation import InputTypeError, real, show
+from .batch import INITIAL_HIP_HEIGHT, INITIAL_LEFT_ANGLE, INITIAL_RIGHT_ANGLE, BipedBatch, check_snapshot
+from .layout import (
+    AUX_DIVERGED,
+    AUX_FELL,
+    AUX_TD_COUNT_L,
+    AUX_TD_COUNT_R,
+    AUX_TD_TIME_L,
+    AUX_TD_TIME_R,
+    AUX_TD_X_L,
+    AUX_TD_X_R,
+    N_STATE,
+    P_EXTRA,
+    P_U0_HIP_L,
+    P_U0_HIP_R,
+    STATE_HIP_X,
+    STATE_HIP_Y,
+    STATE_SHANK_L,
+    STATE_SHANK_R,
+    STATE_THIGH_L,
+    STATE_THIGH_R,
+)
+from .params import DT_MAX, BipedParams, BodyParams
+from .terrain import Terrain
+
+CHUNK_DT = 0.002
+"""The kernel is stepped in chunks of 2 ms; touchdowns are detected and pulses switched
+at chunk boundaries, so a pulse starts 0-2 ms after the touchdown that triggers it."""
+SPECULATIVE_MAX_BIPEDS = 8
+"""A group batch speculates (several chunks per kernel call) for at most this many bipeds."""
+MAX_SPAN_CHUNKS = 50
+"""Longest speculative span (chunks; 0.1 s, well under a step, so a foot touches down at
+most once in it and a failed span wastes little)."""
+PULSE_AMPLITUDE = -0.75
+"""Default pulse added to a hip flexor neuron's input (< 0 inhibitory; ``docs/pair-env-notes.md``)."""
+PULSE_DURATION = 0.4
+"""Default pulse duration (s); rounded to whole 2 ms chunks."""
+HIP_FLEXOR_NEURONS = (0, 2)
+"""A right (left) touchdown pulses the target's right (left) hip flexor: neuron 1 (3) of
+spec section 4, index 0 (2) of ``extra``."""
+U0_HIP_LIMIT = 1.0
+"""u0_hip is kept within +-U0_HIP_LIMIT (it adds to u0 on neurons 1-4)."""
+INTERACTION_START = 3.0
+"""Pulses (and the pair env's actions) take effect this long (s) after the later biped
+started walking: both are past the start transient then (a pulse or a u0_hip change
+during the first two strides can make a biped fall)."""
+INITIAL_STRIDE_PERIOD = 1.1
+"""Stride period (s) a biped's step phase assumes before its second right touchdown."""
+CHARACTER_RANGES: dict[str, tuple[float, float]] = {
+    "u0_offset": (-2.0, 2.0), "leg_scale": (0.8, 1.25), "mass_scale": (0.5, 2.0)}
+"""Allowed range of each ``character_params`` key."""
+_STATE_ROWS = (AUX_TD_COUNT_R, AUX_TD_COUNT_L, AUX_TD_TIME_R, AUX_TD_TIME_L, AUX_TD_X_R, AUX_TD_X_L)
+_HIP_ROWS = np.array([P_U0_HIP_R, P_U0_HIP_L])
+_PULSE_ROWS = np.array([P_EXTRA + HIP_FLEXOR_NEURONS[0], P_EXTRA + HIP_FLEXOR_NEURONS[1]])
+
+
+@dataclass(frozen=True)
+class CouplingGraph:
+    """Who pulses whom inside a group of ``size`` bipeds: ``edges`` (source, target) member
+    pairs; a touchdown of the source's right (left) foot pulses the target's right (left)
+    hip flexor."""
+
+    size: int
+    edges: tuple[tuple[int, int], ...]
+
+    def __post_init__(self) -> None:
+        if isinstance(self.size, bool) or not isinstance(self.size, int) or self.size < 1:
+            raise ValueError(f"CouplingGraph.size must be an integer >= 1, got {show(self.size)}")
+        for a, b in self.edges:
+            if not (0 <= a < self.size and 0 <= b < self.size) or a == b:
+                raise ValueError(f"CouplingGraph edge ({a}, {b}) must join two members in [0, {self.size})")
+        if len(set(self.edges)) != len(self.edges):
+            raise ValueError("CouplingGraph edges must not repeat")
+
+    @classmethod
+    def pair(cls) -> CouplingGraph:
+        """Two bipeds, each pulsing the other (the pair env)."""
+        return cls(2, ((0, 1), (1, 0)))
+
+    @classmethod
+    def ring(cls, size: int) -> CouplingGraph:
+        """``size`` bipeds, member j pulsing member j + 1 (mod size)."""
+        return cls(size, tuple((j, (j + 1) % size) for j in range(size)))
+
+    def targets(self, n_groups: int) -> list[np.ndarray]:
+        """For every biped ``size k + j`` of ``n_groups`` groups, the bipeds its touchdowns
+        pulse (int64 arrays, in edge order)."""
+        out = []
+        for i in range(n_groups * self.size):
+            k, j = divmod(i, self.size)
+            out.append(np.array([k * self.size + b for a, b in self.edges if a == j], np.int64))
+        return out
+
+
+def _number(name: str, value: Any, low: float, high: float) -> float:
+    return real(name, value, low, high)
+
+
+def character_params(params: BipedParams, character: Mapping[str, float] | None) -> BipedParams:
+    """``params`` changed by a character dict: ``u0_offset`` (added to u0), ``leg_scale``
+    (multiplies thigh and shank length), ``mass_scale`` (multiplies all three masses).
+    Missing keys take their neutral value (0, 1, 1); unknown keys raise ``ValueError``."""
+    if character is None:
+        return params
+    if not isinstance(character, Mapping):
+        raise InputTypeError(f"character must be a dict, got {show(character)}")
+    unknown = [show(k) for k in character if not (isinstance(k, str) and k in CHARACTER_RANGES)]
+    if unknown:
+        raise ValueError(f"character has unknown key(s) {', '.join(unknown)}; "
+                         f"allowed: {sorted(CHARACTER_RANGES)}")
+    neutral = {"u0_offset": 0.0, "leg_scale": 1.0, "mass_scale": 1.0}
+    c = {k: _number(f"character[{k!r}]", character.get(k, neutral[k]), *CHARACTER_RANGES[k])
+         for k in CHARACTER_RANGES}
+    b = params.body
+    body = BodyParams(hip_mass=b.hip_mass * c["mass_scale"], thigh_mass=b.thigh_mass * c["mass_scale"],
+                   shank_mass=b.shank_mass * c["mass_scale"], thigh_length=b.thigh_length * c["leg_scale"],
+                   shank_length=b.shank_length * c["leg_scale"], gravity=b.gravity)
+    return params.with_(body=body, u0=params.u0 + c["u0_offset"])
+
+
+def initial_state(params: BipedParams, terrain: Terrain) -> np.ndarray:
+    """The initial condition of spec section 5 ``(36,)``, with the hip height scaled by
+    the leg length (so that longer legs do not start below the ground)."""
+    s = np.zeros(N_STATE)
+    legs = params.body.thigh_length + params.body.shank_length
+    spec_legs = BodyParams().thigh_length + BodyParams().shank_length
+    s[STATE_HIP_X] = 0.0
+    s[STATE_HIP_Y] = INITIAL_HIP_HEIGHT * legs / spec_legs + float(terrain.height(0.0))
+    s[STATE_THIGH_R] = s[STATE_SHANK_R] = INITIAL_RIGHT_ANGLE
+    s[STATE_THIGH_L] = s[STATE_SHANK_L] = INITIAL_LEFT_ANGLE
+    return s
+
+
+class GroupBatch:
+    """K groups of M bipeds in one ``BipedBatch``: biped ``M k + j`` is member j of group k.
+
+    Time advances in 2 ms chunks (``advance``). After each chunk new touchdowns are read
+    from the kernel's counters (exact to the RK4 step); a right (left) touchdown of one
+    biped switches on ``pulse_amplitude`` for ``pulse_duration`` on the right (left) hip
+    flexor neuron of each biped ``graph`` routes it to, from the next chunk on. ``hold``
+    chunks at the start keep a biped frozen at its initial condition (a phase offset);
+    such a biped's own clock lags the group's, and every time reported here is the group's
+    episode time in s (since ``reset``, or since the group's own ``reset_groups``: groups
+    of one batch may be restarted on their own, as the batched SB3 adapter does at episode
+    ends).
+
+    Args:
+        params: M K ``BipedParams``.
+        terrains: one ``Terrain`` for all or M K of them.
+        graph: the ``CouplingGraph`` of every group (its ``size`` is M).
+        dt: RK4 step (s); ``CHUNK_DT`` must be a whole number of steps.
+        pulse_amplitude: pulse received by each biped: a scalar, ``(MK,)`` (both hip
+            flexors alike) or ``(MK, 2)`` (right, left hip flexor; 0 = none on that side).
+        pulse_duration: ``(MK,)`` (or scalar) pulse duration (s), rounded to chunks.
+        pulse_start: ``(MK,)`` (or scalar) time (s) before which a biped's touchdowns
+            send no pulse.
+        speculative: step up to the next known edge in one kernel call and redo it chunk by
+            chunk only around a touchdown that sends a pulse (same numbers, fewer kernel
+            calls); default: on for at most ``SPECULATIVE_MAX_BIPEDS`` bipeds (with many
+            groups some touchdown sends a pulse in almost every span).
+
+    ``get_state()`` / ``set_state(snapshot)`` save and restore the groups bit for bit: the
+    kernel arrays and every piece of the bookkeeping above (counts, pulse timers, holds,
+    the chunk clock, touchdown events, last touchdowns and periods, u0_hip).
+    """
+
+    _KIND = "GroupBatch"
+
+    def __init__(self, params: Sequence[BipedParams], terrains: Terrain | Sequence[Terrain], *,
+                 graph: CouplingGraph, dt: float = DT_MAX,
+                 pulse_amplitude: np.ndarray | float = PULSE_AMPLITUDE,
+                 pulse_duration: np.ndarray | float = PULSE_DURATION,
+                 pulse_start: np.ndarray | float = 0.0, speculative: bool | None = None) -> None:
+        if not isinstance(graph, CouplingGraph):
+            raise InputTypeError(f"graph must be a CouplingGraph, got {show(graph)}")
+        params = list(params)
+        m = graph.size
+        if len(params) < m or len(params) % m:
+            raise ValueError(f"params must hold a multiple (M K >= M) of M = {m} BipedParams, "
+                             f"got {len(params)}")
+        self.graph = graph
+        self.group_size = m
+        self.n = len(params)
+        self.n_groups = self.n // m
+        self.targets = graph.targets(self.n_groups)
+        """For each biped, the bipeds its touchdowns pulse (``CouplingGraph.targets``)."""
+        self._edge_src = np.concatenate([np.full(len(t), i, np.int64) for i, t in enumerate(self.targets)])
+        self._edge_dst = np.concatenate([*self.targets, np.zeros(0, np.int64)])
+        self.batch = BipedBatch(params, terrains if isinstance(terrains, Terrain) else list(terrains),
+                                dt=dt, n=self.n)
+        chunk = CHUNK_DT / self.batch.dt
+        if abs(chunk - round(chunk)) > 1e-6:
+            raise ValueError(f"dt = {dt!r} must divide the {CHUNK_DT} s chunk")
+        self.chunk_steps = int(round(chunk))
+        amplitude = np.asarray(pulse_amplitude, np.float64)
+        if amplitude.ndim == 1:
+            amplitude = amplitude[:, None]
+        self.pulse_amplitude = np.broadcast_to(amplitude, (self.n, 2)).copy()
+        """``(2K, 2)`` pulse received on each biped's right, left hip flexor."""
+        duration = np.broadcast_to(np.asarray(pulse_duration, np.float64), (self.n,))
+        self.pulse_chunks = np.maximum(1, np.round(duration / CHUNK_DT)).astype(np.int64)
+        self.pulse_start = np.broadcast_to(np.asarray(pulse_start, np.float64), (self.n,)).copy()
+        self.speculative = self.n <= SPECULATIVE_MAX_BIPEDS if speculative is None else bool(speculative)
+        """Step several chunks per kernel call where no pulse can switch (``advance``)."""
+        self.u0_hip = np.zeros(self.n)
+        self.reset()
+
+    # --- state ------------------------------------------------------------------------
+    def reset(self, states: np.ndarray | None = None, hold: np.ndarray | None = None) -> None:
+        """Start all bipeds at ``states`` ``(MK, 36)`` (default: spec section 5, hip
+        height scaled by leg length) and hold biped i frozen for ``hold[i]`` chunks; the
+        group clock (``chunk``) restarts at 0."""
+        self.chunk = 0
+        self._exact_until = 0  # chunk before which advance goes chunk by chunk (speculation failed)
+        self.origin = np.zeros(self.n, np.int64)
+        """``(MK,)`` chunk at which each biped's episode started (``reset_groups``)."""
+        self.hold = np.zeros(self.n, np.int64)  # chunk (absolute) until which a biped is frozen
+        self.clock_offset = np.zeros(self.n)
+        self._counts = np.zeros((self.n, 2))
+        self.pulse_until = np.zeros((self.n, 2), np.int64)
+        self._pulse_on = np.zeros((self.n, 2), bool)
+        self.last_touchdown = np.zeros((self.n, 2))  # episode s; 0 = episode start
+        self.last_period = np.full(self.n, INITIAL_STRIDE_PERIOD)
+        self._right_count = np.zeros(self.n, np.int64)
+        self.events: list[list[list[tuple[float, float]]]] = [[[], []] for _ in range(self.n)]
+        self.pulses_received = np.zeros((self.n, 2), np.int64)
+        self.u0_hip = np.zeros(self.n)
+        self.reset_groups(np.arange(self.n_groups), states, hold)
+
+    def members(self, groups: Sequence[int] | np.ndarray) -> np.ndarray:
+        """The biped indices of ``groups``, group by group."""
+        m = self.group_size
+        return (m * np.asarray(groups, np.int64)[:, None] + np.arange(m)[None, :]).reshape(-1)
+
+    def reset_groups(self, groups: Sequence[int] | np.ndarray, states: np.ndarray | None = None,
+                     hold: np.ndarray | None = None) -> None:
+        """Start ``groups`` anew now (the others walk on): their bipeds at ``states``
+        ``(M len(groups), 36)`` (default: spec section 5), biped i of them held frozen for
+        ``hold[i]`` chunks; their episode clock (``episode_time``) restarts at 0."""
+        idx = self.members(groups)
+        if states is None:
+            states = np.stack([initial_state(self.batch.params_list[i], self.batch.terrains[i]) for i in idx])
+        self.batch.reset(idx, state=states)
+        local_hold = np.zeros(len(idx), np.int64) if hold is None else np.asarray(hold, np.int64)
+        self.origin[idx] = self.chunk
+        self.hold[idx] = self.chunk + local_hold
+        self.clock_offset[idx] = local_hold * CHUNK_DT
+        self._counts[idx] = 0.0
+        self.pulse_until[idx] = 0
+        self._pulse_on[idx] = False
+        self.last_touchdown[idx] = 0.0
+        self.last_period[idx] = INITIAL_STRIDE_PERIOD
+        self._right_count[idx] = 0
+        for i in idx:
+            self.events[i] = [[], []]
+        self.pulses_received[idx] = 0
+        u0_hip = self.u0_hip.copy()
+        u0_hip[idx] = 0.0
+        self.set_u0_hip(u0_hip)
+        self._write_pulses()
+
+    def set_u0_hip(self, u0_hip: np.ndarray) -> None:
+        """Hip-only tonic drive ``(MK,)`` (both hips, neurons 1-4), clipped to +-U0_HIP_LIMIT."""
+        self.u0_hip = np.clip(np.asarray(u0_hip, np.float64), -U0_HIP_LIMIT, U0_HIP_LIMIT)
+        self.batch.put_rows(self.batch.params, _HIP_ROWS, np.repeat(self.u0_hip[:, None], 2, axis=1))
+
+    def _write_pulses(self) -> None:
+        self.batch.put_rows(self.batch.params, _PULSE_ROWS, self.pulse_input())
+
+    def pulse_input(self) -> np.ndarray:
+        """``(MK, 2)`` pulse input now on each biped's right, left hip flexor."""
+        return self._pulse_on * self.pulse_amplitude
+
+    @property
+    def time(self) -> float:
+        """Group (global) time (s) since ``reset``."""
+        return self.chunk * CHUNK_DT
+
+    def episode_time(self) -> np.ndarray:
+        """``(MK,)`` time (s) since each biped's group was last started (``reset_groups``);
+        equals ``time`` for all when no group was restarted on its own."""
+        return (self.chunk - self.origin) * CHUNK_DT
+
+    # --- stepping -----------------------------------------------------------------------
+    def advance(self, n_chunks: int) -> None:
+        """Integrate ``n_chunks`` chunks of 2 ms, with holds and pulses.
+
+        With ``speculative`` (few bipeds), the chunks up to the next known edge (a pulse
+        ending, a hold ending, the end of the call) go into one kernel call; if a touchdown
+        in them would have started a pulse (or a foot touched down twice), the state is put
+        back and the span is redone chunk by chunk around it. Both ways give the same
+        numbers bit for bit: the kernel is the same RK4 step sequence however it is split,
+        and nothing but a pulse depends on the chunk a touchdown is detected in."""
+        target = self.chunk + int(n_chunks)
+        while self.chunk < target:
+            span = self._quiet_span(target)
+            if self.speculative and span > 1 and self._exact_until <= self.chunk:
+                self._speculate(span)
+            else:
+                self._advance_chunks(1)
+
+    def _quiet_span(self, target: int) -> int:
+        """Chunks from now to the next edge known in advance (``target``, a pulse or a hold
+        ending), at most ``MAX_SPAN_CHUNKS``: no pulse switches off and no hold ends inside."""
+        edge = min(target, self.chunk + MAX_SPAN_CHUNKS)
+        for ends in (self.pulse_until, self.hold):
+            later = ends[ends > self.chunk]
+            if later.size:
+                edge = min(edge, int(later.min()))
+        return edge - self.chunk
+
+    def _step_kernel(self, n_chunks: int) -> None:
+        """``n_chunks`` chunks of RK4 steps; bipeds still held stay frozen (inactive)."""
+        batch = self.batch
+        held = self.chunk < self.hold
+        if held.any():
+            active = batch.active
+            batch.active = active & ~held
+            batch.step(n_chunks * self.chunk_steps)
+            batch.active = np.where(held, active, batch.active)
+        else:
+            batch.step(n_chunks * self.chunk_steps)
+
+    def _advance_chunks(self, n_chunks: int) -> None:
+        """``n_chunks`` chunks in one kernel call, then touchdowns and pulse switching (exact
+        for one chunk; for more, only when nothing inside them switches a pulse)."""
+        self._step_kernel(n_chunks)
+        self.chunk += n_chunks
+        rows = self.batch.aux_rows(_STATE_ROWS)
+        counts = rows[:, 0:2]
+        new = counts > self._counts
+        if new.any():
+            self._touchdowns(np.nonzero(new), rows)
+            self._counts = counts
+        on = self.pulse_until > self.chunk
+        if (on != self._pulse_on).any():
+            self._pulse_on = on
+            self._write_pulses()
+
+    def _speculate(self, span: int) -> None:
+        """Try ``span`` chunks in one kernel call; keep them if no touchdown inside would
+        have sent a pulse, else restore and integrate the chunks before that touchdown in
+        one call and the chunks around it one by one (``_exact_until``)."""
+        batch = self.batch
+        saved_state, saved_aux = batch.state.copy(), batch.aux.copy()
+        self._step_kernel(span)
+        rows = batch.aux_rows(_STATE_ROWS)
+        jump = rows[:, 0:2] - self._counts
+        where = np.nonzero(jump > 0)
+        times = rows[where[0], 2 + where[1]] + self.clock_offset[where[0]]
+        sends = self._reaches()[where] & (times >= self.pulse_start[where[0]])
+        critical = sends | (jump[where] > 1)
+        if not critical.any():
+            self.chunk += span
+            if where[0].size:
+                self._touchdowns(where, rows)
+                self._counts = rows[:, 0:2]
+            on = self.pulse_until > self.chunk
+            if (on != self._pulse_on).any():
+                self._pulse_on = on
+                self._write_pulses()
+            return
+        batch.state[...], batch.aux[...] = saved_state, saved_aux
+        if (jump[where] > 1).any():  # a foot touched down twice: its first time is lost
+            self._exact_until = self.chunk + span
+            return
+        # Touchdown time -> its chunk, with a chunk of margin either side for rounding.
+        first = int((self.origin[where[0]] + np.floor(times / CHUNK_DT))[critical].min())
+        quiet = first - 1 - self.chunk
+        if quiet > 0:
+            self._advance_chunks(quiet)
+        self._exact_until = max(self.chunk, first) + 2
+
+    def _reaches(self) -> np.ndarray:
+        """``(MK, 2)``: whether a right / left touchdown of a biped would pulse anyone
+        (some target has a nonzero pulse on that side)."""
+        reach = np.zeros((self.n, 2), bool)
+        np.logical_or.at(reach, self._edge_src, self.pulse_amplitude[self._edge_dst] != 0.0)
+        return reach
+
+    def _touchdowns(self, where: tuple[np.ndarray, np.ndarray], rows: np.ndarray) -> None:
+        for i, side in zip(*where, strict=True):
+            t = rows[i, 2 + side] + self.clock_offset[i]
+            if side == 0:
+                if self._right_count[i] > 0:
+                    self.last_period[i] = t - self.last_touchdown[i, 0]
+                self._right_count[i] += 1
+            self.last_touchdown[i, side] = t
+            self.events[i][side].append((float(t), float(rows[i, 4 + side])))
+            for j in self.targets[i]:
+                if self.pulse_amplitude[j, side] != 0.0 and t >= self.pulse_start[i]:
+                    self.pulse_until[j, side] = self.chunk + self.pulse_chunks[j]
+                    self.pulses_received[j, side] += 1
+
+    # --- reading ------------------------------------------------------------------------
+    def ended(self) -> tuple[np.ndarray, np.ndarray]:
+        """``(fell, diverged)`` booleans ``(MK,)``."""
+        rows = self.batch.aux_rows((AUX_FELL, AUX_DIVERGED))
+        return rows[:, 0] > 0, rows[:, 1] > 0
+
+    def phase(self) -> np.ndarray:
+        """Step phase ``(MK,)``: time since the last right touchdown / last stride period
+        (fraction of a cycle; may exceed 1 briefly in a slow stride)."""
+        return (self.episode_time() - self.last_touchdown[:, 0]) / self.last_period
+
+    def touchdowns(self, i: int, side: int = 0) -> np.ndarray:
+        """``(k, 2)`` touchdowns of biped ``i`` (side 0 right, 1 left): global time (s),
+        ankle x (m)."""
+        return np.asarray(self.events[i][side], dtype=np.float64).reshape(-1, 2)
+
+    # --- state save and restore -----------------------------------------------------------------
+    _BOOKKEEPING = ("hold", "clock_offset", "_counts", "pulse_until", "_pulse_on", "last_touchdown",
+                    "last_period", "_right_count", "pulses_received", "u0_hip", "pulse_amplitude",
+                    "pulse_chunks", "pulse_start", "origin")
+    """Every per-biped array of the Python-side bookkeeping (besides ``chunk``,
+    ``_exact_until`` and ``events``)."""
+
+    def get_state(self) -> dict[str, Any]:
+        """A picklable snapshot: the batch's kernel arrays (``BipedBatch.get_state``), the
+        chunk clock, and copies of every bookkeeping array and touchdown event list."""
+        snapshot: dict[str, Any] = {"kind": self._KIND, "batch": self.batch.get_state(), "chunk": self.chunk,
+                                    "exact_until": self._exact_until,
+                                    "events": [[self.touchdowns(i, side) for side in range(2)]
+                                               for i in range(self.n)]}
+        for name in self._BOOKKEEPING:
+            snapshot[name.lstrip("_")] = getattr(self, name).copy()
+        return snapshot
+
+    def set_state(self, snapshot: Mapping[str, Any]) -> None:
+        """Restore a ``get_state`` snapshot of a batch of the same kind, size and params
+        (refused with ``ValueError`` otherwise, nothing changed); it then continues bit for bit."""
+        check_snapshot(snapshot, self._KIND)
+        for name in self._BOOKKEEPING:
+            mine, saved = getattr(self, name), snapshot[name.lstrip("_")]
+            if not isinstance(saved, np.ndarray) or saved.shape != mine.shape or saved.dtype != mine.dtype:
+                raise ValueError(f"snapshot[{name.lstrip('_')!r}] must be a {mine.dtype} array of shape "
+                                 f"{mine.shape}")
+        events = snapshot["events"]
+        if len(events) != self.n or any(len(e) != 2 for e in events):
+            raise ValueError(f"snapshot['events'] must hold 2 event arrays for each of {self.n} bipeds")
+        self.batch.set_state(snapshot["batch"])
+        for name in self._BOOKKEEPING:
+            setattr(self, name, snapshot[name.lstrip("_")].copy())
+        self.chunk = int(snapshot["chunk"])
+        self._exact_until = int(snapshot["exact_until"])
+        self.events = [[[(float(t), float(x)) for t, x in np.asarray(side).reshape(-1, 2)] for side in biped]
+                       for biped in events]
+
+
+class PairBatch(GroupBatch):
+    """K pairs of bipeds (``GroupBatch`` with M = 2, ``CouplingGraph.pair()``): biped ``2k``
+    and ``2k + 1`` form pair k and each pulses the other (``partner``). Arguments as
+    ``GroupBatch`` less ``graph``; ``dt`` defaults to the envs' 2e-4 s."""
+
+    _KIND = "PairBatch"
+
+    def __init__(self, params: Sequence[BipedParams], terrains: Terrain | Sequence[Terrain], *,
+                 dt: float = DT_MAX, pulse_amplitude: np.ndarray | float = PULSE_AMPLITUDE,
+                 pulse_duration: np.ndarray | float = PULSE_DURATION,
+                 pulse_start: np.ndarray | float = 0.0, speculative: bool | None = None) -> None:
+        params = list(params)
+        if len(params) < 2 or len(params) % 2:
+            raise ValueError(f"params must hold an even number (2K >= 2) of BipedParams, got {len(params)}")
+        self.partner = np.arange(len(params)) ^ 1
+        """``(2K,)`` each biped's partner."""
+        super().__init__(params, terrains, graph=CouplingGraph.pair(), dt=dt, pulse_amplitude=pulse_amplitude,
+                         pulse_duration=pulse_duration, pulse_start=pulse_start, speculative=speculative)
+
+    def reset_pairs(self, pairs: Sequence[int] | np.ndarray, states: np.ndarray | None = None,
+                    hold: np.ndarray | None = None) -> None:
+        """``reset_groups`` of pairs ``pairs``."""
+        self.reset_groups(pairs, states, hold)
