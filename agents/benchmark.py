@@ -3,9 +3,9 @@
 Single biped (``TagaBiped-v0`` physics, ``NOMINAL``): the fixed CPG (action 0) and, if a
 ``model.zip`` is given, a learned PPO higher center, over a terrain suite (slopes, the hill,
 sinusoids, irregular ground seeds) and pushes (forces x phases). Per condition: success
-(the env's rule: no fall within the duration and at least 0.6 m/s on average; standing
-still is not walking), distance (m), speed (m/s), cost of transport
-``work / (m g distance)`` (work = the cumulative positive-and-negative joint work |tau w|, J).
+(the env's rule: no fall within the duration and at least ``analysis.gait.MIN_WALKING_SPEED``
+= 0.6 m/s on average; standing still is not walking), distance (m), speed (m/s), cost of
+transport ``work / (m g distance)`` (work = the cumulative positive-and-negative joint work |tau w|, J).
 
 Pair (``taga_pair_v0``, ``CLAIM_PARAMS``): ``no_coupling``, ``pulse_only``, ``analytic``
 (pulses + equation (5)) and, if given, a learned coordinator, over mismatches (biped_1's
@@ -32,12 +32,10 @@ from typing import Any
 import numpy as np
 import yaml
 
+from taga_envs.analysis.gait import NOMINAL_STRIDE_PERIOD
 from taga_envs.cli import OneLineParser
-from taga_envs.envs.core import episode_succeeded
+from taga_envs.envs.core import CONTROL_DT, episode_succeeded
 from taga_envs.model import NOMINAL, Push
-
-CONTROL_DT = 0.02
-"""The envs' control step (s)."""
 
 BIPED_COLUMNS = (
     "suite",
@@ -74,7 +72,7 @@ PAIR_COLUMNS = (
 PAIR_CONTENDERS = ("no_coupling", "pulse_only", "analytic")
 """Analytic pair contenders (``analytic`` = ``make_contender("pulse+eq5")``); ``learned`` is added
 when ``pair.model`` is set."""
-NOMINAL_PERIOD = 1.185
+NOMINAL_PERIOD = NOMINAL_STRIDE_PERIOD
 """NOMINAL flat stride period (s): a push at phase p starts ``p * NOMINAL_PERIOD`` after ``start``."""
 
 DEFAULTS: dict[str, Any] = {

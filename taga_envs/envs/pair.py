@@ -70,9 +70,8 @@ RATE_SCALE = 0.5
 LEVEL_SCALE = 1.0
 """``action_mode="level"``: u0_hip = LEVEL_SCALE * a, a in [-1, 1]."""
 DEFAULT_CHARACTER: dict[str, float] = {"u0_offset": 0.15, "leg_scale": 1.0, "mass_scale": 1.0}
-"""biped_1's default difference from biped_0: u0 + 0.15 (``CORRECTED_1991``) walks 1.4 cm/s
-faster with 0.6 % longer strides, so without interaction the two drift apart (0.34 m after
-30 s, 0.73 m after 58 s) and out of phase (-0.03 -> -0.17 cycles)."""
+"""biped_1's default difference from biped_0 (``character_params``): u0 + 0.15, a slightly
+faster walker (measured drift in ``docs/pair-env-notes.md``)."""
 EQ5_TAU0 = 1.0
 """Time constant of equation (5) (s); constants measured in ``docs/pair-coupling.md``."""
 EQ5_C1 = 0.5
