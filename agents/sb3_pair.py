@@ -30,12 +30,12 @@ from taga_envs.envs.pair import (
     CHUNK_DT,
     DV_INDEX,
     DX_INDEX,
-    NOMINAL_STRIDE_PERIOD,
     TagaPairEnv,
     hip_drive_target,
     pair_observation,
     pair_phase_difference,
     pair_rewards,
+    phase_offset_hold,
 )
 from taga_envs.model import Flat
 from taga_envs.model.fields import perturb_link_angles
@@ -135,9 +135,9 @@ class PairBatchSB3VecEnv(VecEnv):
             s = np.stack([initial_state(p, terrain) for p in pair.params])
             if pair.init_noise > 0:
                 perturb_link_angles(s, rng.normal(0.0, pair.init_noise, (2, 4)))
-            hold_chunks = int(round(abs(pair.phase_offset) * NOMINAL_STRIDE_PERIOD / CHUNK_DT))
-            holds.append([0, hold_chunks] if pair.phase_offset >= 0 else [hold_chunks, 0])
-            self.interaction_time[k] = pair.interaction_start + hold_chunks * CHUNK_DT
+            hold = phase_offset_hold(pair.phase_offset)
+            holds.append(hold)
+            self.interaction_time[k] = pair.interaction_start + int(hold.max()) * CHUNK_DT
             self.sim.pulse_start[2 * k:2 * k + 2] = self.interaction_time[k]
             states.append(s)
         self.sim.reset_pairs(pairs, np.concatenate(states), np.concatenate(holds))

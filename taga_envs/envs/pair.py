@@ -108,6 +108,13 @@ def hip_drive_target(mode: str, u0_hip: np.ndarray, action: np.ndarray, obs_dx: 
     return u0_hip + RATE_SCALE * control_dt * action
 
 
+def phase_offset_hold(phase_offset: float) -> np.ndarray:
+    """``(2,)`` chunks biped_0, biped_1 are held frozen at the start so that biped_1 starts
+    ``phase_offset`` strides of ``NOMINAL_STRIDE_PERIOD`` later (negative: biped_0 later)."""
+    hold_chunks = int(round(abs(phase_offset) * NOMINAL_STRIDE_PERIOD / CHUNK_DT))
+    return np.array([0, hold_chunks] if phase_offset >= 0 else [hold_chunks, 0])
+
+
 def _number(name: str, value: Any, low: float, high: float) -> float:
     return real(name, value, low, high)
 
@@ -390,9 +397,8 @@ class TagaPairEnv(ParallelEnv):
         states = np.stack([initial_state(p, terrain) for p in self.params])
         if self.init_noise > 0:
             perturb_link_angles(states, self._rng.normal(0.0, self.init_noise, (2, 4)))
-        hold_chunks = int(round(abs(self.phase_offset) * NOMINAL_STRIDE_PERIOD / CHUNK_DT))
-        hold = np.array([0, hold_chunks] if self.phase_offset >= 0 else [hold_chunks, 0])
-        self._interaction_time = self.interaction_start + hold_chunks * CHUNK_DT
+        hold = phase_offset_hold(self.phase_offset)
+        self._interaction_time = self.interaction_start + int(hold.max()) * CHUNK_DT
         self.sim.pulse_start[:] = self._interaction_time
         self.sim.reset(states, hold)
         self._core.hip_drive = np.zeros((2, 2))
