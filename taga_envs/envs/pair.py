@@ -24,6 +24,7 @@ import numpy as np
 from gymnasium import spaces
 from pettingzoo import ParallelEnv
 
+from ..analysis.gait import NOMINAL_STRIDE_PERIOD
 from ..analysis.phase import wrap_phase
 from ..extras import require_pygame
 from ..model import NOMINAL, BipedParams, Flat, Terrain
@@ -63,8 +64,6 @@ from .core import (
 from .observation import PAIR_EXTRA, PAIR_OBS_SIZE, PAIR_OWN_ROW
 
 AGENTS = ("biped_0", "biped_1")
-NOMINAL_STRIDE_PERIOD = INITIAL_STRIDE_PERIOD
-"""Stride period T (s) that ``phase_offset`` counts in."""
 RATE_SCALE = 0.5
 """``action_mode="rate"``: d(u0_hip)/dt = RATE_SCALE * a (1/s), a in [-1, 1]."""
 LEVEL_SCALE = 1.0
@@ -236,7 +235,7 @@ class TagaPairEnv(ParallelEnv):
 
     Columns 50-51 (hip drives right, left) both hold u0_hip. Times before the first
     touchdown count from the episode start; the stride period
-    before two right touchdowns is 1.1 s.
+    before two right touchdowns is 1.1 s (``model.group.INITIAL_STRIDE_PERIOD``).
 
     ## Rewards
 
@@ -281,10 +280,11 @@ class TagaPairEnv(ParallelEnv):
     init_noise=0.0, render_mode=None)``. ``character`` (biped_1 relative to biped_0): ``u0_offset``
     (added to u0), ``leg_scale`` (thigh and shank length), ``mass_scale`` (all masses);
     ``{}`` makes the bipeds identical. ``phase_offset``: biped_1 starts this fraction of
-    a stride (T = 1.1 s) later, held frozen at the initial condition meanwhile (rounded
-    to 2 ms); negative: biped_0 starts later. ``interaction_start``: seconds after the
-    later biped's start from which pulses are sent and actions act. ``terrain``: a
-    ``Terrain``, a CLI spec or a callable ``rng -> Terrain`` drawn at every reset.
+    a stride (T = ``analysis.gait.NOMINAL_STRIDE_PERIOD`` = 1.185 s) later, held frozen
+    at the initial condition meanwhile (rounded to 2 ms); negative: biped_0 starts later.
+    ``interaction_start``: seconds after the later biped's start from which pulses are
+    sent and actions act. ``terrain``: a ``Terrain``, a CLI spec or a callable ``rng ->
+    Terrain`` drawn at every reset.
     ``init_noise``: std (rad) of noise on each biped's initial link angles.
     ``reset(seed=...)`` seeds the terrain, the noise and the action spaces: the same seed
     gives the same episode.
