@@ -140,10 +140,11 @@ def test_pair_map_slopes_noise_floor_and_arrays():
     assert slopes[0.5] == pytest.approx(1 + 4 * np.pi * a, abs=0.02)
     # A PRC flat up to measurement noise (below the floor) near in-phase: one neutral point, not many.
     rng = np.random.default_rng(0)
-    flat_near_zero = np.where(np.abs(wrap_phase(PHASES)) < 0.2, 5e-4 * rng.standard_normal(20),
-                              -a * np.sin(2 * np.pi * PHASES))
+    # (-0.5, 0.5], the PTC's wrap, which this PRC was drawn with (it decides the 0.2 / 0.8 edge).
+    near = np.abs(wrap_phase(PHASES, include_upper=True)) < 0.2
+    flat_near_zero = np.where(near, 5e-4 * rng.standard_normal(20), -a * np.sin(2 * np.pi * PHASES))
     eq = pair_map((PHASES, flat_near_zero)).equilibria
-    near_zero = [e for e in eq if abs(wrap_phase(e.phase_difference)) < 0.25]
+    near_zero = [e for e in eq if abs(wrap_phase(e.phase_difference, include_upper=True)) < 0.25]
     assert len(near_zero) == 1 and near_zero[0].phase_difference == 0.0
 
 

@@ -8,9 +8,10 @@ environment and the agents are the two higher centers: each agent sets the hip-o
 tonic drive ``u0_hip`` of its own biped. ``agents.analytic_coupler.AnalyticCoupler``
 is equation (5) written as such a policy.
 
-``PairBatch`` is the simulator under the env: K pairs (2K bipeds, one ``BipedBatch``)
-with the touchdown pulses routed inside each pair. The env uses K = 1; batched
-experiments (pulse sweeps, coupler tuning) use larger K and the very same code.
+``model.group.PairBatch`` is the simulator under the env: K pairs (2K bipeds, one
+``BipedBatch``) with the touchdown pulses routed inside each pair. The env uses K = 1;
+batched experiments (pulse sweeps, coupler tuning) and ``agents.sb3_pair`` use larger K
+and the very same code (``pair_observation``, ``pair_rewards``, ``phase_offset_hold``).
 """
 
 from __future__ import annotations
