@@ -8,6 +8,7 @@ import numpy as np
 import pytest
 
 from taga_envs.analysis.limits import grade_table, slope_limits
+from taga_envs.analysis.phase import wrap_phase
 from taga_envs.analysis.prc import (
     Pulse,
     pair_map,
@@ -17,7 +18,7 @@ from taga_envs.analysis.prc import (
     run_pulsed,
     simulate_pair,
 )
-from taga_envs.analysis.ptc import circular_mean, phase_advances, phase_transition_curve, wrap_phase
+from taga_envs.analysis.ptc import circular_mean, phase_advances, phase_transition_curve
 from taga_envs.analysis.walkrun import u0_sweep
 from taga_envs.model import CORRECTED_1991
 
@@ -27,8 +28,9 @@ PHASES = np.arange(20) / 20
 # --------------------------------------------------------------------------- helpers
 
 def test_wrap_and_circular_mean():
-    assert wrap_phase(0.5) == pytest.approx(0.5)
-    assert wrap_phase(-0.5) == pytest.approx(0.5)
+    assert wrap_phase(0.5, include_upper=True) == pytest.approx(0.5)
+    assert wrap_phase(-0.5, include_upper=True) == pytest.approx(0.5)
+    assert wrap_phase(0.5) == pytest.approx(-0.5) and wrap_phase(-0.5) == pytest.approx(-0.5)
     assert wrap_phase(0.75) == pytest.approx(-0.25)
     assert wrap_phase(1.1) == pytest.approx(0.1)
     assert circular_mean(np.array([0.49, -0.49])) == pytest.approx(0.5, abs=1e-9)
@@ -138,10 +140,11 @@ def test_pair_map_slopes_noise_floor_and_arrays():
     assert slopes[0.5] == pytest.approx(1 + 4 * np.pi * a, abs=0.02)
     # A PRC flat up to measurement noise (below the floor) near in-phase: one neutral point, not many.
     rng = np.random.default_rng(0)
-    flat_near_zero = np.where(np.abs(wrap_phase(PHASES)) < 0.2, 5e-4 * rng.standard_normal(20),
-                              -a * np.sin(2 * np.pi * PHASES))
+    # (-0.5, 0.5], the PTC's wrap, which this PRC was drawn with (it decides the 0.2 / 0.8 edge).
+    near = np.abs(wrap_phase(PHASES, include_upper=True)) < 0.2
+    flat_near_zero = np.where(near, 5e-4 * rng.standard_normal(20), -a * np.sin(2 * np.pi * PHASES))
     eq = pair_map((PHASES, flat_near_zero)).equilibria
-    near_zero = [e for e in eq if abs(wrap_phase(e.phase_difference)) < 0.25]
+    near_zero = [e for e in eq if abs(wrap_phase(e.phase_difference, include_upper=True)) < 0.25]
     assert len(near_zero) == 1 and near_zero[0].phase_difference == 0.0
 
 
