@@ -279,8 +279,7 @@ def _run_biped_group(
         alive &= ~(term | trunc)
         if not alive.any():
             break
-    body = NOMINAL.body
-    weight = (body.hip_mass + 2 * (body.thigh_mass + body.shank_mass)) * body.gravity
+    weight = NOMINAL.body.total_mass * NOMINAL.body.gravity  # N
     rows = []
     for c, f in zip(conds, final, strict=True):
         dist = f["distance"]

@@ -1,4 +1,5 @@
-"""The input checks shared by the model, the envs and the CLI.
+"""The input checks shared by the model, the envs and the CLI (argument-style errors over
+the one validator, ``taga_envs.config``).
 
 Every check returns the value in its canonical type (``float``, ``int``, ``bool``, a
 float64 array, a list of ``Push``) or raises with a message that starts with the
@@ -23,30 +24,19 @@ from typing import Any
 
 import numpy as np
 
+from .config import (
+    REAL_TYPES,
+    ConfigError,
+    InputTypeError,
+    is_bool,
+    check_choice,
+    check_flag,
+    check_integer,
+    check_number,
+    show,
+)
+
 __all__ = ["InputTypeError", "action_array", "choice", "flag", "integer", "pushes", "real", "show"]
-
-REAL_TYPES = (int, float, np.integer, np.floating)
-"""Python and numpy real scalars (``bool`` and ``np.bool_`` are refused separately)."""
-_SHOW_CHARS = 80
-
-
-class InputTypeError(TypeError, ValueError):
-    """An input of the wrong type. Both a ``TypeError`` and a ``ValueError``."""
-
-
-def show(value: Any) -> str:
-    """A short ``repr`` for error messages (huge ints and long reprs are abbreviated)."""
-    if isinstance(value, int) and not isinstance(value, bool) and value.bit_length() > 64:
-        return f"an integer of {value.bit_length()} bits"
-    try:
-        text = repr(value)
-    except Exception:  # noqa: BLE001 - a broken __repr__ must not hide the real error
-        text = f"<{type(value).__name__}>"
-    return text if len(text) <= _SHOW_CHARS else text[:_SHOW_CHARS - 3] + "..."
-
-
-def _is_bool(value: Any) -> bool:
-    return isinstance(value, (bool, np.bool_))
 
 
 def real(name: str, value: Any, low: float = -math.inf, high: float = math.inf, *,
@@ -55,45 +45,34 @@ def real(name: str, value: Any, low: float = -math.inf, high: float = math.inf, 
 
     Raises ``InputTypeError`` for non-numbers (bools included) and ``ValueError`` for
     non-finite or out-of-range values, both naming ``name``."""
-    if _is_bool(value) or not isinstance(value, REAL_TYPES):
-        raise InputTypeError(f"{name} must be a real number, got {show(value)}")
     try:
-        number = float(value)
-    except OverflowError:
-        raise ValueError(f"{name} = {show(value)} is beyond the float range") from None
-    if not math.isfinite(number):
-        raise ValueError(f"{name} must be finite, got {show(value)}")
-    below = number <= low if low_open else number < low
-    above = number >= high if high_open else number > high
-    if below or above:
-        raise ValueError(f"{name} = {show(value)} is outside the allowed range "
-                         f"{'(' if low_open else '['}{low}, {high}{')' if high_open else ']'}")
-    return number
+        return check_number(value, low, high, low_open=low_open, high_open=high_open)
+    except ConfigError as err:
+        raise err.for_argument(name) from None
 
 
 def integer(name: str, value: Any, low: int | None = None, high: int | None = None) -> int:
     """``value`` as an int within ``[low, high]``; floats and bools are refused."""
-    if _is_bool(value) or not isinstance(value, (int, np.integer)):
-        raise InputTypeError(f"{name} must be an integer, got {show(value)}")
-    number = int(value)
-    if (low is not None and number < low) or (high is not None and number > high):
-        raise ValueError(f"{name} = {show(number)} is outside the allowed range [{low}, {high}]")
-    return number
+    try:
+        return check_integer(value, low, high)
+    except ConfigError as err:
+        raise err.for_argument(name) from None
 
 
 def flag(name: str, value: Any) -> bool:
     """``value`` as a bool; only ``True``/``False`` (and numpy bools) are flags."""
-    if not _is_bool(value):
-        raise InputTypeError(f"{name} must be a bool, got {show(value)}")
-    return bool(value)
+    try:
+        return check_flag(value)
+    except ConfigError as err:
+        raise err.for_argument(name) from None
 
 
 def choice(name: str, value: Any, choices: Sequence[Any]) -> Any:
     """``value`` if it is one of ``choices`` (compared by type and equality)."""
-    for option in choices:
-        if isinstance(value, type(option)) and not _is_bool(value) and value == option:
-            return option
-    raise ValueError(f"{name} must be one of {tuple(choices)}, got {show(value)}")
+    try:
+        return check_choice(value, choices)
+    except ConfigError as err:
+        raise err.for_argument(name) from None
 
 
 def _only_reals(value: Any) -> bool:
@@ -102,7 +81,7 @@ def _only_reals(value: Any) -> bool:
         return all(_only_reals(v) for v in value)
     if isinstance(value, np.ndarray):
         return value.dtype.kind in "iuf"
-    return isinstance(value, REAL_TYPES) and not _is_bool(value)
+    return isinstance(value, REAL_TYPES) and not is_bool(value)
 
 
 def action_array(name: str, value: Any, shape: tuple[int, ...], hint: str = "") -> np.ndarray:
@@ -115,7 +94,7 @@ def action_array(name: str, value: Any, shape: tuple[int, ...], hint: str = "") 
     Finiteness is the caller's check (the vector env ignores some rows)."""
     if isinstance(value, np.ndarray) and value.dtype.kind in "iuf":
         arr = value
-    elif isinstance(value, REAL_TYPES) and not _is_bool(value):
+    elif isinstance(value, REAL_TYPES) and not is_bool(value):
         arr = np.asarray(value)
     elif isinstance(value, (list, tuple)) and _only_reals(value):
         try:

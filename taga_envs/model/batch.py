@@ -147,7 +147,7 @@ def _body_rows(p: BipedParams) -> dict[int, float]:
     m1, m2, l1, l2 = b.thigh_mass, b.shank_mass, b.thigh_length, b.shank_length
     return {
         P_M: b.hip_mass, P_M1: m1, P_M2: m2, P_L1: l1, P_L2: l2, P_G: b.gravity,
-        P_MT: b.hip_mass + 2.0 * m1 + 2.0 * m2,
+        P_MT: b.total_mass,
         P_KA: l1 * (0.5 * m1 + m2), P_KB: 0.5 * m2 * l2,
         P_JA: m1 * l1 * l1 / 3.0 + m2 * l1 * l1, P_JB: m2 * l2 * l2 / 3.0,
         P_KC: 0.5 * m2 * l1 * l2,

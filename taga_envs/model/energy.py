@@ -18,7 +18,7 @@ def mechanical_energy(state: np.ndarray, params: BipedParams) -> dict[str, np.nd
     s = np.atleast_2d(np.asarray(state, dtype=np.float64))
     b = params.body
     m1, m2, l1, l2, g = b.thigh_mass, b.shank_mass, b.thigh_length, b.shank_length, b.gravity
-    MT = b.hip_mass + 2 * m1 + 2 * m2
+    MT = b.total_mass
     KA, KB = l1 * (0.5 * m1 + m2), 0.5 * m2 * l2
     JA, JB, KC = m1 * l1 * l1 / 3 + m2 * l1 * l1, m2 * l2 * l2 / 3, 0.5 * m2 * l1 * l2
     Vx, Vy = s[:, 6], s[:, 7]

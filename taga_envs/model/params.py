@@ -19,10 +19,11 @@ Presets (spec section 6):
 from __future__ import annotations
 
 import math
-from dataclasses import asdict, dataclass, field, fields, replace
+from dataclasses import asdict, dataclass, fields, replace
 from typing import Any
 
-from ..validation import InputTypeError, real, show
+from ..config import Config, ConfigError, build, nested, number
+from ..validation import real
 
 DT_MAX = 2.0e-4
 """Largest stable RK4 step with the knee stop of spec section 2 (s)."""
@@ -32,113 +33,100 @@ integration error that matters, and the bound that keeps one second of simulated
 at 1e6 kernel steps (about a second of wall time for one biped)."""
 
 
-def _check(obj: Any, name: str, low: float, high: float, *, low_open: bool = True) -> None:
-    """Check field ``name`` of a frozen dataclass and store it as a float (numpy scalars
-    are accepted and converted, bools refused)."""
-    value = real(f"{type(obj).__name__}.{name}", getattr(obj, name), low, high, low_open=low_open)
-    object.__setattr__(obj, name, value)
+def _positive(default: float) -> Any:
+    """A strictly positive finite float field."""
+    return number(0.0, low_open=True, default=default)
 
 
-def _check_all(obj: Any, ranges: dict[str, tuple[float, float, bool]]) -> None:
-    for name, (low, high, low_open) in ranges.items():
-        _check(obj, name, low, high, low_open=low_open)
+def _nonnegative(default: float) -> Any:
+    """A finite float field >= 0."""
+    return number(0.0, default=default)
 
 
-POS = (0.0, math.inf, True)  # strictly positive
-NONNEG = (0.0, math.inf, False)
-ANY = (-math.inf, math.inf, False)
+def _finite(default: float) -> Any:
+    """Any finite float field."""
+    return number(default=default)
 
 
 @dataclass(frozen=True)
-class BodyParams:
+class BodyParams(Config):
     """Masses (kg), lengths (m) and gravity (m/s^2) of spec section 1."""
 
-    hip_mass: float = 48.0  # M
-    thigh_mass: float = 7.0  # m1
-    shank_mass: float = 4.0  # m2
-    thigh_length: float = 0.5  # l1
-    shank_length: float = 0.6  # l2
-    gravity: float = 9.8  # g
+    hip_mass: float = _positive(48.0)  # M
+    thigh_mass: float = _positive(7.0)  # m1
+    shank_mass: float = _positive(4.0)  # m2
+    thigh_length: float = _positive(0.5)  # l1
+    shank_length: float = _positive(0.6)  # l2
+    gravity: float = _positive(9.8)  # g
 
-    def __post_init__(self) -> None:
-        _check_all(self, {f.name: POS for f in fields(self)})
+    @property
+    def total_mass(self) -> float:
+        """Hip plus two thighs plus two shanks (kg), summed in this order (the float sum
+        the energy terms, the kernel's pulse and the cost of transport all use)."""
+        return self.hip_mass + 2 * self.thigh_mass + 2 * self.shank_mass
 
 
 @dataclass(frozen=True)
-class JointParams:
+class JointParams(Config):
     """Passive joint torques (spec section 2): hip/knee friction and the knee stop."""
 
-    hip_damping: float = 10.0  # b1, N m s (times |x5 - pi/2|)
-    knee_damping: float = 10.0  # b2, N m s
-    knee_stop_stiffness: float = 10000.0  # kk, N m / rad
-    knee_stop_damping: float = 1000.0  # bk, N m s / rad
-
-    def __post_init__(self) -> None:
-        _check_all(self, {f.name: NONNEG for f in fields(self)})
+    hip_damping: float = _nonnegative(10.0)  # b1, N m s (times |x5 - pi/2|)
+    knee_damping: float = _nonnegative(10.0)  # b2, N m s
+    knee_stop_stiffness: float = _nonnegative(10000.0)  # kk, N m / rad
+    knee_stop_damping: float = _nonnegative(1000.0)  # bk, N m s / rad
 
 
 @dataclass(frozen=True)
-class GroundParams:
+class GroundParams(Config):
     """Ground spring-damper (spec section 3)."""
 
-    stiffness: float = 10000.0  # kg, N/m
-    damping: float = 1000.0  # bg, N s/m
-
-    def __post_init__(self) -> None:
-        _check_all(self, {f.name: NONNEG for f in fields(self)})
+    stiffness: float = _nonnegative(10000.0)  # kg, N/m
+    damping: float = _nonnegative(1000.0)  # bg, N s/m
 
 
 @dataclass(frozen=True)
-class NeuralParams:
+class NeuralParams(Config):
     """Matsuoka oscillator constants (spec section 4). Time constants in s."""
 
-    tau_hip: float = 0.05  # tau, neurons 1-4
-    tau_adapt_hip: float = 0.6  # tau', neurons 1-4
-    tau_distal: float = 0.025  # tau, neurons 5-12
-    tau_adapt_distal: float = 0.3  # tau', neurons 5-12
-    beta: float = 2.5
-    w_flexor_extensor: float = -2.0  # within every oscillator
-    w_left_right: float = -1.0  # right hip <-> left hip
-    w_hip_to_distal: float = -1.0  # hip neurons -> same-side knee/ankle extensors
-
-    def __post_init__(self) -> None:
-        _check_all(self, {
-            "tau_hip": POS, "tau_adapt_hip": POS, "tau_distal": POS,
-            "tau_adapt_distal": POS, "beta": NONNEG,
-            "w_flexor_extensor": ANY, "w_left_right": ANY, "w_hip_to_distal": ANY,
-        })
+    tau_hip: float = _positive(0.05)  # tau, neurons 1-4
+    tau_adapt_hip: float = _positive(0.6)  # tau', neurons 1-4
+    tau_distal: float = _positive(0.025)  # tau, neurons 5-12
+    tau_adapt_distal: float = _positive(0.3)  # tau', neurons 5-12
+    beta: float = _nonnegative(2.5)
+    w_flexor_extensor: float = _finite(-2.0)  # within every oscillator
+    w_left_right: float = _finite(-1.0)  # right hip <-> left hip
+    w_hip_to_distal: float = _finite(-1.0)  # hip neurons -> same-side knee/ankle extensors
 
 
 @dataclass(frozen=True)
-class TorqueGains:
+class TorqueGains(Config):
     """Torque per unit neuron output (N m): flexor / extensor of hip, knee, ankle."""
 
-    hip_flexor: float = 15.0  # p_hf
-    hip_extensor: float = 85.0  # p_he
-    knee_flexor: float = 15.0  # p_kf
-    knee_extensor: float = 15.0  # p_ke
-    ankle_flexor: float = 100.0  # p_af
-    ankle_extensor: float = 75.0  # p_ae
+    hip_flexor: float = _nonnegative(15.0)  # p_hf
+    hip_extensor: float = _nonnegative(85.0)  # p_he
+    knee_flexor: float = _nonnegative(15.0)  # p_kf
+    knee_extensor: float = _nonnegative(15.0)  # p_ke
+    ankle_flexor: float = _nonnegative(100.0)  # p_af
+    ankle_extensor: float = _nonnegative(75.0)  # p_ae
 
-    def __post_init__(self) -> None:
-        _check_all(self, {f.name: NONNEG for f in fields(self)})
+
+def _gain(default: float) -> Any:
+    """A feedback gain field, in [-100, 100] per rad."""
+    return number(-100.0, 100.0, default=default)
 
 
 @dataclass(frozen=True)
-class FeedbackGains:
+class FeedbackGains(Config):
     """Sensory feedback gains a1..a8 (spec section 4), dimensionless per rad."""
 
-    a1: float = 1.5
-    a2: float = 1.0
-    a3: float = 1.5
-    a4: float = 1.5
-    a5: float = 3.0
-    a6: float = 1.5
-    a7: float = 3.0
-    a8: float = 1.5
-
-    def __post_init__(self) -> None:
-        _check_all(self, {f.name: (-100.0, 100.0, False) for f in fields(self)})
+    a1: float = _gain(1.5)
+    a2: float = _gain(1.0)
+    a3: float = _gain(1.5)
+    a4: float = _gain(1.5)
+    a5: float = _gain(3.0)
+    a6: float = _gain(1.5)
+    a7: float = _gain(3.0)
+    a8: float = _gain(1.5)
 
     def as_tuple(self) -> tuple[float, ...]:
         return tuple(getattr(self, f.name) for f in fields(self))
@@ -150,26 +138,17 @@ class FeedbackGains:
 
 
 @dataclass(frozen=True)
-class BipedParams:
+class BipedParams(Config):
     """Everything that defines one biped, plus the tonic drive u0 of the higher center."""
 
-    body: BodyParams = field(default_factory=BodyParams)
-    joints: JointParams = field(default_factory=JointParams)
-    ground: GroundParams = field(default_factory=GroundParams)
-    neural: NeuralParams = field(default_factory=NeuralParams)
-    torque: TorqueGains = field(default_factory=TorqueGains)
-    feedback: FeedbackGains = field(default_factory=FeedbackGains)
-    u0: float = 5.74
-    fall_height: float = 0.6  # hip height above terrain (m) below which it fell
-
-    def __post_init__(self) -> None:
-        for name, cls in (("body", BodyParams), ("joints", JointParams), ("ground", GroundParams),
-                          ("neural", NeuralParams), ("torque", TorqueGains),
-                          ("feedback", FeedbackGains)):
-            if not isinstance(getattr(self, name), cls):
-                raise ValueError(f"BipedParams.{name} must be a {cls.__name__}")
-        _check(self, "u0", -50.0, 50.0, low_open=False)
-        _check(self, "fall_height", 0.0, 10.0, low_open=False)
+    body: BodyParams = nested(BodyParams)
+    joints: JointParams = nested(JointParams)
+    ground: GroundParams = nested(GroundParams)
+    neural: NeuralParams = nested(NeuralParams)
+    torque: TorqueGains = nested(TorqueGains)
+    feedback: FeedbackGains = nested(FeedbackGains)
+    u0: float = number(-50.0, 50.0, default=5.74)
+    fall_height: float = number(0.0, 10.0, default=0.6)  # hip height above terrain (m) below which it fell
 
     def with_(self, **changes: Any) -> BipedParams:
         """Copy with top-level fields replaced (``u0=5.0``, ``torque=...``)."""
@@ -180,27 +159,12 @@ class BipedParams:
 
     @classmethod
     def from_dict(cls, data: dict[str, Any]) -> BipedParams:
-        """Inverse of ``to_dict``; unknown keys raise ``ValueError`` naming them."""
-        parts = {"body": BodyParams, "joints": JointParams, "ground": GroundParams,
-                 "neural": NeuralParams, "torque": TorqueGains, "feedback": FeedbackGains}
-        if not isinstance(data, dict):
-            raise InputTypeError(f"BipedParams must be given as a dict, got {show(data)}")
-        kwargs: dict[str, Any] = {}
-        for key, value in data.items():
-            if key in parts:
-                sub = parts[key]
-                if not isinstance(value, dict):
-                    raise InputTypeError(f"BipedParams.{key} must be a dict of fields, got {show(value)}")
-                names = {f.name for f in fields(sub)}
-                unknown = set(value) - names
-                if unknown:
-                    raise ValueError(f"unknown field(s) {sorted(unknown)} in BipedParams.{key}")
-                kwargs[key] = sub(**value)
-            elif key in ("u0", "fall_height"):
-                kwargs[key] = value
-            else:
-                raise ValueError(f"unknown field {key!r} in BipedParams")
-        return cls(**kwargs)
+        """Inverse of ``to_dict``; unknown keys raise ``ValueError`` naming them
+        (``BipedParams.torque.ankle unknown key ...``)."""
+        try:
+            return build(cls, data)
+        except ConfigError as err:
+            raise err.for_argument("BipedParams") from None
 
 
 def validate_dt(dt: float) -> float:
