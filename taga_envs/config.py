@@ -33,9 +33,10 @@ from typing import Any, TypeVar
 import numpy as np
 
 __all__ = [
-    "Config", "ConfigError", "InputTypeError", "REAL_TYPES", "anything", "build", "is_bool", "check_integer",
-    "check_number", "choice", "custom", "draw_range", "flag", "integer", "keys", "listof", "nested",
-    "number", "optional", "show", "text",
+    "REAL_TYPES", "Config", "ConfigError", "InputTypeError", "anything", "build", "check_choice",
+    "check_flag", "check_integer", "check_keys", "check_mapping", "check_number", "choice", "custom",
+    "describe", "draw_range", "flag", "integer", "is_bool", "join", "keys", "listof", "nested", "number",
+    "optional", "plain", "required_keys", "show", "text",
 ]
 
 REAL_TYPES = (int, float, np.integer, np.floating)
@@ -286,7 +287,8 @@ class ListOf:
 
     def __call__(self, value: Any) -> tuple[Any, ...]:
         if isinstance(value, (str, bytes, Mapping)) or not isinstance(value, (list, tuple)):
-            raise ConfigError("", f"must be a list, got {describe(value)}", type_error=True)
+            kind = "a non-empty list" if self.min_len == 1 else "a list"
+            raise ConfigError("", f"must be {kind}, got {describe(value)}", type_error=True)
         if len(value) < self.min_len:
             raise ConfigError("", f"must be a non-empty list, got {show(value)}" if self.min_len == 1
                               else f"must have at least {self.min_len} items, got {len(value)}")
@@ -457,14 +459,32 @@ def _required(f: dataclasses.Field) -> bool:
     return f.default is dataclasses.MISSING and f.default_factory is dataclasses.MISSING
 
 
-def _check_keys(cls: type, data: Mapping[str, Any]) -> None:
-    allowed = keys(cls)
+def required_keys(cls: type) -> tuple[str, ...]:
+    """The keys a mapping for dataclass ``cls`` must hold (fields without a default)."""
+    return tuple(f.name for f in dataclasses.fields(cls) if f.init and _required(f))
+
+
+def check_mapping(value: Any) -> Mapping[str, Any]:
+    """``value`` if it is a mapping."""
+    if not isinstance(value, Mapping):
+        raise ConfigError("", f"must be a mapping, got {describe(value)}", type_error=True)
+    return value
+
+
+def check_keys(data: Any, allowed: Sequence[str], required: Sequence[str] = ()) -> Mapping[str, Any]:
+    """``data`` if it is a mapping with no key outside ``allowed`` and every ``required`` one."""
+    check_mapping(data)
     for key in data:
         if key not in allowed:
             raise ConfigError(join("", str(key)), f"unknown key (allowed: {', '.join(allowed)})")
-    for f in dataclasses.fields(cls):
-        if f.init and _required(f) and f.name not in data:
-            raise ConfigError(f.name, "missing required key")
+    for key in required:
+        if key not in data:
+            raise ConfigError(key, "missing required key")
+    return data
+
+
+def _check_keys(cls: type, data: Any) -> None:
+    check_keys(data, keys(cls), required_keys(cls))
 
 
 def build(cls: type[T], data: Any, source: str | None = None) -> T:
@@ -474,8 +494,6 @@ def build(cls: type[T], data: Any, source: str | None = None) -> T:
     A :class:`Config` is checked field by field; another dataclass (``RewardWeights``) is
     constructed, its ``ValueError`` reported under the key path."""
     try:
-        if not isinstance(data, Mapping):
-            raise ConfigError("", f"must be a mapping, got {describe(data)}", type_error=True)
         _check_keys(cls, data)
         if issubclass(cls, Config):
             obj = cls.__new__(cls)

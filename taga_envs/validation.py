@@ -28,11 +28,11 @@ from .config import (
     REAL_TYPES,
     ConfigError,
     InputTypeError,
-    is_bool,
     check_choice,
     check_flag,
     check_integer,
     check_number,
+    is_bool,
     show,
 )
 

@@ -49,7 +49,6 @@ from __future__ import annotations
 
 import copy
 import dataclasses
-import math
 import re
 from collections import deque
 from collections.abc import Mapping, Sequence
@@ -60,9 +59,28 @@ from typing import Any
 import numpy as np
 import yaml
 
+from taga_envs.config import (
+    Anything,
+    Config,
+    ConfigError,
+    Integer,
+    ListOf,
+    build,
+    check_keys,
+    check_mapping,
+    custom,
+    describe,
+    draw_range,
+    integer,
+    join,
+    keys,
+    number,
+    optional,
+    required_keys,
+    text,
+)
 from taga_envs.model import Composite, Flat, Hill, Irregular, Push, Sinusoid, Slope, Terrain, parse_terrain
 from taga_envs.model.layout import N_PUSH, N_RAMP
-from taga_envs.validation import show
 
 __all__ = ["TERRAIN_KINDS", "Curriculum", "CurriculumError", "Level"]
 
@@ -84,95 +102,32 @@ _SEED_MAX = 2**63 - 1
 _MODEL_ERROR = re.compile(r"^(?P<cls>\w+)\.(?P<field>\w+)(?: = | )(?P<detail>.*)$", re.DOTALL)
 
 
-class CurriculumError(ValueError):
-    """Invalid curriculum configuration: ``source: path: detail``.
+class CurriculumError(ConfigError):
+    """Invalid curriculum configuration: ``source: path: detail`` (a ``ValueError``).
 
     ``path`` is the field path inside the configuration (``levels[2].terrain.grade``),
     ``source`` the file (or ``"<dict>"``) when known.
     """
 
-    def __init__(self, path: str, detail: str, source: str | None = None) -> None:
-        self.path = path
-        self.detail = detail
-        self.source = source
-        parts = [p for p in (source, path) if p]
-        super().__init__(": ".join([*parts, detail]))
 
-    def under(self, prefix: str) -> CurriculumError:
-        """The same error with ``prefix`` prepended to its field path."""
-        if not self.path:
-            path = prefix
-        elif self.path.startswith("["):
-            path = prefix + self.path
-        else:
-            path = f"{prefix}.{self.path}"
-        return CurriculumError(path, self.detail, self.source)
+def _curriculum_error(err: ConfigError) -> CurriculumError:
+    """``err`` as a :class:`CurriculumError` (the validator raises plain ``ConfigError`` s)."""
+    if isinstance(err, CurriculumError):
+        return err
+    return CurriculumError(err.path, err.detail, err.source, type_error=err.type_error,
+                           value_first=err.value_first)
 
-    def in_source(self, source: str) -> CurriculumError:
-        """The same error attributed to ``source``."""
-        return CurriculumError(self.path, self.detail, source)
+
+def _at(path: str, check: Any, value: Any) -> Any:
+    """``check(value)``, its error placed at ``path``."""
+    try:
+        return check(value)
+    except ConfigError as err:
+        raise _curriculum_error(err).under(path) from None
 
 
 # ---------------------------------------------------------------------------------------------------------
 # Field checks
-
-
-def _describe(value: Any) -> str:
-    return f"{show(value)} ({type(value).__name__})"
-
-
-def _join(path: str, key: str | int) -> str:
-    if isinstance(key, int):
-        return f"{path}[{key}]"
-    return f"{path}.{key}" if path else key
-
-
-def _number(value: Any, path: str) -> float:
-    if isinstance(value, bool) or not isinstance(value, (int, float)):
-        hint = ""
-        if isinstance(value, str) and re.fullmatch(r"[-+]?\d+(\.\d*)?[eE][-+]?\d+", value.strip()):
-            hint = " (YAML reads 1e-3 as a string: write 1.0e-3)"
-        raise CurriculumError(path, f"expected a number, got {_describe(value)}{hint}")
-    try:
-        number = float(value)
-    except OverflowError:  # an int beyond the float range
-        raise CurriculumError(path, f"expected a finite number, got {show(value)}") from None
-    if not math.isfinite(number):
-        raise CurriculumError(path, f"expected a finite number, got {value!r}")
-    return number
-
-
-def _integer(value: Any, path: str, low: int, high: int | None = None) -> int:
-    if isinstance(value, bool) or not isinstance(value, int):
-        raise CurriculumError(path, f"expected an integer, got {_describe(value)}")
-    if value < low or (high is not None and value > high):
-        bound = f">= {low}" if high is None else f"in [{low}, {high}]"
-        raise CurriculumError(path, f"{show(value)} must be {bound}")
-    return value
-
-
-def _unit_interval(value: Any, path: str) -> float:
-    number = _number(value, path)
-    if not 0.0 <= number <= 1.0:
-        raise CurriculumError(path, f"{value!r} is outside [0.0, 1.0]")
-    return number
-
-
-def _mapping(value: Any, path: str) -> Mapping[str, Any]:
-    if not isinstance(value, Mapping):
-        raise CurriculumError(path, f"expected a mapping, got {_describe(value)}")
-    return value
-
-
-def _check_keys(data: Mapping[str, Any], path: str, required: Sequence[str], optional: Sequence[str]) -> None:
-    allowed = [*required, *optional]
-    for key in data:
-        if key not in allowed:
-            raise CurriculumError(_join(path, str(key)),
-                                  f"unknown key; allowed keys are {', '.join(allowed)}")
-    for key in required:
-        if key not in data:
-            raise CurriculumError(_join(path, key), "missing required key")
 
 
 @dataclass(frozen=True)
@@ -185,15 +140,7 @@ class _Draw:
 
     @classmethod
     def parse(cls, value: Any, path: str) -> _Draw:
-        if isinstance(value, (list, tuple)):
-            if len(value) != 2:
-                raise CurriculumError(path, f"a range must be [low, high], got {value!r}")
-            low, high = _number(value[0], f"{path}[0]"), _number(value[1], f"{path}[1]")
-            if low > high:
-                raise CurriculumError(path, f"range [{low}, {high}] has low > high")
-            return cls(low, high, True)
-        number = _number(value, path)
-        return cls(number, number, False)
+        return cls(*_at(path, draw_range, value))
 
     def draw(self, rng: np.random.Generator) -> float:
         return float(rng.uniform(self.low, self.high)) if self.ranged else self.low
@@ -218,9 +165,9 @@ def _check_endpoints(build: Any, draws: Mapping[str, _Draw], field_of: Mapping[s
             if match is None or match["field"] not in key_of:
                 raise CurriculumError(path, text) from None
             key = key_of[match["field"]]
-            where = _join(path, key)
+            where = join(path, key)
             if key in draws and draws[key].ranged:
-                where = _join(where, end)
+                where = join(where, end)
             raise CurriculumError(where, match["detail"]) from None
 
 
@@ -260,18 +207,18 @@ def _terrain_plan(spec: Any, path: str = "terrain") -> _TerrainPlan:
             return _TerrainPlan(fixed=parse_terrain(spec))
         except ValueError as err:
             raise CurriculumError(path, str(err)) from None
-    data = _mapping(spec, path)
+    data = _at(path, check_mapping, spec)
     if "kind" not in data:
-        raise CurriculumError(_join(path, "kind"),
+        raise CurriculumError(join(path, "kind"),
                               f"missing required key (one of {', '.join(TERRAIN_KINDS)}, composite)")
     kind = data["kind"]
     if kind == "composite":
         return _composite_plan(data, path)
     if not isinstance(kind, str) or kind not in TERRAIN_KINDS:
-        raise CurriculumError(_join(path, "kind"), f"{kind!r} is not one of {', '.join(TERRAIN_KINDS)}")
+        raise CurriculumError(join(path, "kind"), f"{kind!r} is not one of {', '.join(TERRAIN_KINDS)}")
     cls = TERRAIN_KINDS[kind]
     names = [f.name for f in dataclasses.fields(cls)]
-    _check_keys(data, path, ["kind"], names)
+    _at(path, lambda d: check_keys(d, ["kind", *names], ["kind"]), data)
     draws: dict[str, _Draw] = {}
     seed: int | None = None
     for name in names:
@@ -279,13 +226,13 @@ def _terrain_plan(spec: Any, path: str = "terrain") -> _TerrainPlan:
             continue
         if name == "seed":
             if data["seed"] is not None:
-                seed = _integer(data["seed"], _join(path, "seed"), 0)
+                seed = _at(join(path, "seed"), Integer(0), data["seed"])
             continue
-        draws[name] = _Draw.parse(data[name], _join(path, name))
+        draws[name] = _Draw.parse(data[name], join(path, name))
     for f in dataclasses.fields(cls):
         required = f.default is dataclasses.MISSING and f.default_factory is dataclasses.MISSING
         if required and f.name not in data:
-            raise CurriculumError(_join(path, f.name), f"missing required key for kind {kind!r}")
+            raise CurriculumError(join(path, f.name), f"missing required key for kind {kind!r}")
     draw_seed = "seed" in names and seed is None
     fixed = {"seed": seed if seed is not None else 0} if "seed" in names else None
     _check_endpoints(cls, draws, {n: n for n in names}, path, fixed)
@@ -295,12 +242,10 @@ def _terrain_plan(spec: Any, path: str = "terrain") -> _TerrainPlan:
 def _composite_plan(data: Mapping[str, Any], path: str) -> _TerrainPlan:
     """``{kind: composite, parts: [terrain, ...]}``: the heights of the parts added, each
     part drawn as a terrain of its own (ranges and seeds per episode)."""
-    _check_keys(data, path, ["kind", "parts"], [])
-    parts = data["parts"]
-    where = _join(path, "parts")
-    if not isinstance(parts, (list, tuple)) or not parts:
-        raise CurriculumError(where, f"expected a non-empty list of terrains, got {_describe(parts)}")
-    plans = tuple(_terrain_plan(part, _join(where, i)) for i, part in enumerate(parts))
+    _at(path, lambda d: check_keys(d, ["kind", "parts"], ["kind", "parts"]), data)
+    where = join(path, "parts")
+    parts = _at(where, ListOf(Anything(), min_len=1), data["parts"])
+    plans = tuple(_terrain_plan(part, join(where, i)) for i, part in enumerate(parts))
     if any(plan.parts for plan in plans):
         raise CurriculumError(where, "a composite part cannot itself be a composite")
     n_ramps = sum(len(plan.sample(np.random.default_rng(0)).spec().ramp_x) for plan in plans)
@@ -319,9 +264,8 @@ class _PushPlan:
 
 
 def _push_plan(spec: Any, path: str) -> _PushPlan:
-    data = _mapping(spec, path)
-    _check_keys(data, path, _PUSH_REQUIRED, [k for k in _PUSH_FIELDS if k not in _PUSH_REQUIRED])
-    draws = {key: _Draw.parse(data[key], _join(path, key)) for key in _PUSH_FIELDS if key in data}
+    data = _at(path, lambda d: check_keys(d, list(_PUSH_FIELDS), _PUSH_REQUIRED), spec)
+    draws = {key: _Draw.parse(data[key], join(path, key)) for key in _PUSH_FIELDS if key in data}
     _check_endpoints(Push, draws, _PUSH_FIELDS, path)
     return _PushPlan(draws)
 
@@ -330,8 +274,21 @@ def _push_plan(spec: Any, path: str) -> _PushPlan:
 # Level
 
 
+def _terrain_spec(value: Any) -> str | dict[str, Any]:
+    if not isinstance(value, (str, Mapping)):
+        raise ConfigError("", f"must be a string or a mapping, got {describe(value)}", type_error=True)
+    return value if isinstance(value, str) else copy.deepcopy(dict(value))
+
+
+def _push_specs(value: Any) -> list[dict[str, Any]]:
+    value = [] if value is None else value  # a null ``pushes`` = none
+    # The kernel holds N_PUSH windows: refuse at load, not at a reset.
+    pushes = ListOf(Anything(), max_len=N_PUSH)(value)
+    return copy.deepcopy(list(pushes))
+
+
 @dataclass(frozen=True)
-class Level:
+class Level(Config):
     """One curriculum level: a terrain spec and push specs, sampled afresh per episode.
 
     ``terrain``: a :func:`~taga_envs.model.parse_terrain` string (``"slope:0.05@3"``) or a
@@ -340,33 +297,27 @@ class Level:
     :class:`CurriculumError` (a ``ValueError``) naming the bad field.
     """
 
-    name: str
-    terrain: str | dict[str, Any]
-    pushes: list[dict[str, Any]] = field(default_factory=list)
+    name: str = text(nonempty=True)
+    terrain: str | dict[str, Any] = custom(_terrain_spec, text="a terrain string or mapping")
+    pushes: list[dict[str, Any]] = custom(_push_specs, default=[], text=f"at most {N_PUSH} push mappings")
     _terrain_plan: _TerrainPlan = field(init=False, repr=False, compare=False)
     _push_plans: tuple[_PushPlan, ...] = field(init=False, repr=False, compare=False)
 
-    def __post_init__(self) -> None:
-        if not isinstance(self.name, str) or not self.name.strip():
-            raise CurriculumError("name", f"expected a non-empty string, got {_describe(self.name)}")
-        if not isinstance(self.terrain, (str, Mapping)):
-            raise CurriculumError("terrain", f"expected a string or a mapping, got {_describe(self.terrain)}")
-        if not isinstance(self.pushes, (list, tuple)):
-            raise CurriculumError("pushes", f"expected a list, got {_describe(self.pushes)}")
-        if len(self.pushes) > N_PUSH:  # the kernel holds N_PUSH windows: refuse at load, not at a reset
-            raise CurriculumError("pushes", f"{len(self.pushes)} pushes; at most {N_PUSH} per episode")
+    def _check_together(self) -> None:
         object.__setattr__(self, "_terrain_plan", _terrain_plan(self.terrain))
         object.__setattr__(self, "_push_plans",
                            tuple(_push_plan(p, f"pushes[{i}]") for i, p in enumerate(self.pushes)))
 
+    def _argument_error(self, err: ConfigError) -> Exception:
+        return _curriculum_error(err)
+
     @classmethod
     def from_dict(cls, data: Any) -> Level:
         """Level from a YAML mapping ``{name, terrain[, pushes]}`` (a null ``pushes`` = none)."""
-        data = _mapping(data, "")
-        _check_keys(data, "", ["name", "terrain"], ["pushes"])
-        pushes = data.get("pushes")
-        return cls(name=data["name"], terrain=copy.deepcopy(data["terrain"]),
-                   pushes=[] if pushes is None else copy.deepcopy(pushes))
+        try:
+            return build(cls, data)
+        except ConfigError as err:
+            raise _curriculum_error(err) from None
 
     def sample(self, rng: np.random.Generator) -> tuple[Terrain, list[Push]]:
         """A terrain and the pushes (times in s of episode time) for one episode.
@@ -396,8 +347,29 @@ class _DuplicateKeyLoader(yaml.SafeLoader):
         return super().construct_mapping(node, deep=deep)
 
 
-_TOP_REQUIRED = ("window", "advance_threshold", "fallback_threshold", "levels")
-_TOP_OPTIONAL = ("min_episodes", "start_level", "description", "review")
+@dataclass(frozen=True)
+class CurriculumRule(Config):
+    """The advance / fall-back rule of a curriculum file (its keys beside ``levels``)."""
+
+    window: int = integer(1, doc="episodes in the success-rate window")
+    advance_threshold: float = number(0.0, 1.0, doc="success rate at or above which the level goes up")
+    fallback_threshold: float = number(0.0, 1.0, doc="success rate below which the level goes down")
+    min_episodes: int | None = optional(integer(1), doc="episodes at a level before a change (null: window)")
+    start_level: int = integer(0, default=0)
+    description: str = text("")
+    review: float = number(0.0, 1.0, default=0.0, doc="share of episodes replaying an earlier level")
+
+    def _check_together(self) -> None:
+        if not self.fallback_threshold < self.advance_threshold:
+            raise CurriculumError("fallback_threshold", f"{self.fallback_threshold!r} must be < "
+                                  f"advance_threshold ({self.advance_threshold!r})")
+        if self.review >= 1.0:
+            raise CurriculumError("review", f"{self.review!r} must be < 1 (some episodes at the level)")
+
+    def _argument_error(self, err: ConfigError) -> Exception:
+        return _curriculum_error(err)
+
+
 _STATE_KEYS = ("level_index", "history", "episodes_at_level", "episodes", "level_names")
 
 
@@ -417,28 +389,22 @@ class Curriculum:
             names: set[str] = set()
             for i, level in enumerate(levels):
                 if not isinstance(level, Level):
-                    raise CurriculumError(f"levels[{i}]", f"expected a Level, got {_describe(level)}")
+                    raise CurriculumError(f"levels[{i}]", f"expected a Level, got {describe(level)}")
                 if level.name in names:
                     raise CurriculumError(f"levels[{i}].name", f"duplicate level name {level.name!r}")
                 names.add(level.name)
-            self._window = _integer(window, "window", 1)
-            self._advance = _unit_interval(advance_threshold, "advance_threshold")
-            self._fallback = _unit_interval(fallback_threshold, "fallback_threshold")
-            if not self._fallback < self._advance:
-                raise CurriculumError("fallback_threshold", f"{fallback_threshold!r} must be < "
-                                      f"advance_threshold ({advance_threshold!r})")
-            self._min_episodes = self._window if min_episodes is None else _integer(
-                min_episodes, "min_episodes", 1)
-            self._start_level = _integer(start_level, "start_level", 0, len(levels) - 1)
-            self._review = _unit_interval(review, "review")
-            if self._review >= 1.0:
-                raise CurriculumError("review", f"{review!r} must be < 1 (some episodes at the level)")
-            if not isinstance(description, str):
-                raise CurriculumError("description", f"expected a string, got {_describe(description)}")
+            rule = CurriculumRule(window, advance_threshold, fallback_threshold, min_episodes, start_level,
+                                  description, review)
+            self._start_level = _at("start_level", Integer(0, len(levels) - 1), rule.start_level)
         except CurriculumError as err:
             raise err.in_source(source) from None
+        self._window = rule.window
+        self._advance = rule.advance_threshold
+        self._fallback = rule.fallback_threshold
+        self._min_episodes = self._window if rule.min_episodes is None else rule.min_episodes
+        self._review = rule.review
         self._levels: tuple[Level, ...] = tuple(levels)
-        self.description = description
+        self.description = rule.description
         self.source = source
         self._index = self._start_level
         self._history: deque[bool] = deque(maxlen=self._window)
@@ -452,11 +418,11 @@ class Curriculum:
     def from_dict(cls, data: Any, source: str = "<dict>") -> Curriculum:
         """Curriculum from a parsed YAML mapping; errors name ``source`` and the field path."""
         try:
-            data = _mapping(data, "(top level)")
-            _check_keys(data, "", _TOP_REQUIRED, _TOP_OPTIONAL)
-            raw_levels = data["levels"]
-            if not isinstance(raw_levels, list) or not raw_levels:
-                raise CurriculumError("levels", f"expected a non-empty list, got {_describe(raw_levels)}")
+            if not isinstance(data, Mapping):
+                raise CurriculumError("(top level)", f"expected a mapping, got {describe(data)}")
+            _at("", lambda d: check_keys(d, [*keys(CurriculumRule), "levels"],
+                                         [*required_keys(CurriculumRule), "levels"]), data)
+            raw_levels = _at("levels", ListOf(Anything(), min_len=1), data["levels"])
             levels = []
             for i, raw in enumerate(raw_levels):
                 try:
@@ -582,7 +548,7 @@ class Curriculum:
 
     def set_level(self, index: int) -> None:
         """Jump to level ``index`` (clears the window)."""
-        self._set_index(_integer(index, "index", 0, self.n_levels - 1))
+        self._set_index(_at("index", Integer(0, self.n_levels - 1), index))
 
     def reset(self) -> None:
         """Back to ``start_level`` with no history."""
@@ -614,21 +580,20 @@ class Curriculum:
     def load_state_dict(self, state: Mapping[str, Any]) -> None:
         """Restore progress saved by :meth:`state_dict` of a curriculum with the same levels."""
         try:
-            state = _mapping(state, "state")
-            _check_keys(state, "state", _STATE_KEYS, ("reviewing",))
+            _at("state", lambda d: check_keys(d, [*_STATE_KEYS, "reviewing"], _STATE_KEYS), state)
             names = [level.name for level in self._levels]
             if list(state["level_names"]) != names:
                 raise CurriculumError("state.level_names", f"{state['level_names']!r} do not match "
                                       f"this curriculum's levels {names!r}")
-            index = _integer(state["level_index"], "state.level_index", 0, self.n_levels - 1)
+            index = _at("state.level_index", Integer(0, self.n_levels - 1), state["level_index"])
             history = state["history"]
             if not isinstance(history, (list, tuple)) or not all(isinstance(h, bool) for h in history):
                 raise CurriculumError("state.history", "expected a list of bools")
             if len(history) > self._window:
                 raise CurriculumError("state.history",
                                       f"{len(history)} outcomes exceed window {self._window}")
-            at_level = _integer(state["episodes_at_level"], "state.episodes_at_level", len(history))
-            episodes = _integer(state["episodes"], "state.episodes", at_level)
+            at_level = _at("state.episodes_at_level", Integer(len(history)), state["episodes_at_level"])
+            episodes = _at("state.episodes", Integer(at_level), state["episodes"])
         except CurriculumError as err:
             raise err.in_source(self.source) from None
         self._index = index

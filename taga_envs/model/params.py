@@ -18,7 +18,6 @@ Presets (spec section 6):
 
 from __future__ import annotations
 
-import math
 from dataclasses import asdict, dataclass, fields, replace
 from typing import Any
 
