@@ -32,6 +32,7 @@ from typing import Any
 import numpy as np
 import yaml
 
+from agents.config import BenchConfig
 from taga_envs.cli import OneLineParser
 from taga_envs.envs.core import episode_succeeded
 from taga_envs.model import NOMINAL, Push
@@ -77,79 +78,15 @@ when ``pair.model`` is set."""
 NOMINAL_PERIOD = 1.185
 """NOMINAL flat stride period (s): a push at phase p starts ``p * NOMINAL_PERIOD`` after ``start``."""
 
-DEFAULTS: dict[str, Any] = {
-    "name": "bench",
-    "out_dir": None,
-    "biped": {
-        "duration": 20.0,
-        "seeds": [0],
-        "init_noise": 0.0,
-        "model": None,
-        "slopes": [-0.20, -0.15, -0.10, -0.05, 0.0, 0.05, 0.10, 0.15],
-        "slope_start": 3.0,
-        "terrains": ["hill:0.09,-0.09@3", "sine:8,0.08", "sine:8,0.16"],
-        "irregular_seeds": [1, 2, 3, 4, 5, 6],
-        "irregular_roughness": 0.04,
-        "pushes": {
-            "forces": [200.0, 280.0, 400.0],
-            "phases": [0.0, 0.25, 0.5, 0.75],
-            "start": 8.0,
-            "duration": 0.2,
-        },
-    },
-    "pair": {
-        "duration": 40.0,
-        "seeds": [0],
-        "model": None,
-        "tol": 0.05,
-        "mismatches": [{"u0_offset": 0.15}, {"u0_offset": -0.3}, {"leg_scale": 1.03}],
-        "phase_offsets": [0.3, -0.3, 0.45],
-    },
-}
-"""A full benchmark; a config overrides any of it (``biped: null`` / ``pair: null`` skips a suite)."""
-
-_BIPED_KEYS = tuple(DEFAULTS["biped"])
-_PAIR_KEYS = tuple(DEFAULTS["pair"])
-_PUSH_KEYS = tuple(DEFAULTS["biped"]["pushes"])
 
 
-# --- config -----------------------------------------------------------------------------------
+# --- config: agents.config.BenchConfig --------------------------------------------------------
 
 
 def load_bench_config(config: str | Path | Mapping[str, Any] | None) -> dict[str, Any]:
-    """Defaults merged with a YAML path or dict; unknown keys raise ``ValueError`` naming them."""
-    source = "<dict>"
-    if config is None:
-        raw: dict[str, Any] = {}
-    elif isinstance(config, (str, Path)):
-        source = str(config)
-        raw = yaml.safe_load(Path(config).read_text()) or {}
-    else:
-        raw = dict(config)
-    unknown = set(raw) - set(DEFAULTS)
-    if unknown:
-        raise ValueError(f"{source}: {sorted(unknown)[0]}: unknown key (allowed: {', '.join(DEFAULTS)})")
-    cfg: dict[str, Any] = {"name": raw.get("name", DEFAULTS["name"]), "out_dir": raw.get("out_dir")}
-    for suite, keys in (("biped", _BIPED_KEYS), ("pair", _PAIR_KEYS)):
-        if suite in raw and raw[suite] is None:
-            cfg[suite] = None
-            continue
-        part = raw.get(suite) or {}
-        bad = set(part) - set(keys)
-        if bad:
-            raise ValueError(f"{source}: {suite}.{sorted(bad)[0]}: unknown key (allowed: {', '.join(keys)})")
-        merged = {**DEFAULTS[suite], **part}
-        if suite == "biped" and merged.get("pushes") is not None:
-            pushes = merged["pushes"]
-            bad = set(pushes) - set(_PUSH_KEYS)
-            if bad:
-                raise ValueError(f"{source}: biped.pushes.{sorted(bad)[0]}: unknown key")
-            merged["pushes"] = {**DEFAULTS["biped"]["pushes"], **pushes}
-        duration = merged["duration"]
-        if isinstance(duration, bool) or not isinstance(duration, (int, float)) or not 0.1 <= duration <= 600:
-            raise ValueError(f"{source}: {suite}.duration = {duration!r} must be in [0.1, 600] s")
-        cfg[suite] = merged
-    return cfg
+    """``BenchConfig.load(config)`` (defaults merged with a YAML path or dict; errors name the
+    file and the dotted key) as the plain mapping the suites read."""
+    return BenchConfig.load(config).to_dict()
 
 
 # --- contenders -------------------------------------------------------------------------------

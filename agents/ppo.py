@@ -6,7 +6,9 @@ builders, ``train`` (one run folder per run) and ``evaluate`` (reload, measure, 
     python -m agents.ppo train --config configs/train/biped_terrain.yaml
     python -m agents.ppo evaluate runs/biped_terrain-20260101-120000 --episodes 3 --gif walk.gif
 
-Config (YAML, rl-zoo3 style; ``base: other.yaml`` merges this file over another):
+Config (YAML, rl-zoo3 style; ``base: other.yaml`` merges this file over another), read by
+``agents.config.TrainConfig`` (every key's type and range declared there; errors name the
+file and the dotted key):
 
 =================  ==========================================================================
 key                meaning
@@ -19,7 +21,7 @@ n_envs             bipeds (biped) or pairs (pair: 2 SB3 envs per pair), one kern
 total_timesteps    SB3 env steps over all envs
 env                kwargs of ``TagaBipedVectorEnv`` / ``TagaPairEnv`` (YAML-representable ones)
 curriculum         path of a ``configs/terrain/*.yaml`` curriculum (biped only) or null
-ppo                SB3 ``PPO`` hyperparameters (``PPO_KEYS``); ``policy_kwargs.activation_fn``
+ppo                SB3 ``PPO`` hyperparameters (``PPOSettings``); ``policy_kwargs.activation_fn``
                    is a name (``tanh``, ``relu``, ``elu``)
 eval               ``seeds`` (held-out reset seeds, one eval env each), ``terrains`` (biped:
                    one terrain spec per seed, e.g. ``irregular:101,0.04``), ``env`` (overrides
@@ -27,7 +29,7 @@ eval               ``seeds`` (held-out reset seeds, one eval env each), ``terrai
 checkpoint_freq    env steps between checkpoints (``checkpoints/``)
 normalize          observation (and reward) normalization, SB3 ``VecNormalize``: ``false``
                    (default), ``true`` (``norm_obs`` and ``norm_reward``, ``clip_obs`` 10) or a
-                   mapping of ``NORMALIZE_KEYS``; its statistics are saved beside every model
+                   mapping of ``NormalizeSettings``; its statistics are saved beside every model
                    (``<model>.vecnormalize.pkl``) and used, frozen, by ``evaluate`` and ``bench``
 progress_bar       SB3's progress bar (needs tqdm and rich), default false
 out_dir            parent of run folders, default ``runs``
@@ -45,7 +47,6 @@ from __future__ import annotations
 import copy
 import datetime as _dt
 import json
-import math
 from collections.abc import Callable, Mapping, Sequence
 from pathlib import Path
 from typing import Any
@@ -53,364 +54,28 @@ from typing import Any
 import numpy as np
 import yaml
 
+from agents.config import TrainConfig, merge
 from taga_envs.cli import OneLineParser
+from taga_envs.envs.config import BipedEnvConfig, PairEnvConfig, env_kwargs
 
 REPO_ROOT = Path(__file__).resolve().parents[1]
 
-# --- 1. the config schema ---------------------------------------------------------------------
-
-TOP_KEYS = (
-    "base",
-    "name",
-    "kind",
-    "seed",
-    "n_envs",
-    "total_timesteps",
-    "env",
-    "curriculum",
-    "ppo",
-    "eval",
-    "checkpoint_freq",
-    "progress_bar",
-    "out_dir",
-    "device",
-    "time_limit_minutes",
-    "backend",
-    "rllib",
-    "normalize",
-)
-BACKENDS = ("sb3", "rllib")
-NORMALIZE_KEYS = ("norm_obs", "norm_reward", "clip_obs", "clip_reward")
-NORMALIZE_DEFAULTS: dict[str, Any] = {"norm_obs": True, "norm_reward": True, "clip_obs": 10.0,
-                                      "clip_reward": 10.0}
-"""``VecNormalize`` settings of ``normalize: true`` (SB3's defaults)."""
-PPO_KEYS = (
-    "n_steps",
-    "batch_size",
-    "learning_rate",
-    "gamma",
-    "gae_lambda",
-    "ent_coef",
-    "vf_coef",
-    "clip_range",
-    "n_epochs",
-    "max_grad_norm",
-    "target_kl",
-    "normalize_advantage",
-    "use_sde",
-    "sde_sample_freq",
-    "policy",
-    "policy_kwargs",
-)
-POLICY_KWARGS_KEYS = ("net_arch", "activation_fn", "log_std_init", "ortho_init", "squash_output")
-EVAL_KEYS = ("seeds", "terrains", "env", "eval_freq", "n_eval_episodes")
-BIPED_ENV_KEYS = (
-    "terrain",
-    "action_mode",
-    "control_dt",
-    "dt",
-    "max_episode_steps",
-    "target_speed",
-    "init_noise",
-    "pushes",
-    "reward_weights",
-)
-PAIR_ENV_KEYS = (
-    "character",
-    "pulse",
-    "pulse_amplitude",
-    "pulse_duration",
-    "higher_center",
-    "action_mode",
-    "phase_offset",
-    "interaction_start",
-    "max_cycles",
-    "control_dt",
-    "dt",
-    "reward_mode",
-    "reward_weights",
-    "terrain",
-    "init_noise",
-    "params",
-)
-ACTIVATIONS = ("tanh", "relu", "elu", "leaky_relu")
-KINDS = ("biped", "pair")
-
-DEFAULTS: dict[str, Any] = {
-    "name": "ppo",
-    "kind": "biped",
-    "seed": 0,
-    "n_envs": 8,
-    "total_timesteps": 100_000,
-    "env": {},
-    "curriculum": None,
-    "checkpoint_freq": 50_000,
-    "progress_bar": False,
-    "out_dir": "runs",
-    "device": "cpu",
-    "time_limit_minutes": None,
-    "backend": "sb3",
-    "rllib": {},
-    "normalize": False,
-    "ppo": {
-        "n_steps": 256,
-        "batch_size": 256,
-        "learning_rate": 3e-4,
-        "gamma": 0.99,
-        "gae_lambda": 0.95,
-        "ent_coef": 0.0,
-        "clip_range": 0.2,
-        "n_epochs": 10,
-        "policy": "MlpPolicy",
-        "policy_kwargs": {},
-    },
-    "eval": {"seeds": [1000, 1001], "eval_freq": 20_000, "n_eval_episodes": 2},
-}
-"""Values of keys a config leaves out."""
-
-_RANGES: dict[str, tuple[type | tuple[type, ...], float, float]] = {
-    "seed": (int, 0, 2**32 - 1),
-    "n_envs": (int, 1, 4096),
-    "total_timesteps": (int, 1, 10**10),
-    "checkpoint_freq": (int, 1, 10**10),
-    "time_limit_minutes": (float, 0.01, 10**6),
-    "ppo.n_steps": (int, 2, 10**6),
-    "ppo.batch_size": (int, 2, 10**7),
-    "ppo.learning_rate": (float, 1e-8, 1.0),
-    "ppo.gamma": (float, 0.0, 1.0),
-    "ppo.gae_lambda": (float, 0.0, 1.0),
-    "ppo.ent_coef": (float, 0.0, 1.0),
-    "ppo.vf_coef": (float, 0.0, 10.0),
-    "ppo.clip_range": (float, 1e-6, 1.0),
-    "ppo.n_epochs": (int, 1, 1000),
-    "ppo.max_grad_norm": (float, 0.0, 1e3),
-    "ppo.target_kl": (float, 1e-6, 10.0),
-    "ppo.sde_sample_freq": (int, -1, 10**6),
-    "eval.eval_freq": (int, 1, 10**10),
-    "eval.n_eval_episodes": (int, 1, 10**5),
-    "rllib.num_env_runners": (int, 0, 4096),
-    "rllib.num_cpus": (int, 1, 10**5),
-}
-"""``dotted key -> (type, low, high)``, inclusive."""
+# --- 1. the config: agents.config.TrainConfig (typed, one validator) -------------------------
 
 
-def _fail(source: str, key: str, detail: str) -> ValueError:
-    return ValueError(f"{source}: {key}: {detail}")
-
-
-def _merge(base: Mapping[str, Any], over: Mapping[str, Any]) -> dict[str, Any]:
-    """``over`` merged into ``base``, recursively for mappings (except env kwargs values)."""
-    out = copy.deepcopy(dict(base))
-    for key, value in over.items():
-        if isinstance(value, Mapping) and isinstance(out.get(key), Mapping) and key != "character":
-            out[key] = _merge(out[key], value)
-        else:
-            out[key] = copy.deepcopy(value)
-    return out
-
-
-def _read_yaml(path: Path) -> dict[str, Any]:
-    if not path.is_file():
-        raise ValueError(f"{path}: config file not found")
-    data = yaml.safe_load(path.read_text())
-    if data is None:
-        data = {}
-    if not isinstance(data, Mapping):
-        raise ValueError(f"{path}: the config must be a mapping, got {type(data).__name__}")
-    if "base" in data:
-        base_path = Path(str(data["base"]))
-        base_path = base_path if base_path.is_absolute() else path.parent / base_path
-        data = _merge(_read_yaml(base_path), {k: v for k, v in data.items() if k != "base"})
-    return dict(data)
-
-
-def _find_path(value: str) -> Path:
-    p = Path(value)
-    if p.is_absolute() or p.exists():
-        return p.resolve()
-    return (REPO_ROOT / p).resolve()
-
-
-def _check_number(source: str, key: str, value: Any) -> None:
-    kind, low, high = _RANGES[key]
-    ok_type = (
-        isinstance(value, (int, np.integer))
-        if kind is int
-        else isinstance(value, (int, float, np.integer, np.floating))
-    )
-    if isinstance(value, bool) or not ok_type:
-        raise _fail(source, key, f"must be {'an integer' if kind is int else 'a number'}, got {value!r}")
-    if not (math.isfinite(float(value)) and low <= value <= high):
-        raise _fail(source, key, f"= {value!r} is out of range [{low}, {high}]")
-
-
-def _check_keys(source: str, where: str, data: Mapping[str, Any], allowed: Sequence[str]) -> None:
-    unknown = sorted(set(data) - set(allowed))
-    if unknown:
-        name = f"{where}.{unknown[0]}" if where else unknown[0]
-        raise _fail(source, name, f"unknown key (allowed: {', '.join(allowed)})")
-
-
-def _normalize_settings(source: str, value: Any) -> dict[str, Any] | bool:
-    """``normalize`` resolved: ``False`` or the full ``VecNormalize`` settings."""
-    if value is None or value is False:
-        return False
-    if value is True:
-        return dict(NORMALIZE_DEFAULTS)
-    if not isinstance(value, Mapping):
-        raise _fail(source, "normalize", f"must be true, false or a mapping, got {value!r}")
-    _check_keys(source, "normalize", value, NORMALIZE_KEYS)
-    out = {**NORMALIZE_DEFAULTS, **value}
-    for key in ("norm_obs", "norm_reward"):
-        if not isinstance(out[key], bool):
-            raise _fail(source, f"normalize.{key}", f"must be true or false, got {out[key]!r}")
-    for key in ("clip_obs", "clip_reward"):
-        v = out[key]
-        if isinstance(v, bool) or not isinstance(v, (int, float)) or not (math.isfinite(v) and v > 0):
-            raise _fail(source, f"normalize.{key}", f"must be a number > 0, got {v!r}")
-        out[key] = float(v)
-    return out
-
-
-def load_config(
-    config: str | Path | Mapping[str, Any], overrides: Mapping[str, Any] | None = None
-) -> dict[str, Any]:
-    """The resolved, validated config from a YAML path or a dict (plus ``overrides``).
-
-    Raises ``ValueError`` naming the file (or ``<dict>``) and the key for unknown keys,
-    wrong types and out-of-range values.
-    """
-    if isinstance(config, (str, Path)):
-        source = str(config)
-        raw = _read_yaml(Path(config))
-    elif isinstance(config, Mapping):
-        source, raw = "<dict>", dict(config)
-        raw.pop("base", None)
-    else:
-        raise ValueError(f"config must be a YAML path or a dict, got {type(config).__name__}")
-    if overrides:
-        raw = _merge(raw, overrides)
-        source = f"{source} (+ overrides)"
-    _check_keys(source, "", raw, TOP_KEYS)
-    for key in ("ppo", "eval", "env", "rllib"):
-        if key in raw and not isinstance(raw[key], Mapping):
-            raise _fail(source, key, f"must be a mapping, got {raw[key]!r}")
-    if "ppo" in raw:
-        _check_keys(source, "ppo", raw["ppo"], PPO_KEYS)
-    if "eval" in raw:
-        _check_keys(source, "eval", raw["eval"], EVAL_KEYS)
-    cfg = _merge(DEFAULTS, raw)
-    cfg.pop("base", None)
-
-    if cfg["kind"] not in KINDS:
-        raise _fail(source, "kind", f"must be one of {KINDS}, got {cfg['kind']!r}")
-    if cfg["backend"] not in BACKENDS:
-        raise _fail(source, "backend", f"must be one of {BACKENDS}, got {cfg['backend']!r}")
-    from agents.rllib_backend import RLLIB_KEYS
-
-    _check_keys(source, "rllib", cfg["rllib"], RLLIB_KEYS)
-    if not isinstance(cfg["name"], str) or not cfg["name"] or "/" in cfg["name"]:
-        raise _fail(source, "name", f"must be a non-empty string without '/', got {cfg['name']!r}")
-    for key in ("progress_bar",):
-        if not isinstance(cfg[key], bool):
-            raise _fail(source, key, f"must be true or false, got {cfg[key]!r}")
-    for key in ("out_dir", "device"):
-        if not isinstance(cfg[key], str):
-            raise _fail(source, key, f"must be a string, got {cfg[key]!r}")
-    for dotted in _RANGES:
-        head, _, tail = dotted.partition(".")
-        value = cfg[head] if not tail else cfg[head].get(tail)
-        if value is not None:
-            _check_number(source, dotted, value)
-
-    cfg["normalize"] = _normalize_settings(source, cfg["normalize"])
-    env_keys = BIPED_ENV_KEYS if cfg["kind"] == "biped" else PAIR_ENV_KEYS
-    _check_keys(source, "env", cfg["env"], env_keys)
-    ppo = cfg["ppo"]
-    rollout = ppo["n_steps"] * cfg["n_envs"] * (2 if cfg["kind"] == "pair" else 1)
-    if ppo["batch_size"] > rollout:
-        raise _fail(
-            source,
-            "ppo.batch_size",
-            f"= {ppo['batch_size']} exceeds the rollout size n_steps x envs = {rollout}",
-        )
-    pk = ppo.get("policy_kwargs") or {}
-    if not isinstance(pk, Mapping):
-        raise _fail(source, "ppo.policy_kwargs", f"must be a mapping, got {pk!r}")
-    _check_keys(source, "ppo.policy_kwargs", pk, POLICY_KWARGS_KEYS)
-    if "activation_fn" in pk and pk["activation_fn"] not in ACTIVATIONS:
-        raise _fail(
-            source,
-            "ppo.policy_kwargs.activation_fn",
-            f"must be one of {ACTIVATIONS}, got {pk['activation_fn']!r}",
-        )
-
-    if cfg["curriculum"] is not None:
-        if cfg["kind"] != "biped":
-            raise _fail(source, "curriculum", "only kind: biped takes a curriculum")
-        path = _find_path(str(cfg["curriculum"]))
-        if not path.is_file():
-            raise _fail(source, "curriculum", f"file {cfg['curriculum']!r} not found")
-        cfg["curriculum"] = str(path)
-
-    ev = cfg["eval"]
-    seeds = ev.get("seeds")
-    if (
-        not isinstance(seeds, list)
-        or not seeds
-        or not all(isinstance(s, int) and not isinstance(s, bool) and s >= 0 for s in seeds)
-    ):
-        raise _fail(source, "eval.seeds", f"must be a non-empty list of integers >= 0, got {seeds!r}")
-    if ev.get("terrains") is not None:
-        if cfg["kind"] != "biped":
-            raise _fail(source, "eval.terrains", "only kind: biped takes eval terrains")
-        if not isinstance(ev["terrains"], list) or len(ev["terrains"]) != len(seeds):
-            raise _fail(
-                source, "eval.terrains", f"must be a list of {len(seeds)} terrain specs (one per seed)"
-            )
-    ev.setdefault("env", {})
-    if not isinstance(ev["env"], Mapping):
-        raise _fail(source, "eval.env", f"must be a mapping, got {ev['env']!r}")
-    _check_keys(source, "eval.env", ev["env"], env_keys)
-    for key in ("env", "eval.env"):  # constructing the envs checks every kwarg value
-        kwargs = cfg["env"] if key == "env" else _merge(cfg["env"], ev["env"])
-        try:
-            make_vec_env(cfg, n=1, env_kwargs=kwargs).close()
-        except ValueError as exc:
-            raise _fail(source, key, str(exc)) from exc
-    if ev.get("terrains") is not None:
-        try:
-            make_eval_env(cfg).close()
-        except ValueError as exc:
-            raise _fail(source, "eval.terrains", str(exc)) from exc
-    return cfg
+def resolved_config(config: str | Path | Mapping[str, Any], overrides: Mapping[str, Any] | None = None
+                    ) -> dict[str, Any]:
+    """``TrainConfig.load(config, overrides)`` as the plain resolved mapping this module reads
+    (and a run folder's ``config.yaml`` holds)."""
+    return TrainConfig.load(config, overrides).to_dict()
 
 
 # --- 2. envs ----------------------------------------------------------------------------------
 
 
-def _reward_weights(kind: str, value: Any) -> Any:
-    """``reward_weights`` from a YAML mapping: ``RewardWeights`` (biped) or
-    ``PairRewardWeights`` (pair); unknown names raise ``ValueError`` naming them."""
-    import dataclasses
-
-    from taga_envs.envs.core import RewardWeights
-    from taga_envs.envs.pair import PairRewardWeights
-
-    cls = RewardWeights if kind == "biped" else PairRewardWeights
-    if not isinstance(value, Mapping):
-        return value  # the env rejects it with its own message
-    names = [f.name for f in dataclasses.fields(cls)]
-    unknown = sorted(set(value) - set(names))
-    if unknown:
-        raise ValueError(f"reward_weights.{unknown[0]}: unknown key (allowed: {', '.join(names)})")
-    return cls(**value)
-
-
-def _env_kwargs(cfg: Mapping[str, Any], env_kwargs: Mapping[str, Any]) -> dict[str, Any]:
-    kwargs = dict(env_kwargs)
-    if "reward_weights" in kwargs:
-        kwargs["reward_weights"] = _reward_weights(cfg["kind"], kwargs["reward_weights"])
+def _env_kwargs(cfg: Mapping[str, Any], kwargs: Mapping[str, Any]) -> dict[str, Any]:
+    """Constructor kwargs from an ``env`` mapping (keys of the kind's env config class)."""
+    kwargs = env_kwargs(BipedEnvConfig if cfg["kind"] == "biped" else PairEnvConfig, kwargs)
     if cfg["kind"] == "pair":
         if "params" in kwargs:  # a preset name: "nominal" / "corrected1991" / "claim"
             kwargs["params"] = _params(kwargs["params"])
@@ -465,7 +130,7 @@ def make_eval_env(cfg: Mapping[str, Any], n: int | None = None, **extra: Any) ->
     terrains = ev.get("terrains")
     n = len(seeds) if n is None else n
     seeds_n = [seeds[i % len(seeds)] + (i // len(seeds)) * 7919 for i in range(n)]
-    kwargs = _merge(cfg["env"], ev.get("env") or {})
+    kwargs = merge(cfg["env"], ev.get("env") or {})
     if terrains is not None:
         kwargs["terrain"] = [terrains[i % len(terrains)] for i in range(n)]
     return make_vec_env(
@@ -655,7 +320,7 @@ def train_run(config: str | Path | Mapping[str, Any], overrides: Mapping[str, An
     from stable_baselines3.common.callbacks import CallbackList, CheckpointCallback, EvalCallback
     from stable_baselines3.common.vec_env import VecMonitor
 
-    cfg = load_config(config, overrides)
+    cfg = resolved_config(config, overrides)
     run_dir = _run_dir(cfg)
     (run_dir / "config.yaml").write_text(yaml.safe_dump(cfg, sort_keys=False))
     if cfg["backend"] == "rllib":
@@ -775,7 +440,7 @@ def evaluate(
     (at episode end), ``mean_abs_hip_distance``.
     """
     run_dir = Path(run_dir)
-    cfg = load_config(run_dir / "config.yaml")
+    cfg = resolved_config(run_dir / "config.yaml")
     model = _load_policy(run_dir, checkpoint)
     if isinstance(episodes, bool) or not isinstance(episodes, int) or episodes < 1:
         raise ValueError(f"episodes must be an integer >= 1, got {episodes!r}")

@@ -26,14 +26,17 @@ from typing import Any
 
 import numpy as np
 
+from agents.config import RLlibSettings
+from taga_envs.config import keys
+
 ENV_ID = "taga_envs:TagaBiped-v0"
 """The env id RLlib asks Gymnasium for; the module prefix makes every worker import
 taga_envs (which registers the env) before looking the id up."""
 CHECKPOINT_DIR = "rllib"
 MODULE_PATH = ("learner_group", "learner", "rl_module", "default_policy")
 """Where the RLModule sits inside an RLlib algorithm checkpoint."""
-RLLIB_KEYS = ("num_env_runners", "num_cpus")
-"""The keys of a train YAML's ``rllib`` section."""
+RLLIB_KEYS = keys(RLlibSettings)
+"""The keys of a train YAML's ``rllib`` section (``agents.config.RLlibSettings``)."""
 
 
 def ppo_config(cfg: Mapping[str, Any], env_config: Mapping[str, Any]) -> Any:

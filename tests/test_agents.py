@@ -10,6 +10,7 @@ import yaml
 from stable_baselines3.common.vec_env import VecCheckNan, VecMonitor
 
 from agents import benchmark, ppo
+from agents.config import TrainConfig
 from agents.sb3_vec import PairSB3VecEnv, TagaSB3VecEnv
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -114,7 +115,7 @@ def test_bad_config_fails_naming_key_and_file(override: dict, named: str, tmp_pa
     path = tmp_path / "bad.yaml"
     path.write_text(yaml.safe_dump({"base": str(TRAIN / "tiny_biped.yaml"), **override}))
     with pytest.raises(ValueError, match=named) as info:
-        ppo.load_config(path)
+        TrainConfig.from_yaml(path)
     assert "bad.yaml" in str(info.value)
 
 

@@ -9,6 +9,7 @@ import pytest
 from stable_baselines3.common.vec_env import VecNormalize
 
 from agents import ppo
+from agents.config import NORMALIZE_DEFAULTS
 from agents.curves import CURVE_TAGS, learning_curves
 from agents.curves import main as curves_main
 
@@ -32,7 +33,7 @@ def test_vecnormalize_statistics_round_trip_with_the_model(normalized_run):
     np.testing.assert_array_equal(policy.normalizer.obs_rms.mean, env.obs_rms.mean)
     # Raw observations of the eval envs: the loaded policy acts as the in-memory model on the
     # in-memory normalization, and not as the model on raw observations.
-    cfg = ppo.load_config(run_dir / "config.yaml")
+    cfg = ppo.resolved_config(run_dir / "config.yaml")
     venv = ppo.make_eval_env(cfg, n=4)
     raw = venv.reset()
     for _ in range(20):
@@ -62,14 +63,14 @@ def test_evaluate_uses_the_saved_normalization(normalized_run, tmp_path):
 
 
 def test_normalize_config_is_validated(tmp_path):
-    base = ppo.load_config(TRAIN / "tiny_biped.yaml")
+    base = ppo.resolved_config(TRAIN / "tiny_biped.yaml")
     assert base["normalize"] is False
-    cfg = ppo.load_config(TRAIN / "tiny_biped.yaml", {"normalize": {"norm_reward": False}})
-    assert cfg["normalize"] == {**ppo.NORMALIZE_DEFAULTS, "norm_reward": False}
+    cfg = ppo.resolved_config(TRAIN / "tiny_biped.yaml", {"normalize": {"norm_reward": False}})
+    assert cfg["normalize"] == {**NORMALIZE_DEFAULTS, "norm_reward": False}
     with pytest.raises(ValueError, match="normalize.clip_ob"):
-        ppo.load_config(TRAIN / "tiny_biped.yaml", {"normalize": {"clip_obs": -1}})
+        ppo.resolved_config(TRAIN / "tiny_biped.yaml", {"normalize": {"clip_obs": -1}})
     with pytest.raises(ValueError, match="normalize.norm_ob"):
-        ppo.load_config(TRAIN / "tiny_biped.yaml", {"normalize": {"norm_obs": "yes"}})
+        ppo.resolved_config(TRAIN / "tiny_biped.yaml", {"normalize": {"norm_obs": "yes"}})
 
 
 def test_learning_curves_from_a_tiny_run(normalized_run, tmp_path):

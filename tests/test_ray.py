@@ -30,7 +30,7 @@ def test_env_runners_step_the_native_vector_env(local_ray):
     from agents import ppo, rllib_backend
     from taga_envs.envs.vector import TagaBipedVectorEnv
 
-    cfg = ppo.load_config(TINY)
+    cfg = ppo.resolved_config(TINY)
     algo = rllib_backend.ppo_config(cfg, {"max_episode_steps": 50}).build_algo()
     try:
         env = algo.env_runner.env.unwrapped
@@ -82,7 +82,7 @@ def test_tiny_sweep_writes_its_table_and_best_config_and_resumes(local_ray, tmp_
     assert "episode_return_mean" in rows[0] and "ppo.learning_rate" in rows[0]
     table = (out / "results.md").read_text()
     assert table.count("| done |") == 2
-    best = ppo.load_config(out / "best.yaml")
+    best = ppo.resolved_config(out / "best.yaml")
     assert best["name"] == "tiny_best"
     runs = sorted(p.name for p in (out / "runs").iterdir())
     sweep.run_sweep(REPO / "configs" / "sweep" / "tiny.yaml", tmp_path / "sweep")  # resumes
