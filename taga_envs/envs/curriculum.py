@@ -281,9 +281,9 @@ def _terrain_spec(value: Any) -> str | dict[str, Any]:
 
 
 def _push_specs(value: Any) -> list[dict[str, Any]]:
-    value = [] if value is None else value  # a null ``pushes`` = none
-    # The kernel holds N_PUSH windows: refuse at load, not at a reset.
-    pushes = ListOf(Anything(), max_len=N_PUSH)(value)
+    pushes = ListOf(Anything())([] if value is None else value)  # a null ``pushes`` = none
+    if len(pushes) > N_PUSH:  # the kernel holds N_PUSH windows: refuse at load, not at a reset
+        raise ConfigError("", f"{len(pushes)} pushes; at most {N_PUSH} per episode")
     return copy.deepcopy(list(pushes))
 
 
