@@ -1,6 +1,6 @@
 """PPO (Stable-Baselines3) for the Taga biped's higher center and the pair coordinator.
 
-Read top to bottom, CleanRL style: the config schema and its validation, the env
+Read top to bottom, CleanRL style: the config (``agents.config.TrainConfig``), the env
 builders, ``train`` (one run folder per run) and ``evaluate`` (reload, measure, GIF).
 
     python -m agents.ppo train --config configs/train/biped_terrain.yaml

@@ -201,9 +201,6 @@ class Number:
     def __call__(self, value: Any) -> float:
         return check_number(value, self.low, self.high, low_open=self.low_open, high_open=self.high_open)
 
-    def describe(self) -> str:
-        return f"a number {_bound(self.low, self.high, self.low_open, self.high_open)}"
-
 
 @dataclass(frozen=True)
 class Integer:
@@ -215,19 +212,11 @@ class Integer:
     def __call__(self, value: Any) -> int:
         return check_integer(value, self.low, self.high)
 
-    def describe(self) -> str:
-        if self.low is None and self.high is None:
-            return "an integer"
-        return f"an integer {_bound(self.low, self.high, False, False)}"
-
 
 @dataclass(frozen=True)
 class Flag:
     def __call__(self, value: Any) -> bool:
         return check_flag(value)
-
-    def describe(self) -> str:
-        return "true or false"
 
 
 @dataclass(frozen=True)
@@ -236,9 +225,6 @@ class Choice:
 
     def __call__(self, value: Any) -> Any:
         return check_choice(value, self.options)
-
-    def describe(self) -> str:
-        return f"one of {', '.join(map(str, self.options))}"
 
 
 @dataclass(frozen=True)
@@ -258,9 +244,6 @@ class Text:
             raise ConfigError("", f"must not contain {bad[0]!r}, got {show(value)}")
         return value
 
-    def describe(self) -> str:
-        return "a non-empty string" if self.nonempty else "a string"
-
 
 @dataclass(frozen=True)
 class Nested:
@@ -272,9 +255,6 @@ class Nested:
         if isinstance(value, self.cls):
             return value
         return build(self.cls, value)
-
-    def describe(self) -> str:
-        return f"a mapping of {self.cls.__name__} fields"
 
 
 @dataclass(frozen=True)
@@ -302,10 +282,6 @@ class ListOf:
                 raise err.under(f"[{i}]") from None
         return tuple(out)
 
-    def describe(self) -> str:
-        inner = getattr(self.item, "describe", lambda: "values")()
-        return f"a list of {inner}"
-
 
 @dataclass(frozen=True)
 class Optional:
@@ -316,9 +292,6 @@ class Optional:
     def __call__(self, value: Any) -> Any:
         return None if value is None else self.inner(value)
 
-    def describe(self) -> str:
-        return f"null or {getattr(self.inner, 'describe', lambda: 'a value')()}"
-
 
 @dataclass(frozen=True)
 class Anything:
@@ -326,9 +299,6 @@ class Anything:
 
     def __call__(self, value: Any) -> Any:
         return value
-
-    def describe(self) -> str:
-        return "checked where it is used"
 
 
 @dataclass(frozen=True)
@@ -340,9 +310,6 @@ class Custom:
 
     def __call__(self, value: Any) -> Any:
         return self.func(value)
-
-    def describe(self) -> str:
-        return self.text
 
 
 def draw_range(value: Any, check: Callable[[Any], float] = check_number) -> tuple[float, float, bool]:
