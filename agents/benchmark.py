@@ -32,7 +32,7 @@ from typing import Any
 import numpy as np
 import yaml
 
-from taga_envs.cli import OneLineParser
+from taga_envs.console import OneLineParser
 from taga_envs.envs.core import episode_succeeded
 from taga_envs.model import NOMINAL, Push
 
@@ -361,7 +361,8 @@ def bench_pair(cfg: Mapping[str, Any], traces: dict[str, Any] | None = None) -> 
     """Pair rows for every contender x mismatch x phase offset x seed. ``traces`` (a dict, filled
     if given) gets ``contender -> (times, dphi)`` of the first condition, for the plot."""
     from taga_envs import pair_v0
-    from taga_envs.analysis.sync import phase_difference, rollout, summary
+    from taga_envs.analysis.sync import phase_difference, summary
+    from taga_envs.envs.rollout import rollout
 
     steps = int(round(cfg["duration"] / CONTROL_DT))
     rows = []

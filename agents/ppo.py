@@ -53,7 +53,7 @@ from typing import Any
 import numpy as np
 import yaml
 
-from taga_envs.cli import OneLineParser
+from taga_envs.console import OneLineParser
 
 REPO_ROOT = Path(__file__).resolve().parents[1]
 

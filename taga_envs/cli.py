@@ -22,28 +22,13 @@ from collections.abc import Sequence
 
 import yaml
 
+from .console import EXIT_INTERRUPTED, EXIT_USAGE, OneLineParser, one_line
 from .extras import MissingExtraError
 from .model import Push, parse_terrain, preset, simulate
 
-EXIT_USAGE = 2
-"""Exit status of every error: bad flags, bad values, unreadable or unwritable files."""
-EXIT_INTERRUPTED = 130
-"""Exit status after Ctrl-C (128 + SIGINT, the shell convention)."""
 USER_ERRORS = (ValueError, TypeError, OSError, yaml.YAMLError, MissingExtraError)
 """What a user's input can cause (a bad value or type, a missing or unwritable file,
 malformed YAML): reported as one line, never as a traceback."""
-
-
-class OneLineParser(argparse.ArgumentParser):
-    """An ``ArgumentParser`` whose errors are one line on stderr (exit status 2)."""
-
-    def error(self, message: str) -> None:  # type: ignore[override]
-        self.exit(EXIT_USAGE, f"{self.prog}: error: {one_line(message)}\n")
-
-
-def one_line(message: object) -> str:
-    """``message`` with its line breaks and runs of spaces collapsed (YAML errors span lines)."""
-    return " ".join(str(message).split())
 
 
 def _report(command: str, err: BaseException) -> int:
@@ -110,7 +95,7 @@ def _cmd_simulate(args: argparse.Namespace) -> int:
 
 def _cmd_reproduce(args: argparse.Namespace) -> int:
     from .analysis.tasks import TaskRunner
-    from .render.reproduce import reproduce
+    from .experiments.reproduce import reproduce
 
     tasks = TaskRunner(args.ray)
     for path in reproduce(args.figure, args.out, params=preset(args.params), quick=args.quick,

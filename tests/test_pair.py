@@ -20,7 +20,6 @@ from agents.analytic_coupler import CLAIM_PARAMS, AnalyticCoupler, make_contende
 from taga_envs import pair_v0
 from taga_envs.analysis.sync import (
     phase_difference,
-    rollout,
     steady_phase_error,
     step_length_difference,
     stride_mean_hip_distance,
@@ -33,6 +32,7 @@ from taga_envs.envs.pair import (
     PULSE_AMPLITUDE,
     TagaPairEnv,
 )
+from taga_envs.envs.rollout import rollout
 
 os.environ.setdefault("SDL_VIDEODRIVER", "dummy")
 ZERO = {agent: np.zeros(1, np.float32) for agent in AGENTS}

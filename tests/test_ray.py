@@ -106,7 +106,7 @@ def test_sweep_config_errors_name_the_file_and_key(tmp_path):
 
 def test_fig4_on_ray_tasks_writes_the_same_numbers_as_the_local_run(local_ray, tmp_path):
     from taga_envs.analysis.tasks import TaskRunner
-    from taga_envs.render.reproduce import reproduce
+    from taga_envs.experiments.reproduce import reproduce
 
     reproduce("fig4", tmp_path / "local", quick=True)
     reproduce("fig4", tmp_path / "ray", quick=True, tasks=TaskRunner("local", chunks=3))

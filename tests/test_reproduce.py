@@ -9,7 +9,7 @@ import pytest
 
 from taga_envs.analysis.pulsemap import PULSE_CLASSES
 from taga_envs.envs.pair import PULSE_AMPLITUDE, PULSE_DURATION
-from taga_envs.render.reproduce import EXTRA_FIGURES, FIGURE_SIZES, FIGURES, pixel_size, reproduce
+from taga_envs.experiments.reproduce import EXTRA_FIGURES, FIGURE_SIZES, FIGURES, pixel_size, reproduce
 
 
 @pytest.fixture(scope="module")
@@ -88,7 +88,7 @@ def test_reproduce_rejects_unknown_figure(tmp_path):
 def test_fig4_writes_its_numbers_beside_the_png(tmp_path):
     import json
 
-    from taga_envs.render.reproduce import reproduce
+    from taga_envs.experiments.reproduce import reproduce
 
     reproduce("fig4", tmp_path, quick=True)
     numbers = json.loads((tmp_path / "fig4.json").read_text())
@@ -101,7 +101,7 @@ def test_fig4_writes_its_numbers_beside_the_png(tmp_path):
 def test_figures_write_their_numbers_and_two_runs_agree_byte_for_byte(tmp_path):
     import json
 
-    from taga_envs.render.reproduce import reproduce
+    from taga_envs.experiments.reproduce import reproduce
 
     for name in ("fig3", "fig5", "walkrun"):
         reproduce(name, tmp_path / "a", quick=True)

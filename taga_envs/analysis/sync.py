@@ -1,7 +1,7 @@
 """Synchronisation of two walking bipeds, from recorded ``taga_pair_v0`` rollouts.
 
-``rollout(env, policy, seed, steps)`` runs one episode and returns a ``PairRecord``
-(hip positions and speeds every control step, and every touchdown of both bipeds). The
+A ``PairRecord`` holds one episode (hip positions and speeds every control step, and
+every touchdown of both bipeds; ``taga_envs.envs.rollout.rollout`` records one). The
 functions below measure, from it, what the seed paper's section 4 claims (spec
 ``taga-model.md`` claims 6 and 7):
 
@@ -23,7 +23,7 @@ from typing import Any
 
 import numpy as np
 
-from ..envs.pair import AGENTS, wrap_phase
+from ..envs.pair import wrap_phase
 
 
 @dataclass
@@ -61,54 +61,6 @@ class PairRecord:
         return float(self.time[-1]) if len(self.time) else 0.0
 
 
-def _act(policy: Any, obs: dict[str, np.ndarray], env: Any) -> dict[str, np.ndarray]:
-    if policy is None:
-        return {agent: np.zeros(env.action_space(agent).shape, np.float32) for agent in env.agents}
-    if hasattr(policy, "act"):
-        return policy.act(obs)
-    if callable(policy):
-        return policy(obs)
-    raise ValueError("policy must have .act(observations), be callable, or be None")
-
-
-def rollout(env: Any, policy: Any = None, seed: int | None = 0, steps: int | None = None) -> PairRecord:
-    """Run one episode of a ``TagaPairEnv`` and record it.
-
-    Args:
-        env: a ``TagaPairEnv`` (``pair_v0.parallel_env(...)``).
-        policy: ``policy.act(observations) -> actions``, a callable doing the same, or
-            ``None`` for zero actions.
-        seed: passed to ``env.reset``.
-        steps: at most this many control steps (default: ``env.max_cycles``).
-    """
-    steps = env.max_cycles if steps is None else int(steps)
-    if steps < 1:
-        raise ValueError(f"steps must be >= 1, got {steps!r}")
-    obs, _ = env.reset(seed=seed)
-    rows: list[tuple[float, float, float, float, float, float, float, float, float]] = []
-    terminated = truncated = False
-    fell = np.zeros(2, bool)
-    for _ in range(steps):
-        obs, rewards, terms, truncs, infos = env.step(_act(policy, obs, env))
-        i0, i1 = infos[AGENTS[0]], infos[AGENTS[1]]
-        rows.append((i0["time"], i0["hip_x"], i1["hip_x"], i0["hip_speed"], i1["hip_speed"],
-                     i0["u0_hip"], i1["u0_hip"], rewards[AGENTS[0]], rewards[AGENTS[1]]))
-        fell = np.array([i0["fell"] or i0["diverged"], i1["fell"] or i1["diverged"]])
-        if any(terms.values()) or any(truncs.values()):
-            terminated, truncated = any(terms.values()), any(truncs.values())
-            break
-    data = np.asarray(rows, dtype=np.float64).reshape(-1, 9)
-    unwrapped = getattr(env, "unwrapped", env)
-    return PairRecord(
-        time=data[:, 0], hip_x=data[:, 1:3], hip_speed=data[:, 3:5], u0_hip=data[:, 5:7],
-        rewards=data[:, 7:9],
-        right=tuple(unwrapped.touchdowns(a, "right") for a in AGENTS),  # type: ignore[arg-type]
-        left=tuple(unwrapped.touchdowns(a, "left") for a in AGENTS),  # type: ignore[arg-type]
-        terminated=terminated, truncated=truncated, fell=fell, seed=seed,
-        info={"phase_offset": unwrapped.phase_offset, "pulse": unwrapped.pulse,
-              "character": dict(unwrapped.character)})
-
-
 def phase_difference(record: PairRecord, *, start: float = 0.0) -> tuple[np.ndarray, np.ndarray]:
     """Phase difference per stride of biped_0: ``(times (s), dphi (cycles))``.
 
@@ -116,8 +68,15 @@ def phase_difference(record: PairRecord, *, start: float = 0.0) -> tuple[np.ndar
     another (period T = next - t0), dphi = (t1 - t0) / T wrapped to [-0.5, 0.5), t1 the
     right touchdown of biped_1 nearest to t0. dphi > 0: biped_1 steps later.
     """
-    a = record.right[0][:, 0]
-    b = record.right[1][:, 0]
+    return touchdown_phase_difference(record.right[0][:, 0], record.right[1][:, 0], start=start)
+
+
+def touchdown_phase_difference(a: np.ndarray, b: np.ndarray, *, start: float = 0.0
+                               ) -> tuple[np.ndarray, np.ndarray]:
+    """``phase_difference`` from the right touchdown times (s) ``a`` of biped_0 and ``b``
+    of biped_1."""
+    a = np.asarray(a, dtype=np.float64)
+    b = np.asarray(b, dtype=np.float64)
     if len(a) < 2 or len(b) < 1:
         return np.zeros(0), np.zeros(0)
     t0, periods = a[:-1], np.diff(a)
@@ -207,6 +166,6 @@ def summary(record: PairRecord, *, tol: float = 0.05, strides: int = 10) -> dict
     return out
 
 
-__all__ = ["PairRecord", "hip_distance", "phase_difference", "rollout", "steady_phase_error",
-           "step_length_difference", "stride_lengths", "stride_mean_hip_distance", "summary",
-           "time_to_lock"]
+__all__ = ["PairRecord", "hip_distance", "phase_difference", "steady_phase_error", "step_length_difference",
+           "stride_lengths", "stride_mean_hip_distance", "summary", "time_to_lock",
+           "touchdown_phase_difference"]
