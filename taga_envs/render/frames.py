@@ -15,6 +15,7 @@ from __future__ import annotations
 import math
 import os
 from collections.abc import Sequence
+from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
@@ -184,37 +185,77 @@ def render_frame(
     palette = [tuple(int(c) for c in col[:3]) for col in colors] if colors is not None else list(PALETTE)
     if not palette:
         raise ValueError("colors must not be empty")
-
     out_h, out_w = int(size[0]), int(size[1])
     if out_h < 8 or out_w < 8:
         raise ValueError(f"frame size {size} too small")
-    ss = SUPERSAMPLE
-    H, W = out_h * ss, out_w * ss
-    ppm = float(pixels_per_meter) * ss
-    cam_x = float(rows[0, 0]) if camera_x is None else float(camera_x)
-    if not math.isfinite(cam_x):
-        cam_x = 0.0
 
-    def height(x: np.ndarray | float) -> np.ndarray:
-        if terrain is None:
-            return np.zeros_like(np.asarray(x, dtype=np.float64))
-        return np.asarray(terrain.height(x), dtype=np.float64)
+    cam = _Camera.centred(terrain, rows, camera_x, out_w * SUPERSAMPLE, out_h * SUPERSAMPLE,
+                          float(pixels_per_meter) * SUPERSAMPLE)
+    surf = pg.Surface((cam.width, cam.height))
+    surf.blit(_sky(pg, cam.width, cam.height), (0, 0))
+    _draw_terrain(pg, surf, cam, pixels_per_meter)
+    thighs, shanks = np.broadcast_to(l1, (k,)), np.broadcast_to(l2, (k,))
+    for i in reversed(range(k)):  # the first biped drawn last (on top)
+        if np.all(np.isfinite(rows[i, :6])):
+            _draw_biped(pg, surf, cam, rows[i], float(thighs[i]), float(shanks[i]), palette[i % len(palette)],
+                        None if contact_rows is None else contact_rows[i],
+                        force_rows[i] if show_forces and force_rows is not None else None, force_scale)
+    if text:
+        _draw_caption(surf, str(text))
+    small = pg.transform.smoothscale(surf, (out_w, out_h)) if SUPERSAMPLE != 1 else surf
+    return np.ascontiguousarray(pg.surfarray.array3d(small).transpose(1, 0, 2), dtype=np.uint8)
 
-    y_ref = float(height(cam_x))
-    x0, y0 = CAMERA_ANCHOR * W, GROUND_ANCHOR * H
 
-    def to_px(x: np.ndarray | float, y: np.ndarray | float) -> np.ndarray:
-        px = np.stack([x0 + (np.asarray(x) - cam_x) * ppm, y0 - (np.asarray(y) - y_ref) * ppm], axis=-1)
+@dataclass(frozen=True)
+class _Camera:
+    """World (m) to supersampled screen (px) coordinates: ``camera_x`` at ``(x0, y0)``,
+    ``ppm`` px per m, the terrain height under ``camera_x`` (``y_ref``) on ``y0``."""
+
+    terrain: Terrain | None
+    camera_x: float
+    y_ref: float
+    x0: float
+    y0: float
+    ppm: float
+    width: int
+    height: int
+
+    @classmethod
+    def centred(cls, terrain: Terrain | None, rows: np.ndarray, camera_x: float | None, width: int,
+                height: int, ppm: float) -> _Camera:
+        """The camera on ``camera_x`` (default: the first biped's hip x; 0 if not finite)."""
+        cam_x = float(rows[0, 0]) if camera_x is None else float(camera_x)
+        if not math.isfinite(cam_x):
+            cam_x = 0.0
+        y_ref = float(_ground(terrain, cam_x))
+        return cls(terrain, cam_x, y_ref, CAMERA_ANCHOR * width, GROUND_ANCHOR * height, ppm, width, height)
+
+    def ground(self, x: np.ndarray | float) -> np.ndarray:
+        """Terrain height (m) at ``x`` (m)."""
+        return _ground(self.terrain, x)
+
+    def to_px(self, x: np.ndarray | float, y: np.ndarray | float) -> np.ndarray:
+        """Screen px of world ``(x, y)`` (m), clipped to what pygame can draw."""
+        px = np.stack([self.x0 + (np.asarray(x) - self.camera_x) * self.ppm,
+                       self.y0 - (np.asarray(y) - self.y_ref) * self.ppm], axis=-1)
         return np.clip(np.nan_to_num(px, nan=-_COORD_LIMIT), -_COORD_LIMIT, _COORD_LIMIT)
 
-    surf = pg.Surface((W, H))
-    surf.blit(_sky(pg, W, H), (0, 0))
 
-    # --- terrain: filled profile, ground line, distance ticks every 1 m (minor every 0.5 m)
+def _ground(terrain: Terrain | None, x: np.ndarray | float) -> np.ndarray:
+    """Terrain height (m) at ``x`` (m); level ground at 0 m for ``terrain=None``."""
+    if terrain is None:
+        return np.zeros_like(np.asarray(x, dtype=np.float64))
+    return np.asarray(terrain.height(x), dtype=np.float64)
+
+
+def _draw_terrain(pg: Any, surf: pygame.Surface, cam: _Camera, pixels_per_meter: float) -> None:
+    """The filled terrain profile, its ground line and distance ticks every 1 m (minor
+    every 0.5 m), labelled in m."""
+    ss, W, H, ppm = SUPERSAMPLE, cam.width, cam.height, cam.ppm
     step = 3 * ss
     sx = np.arange(-step, W + 2 * step, step, dtype=np.float64)
-    wx = cam_x + (sx - x0) / ppm
-    profile = to_px(wx, height(wx))
+    wx = cam.camera_x + (sx - cam.x0) / ppm
+    profile = cam.to_px(wx, cam.ground(wx))
     poly = [tuple(p) for p in profile] + [(profile[-1, 0], H + 10.0), (profile[0, 0], H + 10.0)]
     pg.draw.polygon(surf, GROUND_FILL, poly)
     pg.draw.lines(surf, GROUND_LINE, False, [tuple(p) for p in profile], max(2, int(0.025 * ppm)))
@@ -222,7 +263,7 @@ def render_frame(
     x_lo, x_hi = float(wx[0]), float(wx[-1])
     for half_m in range(math.floor(2 * x_lo), math.ceil(2 * x_hi) + 1):
         xm = 0.5 * half_m
-        px, py = to_px(xm, height(xm))
+        px, py = cam.to_px(xm, cam.ground(xm))
         major = half_m % 2 == 0
         length = (0.09 if major else 0.045) * ppm
         pg.draw.line(surf, TICK_COLOR, (px, py), (px, py + length), max(1, int((2 if major else 1) * ss)))
@@ -230,51 +271,56 @@ def render_frame(
             label = label_font.render(f"{xm:.0f} m", True, LABEL_COLOR)
             surf.blit(label, (px - label.get_width() / 2, py + length + 2 * ss))
 
-    # --- bipeds, first biped drawn last (on top)
+
+def _draw_biped(pg: Any, surf: pygame.Surface, cam: _Camera, row: np.ndarray, thigh: float, shank: float,
+                base: tuple[int, ...], contacts: np.ndarray | None, forces: np.ndarray | None,
+                force_scale: float) -> None:
+    """One stick figure (right leg darker, left lighter than ``base``), its ankles in
+    contact marked, and its ground ``forces`` (N: Fx R, Fy R, Fx L, Fy L) as arrows of
+    ``force_scale`` px per N when given."""
+    ss, ppm = SUPERSAMPLE, cam.ppm
     leg_w = max(2, int(round(0.045 * ppm)))
     joint_r = max(2, int(round(0.028 * ppm)))
     hip_r = max(3, int(round(0.075 * ppm)))
     outline = max(1, ss)
-    force_w = max(2, int(round(1.5 * ss)))
-    for i in reversed(range(k)):
-        row = rows[i]
-        if not np.all(np.isfinite(row[:6])):
-            continue
-        base = palette[i % len(palette)]
-        right, left = _shade(base, 0.6), _shade(base, 1.3)
-        pts = to_px(*stick_points_from_state(row, float(np.broadcast_to(l1, (k,))[i]),
-                                             float(np.broadcast_to(l2, (k,))[i])).T)
-        ankle_r, knee_r, hip, knee_l, ankle_l = (tuple(p) for p in pts)
-        for color, chain in ((left, (hip, knee_l, ankle_l)), (right, (hip, knee_r, ankle_r))):
-            pg.draw.lines(surf, color, False, chain, leg_w)
-            for p in chain[1:]:
-                pg.draw.circle(surf, color, p, joint_r + leg_w // 4)
-        if contact_rows is not None:
-            for ankle, flag in ((ankle_r, contact_rows[i, 0]), (ankle_l, contact_rows[i, 1])):
-                if flag:
-                    pg.draw.circle(surf, CONTACT_COLOR, ankle, joint_r + 2 * ss)
-                    pg.draw.circle(surf, OUTLINE_COLOR, ankle, joint_r + 2 * ss, outline)
-        if show_forces and force_rows is not None:
-            for ankle, (fx, fy) in ((ankle_r, force_rows[i, 0:2]), (ankle_l, force_rows[i, 2:4])):
-                if math.isfinite(fx) and math.isfinite(fy) and math.hypot(fx, fy) > 1.0:
-                    scale = force_scale * ss
-                    end = (ankle[0] + fx * scale, ankle[1] - fy * scale)
-                    end = tuple(float(np.clip(v, -_COORD_LIMIT, _COORD_LIMIT)) for v in end)
-                    _arrow(pg, surf, FORCE_COLOR, ankle, end, force_w)
-        pg.draw.circle(surf, base, hip, hip_r)
-        pg.draw.circle(surf, OUTLINE_COLOR, hip, hip_r, outline)
+    right, left = _shade(base, 0.6), _shade(base, 1.3)
+    pts = cam.to_px(*stick_points_from_state(row, thigh, shank).T)
+    ankle_r, knee_r, hip, knee_l, ankle_l = (tuple(p) for p in pts)
+    for color, chain in ((left, (hip, knee_l, ankle_l)), (right, (hip, knee_r, ankle_r))):
+        pg.draw.lines(surf, color, False, chain, leg_w)
+        for p in chain[1:]:
+            pg.draw.circle(surf, color, p, joint_r + leg_w // 4)
+    if contacts is not None:
+        for ankle, flag in ((ankle_r, contacts[0]), (ankle_l, contacts[1])):
+            if flag:
+                pg.draw.circle(surf, CONTACT_COLOR, ankle, joint_r + 2 * ss)
+                pg.draw.circle(surf, OUTLINE_COLOR, ankle, joint_r + 2 * ss, outline)
+    if forces is not None:
+        _draw_ground_forces(pg, surf, ((ankle_r, forces[0:2]), (ankle_l, forces[2:4])), force_scale)
+    pg.draw.circle(surf, base, hip, hip_r)
+    pg.draw.circle(surf, OUTLINE_COLOR, hip, hip_r, outline)
 
-    # --- caption
-    if text:
-        font = _font(20 * ss)
-        y = 8 * ss
-        for line in str(text).splitlines():
-            img = font.render(line, True, TEXT_COLOR)
-            surf.blit(img, (10 * ss, y))
-            y += img.get_height() + 2 * ss
 
-    small = pg.transform.smoothscale(surf, (out_w, out_h)) if ss != 1 else surf
-    return np.ascontiguousarray(pg.surfarray.array3d(small).transpose(1, 0, 2), dtype=np.uint8)
+def _draw_ground_forces(pg: Any, surf: pygame.Surface, arrows: Any, force_scale: float) -> None:
+    """An arrow from each ankle (px) along its force (N, ``force_scale`` px per N of the
+    returned frame), if the force exceeds 1 N."""
+    force_w = max(2, int(round(1.5 * SUPERSAMPLE)))
+    scale = force_scale * SUPERSAMPLE
+    for ankle, (fx, fy) in arrows:
+        if math.isfinite(fx) and math.isfinite(fy) and math.hypot(fx, fy) > 1.0:
+            end = (ankle[0] + fx * scale, ankle[1] - fy * scale)
+            end = tuple(float(np.clip(v, -_COORD_LIMIT, _COORD_LIMIT)) for v in end)
+            _arrow(pg, surf, FORCE_COLOR, ankle, end, force_w)
+
+
+def _draw_caption(surf: pygame.Surface, text: str) -> None:
+    """``text`` at the top left, one line per ``"\\n"``."""
+    font = _font(20 * SUPERSAMPLE)
+    y = 8 * SUPERSAMPLE
+    for line in text.splitlines():
+        img = font.render(line, True, TEXT_COLOR)
+        surf.blit(img, (10 * SUPERSAMPLE, y))
+        y += img.get_height() + 2 * SUPERSAMPLE
 
 
 def trajectory_caption(trajectory: Trajectory, index: int) -> str:
