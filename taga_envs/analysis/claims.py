@@ -242,28 +242,62 @@ def evaluate(xs: Sequence[Sequence[float]],
              suite: Suite = Suite()) -> tuple[list[Evaluation], dict[str, float]]:
     """Evaluate candidates (physical values, ``PARAM_NAMES`` order) in three batched calls.
 
+    Stage 1 walks every candidate on every terrain; stage 2 pushes the flat walkers
+    ``push_force`` N at ``n_phases`` phases, stage 3 ``big_push_force`` N at
+    ``n_big_phases`` (claims ``push_280``, ``push_840_falls``).
+
     Returns the evaluations and run statistics (``sim_s``: simulated biped-seconds,
     ``n_bipeds``)."""
     xs = [np.asarray(x, dtype=np.float64) for x in xs]
     params = [params_from_vector(x) for x in xs]
+    run = _BatchRunner(suite)
+    claims, gaits, flats = _terrain_stage(params, suite, run)
+    starts = _push_start_times(claims, flats, suite)
+    pushed = list(starts)
+    if pushed:
+        small = {i: starts[i][0] for i in pushed}
+        big = {i: starts[i][1] for i in pushed}
+        trs2, duration2 = _push_stage(run, params, small, suite.push_force, suite.post_push)
+        trs3, _ = _push_stage(run, params, big, suite.big_push_force, suite.big_post_push)
+        for i in pushed:
+            claims[i]["push_280"] = _push_280_claim(trs2[i], small[i], starts[i][2], suite, duration2)
+            claims[i]["push_840_falls"] = _push_840_claim(trs3[i], big[i])
+    evals = []
+    for i in range(len(xs)):
+        for name in ("push_280", "push_840_falls"):
+            claims[i].setdefault(name, _not_run(name))
+        ordered = {name: claims[i][name] for name in CLAIMS}
+        evals.append(Evaluation(xs[i], float(sum(c["penalty"] for c in ordered.values())), ordered, gaits[i]))
+    return evals, run.stats
+
+
+class _BatchRunner:
+    """``simulate_batch`` with the suite's dt and recording, counting what it simulates."""
+
+    def __init__(self, suite: Suite) -> None:
+        self.suite = suite
+        self.stats: dict[str, float] = {"sim_s": 0.0, "n_bipeds": 0}
+
+    def __call__(self, plist: list[BipedParams], tlist: list[Terrain], duration: float,
+                 pushes: list[list[Push]] | None = None) -> list[Trajectory]:
+        self.stats["sim_s"] += len(plist) * duration
+        self.stats["n_bipeds"] += len(plist)
+        return simulate_batch(plist, tlist, duration=duration, dt=self.suite.dt, pushes=pushes,
+                              record_interval=self.suite.record_interval, stop_when_all_done=True)
+
+
+def _terrain_stage(params: list[BipedParams], suite: Suite, run: _BatchRunner
+                   ) -> tuple[list[dict[str, dict[str, Any]]], list[dict[str, Any]], list[Trajectory]]:
+    """Stage 1: every candidate on every terrain of the suite. Per candidate: its claims
+    so far (flat gait and terrains), its gait figures and its flat run."""
     terrains = suite.terrains()
     names = list(terrains)
-    n = len(xs)
-    stats = {"sim_s": 0.0, "n_bipeds": 0}
-
-    def run(plist: list[BipedParams], tlist: list[Terrain], duration: float,
-            pushes: list[list[Push]] | None = None) -> list[Trajectory]:
-        stats["sim_s"] += len(plist) * duration
-        stats["n_bipeds"] += len(plist)
-        return simulate_batch(plist, tlist, duration=duration, dt=suite.dt, pushes=pushes,
-                              record_interval=suite.record_interval, stop_when_all_done=True)
-
     stage1 = run([p for p in params for _ in names], [terrains[k] for _ in params for k in names],
                  suite.terrain_duration)
     claims: list[dict[str, dict[str, Any]]] = []
     gaits: list[dict[str, Any]] = []
     flats: list[Trajectory] = []
-    for i in range(n):
+    for i in range(len(params)):
         trs = dict(zip(names, stage1[i * len(names):(i + 1) * len(names)], strict=True))
         c, g = _flat_claims(trs["flat_walk"], suite)
         for k in names[1:]:
@@ -274,10 +308,16 @@ def evaluate(xs: Sequence[Sequence[float]],
         claims.append(c)
         gaits.append(g)
         flats.append(trs["flat_walk"])
+    return claims, gaits, flats
 
-    walkers = [i for i in range(n) if claims[i]["flat_walk"]["passed"]]
+
+def _push_start_times(claims: list[dict[str, dict[str, Any]]], flats: list[Trajectory], suite: Suite
+                      ) -> dict[int, tuple[np.ndarray, np.ndarray, float]]:
+    """Push start times (s) of the small and the big pushes, and the period (s), of every
+    candidate that walked on flat ground; one without a steady stride to time them
+    from gets both push claims marked not run."""
     starts: dict[int, tuple[np.ndarray, np.ndarray, float]] = {}
-    for i in walkers:
+    for i in (i for i in range(len(flats)) if claims[i]["flat_walk"]["passed"]):
         try:
             small, T = push_starts(flats[i], suite, suite.n_phases)
             big, _ = push_starts(flats[i], suite, suite.n_big_phases)
@@ -285,61 +325,56 @@ def evaluate(xs: Sequence[Sequence[float]],
         except ValueError:
             claims[i]["push_280"] = _not_run("push_280")
             claims[i]["push_840_falls"] = _not_run("push_840_falls")
-    pushed = list(starts)
-    if pushed:
-        # stage 2: 280 N at every phase
-        plist, tlist, pl = [], [], []
-        for i in pushed:
-            for s in starts[i][0]:
-                plist.append(params[i])
-                tlist.append(Flat())
-                pl.append([Push(suite.push_force, suite.push_duration, float(s))])
-        duration2 = max(float(starts[i][0][-1]) for i in pushed) + suite.push_duration + suite.post_push
-        trs2 = run(plist, tlist, duration2, pl)
-        # stage 3: 840 N at a subset of phases
-        plist, tlist, pl = [], [], []
-        for i in pushed:
-            for s in starts[i][1]:
-                plist.append(params[i])
-                tlist.append(Flat())
-                pl.append([Push(suite.big_push_force, suite.push_duration, float(s))])
-        duration = max(float(starts[i][1][-1]) for i in pushed) + suite.push_duration + suite.big_post_push
-        trs3 = run(plist, tlist, duration, pl)
-        k2 = k3 = 0
-        for i in pushed:
-            small, big, T = starts[i]
-            shorts, fall_after = [], []
-            for s in small:
-                shorts.append(walk_shortfall(trs2[k2], suite, since=float(s), duration=duration2))
-                fall_after.append(None if trs2[k2].fall_time is None else trs2[k2].fall_time - float(s))
-                k2 += 1
-            mean_short = float(np.mean(shorts))
-            claims[i]["push_280"] = {
-                "passed": mean_short == 0.0, "penalty": 0.0 if mean_short == 0.0 else 1.0 + 2.0 * mean_short,
-                "phases": [round(k / len(small), 4) for k in range(len(small))],
-                "walked": [sh == 0.0 for sh in shorts], "n_walked": sum(sh == 0.0 for sh in shorts),
-                "fall_after_push_s": fall_after, "period": T}
-            fell, margins = [], []
-            for s in big:
-                tr = trs3[k3]
-                k3 += 1
-                fell.append(bool(tr.fell or tr.diverged))
-                after = tr.time >= s
-                hip_min = float(tr.hip_y[after].min()) if after.any() else float("inf")
-                margins.append((hip_min - tr.params.fall_height) / 0.4)
-            any_fell = any(fell)
-            claims[i]["push_840_falls"] = _claim(
-                any_fell, min(max(min(margins), 0.0), 1.0),
-                phases=[round(k / len(big), 4) for k in range(len(big))], fell=fell,
-                min_hip_height_margin=None if any_fell else min(margins) * 0.4)
-    for i in range(n):
-        for name in ("push_280", "push_840_falls"):
-            claims[i].setdefault(name, _not_run(name))
-    evals = []
-    for i in range(n):
-        ordered = {name: claims[i][name] for name in CLAIMS}
-        evals.append(Evaluation(xs[i], float(sum(c["penalty"] for c in ordered.values())), ordered, gaits[i]))
-    return evals, stats
+    return starts
+
+
+def _push_stage(run: _BatchRunner, params: list[BipedParams], starts: dict[int, np.ndarray], force: float,
+                post: float) -> tuple[dict[int, list[Trajectory]], float]:
+    """One batch on flat ground: candidate ``i`` pushed ``force`` N (for the suite's push
+    duration) from each of ``starts[i]`` (s), in one run each, until ``post`` s after the
+    latest push ends. Returns each candidate's runs (in ``starts[i]`` order) and the
+    duration (s)."""
+    suite = run.suite
+    plist = [params[i] for i in starts for _ in starts[i]]
+    pushes = [[Push(force, suite.push_duration, float(s))] for i in starts for s in starts[i]]
+    duration = max(float(times[-1]) for times in starts.values()) + suite.push_duration + post
+    trs = run(plist, [Flat() for _ in plist], duration, pushes)
+    out: dict[int, list[Trajectory]] = {}
+    k = 0
+    for i, times in starts.items():
+        out[i] = trs[k:k + len(times)]
+        k += len(times)
+    return out, duration
+
+
+def _push_280_claim(trs: list[Trajectory], starts: np.ndarray, period: float, suite: Suite,
+                    duration: float) -> dict[str, Any]:
+    """Claim ``push_280``: the biped walks on after the push at every phase (penalty from
+    the mean walking shortfall)."""
+    shorts = [walk_shortfall(tr, suite, since=float(s), duration=duration) for tr, s in zip(trs, starts,
+                                                                                             strict=True)]
+    fall_after = [None if tr.fall_time is None else tr.fall_time - float(s) for tr, s in zip(trs, starts,
+                                                                                              strict=True)]
+    mean_short = float(np.mean(shorts))
+    return {"passed": mean_short == 0.0, "penalty": 0.0 if mean_short == 0.0 else 1.0 + 2.0 * mean_short,
+            "phases": [round(k / len(starts), 4) for k in range(len(starts))],
+            "walked": [sh == 0.0 for sh in shorts], "n_walked": sum(sh == 0.0 for sh in shorts),
+            "fall_after_push_s": fall_after, "period": period}
+
+
+def _push_840_claim(trs: list[Trajectory], starts: np.ndarray) -> dict[str, Any]:
+    """Claim ``push_840_falls``: the big push makes the biped fall at some phase (penalty:
+    how far above its fall height the hip stayed, in units of 0.4 m)."""
+    fell, margins = [], []
+    for tr, s in zip(trs, starts, strict=True):
+        fell.append(bool(tr.fell or tr.diverged))
+        after = tr.time >= s
+        hip_min = float(tr.hip_y[after].min()) if after.any() else float("inf")
+        margins.append((hip_min - tr.params.fall_height) / 0.4)
+    any_fell = any(fell)
+    return _claim(any_fell, min(max(min(margins), 0.0), 1.0),
+                  phases=[round(k / len(starts), 4) for k in range(len(starts))], fell=fell,
+                  min_hip_height_margin=None if any_fell else min(margins) * 0.4)
 
 
 def robustness(x: Sequence[float], suite: Suite = Suite(), *, n_fine: int = 40, n_big: int = 10,
