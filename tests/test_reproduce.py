@@ -113,3 +113,25 @@ def test_figures_write_their_numbers_and_two_runs_agree_byte_for_byte(tmp_path):
     assert fig3["run"]["right_touchdown_times"] and fig3["push"]["force"] == 280.0
     fig5 = json.loads((tmp_path / "a" / "fig5.json").read_text())
     assert len(fig5["terrains"]) >= 3 and all("fell" in t["run"] for t in fig5["terrains"])
+
+
+def test_fig8_writes_its_numbers_and_two_quick_runs_agree_byte_for_byte(all_quick, tmp_path):
+    out, _ = all_quick
+    (path,) = reproduce("fig8", tmp_path, quick=True)
+    assert path == tmp_path / "fig8.png"
+    assert (tmp_path / "fig8.json").read_bytes() == (out / "fig8.json").read_bytes()
+    data = json.loads((tmp_path / "fig8.json").read_text())
+    assert data["figure"] == "fig8" and data["quick"] is True and data["params"]["preset"] == "corrected1991"
+    free, coupled = data["panels"]
+    assert (free["contender"], coupled["contender"]) == ("no_coupling", "pulse+eq5")
+    assert (free["pulse"], coupled["pulse"]) == (False, True)
+    for panel in (free, coupled):
+        assert panel["end_time"] == pytest.approx(data["duration"])
+        for td in panel["right_touchdowns"].values():
+            times = [t for t, _ in td]
+            assert len(times) >= 5 and times == sorted(times)
+        pd = panel["phase_difference"]
+        assert len(pd["times"]) == len(pd["dphi"]) == len(panel["right_touchdowns"]["biped_0"]) - 1
+    # Coupled, the mismatched bipeds stay closer in phase and position than uncoupled.
+    assert abs(coupled["phase_difference"]["dphi"][-1]) < abs(free["phase_difference"]["dphi"][-1])
+    assert abs(coupled["hip_gap"]["final"]) < abs(free["hip_gap"]["final"])
