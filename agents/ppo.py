@@ -55,7 +55,7 @@ import numpy as np
 import yaml
 
 from agents.config import TrainConfig, merge
-from taga_envs.cli import OneLineParser
+from taga_envs.console import OneLineParser
 from taga_envs.envs.config import BipedEnvConfig, PairEnvConfig, env_kwargs
 
 REPO_ROOT = Path(__file__).resolve().parents[1]

@@ -19,7 +19,7 @@ Bools are not numbers here (``target_speed=True`` is refused); numpy scalars are
 from __future__ import annotations
 
 import math
-from collections.abc import Mapping, Sequence
+from collections.abc import Sequence
 from typing import Any
 
 import numpy as np
@@ -36,7 +36,7 @@ from .config import (
     show,
 )
 
-__all__ = ["InputTypeError", "action_array", "choice", "flag", "integer", "pushes", "real", "show"]
+__all__ = ["InputTypeError", "action_array", "choice", "flag", "integer", "real", "show"]
 
 
 def real(name: str, value: Any, low: float = -math.inf, high: float = math.inf, *,
@@ -109,28 +109,3 @@ def action_array(name: str, value: Any, shape: tuple[int, ...], hint: str = "") 
         raise ValueError(f"{name} must have shape {tuple(shape)}{hint}, got {arr.shape}")
     # One dtype and layout for the numba helpers (another would compile them again).
     return np.ascontiguousarray(arr, dtype=np.float64)
-
-
-def pushes(name: str, value: Any, max_count: int) -> list[Any]:
-    """A list of ``Push`` from a list/tuple of ``Push`` or ``(force_x, duration, start[,
-    force_y])`` tuples (N, s, s, N), at most ``max_count`` of them."""
-    from .model.batch import Push  # here, not at the top: the model imports this module
-
-    if isinstance(value, (str, bytes, Mapping)) or not isinstance(value, (list, tuple)):
-        raise InputTypeError(f"{name} must be a list of Push or (force_x, duration, start[, force_y]) "
-                             f"tuples, got {show(value)}")
-    if len(value) > max_count:
-        raise ValueError(f"{name}: at most {max_count} pushes per episode, got {len(value)}")
-    out = []
-    for i, item in enumerate(value):
-        if isinstance(item, Push):
-            out.append(item)
-            continue
-        if not isinstance(item, (list, tuple)) or not 3 <= len(item) <= 4:
-            raise InputTypeError(f"{name}[{i}] must be a Push or a (force_x, duration, start[, force_y]) "
-                                 f"tuple, got {show(item)}")
-        try:
-            out.append(Push(*item))
-        except ValueError as err:
-            raise type(err)(f"{name}[{i}]: {err}") from None
-    return out

@@ -10,9 +10,8 @@ from gymnasium import spaces
 
 from ..extras import require_pygame
 from ..model import MAX_PUSHES, NOMINAL, BipedParams, Push, Terrain
-from ..model.batch import check_snapshot
+from ..model.batch import check_pushes, check_snapshot
 from ..validation import action_array, integer
-from ..validation import pushes as check_pushes
 from .core import (
     CONTROL_DT,
     ENV_DT,

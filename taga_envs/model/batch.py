@@ -15,7 +15,6 @@ from typing import Any
 import numpy as np
 
 from ..validation import InputTypeError, integer, real, show
-from ..validation import pushes as check_pushes
 from . import kernel
 from .dispatch import run_blocks
 from .fields import AUX_FIELDS, DRIVE_FIELDS, N_FEEDBACK_GAINS, STATE_FIELDS
@@ -158,6 +157,29 @@ class Push:
             if "Push." in str(err):
                 raise
             raise ValueError(f"push {text!r} must look like FX:DUR@T0, e.g. 280:0.2@8.3") from None
+
+
+def check_pushes(name: str, value: Any, max_count: int) -> list[Any]:
+    """A list of ``Push`` from a list/tuple of ``Push`` or ``(force_x, duration, start[,
+    force_y])`` tuples (N, s, s, N), at most ``max_count`` of them."""
+    if isinstance(value, (str, bytes, Mapping)) or not isinstance(value, (list, tuple)):
+        raise InputTypeError(f"{name} must be a list of Push or (force_x, duration, start[, force_y]) "
+                             f"tuples, got {show(value)}")
+    if len(value) > max_count:
+        raise ValueError(f"{name}: at most {max_count} pushes per episode, got {len(value)}")
+    out = []
+    for i, item in enumerate(value):
+        if isinstance(item, Push):
+            out.append(item)
+            continue
+        if not isinstance(item, (list, tuple)) or not 3 <= len(item) <= 4:
+            raise InputTypeError(f"{name}[{i}] must be a Push or a (force_x, duration, start[, force_y]) "
+                                 f"tuple, got {show(item)}")
+        try:
+            out.append(Push(*item))
+        except ValueError as err:
+            raise type(err)(f"{name}[{i}]: {err}") from None
+    return out
 
 
 def _body_rows(p: BipedParams) -> dict[int, float]:

@@ -15,9 +15,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..validation import pushes as check_pushes
 from ..validation import real, show
-from .batch import BipedBatch, Push
+from .batch import BipedBatch, Push, check_pushes
 from .layout import (
     AUX_DIVERGE_TIME,
     AUX_DIVERGED,
