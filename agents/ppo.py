@@ -249,6 +249,8 @@ class NormalizedPolicy:
         self.normalizer = normalizer
         self.normalizer.training = False
         self.normalizer.norm_reward = False
+        self.action_space = model.action_space
+        self.observation_space = model.observation_space
 
     def predict(self, observation: np.ndarray, state: Any = None, episode_start: Any = None,
                 deterministic: bool = False) -> tuple[np.ndarray, Any]:

@@ -107,3 +107,15 @@ def test_curves_of_several_runs_draw_one_figure_and_keep_each_run_in_the_json(no
     assert curves_main([str(run_dir), str(run_dir), "--out", str(png), "--json", str(js)]) == 0
     assert png.stat().st_size > 5_000
     assert list(json.loads(js.read_text())) == [run_dir.name]  # the same folder twice: one key
+
+
+def test_bench_runs_a_normalized_model_as_a_contender(normalized_run):
+    """The benchmark takes a model with saved statistics (the NormalizedPolicy carries the
+    model's spaces, from which the benchmark picks the action mode)."""
+    from agents import benchmark
+
+    cfg = benchmark.load_bench_config(ROOT / "configs" / "bench" / "tiny.yaml")
+    cfg["biped"]["model"] = str(normalized_run[0] / "model.zip")
+    rows = benchmark.bench({**cfg, "pair": None, "out_dir": ""})
+    contenders = {r["contender"] for r in rows if r["suite"] == "biped"}
+    assert len(contenders) == 2 and "fixed_cpg" in contenders
