@@ -110,7 +110,8 @@ def _run_config(model_path: str | Path) -> dict[str, Any] | None:
     (how ``models/`` keeps several), else the ``config.yaml`` of its folder or the one above."""
     p = Path(model_path).resolve()
     beside = p.with_name(f"{p.stem}.config.yaml")
-    for path in (beside, p.parent / "config.yaml", p.parent.parent / "config.yaml"):
+    # an RLlib run folder (or its checkpoint folder) holds its config.yaml / the one above
+    for path in (p / "config.yaml", beside, p.parent / "config.yaml", p.parent.parent / "config.yaml"):
         if path.is_file():
             return yaml.safe_load(path.read_text())
     return None

@@ -169,6 +169,8 @@ class RLlibSettings(Config):
 
     num_env_runners: int | None = optional(integer(0, 4096), omit_none=True)
     num_cpus: int | None = optional(integer(1, 10**5), omit_none=True)
+    policies: str | None = optional(choice("shared", "separate"), omit_none=True)
+    """Pair only: one policy for every higher center, or one per side (biped_0, biped_1)."""
 
 
 @dataclass(frozen=True)

@@ -8,7 +8,9 @@ a checkpoint and a metrics line per iteration), and the policy adapter that lets
 The env runners step the native vector env: ``TagaBiped-v0`` is registered with a
 ``vector_entry_point``, and RLlib's ``gym_env_vectorize_mode="vector_entry_point"``
 makes each runner build one ``TagaBipedVectorEnv`` of ``n_envs`` bipeds, one kernel
-call per runner step. Kind ``biped`` only for now.
+call per runner step. Kind ``pair``: ``agents.rllib_pair.PairMultiAgentEnv``, all
+``n_envs`` pairs of a runner in one batch, one policy for all higher centers
+(``rllib: {policies: shared}``, the default) or one per side (``separate``).
 
 Run folder: ``config.yaml`` (resolved), ``rllib/`` (the last checkpoint, restorable with
 ``Algorithm.from_checkpoint``), ``metrics.jsonl`` (one line per iteration),
@@ -66,19 +68,31 @@ def ppo_config(cfg: Mapping[str, Any], env_config: Mapping[str, Any]) -> Any:
     model: dict[str, Any] = {"fcnet_hiddens": list(policy.get("net_arch", [64, 64]))}
     if "activation_fn" in policy:
         model["fcnet_activation"] = policy["activation_fn"]  # RLlib takes the same names
-    return (
-        PPOConfig()
+    config = PPOConfig()
+    if cfg["kind"] == "pair":
+        # One multi-agent env per runner holding all n_envs pairs in one batch.
+        from agents.rllib_pair import PairMultiAgentEnv, policy_ids, policy_of
+
+        mode = (cfg.get("rllib") or {}).get("policies") or "shared"
+        training["train_batch_size_per_learner"] *= 2  # two agents per pair, as SB3's 2K envs
+        config = (config
+                  .environment(PairMultiAgentEnv, env_config={"n_pairs": cfg["n_envs"], **env_config},
+                               normalize_actions=False, clip_actions=False)
+                  .env_runners(num_env_runners=num_env_runners, num_envs_per_env_runner=1,
+                               rollout_fragment_length="auto")
+                  .multi_agent(policies=set(policy_ids(mode)),
+                               policy_mapping_fn=lambda agent, *_, mode=mode, **__: policy_of(agent, mode)))
+    else:
         # The env clips its actions to its own Box(-1, 1): RLlib's per-env unsquash / clip
         # connector (a Python call per env and step) would compute the identity.
-        .environment(ENV_ID, env_config=dict(env_config), normalize_actions=False, clip_actions=False)
-        .env_runners(num_env_runners=num_env_runners,
-                     num_envs_per_env_runner=cfg["n_envs"],
-                     gym_env_vectorize_mode="vector_entry_point",
-                     rollout_fragment_length="auto")
-        .training(**training)
-        .rl_module(model_config=model)
-        .debugging(seed=cfg["seed"])
-    )
+        config = (config
+                  .environment(ENV_ID, env_config=dict(env_config),
+                               normalize_actions=False, clip_actions=False)
+                  .env_runners(num_env_runners=num_env_runners,
+                               num_envs_per_env_runner=cfg["n_envs"],
+                               gym_env_vectorize_mode="vector_entry_point",
+                               rollout_fragment_length="auto"))
+    return config.training(**training).rl_module(model_config=model).debugging(seed=cfg["seed"])
 
 
 def _init_ray(cfg: Mapping[str, Any]) -> None:
@@ -94,12 +108,15 @@ def _init_ray(cfg: Mapping[str, Any]) -> None:
 def _iteration_metrics(result: Mapping[str, Any], started: float) -> dict[str, Any]:
     runners = result.get("env_runners", {})
     steps = result.get("num_env_steps_sampled_lifetime", runners.get("num_env_steps_sampled_lifetime", 0))
+    def number(value: Any) -> float | None:  # RLlib gives numpy scalars (int64) too
+        return None if value is None else float(value)
+
     return {
         "iteration": int(result.get("training_iteration", 0)),
         "env_steps": int(steps or 0),
-        "episode_return_mean": runners.get("episode_return_mean"),
-        "episode_len_mean": runners.get("episode_len_mean"),
-        "num_episodes": runners.get("num_episodes"),
+        "episode_return_mean": number(runners.get("episode_return_mean")),
+        "episode_len_mean": number(runners.get("episode_len_mean")),
+        "num_episodes": number(runners.get("num_episodes")),
         "wall_clock_s": round(time.perf_counter() - started, 2),
     }
 
@@ -112,8 +129,6 @@ def train(cfg: Mapping[str, Any], env_config: Mapping[str, Any], run_dir: Path,
 
     from taga_envs.precompile import compile_all
 
-    if cfg["kind"] != "biped":
-        raise ValueError("backend: rllib supports kind: biped (the pair comes next)")
     _init_ray(cfg)  # first: without the extra this says which one is missing
     compile_all(progress=False)  # env runners load the cache instead of compiling
     algo = ppo_config(cfg, env_config).build_algo()
@@ -147,25 +162,41 @@ def train(cfg: Mapping[str, Any], env_config: Mapping[str, Any], run_dir: Path,
 
 class RLlibPolicy:
     """An RLlib checkpoint's policy with SB3's ``predict`` signature (deterministic: the
-    Gaussian's mean), so evaluation and the benchmark run it like an SB3 model."""
+    Gaussian's mean), so evaluation and the benchmark run it like an SB3 model.
+
+    A pair checkpoint with one policy per side (``policies: separate``) acts on rows in
+    the order of SB3's pair envs and of the benchmark: row ``2k + j`` is ``biped_j``."""
 
     def __init__(self, checkpoint: str | Path) -> None:
         from ray.rllib.core.rl_module.rl_module import RLModule
 
         path = Path(checkpoint).resolve()
-        if not path.joinpath(*MODULE_PATH).is_dir():
-            raise ValueError(f"{path}: not an RLlib checkpoint (no {'/'.join(MODULE_PATH)})")
-        self.module = RLModule.from_checkpoint(str(path.joinpath(*MODULE_PATH)))
+        modules = path.joinpath(*MODULE_PATH[:-1])
+        names = sorted(p.name for p in modules.iterdir() if p.is_dir()) if modules.is_dir() else []
+        if not names:
+            raise ValueError(f"{path}: not an RLlib checkpoint (no {'/'.join(MODULE_PATH[:-1])}/<policy>)")
+        self.modules = [RLModule.from_checkpoint(str(modules / name)) for name in names]
+        self.module = self.modules[0]
         self.action_space = self.module.action_space
 
-    def predict(self, obs: np.ndarray, deterministic: bool = True) -> tuple[np.ndarray, None]:
-        """Actions ``(N, k)`` for observations ``(N, 62)``."""
+    def _mean_and_log_std(self, module: Any, obs: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         import torch
 
         with torch.no_grad():
-            out = self.module.forward_inference({"obs": torch.as_tensor(np.asarray(obs, np.float32))})
-        inputs = out["action_dist_inputs"].numpy()
-        mean, log_std = np.split(inputs, 2, axis=-1)
+            out = module.forward_inference({"obs": torch.as_tensor(np.asarray(obs, np.float32))})
+        mean, log_std = np.split(out["action_dist_inputs"].numpy(), 2, axis=-1)
+        return mean, log_std
+
+    def predict(self, obs: np.ndarray, deterministic: bool = True) -> tuple[np.ndarray, None]:
+        """Actions ``(N, k)`` for observations ``(N, d)``."""
+        obs = np.asarray(obs, np.float32)
+        if len(self.modules) == 1:
+            mean, log_std = self._mean_and_log_std(self.module, obs)
+        else:  # one module per side: biped_0 on the even rows, biped_1 on the odd ones
+            mean = np.empty((len(obs), self.action_space.shape[0]), np.float32)
+            log_std = np.empty_like(mean)
+            for side, module in enumerate(self.modules):
+                mean[side::2], log_std[side::2] = self._mean_and_log_std(module, obs[side::2])
         if deterministic:
             return np.clip(mean, -1.0, 1.0), None
         rng = np.random.default_rng()
