@@ -27,6 +27,11 @@ Examples::
     python scripts/calibrate.py --resume --generations 80 --out runs/calibration
     python scripts/calibrate.py --smoke --out /tmp/calib_smoke
     python scripts/calibrate.py --export configs/calibration/nominal.json --out runs/calibration
+    python scripts/calibrate.py --ray auto --popsize 64 --out runs/calibration   # on a Ray cluster
+
+``--ray [local|auto|ADDRESS]`` spreads every generation's population over Ray tasks (each
+chunk of members one ``claims.evaluate``, i.e. three batched kernel calls); the scores,
+``best.json`` and the CMA-ES path are the same bits as a run here (``timings`` aside).
 """
 
 from __future__ import annotations
@@ -53,6 +58,7 @@ from taga_envs.analysis.claims import (
     Evaluation,
     Suite,
     evaluate,
+    evaluate_population,
     gait_figures,
     params_from_vector,
     robustness,
@@ -60,6 +66,7 @@ from taga_envs.analysis.claims import (
     to_physical,
     vector_dict,
 )
+from taga_envs.analysis.tasks import TaskRunner
 from taga_envs.model import CORRECTED_1991, Flat, simulate
 
 X0_CORRECTED = np.array([CORRECTED_1991.torque.ankle_flexor, CORRECTED_1991.torque.ankle_extensor,
@@ -108,6 +115,8 @@ def parse_args(argv: Sequence[str] | None = None) -> argparse.Namespace:
     ap.add_argument("--export", type=Path, default=None,
                     help="write OUT/best.json plus a dt-halving check of its flat gait to this path; exit")
     ap.add_argument("--quiet", action="store_true", help="no progress bar")
+    ap.add_argument("--ray", nargs="?", const="local", default=None, metavar="ADDRESS",
+                    help="evaluate each population on Ray tasks: local (default), auto or a cluster address")
     args = ap.parse_args(argv)
     if args.generations is None:
         args.generations = 2 if args.smoke else 60
@@ -195,6 +204,7 @@ def main(argv: Sequence[str] | None = None) -> dict[str, Any]:
         if log_path.exists():
             log_path.unlink()
 
+    tasks = TaskRunner(args.ray)
     t_start = time.perf_counter()
     wall_before = state["wall_s"]
     bar = tqdm(total=args.generations, initial=state["generation"], disable=args.quiet,
@@ -211,7 +221,7 @@ def main(argv: Sequence[str] | None = None) -> dict[str, Any]:
             t0 = time.perf_counter()
             Z = es.ask()
             xs = [to_physical(z) for z in Z]
-            evals, stats = evaluate(xs, suite)
+            evals, stats = evaluate_population(xs, suite, tasks)
             scores = [ev.score for ev in evals]
             es.tell(Z, scores)
             gen = state["generation"] + 1

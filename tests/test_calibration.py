@@ -140,3 +140,19 @@ def test_calibrate_smoke_writes_files_and_resumes(tmp_path):
     script.main(["--smoke", "--out", str(fresh), "--quiet"])
     log_fresh = [json.loads(line) for line in (fresh / "log.jsonl").read_text().splitlines()]
     assert [r["score_best"] for r in log_fresh] == pytest.approx([r["score_best"] for r in log])
+
+
+def test_a_population_in_chunks_scores_the_same_bits_as_in_one_batch():
+    """What ``calibrate.py --ray`` relies on: members evaluated in separate chunks (as Ray
+    tasks do) get the same scores, claims and gaits as in one batch."""
+    from taga_envs.analysis.claims import SMOKE, _evaluate_chunk, evaluate
+
+    rng = np.random.default_rng(4)
+    xs = [to_physical(np.clip(to_normalized(np.array([73.5, 52.2, 5.74] + [1.0] * 8))
+                              + rng.normal(0.0, 0.05, 11), 0.0, 1.0)) for _ in range(3)]
+    whole, stats = evaluate(xs, SMOKE)
+    parts = _evaluate_chunk(xs[:1], SMOKE) + _evaluate_chunk(xs[1:], SMOKE)
+    assert [ev.score for ev, _ in parts] == [ev.score for ev in whole]
+    assert [ev.claims for ev, _ in parts] == [ev.claims for ev in whole]
+    assert [ev.gait for ev, _ in parts] == [ev.gait for ev in whole]
+    assert sum(share["n_bipeds"] for _, share in parts) == stats["n_bipeds"]

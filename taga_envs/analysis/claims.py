@@ -38,6 +38,7 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 from dataclasses import asdict, dataclass, replace
+from functools import partial
 from typing import Any
 
 import numpy as np
@@ -56,6 +57,7 @@ from ..model import (
     simulate_batch,
 )
 from .gait import MIN_WALKING_SPEED, stride_spread, walked
+from .tasks import LOCAL, TaskRunner
 
 PARAM_NAMES: tuple[str, ...] = ("p_af", "p_ae", "u0", "a1", "a2", "a3", "a4", "a5", "a6", "a7", "a8")
 """Calibrated quantities: ankle flexor/extensor gains (N m), u0, multipliers on a1..a8."""
@@ -422,3 +424,27 @@ def robustness(x: Sequence[float], suite: Suite = Suite(), *, n_fine: int = 40, 
         "grades": {f"{g:+.2f}": {"walked": ok(tr), "speed_last": speed(tr), "fall_time": tr.fall_time}
                    for g, tr in zip(grades, slopes, strict=True)},
     }
+
+
+def _evaluate_chunk(xs: Sequence[np.ndarray], suite: Suite) -> list[tuple[Evaluation, dict[str, float]]]:
+    """``evaluate`` of one chunk of a population, each evaluation with a share of the
+    chunk's statistics (all of it on the first, so the shares add up)."""
+    evals, stats = evaluate(xs, suite)
+    none = {key: 0.0 * value for key, value in stats.items()}
+    return [(ev, stats if i == 0 else none) for i, ev in enumerate(evals)]
+
+
+def evaluate_population(xs: Sequence[Sequence[float]], suite: Suite = Suite(),
+                        tasks: TaskRunner = LOCAL) -> tuple[list[Evaluation], dict[str, float]]:
+    """``evaluate`` for a population, its members spread over ``tasks`` (Ray tasks, each
+    chunk evaluated in its own three batched calls; here: one ``evaluate``). A candidate's
+    runs do not depend on the batch they share, so the evaluations are the same bits."""
+    xs = [np.asarray(x, dtype=np.float64) for x in xs]
+    if not tasks.distributed:
+        return evaluate(xs, suite)
+    parts = tasks.map(partial(_evaluate_chunk, suite=suite), xs)
+    stats: dict[str, float] = {}
+    for _, share in parts:
+        for key, value in share.items():
+            stats[key] = stats.get(key, 0) + value
+    return [ev for ev, _ in parts], stats
