@@ -60,12 +60,17 @@ class TaskRunner:
         n = self.chunks or max(1, int(ray.cluster_resources().get("CPU", 1)))
         n = min(n, len(items))
         edges = [len(items) * k // n for k in range(n + 1)]
-        remote = ray.remote(fn)
-        futures = [remote.remote(items[a:b]) for a, b in zip(edges[:-1], edges[1:], strict=True)]
+        remote = ray.remote(_apply)  # fn travels as an argument: a partial or a closure works too
+        futures = [remote.remote(fn, items[a:b]) for a, b in zip(edges[:-1], edges[1:], strict=True)]
         out: list[R] = []
         for part in ray.get(futures):
             out.extend(part)
         return out
+
+
+def _apply(fn: Callable[[Sequence[T]], list[R]], chunk: Sequence[T]) -> list[R]:
+    """One Ray task: ``fn`` on one chunk."""
+    return list(fn(chunk))
 
 
 LOCAL = TaskRunner()
