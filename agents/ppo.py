@@ -58,8 +58,6 @@ from agents.config import TrainConfig, merge
 from taga_envs.console import OneLineParser
 from taga_envs.envs.config import BipedEnvConfig, PairEnvConfig, env_kwargs
 
-REPO_ROOT = Path(__file__).resolve().parents[1]
-
 # --- 1. the config: agents.config.TrainConfig (typed, one validator) -------------------------
 
 

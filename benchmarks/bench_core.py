@@ -54,7 +54,6 @@ import numpy as np
 import taga_envs.model.kernel as _kernel_module
 from taga_envs.model import NOMINAL, BipedBatch, simulate
 from taga_envs.model.batch import PARALLEL_MIN_BIPEDS
-from taga_envs.model.layout import AUX_ACTIVE
 
 DT = 1e-4
 BATCH_SIZES = (1, 16, 256, 1024)
@@ -136,7 +135,7 @@ def bench_batch(n: int, target_s: float, repeats: int, probe_s: float) -> dict[s
         t0 = time.perf_counter()
         batch.step(n_steps)
         wall = time.perf_counter() - t0
-        all_walking &= bool(np.all(batch.aux_row(AUX_ACTIVE) == 1.0))
+        all_walking &= bool(np.all(batch.active))
         return wall
 
     wall, walls = best_of(once, repeats)

@@ -13,6 +13,7 @@ from agents.analytic_coupler import make_contender
 
 from .. import pair_v0
 from ..analysis.sync import touchdown_phase_difference
+from ..envs.core import CONTROL_DT
 from ..envs.pair import AGENTS
 from ..render.canvas import save_png
 from ..render.fig8 import PairWalk, draw_fig8
@@ -20,8 +21,6 @@ from .numbers import params_record, write_json
 
 PANELS = (("no_coupling", "A  no interaction"), ("pulse+eq5", "B  pulse + equation (5)"))
 """Contender (``agents.analytic_coupler.CONTENDERS``) and title of each panel."""
-CONTROL_DT = 0.02
-"""The pair env's control step (s)."""
 DURATION, QUICK_DURATION = 40.0, 12.0
 """Simulated time of each run (s): the figure, and ``--quick``."""
 
@@ -41,7 +40,7 @@ def record_walk(contender: str, duration: float, seed: int) -> PairWalk:
         times.append(infos[AGENTS[0]]["time"])
         done = any(terms.values()) or any(truncs.values())
     right = (unwrapped.touchdowns(AGENTS[0], "right"), unwrapped.touchdowns(AGENTS[1], "right"))
-    bodies = (unwrapped.sim.batch.params_list[0].body, unwrapped.sim.batch.params_list[1].body)
+    bodies = (unwrapped.params[0].body, unwrapped.params[1].body)
     return PairWalk(time=np.asarray(times), states=np.asarray(states), right=right, bodies=bodies)
 
 

@@ -37,12 +37,13 @@ from typing import Any
 
 import numpy as np
 
+from ..analysis.phase import wrap_phase
 from ..analysis.prc import RIGHT_HIP_FLEXOR, Equilibrium, PairMap, PRCResult, pair_map, pulse_phase_response
 from ..analysis.ptc import phase_transition_curve, steady_reference
 from ..analysis.pulsemap import PULSE_CLASSES, classify, equilibria, pulse_map, run_pulse_grid
 from ..analysis.tasks import LOCAL, TaskRunner
 from ..analysis.walkrun import u0_sweep
-from ..envs.pair import PULSE_AMPLITUDE, PULSE_DURATION, wrap_phase
+from ..envs.pair import PULSE_AMPLITUDE, PULSE_DURATION
 from ..model import (
     CORRECTED_1991,
     NOMINAL,
