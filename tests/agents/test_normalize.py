@@ -13,7 +13,7 @@ from agents.config import NORMALIZE_DEFAULTS
 from agents.curves import CURVE_TAGS, learning_curves
 from agents.curves import main as curves_main
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 TRAIN = ROOT / "configs" / "train"
 
 

@@ -224,7 +224,7 @@ def test_pulse_map_equilibria_and_classes_from_run_outcomes():
 
 class _ChunksHere:
     """A TaskRunner stand-in that cuts the list into 3 chunks and runs them one by one
-    here: what Ray tasks do, without Ray (tests/test_ray.py runs the real thing)."""
+    here: what Ray tasks do, without Ray (tests/agents/test_ray.py runs the real thing)."""
 
     def map(self, fn, items):
         items = list(items)

@@ -13,7 +13,7 @@ from agents import benchmark, ppo
 from agents.config import TrainConfig
 from agents.sb3_vec import PairSB3VecEnv, TagaSB3VecEnv
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 TRAIN = ROOT / "configs" / "train"
 
 

@@ -14,7 +14,7 @@ from taga_envs.analysis.ptc import phase_transition_curve
 from taga_envs.model import NOMINAL, BipedParams, Flat, Irregular, Push, Sinusoid, Slope, simulate_batch
 
 PHASES = np.linspace(0.0, 1.0, 5, endpoint=False)
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 
 
 @pytest.fixture(scope="module")

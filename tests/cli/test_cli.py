@@ -63,7 +63,7 @@ def test_reproduce_command_writes_the_figure(tmp_path, capsys):
 def test_train_and_evaluate_commands_run_a_tiny_config(tmp_path):
     from pathlib import Path
 
-    root = Path(__file__).resolve().parents[1]
+    root = Path(__file__).resolve().parents[2]
     config = root / "configs" / "train" / "tiny_biped.yaml"
     assert main(["train", "--config", str(config), "--out-dir", str(tmp_path)]) == 0
     runs = [p for p in tmp_path.iterdir() if (p / "model.zip").exists()]

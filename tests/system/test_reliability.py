@@ -40,7 +40,7 @@ from taga_envs.model import (
 from taga_envs.model import batch as batch_module
 from taga_envs.model.layout import AUX_ACTIVE, AUX_TD_COUNT_L, AUX_TD_COUNT_R
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 ZERO9 = np.zeros(9, np.float32)
 
 

@@ -9,7 +9,7 @@ from pathlib import Path
 
 import pytest
 
-SCRIPT = Path(__file__).resolve().parents[1] / "scripts" / "golden.py"
+SCRIPT = Path(__file__).resolve().parents[2] / "scripts" / "golden.py"
 _spec = importlib.util.spec_from_file_location("golden", SCRIPT)
 golden = importlib.util.module_from_spec(_spec)
 _spec.loader.exec_module(golden)

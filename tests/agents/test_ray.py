@@ -13,7 +13,7 @@ import pytest
 
 pytestmark = pytest.mark.ray
 
-REPO = Path(__file__).resolve().parents[1]
+REPO = Path(__file__).resolve().parents[2]
 TINY = REPO / "configs" / "train" / "rllib_tiny_biped.yaml"
 
 

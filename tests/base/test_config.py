@@ -23,7 +23,7 @@ from taga_envs.envs.vector import TagaBipedVectorEnv
 from taga_envs.model import NOMINAL, BipedParams, BodyParams
 from taga_envs.validation import real
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 TINY = ROOT / "configs" / "train" / "tiny_biped.yaml"
 
 

@@ -18,7 +18,7 @@ from hypothesis import strategies as st
 from taga_envs.envs.curriculum import Curriculum, CurriculumError, Level
 from taga_envs.model import Flat, Hill, Irregular, Push, Sinusoid, Slope, Terrain
 
-CONFIG_DIR = Path(__file__).resolve().parents[1] / "configs" / "terrain"
+CONFIG_DIR = Path(__file__).resolve().parents[2] / "configs" / "terrain"
 CONFIGS = sorted(CONFIG_DIR.glob("*.yaml"))
 
 

@@ -21,7 +21,7 @@ from taga_envs.envs import fastpath
 from taga_envs.envs.biped import TagaBipedEnv
 from taga_envs.model import NOMINAL, BipedBatch, kernel
 
-PROBE = Path(__file__).parent / "helpers" / "first_step.py"
+PROBE = Path(__file__).resolve().parents[1] / "helpers" / "first_step.py"
 PACKAGE = Path(taga_envs.__file__).parent
 NOTICE = "compiling the numba kernel for this machine"
 

@@ -24,7 +24,7 @@ from taga_envs.analysis.claims import (
 from taga_envs.analysis.gait import phase_at, steady, steady_period, walked
 from taga_envs.model import CORRECTED_1991, Flat, Push, simulate_batch
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 
 
 def _load_script():
