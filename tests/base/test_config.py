@@ -1,30 +1,20 @@
-"""The one validator (taga_envs.config) and the typed config classes built on it."""
+"""The one validator (taga_envs.config), and a property over every config class built on it
+(the classes themselves: ``tests/envs/test_env_config.py``, ``tests/agents/test_agent_config.py``)."""
 
 from __future__ import annotations
 
 import dataclasses
-import inspect
 import math
 from dataclasses import dataclass
-from pathlib import Path
 
 import numpy as np
 import pytest
-import yaml
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from agents.config import BenchConfig, PPOSettings, SweepConfig, TrainConfig
+from agents.config import PPOSettings
 from taga_envs.config import Config, ConfigError, Integer, Number, build, integer, listof, nested, number
-from taga_envs.envs.biped import TagaBipedEnv
-from taga_envs.envs.config import BipedEnvConfig, PairEnvConfig, yaml_keys
-from taga_envs.envs.pair import TagaPairEnv
-from taga_envs.envs.vector import TagaBipedVectorEnv
-from taga_envs.model import NOMINAL, BipedParams, BodyParams
 from taga_envs.validation import real
-
-ROOT = Path(__file__).resolve().parents[2]
-TINY = ROOT / "configs" / "train" / "tiny_biped.yaml"
 
 
 @dataclass(frozen=True)
@@ -37,12 +27,6 @@ class Inner(Config):
 class Outer(Config):
     count: int = integer(1, 10)
     inner: Inner = nested(Inner)
-
-
-def _write(tmp_path: Path, data: dict) -> Path:
-    path = tmp_path / "bad.yaml"
-    path.write_text(yaml.safe_dump({"base": str(TINY), **data}))
-    return path
 
 
 # --- the validator ----------------------------------------------------------------------------
@@ -164,74 +148,3 @@ def _required_fill(cls: type, skip: str) -> dict:
     fill = {"CurriculumRule": {"window": 10, "advance_threshold": 0.8, "fallback_threshold": 0.3},
             "SweepConfig": {"train": "train.yaml"}}
     return {k: v for k, v in fill.get(cls.__name__, {}).items() if k != skip}
-
-
-# --- the config classes -----------------------------------------------------------------------
-
-
-def _keyword_parameters(cls: type, skip: tuple[str, ...] = ()) -> dict[str, object]:
-    return {name: p.default for name, p in inspect.signature(cls.__init__).parameters.items()
-            if name not in ("self", *skip)}
-
-
-@pytest.mark.parametrize("env_cls, config_cls, skip", [
-    (TagaBipedEnv, BipedEnvConfig, ()),
-    (TagaBipedVectorEnv, BipedEnvConfig, ("num_envs",)),
-    (TagaPairEnv, PairEnvConfig, ()),
-])
-def test_env_config_fields_are_the_constructor_keywords(env_cls, config_cls, skip):
-    params = _keyword_parameters(env_cls, skip)
-    defaults = {f.name: f.default for f in dataclasses.fields(config_cls)}
-    assert list(defaults) == list(params)
-    for name, default in params.items():
-        assert defaults[name] == default, name
-
-
-def test_train_env_keys_come_from_the_env_config_classes(tmp_path):
-    assert "render_mode" not in yaml_keys(BipedEnvConfig) and "params" in yaml_keys(PairEnvConfig)
-    with pytest.raises(ValueError, match=r"bad\.yaml: env\.render_mode: unknown key \(allowed: terrain, "):
-        TrainConfig.from_yaml(_write(tmp_path, {"env": {"render_mode": "human"}}))
-
-
-@pytest.mark.parametrize(("override", "message"), [
-    ({"ppo": {"learning_rate": -1}}, r"ppo\.learning_rate: -1 is outside the allowed range \[1e-08, 1\.0\]"),
-    ({"ppo": {"policy_kwargs": {"net_arch": [64, 0]}}}, r"ppo\.policy_kwargs\.net_arch\[1\]: 0 is outside"),
-    ({"ppo": {"policy_kwargs": {"net_arch": {"pi": [8], "qf": [8]}}}},
-     r"ppo\.policy_kwargs\.net_arch\.qf: unknown key"),
-    ({"ppo": {"policy_kwargs": {"activation_fn": "gelu"}}},
-     r"ppo\.policy_kwargs\.activation_fn: must be one of"),
-    ({"seed": True}, r"seed: must be an integer, got True \(bool\)"),
-    ({"eval": {"seeds": [1, -2]}}, r"eval\.seeds\[1\]: -2 must be >= 0"),
-    ({"env": {"target_speed": True}}, r"env: target_speed must be a real number, got True"),
-    ({"rllib": {"num_cpus": 0}}, r"rllib\.num_cpus: 0 is outside the allowed range \[1, 100000\]"),
-])
-def test_train_config_errors_name_file_and_dotted_key(tmp_path, override, message):
-    with pytest.raises(ValueError, match=rf"bad\.yaml: {message}"):
-        TrainConfig.from_yaml(_write(tmp_path, override))
-
-
-def test_train_config_resolves_as_before():
-    cfg = TrainConfig.from_yaml(TINY, {"ppo": {"gamma": np.float32(0.5)}})
-    out = cfg.to_dict()
-    assert out["ppo"]["gamma"] == float(np.float32(0.5)) and type(out["ppo"]["gamma"]) is float
-    assert "vf_coef" not in out["ppo"] and "base" not in out  # left-out SB3 keys stay left out
-    assert TrainConfig.from_yaml(TINY, {"normalize": False}).to_dict()["normalize"] is False
-    assert TrainConfig.from_mapping(yaml.safe_load(yaml.safe_dump(out))) == cfg  # config.yaml round trip
-
-
-def test_bench_and_sweep_configs(tmp_path):
-    assert BenchConfig.load(None).biped.duration == 20.0
-    with pytest.raises(ValueError, match=r"<dict>: biped\.pushes\.forces\[0\]: must be a real number"):
-        BenchConfig.load({"biped": {"pushes": {"forces": ["x"]}}})
-    assert BenchConfig.load({"pair": None}).pair is None
-    bad = tmp_path / "sweep.yaml"
-    bad.write_text(f"train: {TINY}\nscheduler: {{type: asha, grace_period: 0}}\n")
-    with pytest.raises(ValueError, match=r"sweep\.yaml: scheduler\.grace_period: 0 must be >= 1"):
-        SweepConfig.load(bad)
-
-
-def test_body_total_mass_and_params_round_trip():
-    body = BodyParams()
-    assert body.total_mass == body.hip_mass + 2 * body.thigh_mass + 2 * body.shank_mass == 70.0
-    assert BipedParams.from_dict(NOMINAL.to_dict()) == NOMINAL
-    assert BodyParams(hip_mass=np.float32(50.0)).hip_mass == 50.0

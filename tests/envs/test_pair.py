@@ -16,7 +16,7 @@ import numpy as np
 import pytest
 from pettingzoo.test import api_test, parallel_api_test, parallel_seed_test
 
-from agents.analytic_coupler import CLAIM_PARAMS, AnalyticCoupler, make_contender
+from agents.analytic_coupler import CLAIM_PARAMS, make_contender
 from taga_envs import pair_v0
 from taga_envs.analysis.sync import (
     phase_difference,
@@ -239,21 +239,6 @@ def test_render_rgb_array_and_human():
     human.step(ZERO)
     assert human.render() is None
     human.close()
-
-
-def test_analytic_coupler_is_equation_5():
-    coupler = AnalyticCoupler(tau0=2.0, c1=0.5, c2=1.0, rate_scale=0.5)
-    obs = np.zeros(PAIR_OBS_SIZE, np.float32)
-    obs[62], obs[63] = 0.2, -0.05  # the other is 0.2 m ahead, 0.05 m/s slower
-    a = coupler.act({"biped_0": obs})["biped_0"]
-    assert a.shape == (1,) and a.dtype == np.float32
-    assert a[0] == pytest.approx((0.5 * 0.2 + 1.0 * -0.05) / 2.0 / 0.5)
-    obs[62] = 50.0
-    assert coupler.act({"biped_0": obs})["biped_0"][0] == 1.0  # clipped
-    with pytest.raises(ValueError, match="tau0"):
-        AnalyticCoupler(tau0=float("nan"))
-    with pytest.raises(ValueError, match="name"):
-        make_contender("telepathy")
 
 
 # --- errors -------------------------------------------------------------------------------------

@@ -11,6 +11,7 @@ from hypothesis import strategies as st
 
 from taga_envs.model import (
     CORRECTED_1991,
+    NOMINAL,
     BipedBatch,
     BipedParams,
     BodyParams,
@@ -78,6 +79,13 @@ def test_from_dict_round_trips_and_names_unknown_keys():
         BipedParams.from_dict({"torque": {"ankle": 1.0}})
     with pytest.raises(ValueError, match="params must be one of"):
         preset("fast")
+
+
+def test_body_total_mass_and_params_round_trip():
+    body = BodyParams()
+    assert body.total_mass == body.hip_mass + 2 * body.thigh_mass + 2 * body.shank_mass == 70.0
+    assert BipedParams.from_dict(NOMINAL.to_dict()) == NOMINAL
+    assert BodyParams(hip_mass=np.float32(50.0)).hip_mass == 50.0
 
 
 @pytest.mark.parametrize("make, field", [
