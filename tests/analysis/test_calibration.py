@@ -35,12 +35,13 @@ def _load_script():
 
 
 @pytest.fixture(scope="module")
-def runs():
-    """A normal 14 s flat walk, one knocked over by a 2000 N push at 4 s, a 4 s start."""
-    normal, fallen = simulate_batch([CORRECTED_1991] * 2, [Flat()] * 2, duration=14.0,
-                                    pushes=[[], [Push(2000.0, 0.2, 4.0)]], record_interval=0.05)
+def runs(corrected_flat_run):
+    """A normal 20 s flat walk (the session's), one knocked over by a 2000 N push at 4 s,
+    a 4 s start."""
+    fallen = simulate_batch([CORRECTED_1991], [Flat()], duration=14.0, pushes=[[Push(2000.0, 0.2, 4.0)]],
+                            record_interval=0.05)[0]
     short = simulate_batch([CORRECTED_1991], [Flat()], duration=4.0, record_interval=0.05)[0]
-    return {"normal": normal, "fallen": fallen, "short": short}
+    return {"normal": corrected_flat_run, "fallen": fallen, "short": short}
 
 
 def _standing(tr):

@@ -29,14 +29,9 @@ from taga_envs.model.energy import mechanical_energy
 from taga_envs.model.layout import N_STATE
 
 
-@pytest.fixture(scope="module")
-def reference_run():
-    return simulate(CORRECTED_1991, Flat(), duration=20.0, dt=1e-4)
-
-
-def test_reference_gait_matches_spec_section_6(reference_run):
-    m = reference_run.metrics()
-    assert not reference_run.fell and not reference_run.diverged
+def test_reference_gait_matches_spec_section_6(corrected_flat_run):
+    m = corrected_flat_run.metrics()
+    assert not corrected_flat_run.fell and not corrected_flat_run.diverged
     assert m.period == pytest.approx(1.098, rel=0.01)
     assert m.stride_length == pytest.approx(1.697, rel=0.01)
     assert m.speed == pytest.approx(1.545, rel=0.01)
@@ -44,9 +39,9 @@ def test_reference_gait_matches_spec_section_6(reference_run):
     assert m.n_strides >= 7
 
 
-def test_halving_dt_moves_gait_less_than_one_percent(reference_run):
+def test_halving_dt_moves_gait_less_than_one_percent(corrected_flat_run):
     fine = simulate(CORRECTED_1991, Flat(), duration=20.0, dt=5e-5).metrics()
-    coarse = reference_run.metrics()
+    coarse = corrected_flat_run.metrics()
     for name in ("period", "stride_length", "speed"):
         a, b = getattr(coarse, name), getattr(fine, name)
         assert abs(a - b) / b < 0.01, name

@@ -13,11 +13,6 @@ DURATION = 6.0
 
 
 @pytest.fixture(scope="module")
-def flat_run():
-    return simulate(NOMINAL, Flat(), duration=DURATION)
-
-
-@pytest.fixture(scope="module")
 def pushed_run():
     return simulate(NOMINAL, Flat(), duration=DURATION, pushes=[Push(200.0, 0.2, 3.0)])
 
@@ -80,7 +75,7 @@ def test_trace_indices():
         trace_indices(t, 0.0)
 
 
-@pytest.mark.parametrize("run", ["flat_run", "pushed_run", "fallen_run"])
+@pytest.mark.parametrize("run", ["nominal_flat_run", "pushed_run", "fallen_run"])
 def test_plot_walk_writes_a_nonblank_png_of_the_requested_size(run, request, tmp_path):
     tr = request.getfixturevalue(run)
     out = plot_walk(tr, tmp_path / "sub" / "walk.png")
@@ -101,9 +96,9 @@ def test_fallen_run_is_marked(fallen_run, tmp_path):
     assert _read_png(out).shape[:2] == (400, 640)
 
 
-def test_plot_walk_rejects_bad_rows(flat_run, tmp_path):
+def test_plot_walk_rejects_bad_rows(nominal_flat_run, tmp_path):
     with pytest.raises(ValueError):
-        plot_walk(flat_run, tmp_path / "x.png", rows=0)
+        plot_walk(nominal_flat_run, tmp_path / "x.png", rows=0)
 
 
 def test_plot_neurons_draws_twelve_traces(pushed_run):
