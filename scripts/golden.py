@@ -2,7 +2,7 @@
 kernel restructuring changed no bit.
 
 ``python scripts/golden.py --write`` records ``tests/data/golden.json``;
-``tests/test_golden.py`` recomputes every digest and compares. Each entry hashes the
+``tests/system/test_golden.py`` recomputes every digest and compares. Each entry hashes the
 float64 bytes of what a user sees: trajectories, batch state after stepping (serial and
 threaded kernels), probes, terrain queries, env episodes (single, vector, pair, every
 action mode: observations, rewards, terminations, truncations, numeric infos).
