@@ -13,6 +13,7 @@ same object, so a test that edits a trajectory edits a copy (``dataclasses.repla
 from __future__ import annotations
 
 import dataclasses
+import importlib.util
 import os
 
 import numpy as np
@@ -26,6 +27,18 @@ settings.register_profile("ci", derandomize=True, max_examples=100, deadline=100
 settings.register_profile("long", max_examples=1000, deadline=20000, print_blob=True,
                           suppress_health_check=[HealthCheck.too_slow])
 settings.load_profile(os.environ.get("HYPOTHESIS_PROFILE", "ci"))
+
+
+def pytest_collection_modifyitems(config: pytest.Config, items: list[pytest.Item]) -> None:
+    """Tests marked ``ray`` need the [ray] extra. pyproject's addopts deselect them, but a
+    ``-m`` of one's own (``-m "not slow"``) replaces that one: where Ray is not installed
+    they are skipped then, naming the extra, instead of failing."""
+    if importlib.util.find_spec("ray") is not None:
+        return
+    skip = pytest.mark.skip(reason="needs the [ray] extra, in its own virtualenv (README: Scaling out)")
+    for item in items:
+        if item.get_closest_marker("ray") is not None:
+            item.add_marker(skip)
 
 
 def _read_only(trajectory: Trajectory) -> Trajectory:

@@ -17,6 +17,7 @@ ROOT = Path(__file__).resolve().parents[2]
 TRAIN = ROOT / "configs" / "train"
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("name", ["tiny_biped", "tiny_pair"])
 def test_tiny_ppo_run_writes_everything_and_reloads(name: str, tmp_path: Path) -> None:
     run_dir = ppo.train(TRAIN / f"{name}.yaml", overrides={"out_dir": str(tmp_path)})

@@ -18,6 +18,7 @@ def all_quick(tmp_path_factory):
     return out, reproduce("all", out, quick=True, progress=False)
 
 
+@pytest.mark.slow
 def test_reproduce_all_writes_every_png(all_quick):
     import matplotlib.image as mpimg
 
@@ -39,6 +40,7 @@ def test_figure_names_and_sizes():
     assert set(FIGURE_SIZES) == set(FIGURES) | set(EXTRA_FIGURES)
 
 
+@pytest.mark.slow
 def test_fig7_json_default_pulse_has_exactly_one_stable_equilibrium_at_zero(all_quick):
     """The pair env's default pulse, NOMINAL (the env's default params), pair runs started
     0.25 and 0.5 cycles apart: both settle in phase, so in-phase is the one stable relation."""
@@ -53,6 +55,7 @@ def test_fig7_json_default_pulse_has_exactly_one_stable_equilibrium_at_zero(all_
     assert {"phase_difference": -0.5, "stable": False, "basin": []} in data["equilibria"]
 
 
+@pytest.mark.slow
 def test_fig7map_quick_writes_png_and_json(tmp_path):
     import matplotlib.image as mpimg
 
@@ -85,6 +88,7 @@ def test_reproduce_rejects_unknown_figure(tmp_path):
     assert not any(tmp_path.iterdir())
 
 
+@pytest.mark.slow
 def test_fig4_writes_its_numbers_beside_the_png(tmp_path):
     import json
 
@@ -98,6 +102,7 @@ def test_fig4_writes_its_numbers_beside_the_png(tmp_path):
         assert all((s is None) == f for s, f in zip(curve["shift"], curve["fell"], strict=True))
 
 
+@pytest.mark.slow
 def test_figures_write_their_numbers_and_two_runs_agree_byte_for_byte(tmp_path):
     import json
 
@@ -115,6 +120,7 @@ def test_figures_write_their_numbers_and_two_runs_agree_byte_for_byte(tmp_path):
     assert len(fig5["terrains"]) >= 3 and all("fell" in t["run"] for t in fig5["terrains"])
 
 
+@pytest.mark.slow
 def test_fig8_writes_its_numbers_and_two_quick_runs_agree_byte_for_byte(all_quick, tmp_path):
     out, _ = all_quick
     (path,) = reproduce("fig8", tmp_path, quick=True)

@@ -43,6 +43,7 @@ def _finish(proc: subprocess.Popen) -> tuple[dict, str]:
     return json.loads(out.strip().splitlines()[-1]), err
 
 
+@pytest.mark.slow
 def test_two_cold_processes_fill_one_cache_that_a_third_loads_completely(tmp_path):
     cache = tmp_path / "numba-cache"
     env = _env(NUMBA_CACHE_DIR=str(cache))
@@ -77,6 +78,7 @@ def _read_only(path: Path) -> list[str]:
     return ["unshare", "-m", "sh", "-c", script]
 
 
+@pytest.mark.slow
 def test_installed_copy_caches_beside_itself_and_read_only_in_the_user_folder(tmp_path):
     # A regular (non-editable) install is a copy of the package in another folder.
     site = tmp_path / "site"

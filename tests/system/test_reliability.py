@@ -435,6 +435,7 @@ def test_ctrl_c_stops_reproduce_and_leaves_only_complete_pngs(tmp_path):
 
 
 # --- 4. the pair env is freed ----------------------------------------------------------------------
+@pytest.mark.slow
 def test_a_closed_pair_env_is_freed():
     refs = []
     for seed in range(30):
@@ -646,6 +647,7 @@ def test_cli_reproduce_into_an_unwritable_folder_is_one_line(tmp_path, capsys):
 
 
 # --- the soak script --------------------------------------------------------------------------------------
+@pytest.mark.slow
 def test_the_soak_script_prints_its_table():
     script = ROOT / "scripts" / "soak.py"
     out = subprocess.run([sys.executable, str(script), "--steps", "400", "--samples", "4"],
