@@ -421,6 +421,7 @@ def test_ctrl_c_stops_a_long_simulate_within_about_a_second():
     assert err.strip() == "taga-envs simulate: interrupted"
 
 
+@pytest.mark.slow
 @pytest.mark.skipif(sys.platform == "win32", reason="SIGINT to a child process is POSIX")
 def test_ctrl_c_stops_reproduce_and_leaves_only_complete_pngs(tmp_path):
     code, elapsed, err = _interrupt(["reproduce", "all", "--out", str(tmp_path)], wait_s=5.0)
@@ -435,7 +436,6 @@ def test_ctrl_c_stops_reproduce_and_leaves_only_complete_pngs(tmp_path):
 
 
 # --- 4. the pair env is freed ----------------------------------------------------------------------
-@pytest.mark.slow
 def test_a_closed_pair_env_is_freed():
     refs = []
     for seed in range(30):
