@@ -40,7 +40,7 @@ from taga_envs.model import (
 from taga_envs.model import batch as batch_module
 from taga_envs.model.layout import AUX_ACTIVE, AUX_TD_COUNT_L, AUX_TD_COUNT_R
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 ZERO9 = np.zeros(9, np.float32)
 
 
@@ -421,6 +421,7 @@ def test_ctrl_c_stops_a_long_simulate_within_about_a_second():
     assert err.strip() == "taga-envs simulate: interrupted"
 
 
+@pytest.mark.slow
 @pytest.mark.skipif(sys.platform == "win32", reason="SIGINT to a child process is POSIX")
 def test_ctrl_c_stops_reproduce_and_leaves_only_complete_pngs(tmp_path):
     code, elapsed, err = _interrupt(["reproduce", "all", "--out", str(tmp_path)], wait_s=5.0)
@@ -646,6 +647,7 @@ def test_cli_reproduce_into_an_unwritable_folder_is_one_line(tmp_path, capsys):
 
 
 # --- the soak script --------------------------------------------------------------------------------------
+@pytest.mark.slow
 def test_the_soak_script_prints_its_table():
     script = ROOT / "scripts" / "soak.py"
     out = subprocess.run([sys.executable, str(script), "--steps", "400", "--samples", "4"],
