@@ -11,7 +11,7 @@ import pytest
 
 pytestmark = pytest.mark.ray
 
-REPO = Path(__file__).resolve().parents[1]
+REPO = Path(__file__).resolve().parents[2]
 TIMINGS = {"wall_s", "total_wall_s", "commands", "command", "source"}
 
 
