@@ -1,0 +1,43 @@
+"""``scripts/seed_report.py``: benchmark folders of several seeds -> mean and spread."""
+
+from __future__ import annotations
+
+import csv
+import importlib.util
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[2]
+
+
+def _script():
+    spec = importlib.util.spec_from_file_location("seed_report", ROOT / "scripts" / "seed_report.py")
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+def _write(folder: Path, learned_success: list[bool]) -> Path:
+    folder.mkdir()
+    rows = []
+    for contender, flags in (("fixed_cpg", [True, False]), ("learned", learned_success)):
+        for k, ok in enumerate(flags):
+            rows.append({"suite": "biped", "contender": contender, "condition": f"c{k}", "seed": 0,
+                         "success": ok, "fell": not ok, "distance": 20.0, "speed": 1.0,
+                         "cost_of_transport": 0.5, "duration": 20.0})
+    with (folder / "biped.csv").open("w", newline="") as fh:
+        writer = csv.DictWriter(fh, fieldnames=list(rows[0]))
+        writer.writeheader()
+        writer.writerows(rows)
+    return folder
+
+
+def test_report_gives_each_seed_then_mean_and_range(tmp_path):
+    script = _script()
+    a = _write(tmp_path / "s0", [True, True])    # wins c1
+    b = _write(tmp_path / "s1", [False, True])   # wins c1, loses c0
+    table = script.report([a, b], "default").splitlines()
+    assert table[0].startswith("| default | biped success | fixed CPG success | runs won | runs lost")
+    assert table[2].startswith("| s0 | 1 | 0.5 | 1 | 0 | - |")
+    assert table[3].startswith("| s1 | 0.5 | 0.5 | 1 | 1 | c0 |")
+    assert table[4].startswith("| mean | 0.75 | 0.5 | 1 | 0.5 |")
+    assert table[5].startswith("| min-max | 0.5-1 | 0.5-0.5 | 1-1 | 0-1 |")
