@@ -33,10 +33,10 @@ import numpy as np
 import yaml
 
 from agents.config import BenchConfig
-from taga_envs.analysis.gait import NOMINAL_STRIDE_PERIOD
 from taga_envs.console import OneLineParser
 from taga_envs.envs.core import CONTROL_DT, episode_succeeded
 from taga_envs.model import NOMINAL, Push
+from taga_envs.model.params import NOMINAL_STRIDE_PERIOD
 
 BIPED_COLUMNS = (
     "suite",

@@ -13,9 +13,6 @@ from ..model import Trajectory
 MIN_WALKING_SPEED = 0.6
 """Average forward speed (m/s) below which a biped that stays up counts as standing, not
 walking: the success rule of the envs' curricula, the benchmark, the claims and limits."""
-NOMINAL_STRIDE_PERIOD = 1.185
-"""Stride period (s) of ``NOMINAL`` on flat ground (measured 1.1844 s at dt = 2e-4 s):
-the pair env's ``phase_offset`` and the benchmark's push phases count cycles of it."""
 
 
 def _alive(trajectory: Trajectory) -> bool:

@@ -120,7 +120,7 @@ def run_pulse_grid(params: BipedParams, amplitudes: Sequence[float], durations: 
     duration = np.repeat(np.repeat(durs, n_s), 2)
     # The hold is ``start`` of the biped's own steady stride period, so that the phase
     # difference the pulses meet is ``start`` (the env's phase_offset counts strides of
-    # ``analysis.gait.NOMINAL_STRIDE_PERIOD``).
+    # ``model.params.NOMINAL_STRIDE_PERIOD``).
     period = steady_reference(params, dt=dt).period
     hold_chunks = np.round(starts_arr * period / CHUNK_DT).astype(np.int64)
     hold = np.zeros(2 * n_pairs, np.int64)

@@ -25,7 +25,6 @@ import numpy as np
 from gymnasium import spaces
 from pettingzoo import ParallelEnv
 
-from ..analysis.gait import NOMINAL_STRIDE_PERIOD
 from ..analysis.phase import wrap_phase
 from ..extras import require_pygame
 from ..model import NOMINAL, BipedParams, Flat, Terrain
@@ -33,7 +32,6 @@ from ..model.fields import perturb_link_angles
 from ..model.group import (  # noqa: F401 - the engine's names, importable from here as before it moved
     CHARACTER_RANGES,
     CHUNK_DT,
-    INITIAL_STRIDE_PERIOD,
     INTERACTION_START,
     MAX_SPAN_CHUNKS,
     PULSE_AMPLITUDE,
@@ -45,6 +43,7 @@ from ..model.group import (  # noqa: F401 - the engine's names, importable from 
     initial_state,
 )
 from ..model.group import HIP_FLEXOR_NEURONS as PULSE_NEURONS  # noqa: F401
+from ..model.params import NOMINAL_STRIDE_PERIOD
 from ..validation import InputTypeError, action_array, choice, flag, integer, real, show
 from .core import (
     CONTROL_DT,
@@ -236,7 +235,7 @@ class TagaPairEnv(ParallelEnv):
 
     Columns 50-51 (hip drives right, left) both hold u0_hip. Times before the first
     touchdown count from the episode start; the stride period
-    before two right touchdowns is 1.1 s (``model.group.INITIAL_STRIDE_PERIOD``).
+    before two right touchdowns is ``NOMINAL_STRIDE_PERIOD`` = 1.185 s.
 
     ## Rewards
 
@@ -281,7 +280,7 @@ class TagaPairEnv(ParallelEnv):
     init_noise=0.0, render_mode=None)``. ``character`` (biped_1 relative to biped_0): ``u0_offset``
     (added to u0), ``leg_scale`` (thigh and shank length), ``mass_scale`` (all masses);
     ``{}`` makes the bipeds identical. ``phase_offset``: biped_1 starts this fraction of
-    a stride (T = ``analysis.gait.NOMINAL_STRIDE_PERIOD`` = 1.185 s) later, held frozen
+    a stride (T = ``model.params.NOMINAL_STRIDE_PERIOD`` = 1.185 s) later, held frozen
     at the initial condition meanwhile (rounded to 2 ms); negative: biped_0 starts later.
     ``interaction_start``: seconds after the later biped's start from which pulses are
     sent and actions act. ``terrain``: a ``Terrain``, a CLI spec or a callable ``rng ->

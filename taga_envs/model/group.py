@@ -39,7 +39,7 @@ from .layout import (
     STATE_THIGH_L,
     STATE_THIGH_R,
 )
-from .params import DT_MAX, BipedParams, BodyParams
+from .params import DT_MAX, NOMINAL_STRIDE_PERIOD, BipedParams, BodyParams
 from .terrain import Terrain
 
 CHUNK_DT = 0.002
@@ -63,8 +63,6 @@ INTERACTION_START = 3.0
 """Pulses (and the pair env's actions) take effect this long (s) after the later biped
 started walking: both are past the start transient then (a pulse or a u0_hip change
 during the first two strides can make a biped fall)."""
-INITIAL_STRIDE_PERIOD = 1.1
-"""Stride period (s) a biped's step phase assumes before its second right touchdown."""
 CHARACTER_RANGES: dict[str, tuple[float, float]] = {
     "u0_offset": (-2.0, 2.0), "leg_scale": (0.8, 1.25), "mass_scale": (0.5, 2.0)}
 """Allowed range of each ``character_params`` key."""
@@ -239,7 +237,7 @@ class GroupBatch:
         self.pulse_until = np.zeros((self.n, 2), np.int64)
         self._pulse_on = np.zeros((self.n, 2), bool)
         self.last_touchdown = np.zeros((self.n, 2))  # episode s; 0 = episode start
-        self.last_period = np.full(self.n, INITIAL_STRIDE_PERIOD)
+        self.last_period = np.full(self.n, NOMINAL_STRIDE_PERIOD)
         self._right_count = np.zeros(self.n, np.int64)
         self.events: list[list[list[tuple[float, float]]]] = [[[], []] for _ in range(self.n)]
         self.pulses_received = np.zeros((self.n, 2), np.int64)
@@ -268,7 +266,7 @@ class GroupBatch:
         self.pulse_until[idx] = 0
         self._pulse_on[idx] = False
         self.last_touchdown[idx] = 0.0
-        self.last_period[idx] = INITIAL_STRIDE_PERIOD
+        self.last_period[idx] = NOMINAL_STRIDE_PERIOD
         self._right_count[idx] = 0
         for i in idx:
             self.events[i] = [[], []]

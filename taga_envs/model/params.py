@@ -189,6 +189,12 @@ NOMINAL = CORRECTED_1991.with_(
 ``configs/calibration/nominal.json``): ankle gains, u0 and a1-a8 moved from the published
 values so that the corrected physics meets the seed paper's claims (spec section 7)."""
 
+NOMINAL_STRIDE_PERIOD = 1.185
+"""Stride period (s) of ``NOMINAL`` on flat ground (measured 1.1844 s at dt = 2e-4 s): the
+pair env's ``phase_offset`` and the benchmark's push phases count cycles of it, and a
+biped's step phase assumes it until two right touchdowns give a measured one."""
+
+
 PRESETS: dict[str, BipedParams] = {
     "nominal": NOMINAL,
     "corrected1991": CORRECTED_1991,
