@@ -6,7 +6,10 @@ What is measured (wall-clock, best of ``--repeats``), all in one run on one mach
    policy, ``explore=True``) for N envs per runner, once with
    ``gym_env_vectorize_mode="vector_entry_point"`` (one ``TagaBipedVectorEnv``, one
    kernel call per runner step) and once with RLlib's default ``"sync"`` mode (N
-   single envs in a Gymnasium ``SyncVectorEnv``). Ratio native / default.
+   single envs in a Gymnasium ``SyncVectorEnv``). Ratio native / default. Both with
+   ``agents.rllib_backend``'s env settings (no per-env action unsquash / clip: the envs
+   clip themselves) and one torch thread; the "plain" columns repeat both with RLlib's
+   default env settings.
 2. The time split: the same number of vector-env steps with random actions outside
    RLlib (the env's share); the rest of the sample time is RLlib's (module forward
    pass, connectors, episode bookkeeping).
