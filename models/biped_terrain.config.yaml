@@ -5,7 +5,7 @@ n_envs: 16
 total_timesteps: 20000000
 env:
   action_mode: u0+gains
-  max_episode_steps: 750
+  max_episode_steps: 1000
   init_noise: 0.01
   target_speed: 1.3
   reward_weights:
@@ -13,12 +13,20 @@ env:
     alive: 2.0
     energy: 0.0005
     fall: 10.0
-curriculum: configs/terrain/beyond.yaml
+    action: 0.5
+curriculum: /work/main/configs/terrain/randomized.yaml
 checkpoint_freq: 500000
 progress_bar: false
-out_dir: runs
+out_dir: /work/runs/seed0
 device: cpu
 time_limit_minutes: 30
+backend: sb3
+rllib: {}
+normalize:
+  norm_obs: true
+  norm_reward: true
+  clip_obs: 10.0
+  clip_reward: 10.0
 ppo:
   n_steps: 256
   batch_size: 512

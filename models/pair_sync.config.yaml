@@ -23,7 +23,7 @@ env:
   - u0_offset: -0.35
   - mass_scale: 1.12
   pulse: true
-  action_mode: level
+  action_mode: residual
   phase_offset:
   - 0.2
   - -0.25
@@ -45,12 +45,20 @@ env:
   reward_mode: shared
   reward_weights:
     phase: 2.0
+    action: 0.5
 curriculum: null
 checkpoint_freq: 500000
 progress_bar: false
-out_dir: runs
+out_dir: /work/runs/seed0
 device: cpu
 time_limit_minutes: 30
+backend: sb3
+rllib: {}
+normalize:
+  norm_obs: true
+  norm_reward: true
+  clip_obs: 10.0
+  clip_reward: 10.0
 ppo:
   n_steps: 256
   batch_size: 512
