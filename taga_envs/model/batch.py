@@ -107,7 +107,11 @@ from .params import BipedParams, validate_dt
 from .terrain import Flat, Terrain
 
 PARALLEL_MIN_BIPEDS = 4 * LANES
-"""Batches at least this large are spread over threads (``NUMBA_NUM_THREADS``)."""
+"""Batches at least this large are spread over threads (``NUMBA_NUM_THREADS``) ..."""
+PARALLEL_MIN_WORK = 2048
+"""... when a call integrates at least this many biped-steps: a short call (a 2 ms pulse
+chunk of 64 pairs is 128 x 10) spends more on handing the blocks to the threads than it
+saves (measured: K = 64 pairs stepped faster on one thread than on two)."""
 MAX_BIPEDS = 1 << 24
 """Most bipeds in one batch (16.7 million: about 19 GB of kernel arrays)."""
 INTERRUPT_WORK = 200_000
@@ -400,7 +404,8 @@ class BipedBatch:
         trigger a second compilation."""
         args = (self.state.reshape(-1), self.params.reshape(-1), self.aux.reshape(-1), self.tables,
                 self.n, int(n_steps), int(n_records), float(self.dt), out_state, out_obs, out_aux)
-        run_blocks(op, self.n_blocks, args, threaded=self.n >= PARALLEL_MIN_BIPEDS)
+        threaded = self.n >= PARALLEL_MIN_BIPEDS and self.n * max(int(n_steps), 1) >= PARALLEL_MIN_WORK
+        run_blocks(op, self.n_blocks, args, threaded=threaded)
 
     def step(self, n_steps: int) -> None:
         """Advance every biped by ``n_steps`` RK4 steps of ``dt``."""

@@ -140,3 +140,27 @@ def test_pair_batch_is_the_two_member_group():
     pair = PairBatch([NOMINAL, NOMINAL], Flat())
     assert pair.group_size == 2 and pair.graph == CouplingGraph.pair()
     assert [int(t[0]) for t in pair.targets] == pair.partner.tolist() == [1, 0]
+
+
+def test_threads_only_for_calls_with_enough_work(monkeypatch):
+    """Batches of >= PARALLEL_MIN_BIPEDS go to the threads only when a call integrates at
+    least PARALLEL_MIN_WORK biped-steps (short pulse chunks stay on one thread), and the
+    two give the same bits."""
+    from taga_envs.model import batch as batch_module
+
+    seen = []
+    real = batch_module.run_blocks
+
+    def recording(op, n_blocks, args, *, threaded):
+        seen.append(threaded)
+        real(op, n_blocks, args, threaded=threaded)
+
+    monkeypatch.setattr(batch_module, "run_blocks", recording)
+    n = batch_module.PARALLEL_MIN_BIPEDS
+    short = -(-batch_module.PARALLEL_MIN_WORK // n) - 1  # one step short of the threshold
+    a, b = BipedBatch(NOMINAL, Flat(), n=n), BipedBatch(NOMINAL, Flat(), n=n)
+    a.step(short + 1)
+    for _ in range(short + 1):
+        b.step(1)
+    assert seen[0] is True and not any(seen[1:])
+    assert np.array_equal(a.state, b.state) and np.array_equal(a.aux, b.aux)
