@@ -19,6 +19,7 @@ import argparse
 import json
 from collections.abc import Sequence
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -75,6 +76,24 @@ def learning_curves(run_dir: str | Path) -> dict[str, tuple[np.ndarray, np.ndarr
     return curves
 
 
+def _label_axes(ax: Any, label: str) -> None:
+    ax.set_xlabel("env steps", fontsize=9)
+    ax.set_ylabel(label, fontsize=9)
+    ax.grid(True, lw=0.3, alpha=0.5)
+    if ax.lines:
+        ax.legend(fontsize=8, frameon=False)
+
+
+def _save(fig: Any, ax_success: Any, title: str, path: str | Path) -> Path:
+    ax_success.set_ylim(-0.05, 1.05)
+    fig.suptitle(title, fontsize=10)
+    fig.tight_layout()
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(path, format="png")
+    return path
+
+
 def plot_curves(curves: dict[str, tuple[np.ndarray, np.ndarray]], path: str | Path, title: str = "") -> Path:
     """Two panels, reward and success rate against env steps (training and eval)."""
     from matplotlib.backends.backend_agg import FigureCanvasAgg
@@ -89,18 +108,8 @@ def plot_curves(curves: dict[str, tuple[np.ndarray, np.ndarray]], path: str | Pa
             if curve is not None:
                 ax.plot(curve[0], curve[1], style, ms=3, lw=1.2, label=f"{split}"
                         + (" (mean of last 100 episodes)" if split == "train" else " (held-out seeds)"))
-        ax.set_xlabel("env steps", fontsize=9)
-        ax.set_ylabel(label, fontsize=9)
-        ax.grid(True, lw=0.3, alpha=0.5)
-        if ax.lines:
-            ax.legend(fontsize=8, frameon=False)
-    ax_s.set_ylim(-0.05, 1.05)
-    fig.suptitle(title, fontsize=10)
-    fig.tight_layout()
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(path, format="png")
-    return path
+        _label_axes(ax, label)
+    return _save(fig, ax_s, title, path)
 
 
 def seed_band(runs: Sequence[tuple[np.ndarray, np.ndarray]]) -> tuple[np.ndarray, np.ndarray, np.ndarray,
@@ -136,18 +145,8 @@ def plot_seed_curves(runs: Sequence[dict[str, tuple[np.ndarray, np.ndarray]]], l
                 if split == "eval":
                     label_text += " (held-out)"
                 ax.plot(grid, mean, color=color, lw=1.8, label=label_text)
-        ax.set_xlabel("env steps", fontsize=9)
-        ax.set_ylabel(label, fontsize=9)
-        ax.grid(True, lw=0.3, alpha=0.5)
-        if ax.lines:
-            ax.legend(fontsize=8, frameon=False)
-    ax_s.set_ylim(-0.05, 1.05)
-    fig.suptitle(title, fontsize=10)
-    fig.tight_layout()
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(path, format="png")
-    return path
+        _label_axes(ax, label)
+    return _save(fig, ax_s, title, path)
 
 
 def main(argv: Sequence[str] | None = None) -> int:
