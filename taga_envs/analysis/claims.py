@@ -430,7 +430,7 @@ def _evaluate_chunk(xs: Sequence[np.ndarray], suite: Suite) -> list[tuple[Evalua
     """``evaluate`` of one chunk of a population, each evaluation with a share of the
     chunk's statistics (all of it on the first, so the shares add up)."""
     evals, stats = evaluate(xs, suite)
-    none = {key: 0.0 * value for key, value in stats.items()}
+    none = dict.fromkeys(stats, 0.0)
     return [(ev, stats if i == 0 else none) for i, ev in enumerate(evals)]
 
 
