@@ -36,6 +36,7 @@ from taga_envs.envs.pair import (
     pair_phase_difference,
     pair_rewards,
     phase_offset_hold,
+    residual_action,
 )
 from taga_envs.model import Flat
 from taga_envs.model.fields import perturb_link_angles
@@ -44,6 +45,7 @@ from taga_envs.model.group import PairBatch, initial_state
 __all__ = ["PairBatchSB3VecEnv"]
 
 SHARED_SETTINGS = ("pulse", "pulse_amplitude", "pulse_duration", "higher_center", "action_mode",
+                   "residual_deadzone",
                    "interaction_start", "max_cycles", "chunks_per_step", "control_dt", "reward_mode",
                    "reward_weights", "init_noise")
 """``TagaPairEnv`` settings that must be the same for all pairs of one batch."""
@@ -160,9 +162,9 @@ class PairBatchSB3VecEnv(VecEnv):
         a = np.asarray(self._actions, dtype=np.float64)[:, 0]
         if not np.isfinite(a).all():
             raise ValueError(f"actions must be finite, got {self._actions.ravel()}")
-        a = np.clip(a, -1.0, 1.0)
-        self._last_action = a
         s = self.settings
+        a = residual_action(s.action_mode, np.clip(a, -1.0, 1.0), s.residual_deadzone)
+        self._last_action = a
         sim = self.sim
         if s.higher_center:
             on = np.repeat(self._interaction_on(), 2)

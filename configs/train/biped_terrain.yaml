@@ -23,9 +23,12 @@ env:
   # beats falling. Measured with the env defaults instead: the default energy weight
   # (0.002 per W, ~1.7 per step at the nominal gait) traded robustness for a cheap gait,
   # and plain forward reward (energy 0.0005) drove the policy to ~2.5 m/s and frequent
-  # falls, stuck at the +-10 % slopes level after 2M steps.
+  # falls, stuck at the +-10 % slopes level after 2M steps. No energy term: with 0.0005
+  # (about 0.4 per step) the three seeds of the previous version walked a cheaper gait than
+  # the CPG's (cost of transport 0.62 vs 0.90) that fell to pushes the CPG survives; the
+  # action price alone keeps the policy at the CPG where the CPG walks.
   target_speed: 1.3
-  reward_weights: {forward: 1.0, alive: 2.0, energy: 0.0005, fall: 10.0, action: 0.5}
+  reward_weights: {forward: 1.0, alive: 2.0, energy: 0.0, fall: 10.0, action: 0.5}
 ppo:
   n_steps: 256                  # x 16 envs = 4096 per rollout
   batch_size: 512

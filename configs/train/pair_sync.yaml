@@ -25,6 +25,10 @@ env:
               {leg_scale: 0.96}, {u0_offset: 0.35}, {u0_offset: -0.35}, {mass_scale: 1.12}]
   pulse: true
   action_mode: residual
+  # Residuals within +-0.1 act as 0: the deterministic policy is then equation (5) bit for
+  # bit. Without the band the three seeds of the previous version locked a few ms after
+  # equation (5) on most runs both lock (the same stride, a slightly shifted gait).
+  residual_deadzone: 0.1
   phase_offset: [0.2, -0.25, 0.35, -0.4, 0.5, 0.25, -0.35, 0.4,
                  0.48, -0.42, 0.4, -0.48, 0.15, 0.38, -0.2, 0.5]
   max_cycles: 1500              # 30 s

@@ -80,6 +80,7 @@ class PairEnvConfig(Config):
     reward_weights: PairRewardWeights | None = custom(_weights(PairRewardWeights), default=None)
     terrain: Any = anything(None)
     init_noise: float = anything(0.0)
+    residual_deadzone: float = anything(0.0)
     render_mode: str | None = anything(None, yaml=False)
 
 

@@ -94,6 +94,16 @@ def equation5_action(dx: np.ndarray, dv: np.ndarray, tau0: float = EQ5_TAU0, c1:
     return np.clip(rate / rate_scale, -1.0, 1.0).astype(np.float32).astype(np.float64)
 
 
+def residual_action(mode: str, action: np.ndarray, deadzone: float) -> np.ndarray:
+    """The action that acts (and is priced) for a clipped ``action`` in ``mode``: in
+    ``residual`` mode ``sign(a) max(|a| - deadzone, 0) / (1 - deadzone)``, so that a whole
+    band |a| <= ``deadzone`` is equation (5) exactly and |a| = 1 still reaches the bound;
+    otherwise ``action`` itself."""
+    if mode != "residual" or deadzone == 0.0:
+        return action
+    return np.sign(action) * np.maximum(np.abs(action) - deadzone, 0.0) / (1.0 - deadzone)
+
+
 def hip_drive_target(mode: str, u0_hip: np.ndarray, action: np.ndarray, obs_dx: np.ndarray,
                      obs_dv: np.ndarray, control_dt: float) -> np.ndarray:
     """u0_hip after one control step of ``action`` (clipped to [-1, 1]) in ``mode``:
@@ -222,8 +232,9 @@ class TagaPairEnv(ParallelEnv):
     |---|---|
     | ``"rate"`` (default) | d(u0_hip)/dt = 0.5 a (1/s), u0_hip kept in +-1 |
     | ``"level"`` | u0_hip = 1.0 a |
-    | ``"residual"`` | d(u0_hip)/dt = 0.5 clip(e + a, -1, 1), e = equation (5)'s rate action (obs 62-63) |
+    | ``"residual"`` | d(u0_hip)/dt = 0.5 clip(e + r, -1, 1), e = equation (5)'s rate action (obs 62-63) |
 
+    In ``residual`` mode ``r`` is ``a`` shrunk by ``residual_deadzone`` (0 by default).
     Actions are checked but ignored (u0_hip stays 0) with ``higher_center=False`` and
     until the interaction starts (obs 70).
 
@@ -286,6 +297,10 @@ class TagaPairEnv(ParallelEnv):
     sent and actions act. ``terrain``: a ``Terrain``, a CLI spec or a callable ``rng ->
     Terrain`` drawn at every reset.
     ``init_noise``: std (rad) of noise on each biped's initial link angles.
+    ``residual_deadzone`` (``residual`` mode, in [0, 0.5)): actions with |a| at most this
+    act as 0, i.e. as equation (5) itself; larger ones are shifted and rescaled so that
+    |a| = 1 still acts as 1 (``residual_action``). It lets a deterministic policy be the
+    analytic coupler exactly where it has nothing to add.
     ``reset(seed=...)`` seeds the terrain, the noise and the action spaces: the same seed
     gives the same episode.
 
@@ -305,7 +320,7 @@ class TagaPairEnv(ParallelEnv):
                  control_dt: float = CONTROL_DT, dt: float = ENV_DT, reward_mode: str = "shared",
                  reward_weights: PairRewardWeights | Mapping[str, float] | None = None,
                  terrain: TerrainSource = None, init_noise: float = 0.0,
-                 render_mode: str | None = None) -> None:
+                 residual_deadzone: float = 0.0, render_mode: str | None = None) -> None:
         if not isinstance(params, BipedParams):
             raise InputTypeError(f"params must be a BipedParams, got {show(params)}")
         character = DEFAULT_CHARACTER if character is None else character
@@ -316,6 +331,7 @@ class TagaPairEnv(ParallelEnv):
         self.pulse_amplitude = _number("pulse_amplitude", pulse_amplitude, -10.0, 10.0)
         self.pulse_duration = _number("pulse_duration", pulse_duration, CHUNK_DT, 1.0)
         self.action_mode = choice("action_mode", action_mode, ACTION_MODES)
+        self.residual_deadzone = real("residual_deadzone", residual_deadzone, 0.0, 0.5, high_open=True)
         self.phase_offset = _number("phase_offset", phase_offset, -1.0, 1.0)
         self.interaction_start = _number("interaction_start", interaction_start, 0.0, 600.0)
         self.max_cycles = integer("max_cycles", max_cycles, 1, MAX_EPISODE_STEPS)
@@ -429,7 +445,7 @@ class TagaPairEnv(ParallelEnv):
     def step(self, actions: Mapping[str, Any]):
         if not self.agents:
             raise RuntimeError("call reset() before step(), and again after the episode ended")
-        a = self._actions(actions)
+        a = residual_action(self.action_mode, self._actions(actions), self.residual_deadzone)
         self._last_action = a
         if self.higher_center and self._interaction_on():
             self.sim.set_u0_hip(hip_drive_target(self.action_mode, self.sim.u0_hip, a, self._last_dx,
@@ -528,7 +544,8 @@ class TagaPairEnv(ParallelEnv):
         """What a snapshot must match: it restores state, never these settings."""
         return {"params": self.params, "pulse": self.pulse, "pulse_amplitude": self.pulse_amplitude,
                 "pulse_duration": self.pulse_duration, "higher_center": self.higher_center,
-                "action_mode": self.action_mode, "dt": self.sim.batch.dt, "control_dt": self.control_dt}
+                "action_mode": self.action_mode, "residual_deadzone": self.residual_deadzone,
+                "dt": self.sim.batch.dt, "control_dt": self.control_dt}
 
     def get_state(self) -> dict[str, Any]:
         """A small picklable snapshot of the env (see "State save and restore" above)."""

@@ -42,11 +42,12 @@ def _same(a, b, where: str) -> None:
         assert type(a) is type(b) and a == b, where
 
 
-@pytest.mark.parametrize(("n_pairs", "action_mode"), [(2, "rate"), (5, "level"), (3, "residual")])
-def test_batched_adapter_equals_separate_pair_envs_bit_for_bit(n_pairs, action_mode):
+@pytest.mark.parametrize(("n_pairs", "action_mode", "deadzone"),
+                         [(2, "rate", 0.0), (5, "level", 0.0), (3, "residual", 0.0), (2, "residual", 0.3)])
+def test_batched_adapter_equals_separate_pair_envs_bit_for_bit(n_pairs, action_mode, deadzone):
     """2 pairs (4 bipeds: the batch speculates) and 5 pairs (10 bipeds: chunk by chunk),
     200 steps = 2 episode ends per pair; random actions in [-1.2, 1.2] (clipped)."""
-    kwargs = {**PAIR_KWARGS, "action_mode": action_mode}
+    kwargs = {**PAIR_KWARGS, "action_mode": action_mode, "residual_deadzone": deadzone}
     actions = np.random.default_rng(3).uniform(-1.2, 1.2, (200, 2 * n_pairs, 1)).astype(np.float32)
     batched = PairBatchSB3VecEnv(n_pairs, **kwargs)
     separate = PairSB3VecEnv(n_pairs, **kwargs)

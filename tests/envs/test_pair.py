@@ -313,3 +313,40 @@ def test_residual_mode_with_zero_action_is_the_analytic_coupler_bit_for_bit():
     for _ in range(300):
         _, rew_u, *_ = unpriced.step(push)
     assert np.isclose(rew_u["biped_0"] - rew_p["biped_0"], 0.5 * 0.4 ** 2, rtol=1e-5)
+
+
+def test_residual_deadzone_is_equation5_inside_and_reaches_the_bound_outside():
+    """``residual_deadzone``: residuals with |a| <= the band act (and cost) nothing, so a
+    policy inside it is the analytic coupler bit for bit; outside, the band is subtracted
+    and rescaled (|a| = 1 still acts as 1, a = 0.6 with a 0.2 band as 0.5)."""
+    from taga_envs.envs.pair import residual_action
+
+    a = np.array([-1.0, -0.6, -0.2, 0.0, 0.1, 0.2, 0.6, 1.0])
+    shrunk = residual_action("residual", a, 0.2)
+    assert np.allclose(shrunk, [-1.0, -0.5, 0.0, 0.0, 0.0, 0.0, 0.5, 1.0], rtol=0, atol=1e-15)
+    assert np.array_equal(shrunk[2:6], np.zeros(4)) and abs(shrunk[[0, -1]]).tolist() == [1.0, 1.0]
+    assert residual_action("rate", a, 0.2) is a and residual_action("residual", a, 0.0) is a
+    kwargs, coupler = make_contender("pulse+eq5")
+    common = {**kwargs, "character": {"u0_offset": 0.15}, "phase_offset": -0.3, "max_cycles": 300,
+              "action_mode": "residual", "reward_weights": {"action": 0.5}}
+    analytic = pair_v0.parallel_env(**{**kwargs, **{k: common[k] for k in ("character", "phase_offset", "max_cycles")}})
+    banded = pair_v0.parallel_env(**{**common, "residual_deadzone": 0.2})
+    obs_a, _ = analytic.reset(seed=2)
+    obs_b, _ = banded.reset(seed=2)
+    rng = np.random.default_rng(0)
+    for _ in range(250):
+        inside = {agent: rng.uniform(-0.2, 0.2, 1).astype(np.float32) for agent in obs_b}
+        obs_a, *_ = analytic.step(coupler(obs_a))
+        obs_b, rew_b, *_ = banded.step(inside)
+        assert all(np.array_equal(obs_a[k], obs_b[k]) for k in obs_a)
+    outside = pair_v0.parallel_env(**{**common, "residual_deadzone": 0.2})
+    plain = pair_v0.parallel_env(**common)
+    outside.reset(seed=2)
+    plain.reset(seed=2)
+    for _ in range(250):
+        obs_o, rew_o, *_ = outside.step({agent: np.full(1, 0.6, np.float32) for agent in obs_b})
+        obs_p, rew_p, *_ = plain.step({agent: np.full(1, 0.5, np.float32) for agent in obs_b})
+    assert all(np.allclose(obs_o[k], obs_p[k], rtol=1e-5, atol=1e-6) for k in obs_o)
+    assert np.isclose(rew_o["biped_0"], rew_p["biped_0"], rtol=1e-5, atol=1e-6)
+    with pytest.raises(ValueError, match="residual_deadzone"):
+        pair_v0.parallel_env(**{**common, "residual_deadzone": 0.5})
