@@ -181,6 +181,7 @@ def _run_biped_group(
     policy: Any,
     action_mode: str,
     init_noise: float,
+    action_deadzone: float = 0.0,
 ) -> list[dict[str, Any]]:
     """One ``TagaBipedVectorEnv`` of all ``conds`` sharing the same pushes, one episode each."""
     from taga_envs.envs.vector import TagaBipedVectorEnv
@@ -192,6 +193,7 @@ def _run_biped_group(
         max_episode_steps=steps,
         init_noise=init_noise,
         pushes=list(conds[0]["pushes"]),
+        action_deadzone=action_deadzone,
     )
     obs, _ = env.reset(seed=[seed] * len(conds))
     n = len(conds)
@@ -243,19 +245,22 @@ def bench_biped(cfg: Mapping[str, Any]) -> list[dict[str, Any]]:
     """Biped rows for ``fixed_cpg`` and (with ``model``) ``learned``, every condition x seed."""
     steps = int(round(cfg["duration"] / CONTROL_DT))
     conds = biped_conditions(cfg)
-    contenders: list[tuple[str, Any, str]] = [("fixed_cpg", None, "u0+gains")]
+    contenders: list[tuple[str, Any, str, float]] = [("fixed_cpg", None, "u0+gains", 0.0)]
     if cfg.get("model"):
         model = _load_model(cfg["model"])
         mode = {1: "u0", 9: "u0+gains", 11: "u0+gains+hip"}[int(model.action_space.shape[0])]
-        contenders.append(("learned", model, mode))
+        # The dead band the model was trained with is part of its action mapping.
+        deadzone = float(((_run_config(cfg["model"]) or {}).get("env") or {}).get("action_deadzone", 0.0))
+        contenders.append(("learned", model, mode, deadzone))
     groups: dict[tuple, list[dict[str, Any]]] = {}
     for c in conds:
         groups.setdefault(tuple(c["pushes"]), []).append(c)
     rows = []
-    for name, policy, mode in contenders:
+    for name, policy, mode, deadzone in contenders:
         for seed in cfg["seeds"]:
             for group in groups.values():
-                for r in _run_biped_group(group, int(seed), steps, policy, mode, float(cfg["init_noise"])):
+                for r in _run_biped_group(group, int(seed), steps, policy, mode, float(cfg["init_noise"]),
+                                          deadzone):
                     rows.append({"suite": "biped", "contender": name, **r})
     return [{k: r[k] for k in BIPED_COLUMNS} for r in rows]
 

@@ -16,6 +16,10 @@ curriculum: configs/terrain/randomized.yaml
 normalize: true
 env:
   action_mode: u0+gains
+  # Action components within +-0.1 act as 0: where the deterministic policy has nothing
+  # to add it is the fixed CPG bit for bit, so it cannot fall where the CPG walks unless
+  # it chose to act there.
+  action_deadzone: 0.1
   max_episode_steps: 1000       # 20 s, as the benchmark's runs; pushes land at 3-16 s
   init_noise: 0.01
   # Reward for walking on, not for speed: track 1.3 m/s (about the nominal gait's 1.26)

@@ -119,7 +119,10 @@ class TagaBipedEnv(gym.Env):
 
     ``gym.make("TagaBiped-v0", terrain=..., action_mode="u0+gains", control_dt=0.02,
     dt=2e-4, params=NOMINAL, max_episode_steps=1000, reward_weights=None,
-    target_speed=None, init_noise=0.0, pushes=(), curriculum=None, render_mode=None)``.
+    target_speed=None, init_noise=0.0, pushes=(), curriculum=None, action_deadzone=0.0,
+    render_mode=None)``. ``action_deadzone`` in [0, 0.5): every action component with
+    |a| at most this acts as 0 (the nominal CPG), larger ones shifted and rescaled so that
+    |a| = 1 still acts as 1 (``envs.core.deadband``; the action price uses the result).
     ``terrain``: a ``Terrain``, a CLI spec (``"slope:0.1@3"``), or a callable
     ``rng -> Terrain`` drawn at every reset (seeded by ``reset(seed=...)``).
     ``curriculum``: a ``Curriculum`` or a path to ``configs/terrain/*.yaml``: each
@@ -139,14 +142,14 @@ class TagaBipedEnv(gym.Env):
                  max_episode_steps: int | None = 1000, reward_weights: RewardWeights | None = None,
                  target_speed: float | None = None, init_noise: float = 0.0,
                  pushes: tuple[Push, ...] | list[Push] = (), curriculum: Any = None,
-                 render_mode: str | None = None) -> None:
+                 action_deadzone: float = 0.0, render_mode: str | None = None) -> None:
         render_mode = check_render_mode(render_mode, RENDER_MODES)
         if render_mode is not None:
             require_pygame()  # fail here, naming the extra, not at the first frame
         self.core = BipedEnvCore(1, params=params, action_mode=action_mode, control_dt=control_dt,
                                  dt=dt, max_episode_steps=max_episode_steps, reward=reward_weights,
                                  target_speed=target_speed,
-                                 init_noise=init_noise)
+                                 init_noise=init_noise, action_deadzone=action_deadzone)
         self.terrain_source = terrain
         if not callable(terrain) or isinstance(terrain, Terrain):  # a bad spec fails here, not at reset
             resolve_terrain(terrain, np.random.default_rng(0))

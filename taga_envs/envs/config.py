@@ -57,6 +57,7 @@ class BipedEnvConfig(Config):
     init_noise: float = anything(0.0)
     pushes: Any = anything((), doc="Push or (force_x, duration, start[, force_y]) tuples")
     curriculum: Any = anything(None, yaml=False, doc="a Curriculum or a configs/terrain/*.yaml path")
+    action_deadzone: float = anything(0.0)
     render_mode: str | None = anything(None, yaml=False)
 
 

@@ -124,6 +124,20 @@ class RewardWeights:
                                                           low_open=True, high_open=True))
 
 
+def deadband(action: np.ndarray, width: float) -> np.ndarray:
+    """``action`` (clipped to [-1, 1]) with a dead band: ``sign(a) max(|a| - width, 0) /
+    (1 - width)``, so that |a| <= ``width`` acts as 0 and |a| = 1 still as 1; ``width``
+    = 0 returns ``action`` itself (NaN stays NaN, for the finiteness check after it)."""
+    if width == 0.0:
+        return action
+    return np.sign(action) * np.maximum(np.abs(action) - width, 0.0) / (1.0 - width)
+
+
+def check_deadzone(name: str, width: Any) -> float:
+    """A dead band width in [0, 0.5) (``deadband``)."""
+    return real(name, width, 0.0, 0.5, high_open=True)
+
+
 def action_size(mode: str) -> int:
     """Action length of ``mode`` (one of ``ACTION_MODES``)."""
     return {"u0": 1, "u0+gains": 9, "u0+gains+hip": 11}[choice("action_mode", mode, ACTION_MODES)]
@@ -183,7 +197,8 @@ def set_rng_state(rng: np.random.Generator, state: Mapping[str, Any]) -> None:
 
 def env_config(core: BipedEnvCore, curriculum: Any) -> dict[str, Any]:
     """The settings a snapshot must match (it restores state, not these)."""
-    return {"n": core.n, "action_mode": core.action_mode, "dt": core.batch.dt, "control_dt": core.control_dt,
+    return {"n": core.n, "action_mode": core.action_mode, "action_deadzone": core.action_deadzone,
+            "dt": core.batch.dt, "control_dt": core.control_dt,
             "params": core.params,
             "curriculum": None if curriculum is None else tuple(level.name for level in curriculum.levels)}
 
@@ -210,12 +225,15 @@ class BipedEnvCore:
         max_episode_steps: truncation (env steps); None: never (a wrapper truncates).
         reward: ``RewardWeights``; ``target_speed`` (m/s) overrides its target.
         init_noise: std (rad) of noise on the initial link angles, drawn per reset.
+        action_deadzone: dead band in [0, 0.5) on every action component (``deadband``):
+            a policy whose output stays within it is the nominal CPG exactly.
     """
 
     def __init__(self, n: int, *, params: BipedParams = NOMINAL, action_mode: str = "u0+gains",
                  control_dt: float = CONTROL_DT, dt: float = ENV_DT, max_episode_steps: int | None = 1000,
                  reward: RewardWeights | None = None, target_speed: float | None = None,
-                 init_noise: float = 0.0, batch: BipedBatch | None = None) -> None:
+                 init_noise: float = 0.0, action_deadzone: float = 0.0,
+                 batch: BipedBatch | None = None) -> None:
         if not isinstance(params, BipedParams):
             raise InputTypeError(f"params must be a BipedParams, got {show(params)}")
         self.n_actions = action_size(action_mode)
@@ -230,6 +248,7 @@ class BipedEnvCore:
             raise InputTypeError(f"reward_weights must be a RewardWeights, got {show(reward)}")
         self.reward = reward if target_speed is None else replace(reward, target_speed=target_speed)
         self.init_noise = real("init_noise", init_noise, 0.0, 0.2)
+        self.action_deadzone = check_deadzone("action_deadzone", action_deadzone)
         self.n = n
         self.nominal_gains = np.asarray(params.feedback.as_tuple())
         self.u0 = np.full(n, params.u0)
@@ -277,7 +296,7 @@ class BipedEnvCore:
 
     # --- actions ----------------------------------------------------------------------
     def apply_actions(self, actions: np.ndarray) -> None:
-        """Map actions ``(N, n_actions)`` in [-1, 1] (clipped) to the drives:
+        """Map actions ``(N, n_actions)`` in [-1, 1] (clipped, then ``action_deadzone``) to the drives:
         u0 = nominal + ``U0_RANGE`` a0, gain factors 2**(``GAIN_OCTAVES`` a1..a8),
         hip drives ``HIP_RANGE`` a9, a10."""
         a = np.ascontiguousarray(actions, dtype=np.float64)
@@ -285,6 +304,8 @@ class BipedEnvCore:
             raise ValueError(f"action must have shape {(self.n, self.n_actions)} for action_mode "
                              f"{self.action_mode!r}, got {np.shape(actions)}")
         self._bind()
+        if self.action_deadzone > 0.0:
+            a = deadband(np.clip(a, -1.0, 1.0), self.action_deadzone)
         # float() / int() at every call: numba compiles one specialization per argument
         # type, and an int or an np.float32 here would compile the helper again.
         if not fastpath.apply_actions(a, float(self.params.u0), U0_RANGE, GAIN_OCTAVES, HIP_RANGE,

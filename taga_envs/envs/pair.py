@@ -54,8 +54,10 @@ from .core import (
     BipedEnvCore,
     TerrainSource,
     check_config,
+    check_deadzone,
     check_render_mode,
     check_snapshot,
+    deadband,
     resolve_terrain,
     rng_state,
     set_rng_state,
@@ -99,9 +101,7 @@ def residual_action(mode: str, action: np.ndarray, deadzone: float) -> np.ndarra
     ``residual`` mode ``sign(a) max(|a| - deadzone, 0) / (1 - deadzone)``, so that a whole
     band |a| <= ``deadzone`` is equation (5) exactly and |a| = 1 still reaches the bound;
     otherwise ``action`` itself."""
-    if mode != "residual" or deadzone == 0.0:
-        return action
-    return np.sign(action) * np.maximum(np.abs(action) - deadzone, 0.0) / (1.0 - deadzone)
+    return deadband(action, deadzone) if mode == "residual" else action
 
 
 def hip_drive_target(mode: str, u0_hip: np.ndarray, action: np.ndarray, obs_dx: np.ndarray,
@@ -331,7 +331,7 @@ class TagaPairEnv(ParallelEnv):
         self.pulse_amplitude = _number("pulse_amplitude", pulse_amplitude, -10.0, 10.0)
         self.pulse_duration = _number("pulse_duration", pulse_duration, CHUNK_DT, 1.0)
         self.action_mode = choice("action_mode", action_mode, ACTION_MODES)
-        self.residual_deadzone = real("residual_deadzone", residual_deadzone, 0.0, 0.5, high_open=True)
+        self.residual_deadzone = check_deadzone("residual_deadzone", residual_deadzone)
         self.phase_offset = _number("phase_offset", phase_offset, -1.0, 1.0)
         self.interaction_start = _number("interaction_start", interaction_start, 0.0, 600.0)
         self.max_cycles = integer("max_cycles", max_cycles, 1, MAX_EPISODE_STEPS)

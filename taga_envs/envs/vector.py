@@ -78,7 +78,8 @@ class TagaBipedVectorEnv(VectorEnv):
                  params: BipedParams = NOMINAL, max_episode_steps: int = 1000,
                  reward_weights: RewardWeights | None = None, target_speed: float | None = None,
                  init_noise: float = 0.0, pushes: tuple[Push, ...] | list[Push] = (),
-                 curriculum: Any = None, render_mode: str | None = None) -> None:
+                 curriculum: Any = None, action_deadzone: float = 0.0,
+                 render_mode: str | None = None) -> None:
         render_mode = check_render_mode(render_mode, self.metadata["render_modes"])
         if render_mode is not None:
             require_pygame()  # fail here, naming the extra, not at the first frame
@@ -88,7 +89,7 @@ class TagaBipedVectorEnv(VectorEnv):
         self.core = BipedEnvCore(self.num_envs, params=params, action_mode=action_mode,
                                  control_dt=control_dt, dt=dt, max_episode_steps=max_episode_steps,
                                  reward=reward_weights, target_speed=target_speed,
-                                 init_noise=init_noise)
+                                 init_noise=init_noise, action_deadzone=action_deadzone)
         sources = terrain if isinstance(terrain, list) else [terrain] * self.num_envs
         if len(sources) != self.num_envs:
             raise ValueError(f"terrain list must have num_envs = {self.num_envs} entries, got {len(sources)}")

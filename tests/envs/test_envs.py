@@ -12,9 +12,9 @@ from gymnasium.utils.env_checker import check_env
 
 import taga_envs  # noqa: F401  (registers TagaBiped-v0)
 from taga_envs.envs.biped import TagaBipedEnv
-from taga_envs.envs.core import U0_RANGE
+from taga_envs.envs.core import U0_RANGE, RewardWeights
 from taga_envs.envs.vector import TagaBipedVectorEnv
-from taga_envs.model import Irregular, Slope
+from taga_envs.model import NOMINAL, Irregular, Slope
 
 os.environ.setdefault("SDL_VIDEODRIVER", "dummy")
 MODES = ("u0", "u0+gains", "u0+gains+hip")
@@ -328,3 +328,37 @@ def test_action_price_is_paid_per_step_and_zero_by_default():
     assert RewardWeights().action == 0.0
     with pytest.raises(ValueError, match="action"):
         RewardWeights(action=-1.0)
+
+
+def test_action_deadzone_inside_is_the_fixed_cpg_and_outside_reaches_the_bound():
+    """``action_deadzone``: every component within the band acts as 0 (the episode is the
+    fixed CPG's bit for bit, and costs no action price); outside it the band is subtracted
+    and rescaled (0.65 with a 0.3 band acts as 0.5; 1 as 1); NaN is still refused."""
+    weights = RewardWeights(action=0.5)
+    kwargs = {"terrain": "sine:8,0.08", "max_episode_steps": 150, "init_noise": 0.01,
+              "reward_weights": weights}
+    fixed = TagaBipedVectorEnv(3, **kwargs)
+    banded = TagaBipedVectorEnv(3, action_deadzone=0.3, **kwargs)
+    obs_f, _ = fixed.reset(seed=[1, 2, 3])
+    obs_b, _ = banded.reset(seed=[1, 2, 3])
+    rng = np.random.default_rng(5)
+    for _ in range(150):
+        obs_f, rew_f, *_ = fixed.step(np.zeros((3, 9)))
+        obs_b, rew_b, *_ = banded.step(rng.uniform(-0.3, 0.3, (3, 9)))
+        assert np.array_equal(obs_f, obs_b) and np.array_equal(rew_f, rew_b)
+    plain = TagaBipedVectorEnv(2, **kwargs)
+    banded.close()
+    banded = TagaBipedVectorEnv(2, action_deadzone=0.3, **kwargs)
+    plain.reset(seed=[4, 5])
+    banded.reset(seed=[4, 5])
+    pattern = np.array([[0.5, -0.5, 1.0, -1.0, 0.0, 0.5, 0.25, -0.25, 0.0]] * 2)
+    shifted = np.sign(pattern) * (np.abs(pattern) * 0.7 + 0.3) * (pattern != 0)
+    for _ in range(50):
+        obs_p, rew_p, *_ = plain.step(pattern)
+        obs_b, rew_b, *_ = banded.step(shifted)
+    assert np.allclose(obs_p, obs_b, rtol=1e-6, atol=1e-6) and np.allclose(rew_p, rew_b, rtol=1e-6)
+    assert np.allclose(banded.core.u0, NOMINAL.u0 + 1.5 * 0.5)
+    with pytest.raises(ValueError, match="finite"):
+        banded.step(np.full((2, 9), np.nan))
+    with pytest.raises(ValueError, match="action_deadzone"):
+        TagaBipedVectorEnv(1, action_deadzone=0.5)
