@@ -240,6 +240,9 @@ class GroupBatch:
         self.last_period = np.full(self.n, NOMINAL_STRIDE_PERIOD)
         self._right_count = np.zeros(self.n, np.int64)
         self.events: list[list[list[tuple[float, float]]]] = [[[], []] for _ in range(self.n)]
+        self.event_counts = np.zeros((self.n, 2))
+        """``(MK, 2)`` float: ``len(events[i][side])``, kept with the events so that a step's
+        new touchdowns are one subtraction (not a list length per biped and side)."""
         self.pulses_received = np.zeros((self.n, 2), np.int64)
         self.u0_hip = np.zeros(self.n)
         self.reset_groups(np.arange(self.n_groups), states, hold)
@@ -270,6 +273,7 @@ class GroupBatch:
         self._right_count[idx] = 0
         for i in idx:
             self.events[i] = [[], []]
+        self.event_counts[idx] = 0.0
         self.pulses_received[idx] = 0
         u0_hip = self.u0_hip.copy()
         u0_hip[idx] = 0.0
@@ -349,6 +353,11 @@ class GroupBatch:
         if new.any():
             self._touchdowns(np.nonzero(new), rows)
             self._counts = counts
+        self._switch_pulses()
+
+    def _switch_pulses(self) -> None:
+        """Switch pulses on and off for the chunk clock now (writes the kernel's inputs
+        only when some pulse changed)."""
         on = self.pulse_until > self.chunk
         if (on != self._pulse_on).any():
             self._pulse_on = on
@@ -363,19 +372,20 @@ class GroupBatch:
         self._step_kernel(span)
         rows = batch.aux_rows(_STATE_ROWS)
         jump = rows[:, 0:2] - self._counts
-        where = np.nonzero(jump > 0)
+        touched = jump > 0
+        if not touched.any():  # the usual span: no touchdown, so nothing to route or redo
+            self.chunk += span
+            self._switch_pulses()
+            return
+        where = np.nonzero(touched)
         times = rows[where[0], 2 + where[1]] + self.clock_offset[where[0]]
         sends = self._reaches()[where] & (times >= self.pulse_start[where[0]])
         critical = sends | (jump[where] > 1)
         if not critical.any():
             self.chunk += span
-            if where[0].size:
-                self._touchdowns(where, rows)
-                self._counts = rows[:, 0:2]
-            on = self.pulse_until > self.chunk
-            if (on != self._pulse_on).any():
-                self._pulse_on = on
-                self._write_pulses()
+            self._touchdowns(where, rows)
+            self._counts = rows[:, 0:2]
+            self._switch_pulses()
             return
         batch.state[...], batch.aux[...] = saved_state, saved_aux
         if (jump[where] > 1).any():  # a foot touched down twice: its first time is lost
@@ -404,6 +414,7 @@ class GroupBatch:
                 self._right_count[i] += 1
             self.last_touchdown[i, side] = t
             self.events[i][side].append((float(t), float(rows[i, 4 + side])))
+            self.event_counts[i, side] += 1.0
             for j in self.targets[i]:
                 if self.pulse_amplitude[j, side] != 0.0 and t >= self.pulse_start[i]:
                     self.pulse_until[j, side] = self.chunk + self.pulse_chunks[j]
@@ -415,10 +426,13 @@ class GroupBatch:
         rows = self.batch.aux_rows((AUX_FELL, AUX_DIVERGED))
         return rows[:, 0] > 0, rows[:, 1] > 0
 
-    def phase(self) -> np.ndarray:
+    def phase(self, episode_time: np.ndarray | None = None) -> np.ndarray:
         """Step phase ``(MK,)``: time since the last right touchdown / last stride period
-        (fraction of a cycle; may exceed 1 briefly in a slow stride)."""
-        return (self.episode_time() - self.last_touchdown[:, 0]) / self.last_period
+        (fraction of a cycle; may exceed 1 briefly in a slow stride). ``episode_time``:
+        ``self.episode_time()`` if the caller has it already (the pair observation does)."""
+        if episode_time is None:
+            episode_time = self.episode_time()
+        return (episode_time - self.last_touchdown[:, 0]) / self.last_period
 
     def touchdowns(self, i: int, side: int = 0) -> np.ndarray:
         """``(k, 2)`` touchdowns of biped ``i`` (side 0 right, 1 left): global time (s),
@@ -462,6 +476,7 @@ class GroupBatch:
         self._exact_until = int(snapshot["exact_until"])
         self.events = [[[(float(t), float(x)) for t, x in np.asarray(side).reshape(-1, 2)] for side in biped]
                        for biped in events]
+        self.event_counts = np.array([[len(side) for side in biped] for biped in self.events], np.float64)
 
 
 class PairBatch(GroupBatch):
