@@ -49,8 +49,8 @@ one core the free thread takes over the ranges that would have waited for it."""
 
 def run_blocks(op: int, n_blocks: int, args: tuple, *, threaded: bool) -> None:
     """``kernel.run_blocks(op, first, end, *args)`` over all ``n_blocks`` blocks."""
-    ranges = block_ranges(n_blocks, CHUNKS_PER_THREAD * n_threads() if threaded else 1)
-    if len(ranges) == 1:
+    ranges = block_ranges(n_blocks, CHUNKS_PER_THREAD * n_threads()) if threaded else [(0, n_blocks)]
+    if len(ranges) == 1:  # the common small call: no thread pool
         kernel.run_blocks(op, 0, n_blocks, *args)
         return
     futures = [_executor().submit(kernel.run_blocks, op, first, end, *args) for first, end in ranges]

@@ -20,18 +20,7 @@ import numpy as np
 from ..validation import InputTypeError, real, show
 from .batch import INITIAL_HIP_HEIGHT, INITIAL_LEFT_ANGLE, INITIAL_RIGHT_ANGLE, BipedBatch, check_snapshot
 from .layout import (
-    AUX_DIVERGED,
-    AUX_FELL,
-    AUX_TD_COUNT_L,
-    AUX_TD_COUNT_R,
-    AUX_TD_TIME_L,
-    AUX_TD_TIME_R,
-    AUX_TD_X_L,
-    AUX_TD_X_R,
     N_STATE,
-    P_EXTRA,
-    P_U0_HIP_L,
-    P_U0_HIP_R,
     STATE_HIP_X,
     STATE_HIP_Y,
     STATE_SHANK_L,
@@ -66,9 +55,13 @@ during the first two strides can make a biped fall)."""
 CHARACTER_RANGES: dict[str, tuple[float, float]] = {
     "u0_offset": (-2.0, 2.0), "leg_scale": (0.8, 1.25), "mass_scale": (0.5, 2.0)}
 """Allowed range of each ``character_params`` key."""
-_STATE_ROWS = (AUX_TD_COUNT_R, AUX_TD_COUNT_L, AUX_TD_TIME_R, AUX_TD_TIME_L, AUX_TD_X_R, AUX_TD_X_L)
-_HIP_ROWS = np.array([P_U0_HIP_R, P_U0_HIP_L])
-_PULSE_ROWS = np.array([P_EXTRA + HIP_FLEXOR_NEURONS[0], P_EXTRA + HIP_FLEXOR_NEURONS[1]])
+# The batch fields read or written every chunk or step (``BipedBatch.flat_index`` names).
+_TOUCHDOWN_FIELDS = ("td_count_right", "td_count_left", "td_time_right", "td_time_left", "td_x_right",
+                     "td_x_left")
+_ENDED_FIELDS = ("fell", "diverged")
+_HIP_MOTION_FIELDS = ("hip_x", "hip_vx")
+_HIP_DRIVE_FIELDS = ("u0_hip_right", "u0_hip_left")
+_PULSE_FIELDS = tuple(f"extra_{neuron + 1}" for neuron in HIP_FLEXOR_NEURONS)
 
 
 @dataclass(frozen=True)
@@ -209,6 +202,14 @@ class GroupBatch:
         if abs(chunk - round(chunk)) > 1e-6:
             raise ValueError(f"dt = {dt!r} must divide the {CHUNK_DT} s chunk")
         self.chunk_steps = int(round(chunk))
+        # Flat offsets of those fields, looked up once: a lookup per access cost more than
+        # the gather itself.
+        batch = self.batch
+        self._touchdown_index = batch.flat_index("aux", _TOUCHDOWN_FIELDS)
+        self._ended_index = batch.flat_index("aux", _ENDED_FIELDS)
+        self._hip_motion_index = batch.flat_index("state", _HIP_MOTION_FIELDS)
+        self._hip_drive_index = batch.flat_index("params", _HIP_DRIVE_FIELDS)
+        self._pulse_index = batch.flat_index("params", _PULSE_FIELDS)
         amplitude = np.asarray(pulse_amplitude, np.float64)
         if amplitude.ndim == 1:
             amplitude = amplitude[:, None]
@@ -283,10 +284,10 @@ class GroupBatch:
     def set_u0_hip(self, u0_hip: np.ndarray) -> None:
         """Hip-only tonic drive ``(MK,)`` (both hips, neurons 1-4), clipped to +-U0_HIP_LIMIT."""
         self.u0_hip = np.clip(np.asarray(u0_hip, np.float64), -U0_HIP_LIMIT, U0_HIP_LIMIT)
-        self.batch.put_rows(self.batch.params, _HIP_ROWS, np.repeat(self.u0_hip[:, None], 2, axis=1))
+        self.batch.params.reshape(-1)[self._hip_drive_index] = self.u0_hip[:, None]  # both hips
 
     def _write_pulses(self) -> None:
-        self.batch.put_rows(self.batch.params, _PULSE_ROWS, self.pulse_input())
+        self.batch.params.reshape(-1)[self._pulse_index] = self.pulse_input()
 
     def pulse_input(self) -> np.ndarray:
         """``(MK, 2)`` pulse input now on each biped's right, left hip flexor."""
@@ -347,7 +348,7 @@ class GroupBatch:
         for one chunk; for more, only when nothing inside them switches a pulse)."""
         self._step_kernel(n_chunks)
         self.chunk += n_chunks
-        rows = self.batch.aux_rows(_STATE_ROWS)
+        rows = self._touchdown_rows()
         counts = rows[:, 0:2]
         new = counts > self._counts
         if new.any():
@@ -370,7 +371,7 @@ class GroupBatch:
         batch = self.batch
         saved_state, saved_aux = batch.state.copy(), batch.aux.copy()
         self._step_kernel(span)
-        rows = batch.aux_rows(_STATE_ROWS)
+        rows = self._touchdown_rows()
         jump = rows[:, 0:2] - self._counts
         touched = jump > 0
         if not touched.any():  # the usual span: no touchdown, so nothing to route or redo
@@ -398,6 +399,10 @@ class GroupBatch:
             self._advance_chunks(quiet)
         self._exact_until = max(self.chunk, first) + 2
 
+    def _touchdown_rows(self) -> np.ndarray:
+        """``(MK, 6)`` the kernel's touchdown counts, last times and ankle x (right, left each)."""
+        return self.batch.aux.reshape(-1)[self._touchdown_index]
+
     def _reaches(self) -> np.ndarray:
         """``(MK, 2)``: whether a right / left touchdown of a biped would pulse anyone
         (some target has a nonzero pulse on that side)."""
@@ -423,8 +428,12 @@ class GroupBatch:
     # --- reading ------------------------------------------------------------------------
     def ended(self) -> tuple[np.ndarray, np.ndarray]:
         """``(fell, diverged)`` booleans ``(MK,)``."""
-        rows = self.batch.aux_rows((AUX_FELL, AUX_DIVERGED))
+        rows = self.batch.aux.reshape(-1)[self._ended_index]
         return rows[:, 0] > 0, rows[:, 1] > 0
+
+    def hip_motion(self) -> np.ndarray:
+        """``(MK, 2)`` hip x (m) and hip x velocity (m/s) of every biped, in one gather."""
+        return self.batch.state.reshape(-1)[self._hip_motion_index]
 
     def phase(self, episode_time: np.ndarray | None = None) -> np.ndarray:
         """Step phase ``(MK,)``: time since the last right touchdown / last stride period
