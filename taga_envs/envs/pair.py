@@ -83,6 +83,14 @@ DX_INDEX = PAIR_EXTRA.start("hip_distance")
 """Observation column of the hip distance dx (other - own, m) that equation (5) reads."""
 DV_INDEX = PAIR_EXTRA.start("hip_speed_difference")
 """Observation column of the hip speed difference dv (other - own, m/s)."""
+# The other pair columns, looked up once (by name, so that the table stays the one source).
+_AGE_INDEX = PAIR_EXTRA.start("other_right_touchdown_age")  # right, then left
+_PHASE_INDEX = PAIR_EXTRA.start("own_phase")
+_PULSE_INDEX = PAIR_EXTRA.start("pulse_right")  # right, then left
+_U0_HIP_INDEX = PAIR_EXTRA.start("u0_hip")
+_INTERACTION_INDEX = PAIR_EXTRA.start("interaction_on")
+assert DV_INDEX == DX_INDEX + 1 and PAIR_EXTRA.start("other_left_touchdown_age") == _AGE_INDEX + 1
+assert PAIR_EXTRA.start("pulse_left") == _PULSE_INDEX + 1
 
 
 def equation5_action(dx: np.ndarray, dv: np.ndarray, tau0: float = EQ5_TAU0, c1: float = EQ5_C1,
@@ -128,34 +136,33 @@ def _number(name: str, value: Any, low: float, high: float) -> float:
     return real(name, value, low, high)
 
 
-def pair_phase_difference(sim: PairBatch) -> np.ndarray:
-    """``(2K,)`` each partner's phase lag behind its biped (cycles, wrapped to [-0.5, 0.5))."""
-    ph = sim.phase()
+def pair_phase_difference(sim: PairBatch, phase: np.ndarray | None = None) -> np.ndarray:
+    """``(2K,)`` each partner's phase lag behind its biped (cycles, wrapped to [-0.5, 0.5));
+    ``phase``: ``sim.phase()`` if the caller has it already."""
+    ph = sim.phase() if phase is None else phase
     return wrap_phase(ph - ph[sim.partner])
 
 
-def pair_observation(core: BipedEnvCore, sim: PairBatch, interaction_on: np.ndarray) -> np.ndarray:
+def pair_observation(core: BipedEnvCore, sim: PairBatch, interaction_on: np.ndarray,
+                     phase: np.ndarray | None = None) -> np.ndarray:
     """``(2K, 71)`` float32 observations of every biped of ``sim`` (``PAIR_OBSERVATION``):
     the biped columns from ``core`` (over ``sim.batch``), then the pair columns;
-    ``interaction_on (2K,)`` bool. The one implementation of the env and the batched
-    SB3 adapter."""
-    own = core.observe()["obs"].astype(np.float64)
-    x, v = sim.batch.hip_x, sim.batch.hip_vx
-    other = sim.partner
-    extra = np.empty((sim.n, PAIR_EXTRA.size - PAIR_EXTRA.first))
-    first = PAIR_EXTRA.first
-    extra[:, PAIR_EXTRA.start("hip_distance") - first] = x[other] - x
-    extra[:, PAIR_EXTRA.start("hip_speed_difference") - first] = v[other] - v
-    ages = sim.episode_time()[:, None] - sim.last_touchdown[other]
-    extra[:, PAIR_EXTRA.start("other_right_touchdown_age") - first] = ages[:, 0]
-    extra[:, PAIR_EXTRA.start("other_left_touchdown_age") - first] = ages[:, 1]
-    extra[:, PAIR_EXTRA.start("own_phase") - first] = sim.phase()
-    pulses = sim.pulse_input()
-    extra[:, PAIR_EXTRA.start("pulse_right") - first] = pulses[:, 0]
-    extra[:, PAIR_EXTRA.start("pulse_left") - first] = pulses[:, 1]
-    extra[:, PAIR_EXTRA.start("u0_hip") - first] = sim.u0_hip
-    extra[:, PAIR_EXTRA.start("interaction_on") - first] = np.asarray(interaction_on, dtype=np.float64)
-    return np.clip(np.concatenate([own, extra], axis=1), -OBS_BOUND, OBS_BOUND).astype(np.float32)
+    ``interaction_on (2K,)`` bool; ``phase``: ``sim.phase()`` if the caller has it
+    already. The one implementation of the env and the batched SB3 adapter."""
+    # Every column is written into one float64 matrix, clipped and rounded to float32
+    # once: the same numbers as clipping the biped and the pair columns joined.
+    obs = np.empty((sim.n, PAIR_OBS_SIZE))
+    obs[:, :PAIR_EXTRA.first] = core.observe()["obs"]
+    motion, other = sim.hip_motion(), sim.partner
+    time = sim.episode_time()
+    obs[:, DX_INDEX:DX_INDEX + 2] = motion[other] - motion  # dx, dv
+    obs[:, _AGE_INDEX:_AGE_INDEX + 2] = time[:, None] - sim.last_touchdown[other]
+    obs[:, _PHASE_INDEX] = sim.phase(time) if phase is None else phase
+    obs[:, _PULSE_INDEX:_PULSE_INDEX + 2] = sim.pulse_input()
+    obs[:, _U0_HIP_INDEX] = sim.u0_hip
+    obs[:, _INTERACTION_INDEX] = interaction_on
+    np.clip(obs, -OBS_BOUND, OBS_BOUND, out=obs)
+    return obs.astype(np.float32)
 
 
 def pair_rewards(w: PairRewardWeights, obs: np.ndarray, dphi: np.ndarray, down: np.ndarray,
@@ -163,17 +170,21 @@ def pair_rewards(w: PairRewardWeights, obs: np.ndarray, dphi: np.ndarray, down: 
     """``(2K,)`` rewards of every agent (``PairRewardWeights``) from the observations
     ``(2K, 71)``, phase differences ``dphi (2K,)``, per-biped ``down`` flags, per-pair
     ``ended (K,)`` and the clipped actions; ``"shared"`` mode gives both agents the mean."""
+    # Plain Python floats per pair (a K = 1 env pays no numpy call per term); the
+    # arithmetic is term for term that of the float64 array expressions it replaced.
+    dx, dv, lag = obs[0::2, DX_INDEX].tolist(), obs[0::2, DV_INDEX].tolist(), dphi[0::2].tolist()
+    fallen, over, action = down.tolist(), np.asarray(ended).tolist(), last_action.tolist()
     out = np.empty(len(obs))
     for k in range(len(obs) // 2):
-        o = obs[2 * k].astype(np.float64)
-        shared = w.phase * math.cos(2.0 * math.pi * float(dphi[2 * k])) - w.distance * abs(o[DX_INDEX]) \
-            - w.speed * abs(o[DV_INDEX])
+        shared = w.phase * math.cos(2.0 * math.pi * lag[k]) - w.distance * abs(dx[k]) - w.speed * abs(dv[k])
         # ``ended`` happens once per episode (the agents leave), so the fall term is paid once.
-        own = shared + (0.0 if ended[k] else w.alive) - w.fall * down[2 * k:2 * k + 2].astype(np.float64)
+        alive = shared + (0.0 if over[k] else w.alive)
+        own = [alive - w.fall * float(fallen[i]) for i in (2 * k, 2 * k + 1)]
         if w.action > 0.0:
-            own = own - w.action * np.square(last_action[2 * k:2 * k + 2])
+            own = [r - w.action * (a * a) for r, a in zip(own, action[2 * k:2 * k + 2], strict=True)]
         if reward_mode == "shared":
-            own[:] = own.mean()
+            # As np.mean adds: from 0.0 (so that -0.0 and -0.0 give 0.0), then / 2.
+            own = [(0.0 + (own[0] + own[1])) / 2] * 2
         out[2 * k:2 * k + 2] = own
     return out
 
@@ -421,45 +432,55 @@ class TagaPairEnv(ParallelEnv):
         self.agents = list(AGENTS)
         self.steps = 0
         self._prev_counts = np.zeros((2, 2))
-        obs = self._observe()
-        infos = self._infos(np.zeros((2, 2)), np.zeros(2, bool), np.zeros(2, bool))
+        phase = self.sim.phase()
+        obs = self._observe(phase)
+        infos = self._infos(np.zeros((2, 2)), np.zeros(2, bool), np.zeros(2, bool),
+                            pair_phase_difference(self.sim, phase))
         if self.render_mode == "human":
             self.render()
-        return obs, infos
+        return self._per_agent(obs), infos
 
     def _actions(self, actions: Mapping[str, Any]) -> np.ndarray:
+        """The ``(2,)`` clipped actions, checked: a dict of both agents' finite ``(1,)`` actions."""
         if not isinstance(actions, Mapping):
             raise InputTypeError(f"actions must be a dict agent -> action, got {show(actions)}")
         for agent in actions:
-            self._agent_index(agent, "actions key")
-        a = np.zeros(2)
-        for i, agent in enumerate(AGENTS):
+            if not (isinstance(agent, str) and agent in AGENTS):
+                self._agent_index(agent, "actions key")  # raises, naming the key
+        clipped = []
+        for agent in AGENTS:
             if agent not in actions:
                 raise ValueError(f"actions has no entry for live agent {agent!r}")
             value = action_array(f"action for {agent}", actions[agent], (1,))
-            if not np.isfinite(value).all():
+            a = float(value[0])  # one element: Python float arithmetic beats np.clip on a scalar
+            if not math.isfinite(a):
                 raise ValueError(f"action for {agent} must be finite, got {value}")
-            a[i] = np.clip(value[0], -1.0, 1.0)
-        return a
+            clipped.append(min(max(a, -1.0), 1.0))
+        return np.array(clipped)
 
     def step(self, actions: Mapping[str, Any]):
         if not self.agents:
             raise RuntimeError("call reset() before step(), and again after the episode ended")
+        sim = self.sim
         a = residual_action(self.action_mode, self._actions(actions), self.residual_deadzone)
         self._last_action = a
         if self.higher_center and self._interaction_on():
-            self.sim.set_u0_hip(hip_drive_target(self.action_mode, self.sim.u0_hip, a, self._last_dx,
-                                                 self._last_dv, self.control_dt))
-        self._core.hip_drive = np.repeat(self.sim.u0_hip[:, None], 2, axis=1)
-        self.sim.advance(self.chunks_per_step)
+            sim.set_u0_hip(hip_drive_target(self.action_mode, sim.u0_hip, a, self._last_dx,
+                                            self._last_dv, self.control_dt))
+        self._core.hip_drive[:] = sim.u0_hip[:, None]  # both hips (the core's own array: get_state copies)
+        sim.advance(self.chunks_per_step)
         self.steps += 1
-        fell, diverged = self.sim.ended()
-        ended = bool((fell | diverged).any())
-        obs = self._observe()
-        rewards = self._rewards(obs, fell | diverged, ended)
-        counts = np.array([[len(self.sim.events[i][s]) for s in range(2)] for i in range(2)], float)
+        fell, diverged = sim.ended()
+        down = fell | diverged
+        ended = bool(down.any())
+        # The phase after the step, once: the observation, the rewards and the infos read it.
+        phase = sim.phase()
+        dphi = pair_phase_difference(sim, phase)
+        obs = self._observe(phase)
+        rewards = self._rewards(obs, dphi, down, ended)
+        counts = sim.event_counts.copy()
         new_td, self._prev_counts = counts - self._prev_counts, counts
-        infos = self._infos(new_td, fell, diverged)
+        infos = self._infos(new_td, fell, diverged, dphi)
         truncated = not ended and self.steps >= self.max_cycles
         terminations = dict.fromkeys(AGENTS, ended)
         truncations = dict.fromkeys(AGENTS, truncated)
@@ -467,33 +488,41 @@ class TagaPairEnv(ParallelEnv):
             self.agents = []
         if self.render_mode == "human":
             self.render()
-        return obs, rewards, terminations, truncations, infos
+        return self._per_agent(obs), rewards, terminations, truncations, infos
 
     # --- pieces ---------------------------------------------------------------------------
     def _interaction_on(self) -> bool:
         return self.sim.time >= self._interaction_time - 1e-9
 
-    def _observe(self) -> dict[str, np.ndarray]:
-        obs = pair_observation(self._core, self.sim, np.full(2, self._interaction_on()))
+    def _observe(self, phase: np.ndarray) -> np.ndarray:
+        """The ``(2, 71)`` observations now (``phase``: ``sim.phase()``); keeps their dx, dv."""
+        obs = pair_observation(self._core, self.sim, np.full(2, self._interaction_on()), phase)
         self._last_dx = obs[:, DX_INDEX].astype(np.float64)  # what equation (5) reads, as a policy would
         self._last_dv = obs[:, DV_INDEX].astype(np.float64)
+        return obs
+
+    @staticmethod
+    def _per_agent(obs: np.ndarray) -> dict[str, np.ndarray]:
         return {agent: obs[i] for i, agent in enumerate(AGENTS)}
 
-    def _rewards(self, obs: dict[str, np.ndarray], down: np.ndarray, ended: bool) -> dict[str, float]:
-        stacked = np.stack([obs[agent] for agent in AGENTS])
-        own = pair_rewards(self.reward_weights, stacked, pair_phase_difference(self.sim), down,
-                           np.array([ended]), self._last_action, self.reward_mode)
-        return {agent: float(own[i]) for i, agent in enumerate(AGENTS)}
+    def _rewards(self, obs: np.ndarray, dphi: np.ndarray, down: np.ndarray, ended: bool) -> dict[str, float]:
+        own = pair_rewards(self.reward_weights, obs, dphi, down, np.array([ended]), self._last_action,
+                           self.reward_mode)
+        return dict(zip(AGENTS, own.tolist(), strict=True))
 
-    def _infos(self, new_td: np.ndarray, fell: np.ndarray, diverged: np.ndarray) -> dict[str, dict]:
+    def _infos(self, new_td: np.ndarray, fell: np.ndarray, diverged: np.ndarray,
+               dphi: np.ndarray) -> dict[str, dict]:
+        """Both agents' infos; ``dphi`` is ``pair_phase_difference`` now."""
         sim = self.sim
-        x, v = sim.batch.hip_x, sim.batch.hip_vx
-        dphi = pair_phase_difference(sim)
-        return {agent: {"time": sim.time, "hip_x": float(x[i]), "hip_speed": float(v[i]),
-                        "hip_distance": float(x[1 - i] - x[i]), "phase_difference": float(dphi[i]),
-                        "u0_hip": float(sim.u0_hip[i]), "touchdowns": new_td[i].copy(),
+        # Python floats and bools by ``tolist`` (one call per array, not one per value).
+        (x0, v0), (x1, v1) = sim.hip_motion().tolist()
+        x, v = (x0, x1), (v0, v1)
+        u0_hip, lag = sim.u0_hip.tolist(), dphi.tolist()
+        fell, diverged = fell.tolist(), diverged.tolist()
+        return {agent: {"time": sim.time, "hip_x": x[i], "hip_speed": v[i], "hip_distance": x[1 - i] - x[i],
+                        "phase_difference": lag[i], "u0_hip": u0_hip[i], "touchdowns": new_td[i].copy(),
                         "pulses_received": sim.pulses_received[i].astype(np.float64),
-                        "fell": bool(fell[i]), "diverged": bool(diverged[i]), "terrain": self._terrain_spec}
+                        "fell": fell[i], "diverged": diverged[i], "terrain": self._terrain_spec}
                 for i, agent in enumerate(AGENTS)}
 
     # --- rendering ------------------------------------------------------------------------
