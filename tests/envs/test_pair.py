@@ -329,7 +329,8 @@ def test_residual_deadzone_is_equation5_inside_and_reaches_the_bound_outside():
     kwargs, coupler = make_contender("pulse+eq5")
     common = {**kwargs, "character": {"u0_offset": 0.15}, "phase_offset": -0.3, "max_cycles": 300,
               "action_mode": "residual", "reward_weights": {"action": 0.5}}
-    analytic = pair_v0.parallel_env(**{**kwargs, **{k: common[k] for k in ("character", "phase_offset", "max_cycles")}})
+    analytic = pair_v0.parallel_env(**{**kwargs,
+                                       **{k: common[k] for k in ("character", "phase_offset", "max_cycles")}})
     banded = pair_v0.parallel_env(**{**common, "residual_deadzone": 0.2})
     obs_a, _ = analytic.reset(seed=2)
     obs_b, _ = banded.reset(seed=2)
