@@ -20,18 +20,7 @@ import numpy as np
 from ..validation import InputTypeError, real, show
 from .batch import INITIAL_HIP_HEIGHT, INITIAL_LEFT_ANGLE, INITIAL_RIGHT_ANGLE, BipedBatch, check_snapshot
 from .layout import (
-    AUX_DIVERGED,
-    AUX_FELL,
-    AUX_TD_COUNT_L,
-    AUX_TD_COUNT_R,
-    AUX_TD_TIME_L,
-    AUX_TD_TIME_R,
-    AUX_TD_X_L,
-    AUX_TD_X_R,
     N_STATE,
-    P_EXTRA,
-    P_U0_HIP_L,
-    P_U0_HIP_R,
     STATE_HIP_X,
     STATE_HIP_Y,
     STATE_SHANK_L,
@@ -66,9 +55,13 @@ during the first two strides can make a biped fall)."""
 CHARACTER_RANGES: dict[str, tuple[float, float]] = {
     "u0_offset": (-2.0, 2.0), "leg_scale": (0.8, 1.25), "mass_scale": (0.5, 2.0)}
 """Allowed range of each ``character_params`` key."""
-_STATE_ROWS = (AUX_TD_COUNT_R, AUX_TD_COUNT_L, AUX_TD_TIME_R, AUX_TD_TIME_L, AUX_TD_X_R, AUX_TD_X_L)
-_HIP_ROWS = np.array([P_U0_HIP_R, P_U0_HIP_L])
-_PULSE_ROWS = np.array([P_EXTRA + HIP_FLEXOR_NEURONS[0], P_EXTRA + HIP_FLEXOR_NEURONS[1]])
+# The batch fields read or written every chunk or step (``BipedBatch.flat_index`` names).
+_TOUCHDOWN_FIELDS = ("td_count_right", "td_count_left", "td_time_right", "td_time_left", "td_x_right",
+                     "td_x_left")
+_ENDED_FIELDS = ("fell", "diverged")
+_HIP_MOTION_FIELDS = ("hip_x", "hip_vx")
+_HIP_DRIVE_FIELDS = ("u0_hip_right", "u0_hip_left")
+_PULSE_FIELDS = tuple(f"extra_{neuron + 1}" for neuron in HIP_FLEXOR_NEURONS)
 
 
 @dataclass(frozen=True)
@@ -209,6 +202,14 @@ class GroupBatch:
         if abs(chunk - round(chunk)) > 1e-6:
             raise ValueError(f"dt = {dt!r} must divide the {CHUNK_DT} s chunk")
         self.chunk_steps = int(round(chunk))
+        # Flat offsets of those fields, looked up once: a lookup per access cost more than
+        # the gather itself.
+        batch = self.batch
+        self._touchdown_index = batch.flat_index("aux", _TOUCHDOWN_FIELDS)
+        self._ended_index = batch.flat_index("aux", _ENDED_FIELDS)
+        self._hip_motion_index = batch.flat_index("state", _HIP_MOTION_FIELDS)
+        self._hip_drive_index = batch.flat_index("params", _HIP_DRIVE_FIELDS)
+        self._pulse_index = batch.flat_index("params", _PULSE_FIELDS)
         amplitude = np.asarray(pulse_amplitude, np.float64)
         if amplitude.ndim == 1:
             amplitude = amplitude[:, None]
@@ -240,6 +241,9 @@ class GroupBatch:
         self.last_period = np.full(self.n, NOMINAL_STRIDE_PERIOD)
         self._right_count = np.zeros(self.n, np.int64)
         self.events: list[list[list[tuple[float, float]]]] = [[[], []] for _ in range(self.n)]
+        self.event_counts = np.zeros((self.n, 2))
+        """``(MK, 2)`` float: ``len(events[i][side])``, kept with the events so that a step's
+        new touchdowns are one subtraction (not a list length per biped and side)."""
         self.pulses_received = np.zeros((self.n, 2), np.int64)
         self.u0_hip = np.zeros(self.n)
         self.reset_groups(np.arange(self.n_groups), states, hold)
@@ -270,6 +274,7 @@ class GroupBatch:
         self._right_count[idx] = 0
         for i in idx:
             self.events[i] = [[], []]
+        self.event_counts[idx] = 0.0
         self.pulses_received[idx] = 0
         u0_hip = self.u0_hip.copy()
         u0_hip[idx] = 0.0
@@ -279,10 +284,10 @@ class GroupBatch:
     def set_u0_hip(self, u0_hip: np.ndarray) -> None:
         """Hip-only tonic drive ``(MK,)`` (both hips, neurons 1-4), clipped to +-U0_HIP_LIMIT."""
         self.u0_hip = np.clip(np.asarray(u0_hip, np.float64), -U0_HIP_LIMIT, U0_HIP_LIMIT)
-        self.batch.put_rows(self.batch.params, _HIP_ROWS, np.repeat(self.u0_hip[:, None], 2, axis=1))
+        self.batch.params.reshape(-1)[self._hip_drive_index] = self.u0_hip[:, None]  # both hips
 
     def _write_pulses(self) -> None:
-        self.batch.put_rows(self.batch.params, _PULSE_ROWS, self.pulse_input())
+        self.batch.params.reshape(-1)[self._pulse_index] = self.pulse_input()
 
     def pulse_input(self) -> np.ndarray:
         """``(MK, 2)`` pulse input now on each biped's right, left hip flexor."""
@@ -343,12 +348,17 @@ class GroupBatch:
         for one chunk; for more, only when nothing inside them switches a pulse)."""
         self._step_kernel(n_chunks)
         self.chunk += n_chunks
-        rows = self.batch.aux_rows(_STATE_ROWS)
+        rows = self._touchdown_rows()
         counts = rows[:, 0:2]
         new = counts > self._counts
         if new.any():
             self._touchdowns(np.nonzero(new), rows)
             self._counts = counts
+        self._switch_pulses()
+
+    def _switch_pulses(self) -> None:
+        """Switch pulses on and off for the chunk clock now (writes the kernel's inputs
+        only when some pulse changed)."""
         on = self.pulse_until > self.chunk
         if (on != self._pulse_on).any():
             self._pulse_on = on
@@ -361,21 +371,22 @@ class GroupBatch:
         batch = self.batch
         saved_state, saved_aux = batch.state.copy(), batch.aux.copy()
         self._step_kernel(span)
-        rows = batch.aux_rows(_STATE_ROWS)
+        rows = self._touchdown_rows()
         jump = rows[:, 0:2] - self._counts
-        where = np.nonzero(jump > 0)
+        touched = jump > 0
+        if not touched.any():  # the usual span: no touchdown, so nothing to route or redo
+            self.chunk += span
+            self._switch_pulses()
+            return
+        where = np.nonzero(touched)
         times = rows[where[0], 2 + where[1]] + self.clock_offset[where[0]]
         sends = self._reaches()[where] & (times >= self.pulse_start[where[0]])
         critical = sends | (jump[where] > 1)
         if not critical.any():
             self.chunk += span
-            if where[0].size:
-                self._touchdowns(where, rows)
-                self._counts = rows[:, 0:2]
-            on = self.pulse_until > self.chunk
-            if (on != self._pulse_on).any():
-                self._pulse_on = on
-                self._write_pulses()
+            self._touchdowns(where, rows)
+            self._counts = rows[:, 0:2]
+            self._switch_pulses()
             return
         batch.state[...], batch.aux[...] = saved_state, saved_aux
         if (jump[where] > 1).any():  # a foot touched down twice: its first time is lost
@@ -387,6 +398,10 @@ class GroupBatch:
         if quiet > 0:
             self._advance_chunks(quiet)
         self._exact_until = max(self.chunk, first) + 2
+
+    def _touchdown_rows(self) -> np.ndarray:
+        """``(MK, 6)`` the kernel's touchdown counts, last times and ankle x (right, left each)."""
+        return self.batch.aux.reshape(-1)[self._touchdown_index]
 
     def _reaches(self) -> np.ndarray:
         """``(MK, 2)``: whether a right / left touchdown of a biped would pulse anyone
@@ -404,6 +419,7 @@ class GroupBatch:
                 self._right_count[i] += 1
             self.last_touchdown[i, side] = t
             self.events[i][side].append((float(t), float(rows[i, 4 + side])))
+            self.event_counts[i, side] += 1.0
             for j in self.targets[i]:
                 if self.pulse_amplitude[j, side] != 0.0 and t >= self.pulse_start[i]:
                     self.pulse_until[j, side] = self.chunk + self.pulse_chunks[j]
@@ -412,13 +428,20 @@ class GroupBatch:
     # --- reading ------------------------------------------------------------------------
     def ended(self) -> tuple[np.ndarray, np.ndarray]:
         """``(fell, diverged)`` booleans ``(MK,)``."""
-        rows = self.batch.aux_rows((AUX_FELL, AUX_DIVERGED))
+        rows = self.batch.aux.reshape(-1)[self._ended_index]
         return rows[:, 0] > 0, rows[:, 1] > 0
 
-    def phase(self) -> np.ndarray:
+    def hip_motion(self) -> np.ndarray:
+        """``(MK, 2)`` hip x (m) and hip x velocity (m/s) of every biped, in one gather."""
+        return self.batch.state.reshape(-1)[self._hip_motion_index]
+
+    def phase(self, episode_time: np.ndarray | None = None) -> np.ndarray:
         """Step phase ``(MK,)``: time since the last right touchdown / last stride period
-        (fraction of a cycle; may exceed 1 briefly in a slow stride)."""
-        return (self.episode_time() - self.last_touchdown[:, 0]) / self.last_period
+        (fraction of a cycle; may exceed 1 briefly in a slow stride). ``episode_time``:
+        ``self.episode_time()`` if the caller has it already (the pair observation does)."""
+        if episode_time is None:
+            episode_time = self.episode_time()
+        return (episode_time - self.last_touchdown[:, 0]) / self.last_period
 
     def touchdowns(self, i: int, side: int = 0) -> np.ndarray:
         """``(k, 2)`` touchdowns of biped ``i`` (side 0 right, 1 left): global time (s),
@@ -462,6 +485,7 @@ class GroupBatch:
         self._exact_until = int(snapshot["exact_until"])
         self.events = [[[(float(t), float(x)) for t, x in np.asarray(side).reshape(-1, 2)] for side in biped]
                        for biped in events]
+        self.event_counts = np.array([[len(side) for side in biped] for biped in self.events], np.float64)
 
 
 class PairBatch(GroupBatch):
