@@ -5,28 +5,17 @@ n_envs: 16
 total_timesteps: 20000000
 env:
   action_mode: u0+gains
+  action_deadzone: 0.1
   max_episode_steps: 1000
   init_noise: 0.01
   target_speed: 1.3
   reward_weights:
     forward: 1.0
     alive: 2.0
-    energy: 0.0005
+    energy: 0.0
     fall: 10.0
     action: 0.5
-curriculum: /work/main/configs/terrain/randomized.yaml
-checkpoint_freq: 500000
-progress_bar: false
-out_dir: /work/runs/seed0
-device: cpu
-time_limit_minutes: 30
-backend: sb3
-rllib: {}
-normalize:
-  norm_obs: true
-  norm_reward: true
-  clip_obs: 10.0
-  clip_reward: 10.0
+curriculum: configs/terrain/randomized.yaml
 ppo:
   n_steps: 256
   batch_size: 512
@@ -49,11 +38,23 @@ eval:
   - 1001
   - 1002
   - 1003
-  eval_freq: 250000
-  n_eval_episodes: 4
   terrains:
   - slope:0.20@3
   - slope:-0.20@3
   - irregular:101,0.04
   - sine:8,0.12
   env: {}
+  eval_freq: 250000
+  n_eval_episodes: 4
+checkpoint_freq: 500000
+progress_bar: false
+out_dir: /work/runs2/b0
+device: cpu
+time_limit_minutes: 30.0
+backend: sb3
+rllib: {}
+normalize:
+  norm_obs: true
+  norm_reward: true
+  clip_obs: 10.0
+  clip_reward: 10.0

@@ -71,13 +71,14 @@ def seed_figures(rows: Sequence[dict[str, Any]]) -> dict[str, Any]:
 def report(folders: Sequence[Path], label: str) -> str:
     """A Markdown table: one row per seed, then the mean and the min-max of the numbers."""
     per_seed = [seed_figures(read_rows(f)) for f in folders]
-    columns = list(per_seed[0])
+    # the union, in first-seen order: a folder benchmarked without one of the models has a gap
+    columns = list(dict.fromkeys(c for figures in per_seed for c in figures))
     lines = [f"| {label} | " + " | ".join(columns) + " |", "|---" * (len(columns) + 1) + "|"]
     for folder, figures in zip(folders, per_seed, strict=True):
-        lines.append(f"| {folder.name} | " + " | ".join(_show(figures[c]) for c in columns) + " |")
+        lines.append(f"| {folder.name} | " + " | ".join(_show(figures.get(c, "-")) for c in columns) + " |")
     means, spreads = [], []
     for c in columns:
-        values = [f[c] for f in per_seed]
+        values = [f[c] for f in per_seed if c in f]
         if all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in values):
             means.append(_show(sum(values) / len(values)))
             spreads.append(f"{_show(min(values))}-{_show(max(values))}")

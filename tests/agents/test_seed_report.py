@@ -41,3 +41,15 @@ def test_report_gives_each_seed_then_mean_and_range(tmp_path):
     assert table[3].startswith("| s1 | 0.5 | 0.5 | 1 | 1 | c0 |")
     assert table[4].startswith("| mean | 0.75 | 0.5 | 1 | 0.5 |")
     assert table[5].startswith("| min-max | 0.5-1 | 0.5-0.5 | 1-1 | 0-1 |")
+
+
+def test_a_folder_without_the_learned_biped_leaves_a_gap_not_an_error(tmp_path):
+    """Biped and pair models benchmarked apart: a folder holding no learned biped rows
+    shows "-" for the biped columns and stays out of their mean."""
+    script = _script()
+    a = _write(tmp_path / "s0", [True, True])
+    empty = tmp_path / "s1"
+    empty.mkdir()
+    table = script.report([a, empty], "default").splitlines()
+    assert table[3].startswith("| s1 | - | - | - | - |")
+    assert table[4].startswith("| mean | 1 | 0.5 | 1 | 0 |")
