@@ -24,6 +24,7 @@ env:
   - mass_scale: 1.12
   pulse: true
   action_mode: residual
+  residual_deadzone: 0.1
   phase_offset:
   - 0.2
   - -0.25
@@ -47,18 +48,6 @@ env:
     phase: 2.0
     action: 0.5
 curriculum: null
-checkpoint_freq: 500000
-progress_bar: false
-out_dir: /work/runs/seed0
-device: cpu
-time_limit_minutes: 30
-backend: sb3
-rllib: {}
-normalize:
-  norm_obs: true
-  norm_reward: true
-  clip_obs: 10.0
-  clip_reward: 10.0
 ppo:
   n_steps: 256
   batch_size: 512
@@ -79,9 +68,21 @@ eval:
   seeds:
   - 2000
   - 2001
-  eval_freq: 250000
-  n_eval_episodes: 4
   env:
     phase_offset: -0.3
     character:
       u0_offset: -0.2
+  eval_freq: 250000
+  n_eval_episodes: 4
+checkpoint_freq: 500000
+progress_bar: false
+out_dir: /work/runs2/p0
+device: cpu
+time_limit_minutes: 30.0
+backend: sb3
+rllib: {}
+normalize:
+  norm_obs: true
+  norm_reward: true
+  clip_obs: 10.0
+  clip_reward: 10.0

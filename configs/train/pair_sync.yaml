@@ -25,9 +25,12 @@ env:
               {leg_scale: 0.96}, {u0_offset: 0.35}, {u0_offset: -0.35}, {mass_scale: 1.12}]
   pulse: true
   action_mode: residual
-  # Residuals within +-0.1 act as 0: the deterministic policy is then equation (5) bit for
-  # bit. Without the band the three seeds of the previous version locked a few ms after
-  # equation (5) on most runs both lock (the same stride, a slightly shifted gait).
+  # Residuals within +-0.1 act as 0: where the deterministic policy has nothing to add
+  # it is equation (5) bit for bit. Added because the three seeds of the previous version
+  # locked a few ms after equation (5) on most runs both lock (the same stride, a slightly
+  # shifted gait). Measured with it: still later on 7-8 of 9 (the policy keeps acting,
+  # holding a 0.1-0.4 m hip offset that lowers the steady phase error), but 16/18 held-out
+  # runs locked for two of three seeds (previous version 12-16).
   residual_deadzone: 0.1
   phase_offset: [0.2, -0.25, 0.35, -0.4, 0.5, 0.25, -0.35, 0.4,
                  0.48, -0.42, 0.4, -0.48, 0.15, 0.38, -0.2, 0.5]
