@@ -20,7 +20,11 @@ TRAIN = ROOT / "configs" / "train"
 @pytest.fixture(scope="module")
 def normalized_run(tmp_path_factory):
     out = tmp_path_factory.mktemp("norm")
-    return ppo.train_run(TRAIN / "tiny_biped.yaml", overrides={"out_dir": str(out), "normalize": True})
+    # No action dead band here: a policy trained for 2048 steps acts within biped_terrain's
+    # 0.1 band, where it is the fixed CPG with or without normalization, and this module
+    # checks that normalization changes what the policy does.
+    return ppo.train_run(TRAIN / "tiny_biped.yaml", overrides={"out_dir": str(out), "normalize": True,
+                                                                "env": {"action_deadzone": 0.0}})
 
 
 def test_vecnormalize_statistics_round_trip_with_the_model(normalized_run):
