@@ -116,9 +116,10 @@ class PairBatchSB3VecEnv(VecEnv):
                 self.rngs[k] = np.random.default_rng(seed)
         self.sim.reset()
         self._restart(np.arange(self.n_pairs))
-        obs = self._observe()
+        phase = self.sim.phase()
+        obs = self._observe(phase)
         infos = self._infos(np.zeros((self.num_envs, 2)), np.zeros(self.num_envs, bool),
-                            np.zeros(self.num_envs, bool))
+                            np.zeros(self.num_envs, bool), pair_phase_difference(self.sim, phase))
         self.reset_infos = infos
         self._reset_seeds()
         self._reset_options()
@@ -177,12 +178,14 @@ class PairBatchSB3VecEnv(VecEnv):
         fell, diverged = sim.ended()
         down = fell | diverged
         ended = down.reshape(-1, 2).any(axis=1)
-        obs = self._observe()
-        rewards = self._rewards(obs, down, ended)
-        counts = np.array([[len(sim.events[i][side]) for side in range(2)] for i in range(self.num_envs)],
-                          float)
+        # The phase after the step, once: the observation, the rewards and the infos read it.
+        phase = sim.phase()
+        dphi = pair_phase_difference(sim, phase)
+        obs = self._observe(phase)
+        rewards = self._rewards(obs, dphi, down, ended)
+        counts = sim.event_counts.copy()
         new_td, self._prev_counts = counts - self._prev_counts, counts
-        infos = self._infos(new_td, fell, diverged)
+        infos = self._infos(new_td, fell, diverged, dphi)
         truncated = ~ended & (self.steps >= s.max_cycles)
         dones = np.repeat(ended | truncated, 2)
         for i in range(self.num_envs):
@@ -194,7 +197,7 @@ class PairBatchSB3VecEnv(VecEnv):
                     infos[i]["terminal_observation"] = obs[i].copy()
                     infos[i]["is_success"] = bool(truncated[k])
             self._restart(done_pairs)
-            fresh = self._observe()
+            fresh = self._observe(sim.phase())
             bipeds = (2 * done_pairs[:, None] + np.arange(2)[None, :]).reshape(-1)
             obs[bipeds] = fresh[bipeds]
         self._remember(obs)
@@ -206,18 +209,20 @@ class PairBatchSB3VecEnv(VecEnv):
         self._last_dv = obs[:, DV_INDEX].astype(np.float64)
 
     # --- pieces (the same arithmetic as TagaPairEnv, on 2K rows) ----------------------------
-    def _observe(self) -> np.ndarray:
-        return pair_observation(self.core, self.sim, np.repeat(self._interaction_on(), 2))
+    def _observe(self, phase: np.ndarray) -> np.ndarray:
+        """``(2K, 71)`` observations now (``phase``: ``sim.phase()``)."""
+        return pair_observation(self.core, self.sim, np.repeat(self._interaction_on(), 2), phase)
 
-    def _rewards(self, obs: np.ndarray, down: np.ndarray, ended: np.ndarray) -> np.ndarray:
+    def _rewards(self, obs: np.ndarray, dphi: np.ndarray, down: np.ndarray, ended: np.ndarray) -> np.ndarray:
         s = self.settings
-        return pair_rewards(s.reward_weights, obs, pair_phase_difference(self.sim), down, ended,
-                            self._last_action, s.reward_mode).astype(np.float32)
+        return pair_rewards(s.reward_weights, obs, dphi, down, ended, self._last_action,
+                            s.reward_mode).astype(np.float32)
 
-    def _infos(self, new_td: np.ndarray, fell: np.ndarray, diverged: np.ndarray) -> list[dict[str, Any]]:
+    def _infos(self, new_td: np.ndarray, fell: np.ndarray, diverged: np.ndarray,
+               dphi: np.ndarray) -> list[dict[str, Any]]:
+        """Every agent's info; ``dphi`` is ``pair_phase_difference`` now."""
         sim = self.sim
         x, v = sim.batch.hip_x, sim.batch.hip_vx
-        dphi = pair_phase_difference(sim)
         time = sim.episode_time()
         other = sim.partner
         return [{"time": float(time[i]), "hip_x": float(x[i]), "hip_speed": float(v[i]),

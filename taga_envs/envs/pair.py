@@ -404,9 +404,8 @@ class TagaPairEnv(ParallelEnv):
         return self.action_spaces[AGENTS[self._agent_index(agent, "agent")]]
 
     def _agent_index(self, agent: Any, what: str) -> int:
-        for i, name in enumerate(AGENTS):
-            if isinstance(agent, str) and agent == name:
-                return i
+        if isinstance(agent, str) and agent in AGENTS:
+            return AGENTS.index(agent)
         raise ValueError(f"{what} must be one of {AGENTS}, got {show(agent)}")
 
     # --- episode --------------------------------------------------------------------------
@@ -445,8 +444,7 @@ class TagaPairEnv(ParallelEnv):
         if not isinstance(actions, Mapping):
             raise InputTypeError(f"actions must be a dict agent -> action, got {show(actions)}")
         for agent in actions:
-            if not (isinstance(agent, str) and agent in AGENTS):
-                self._agent_index(agent, "actions key")  # raises, naming the key
+            self._agent_index(agent, "actions key")
         clipped = []
         for agent in AGENTS:
             if agent not in actions:
