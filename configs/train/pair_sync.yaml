@@ -36,7 +36,13 @@ env:
                  0.48, -0.42, 0.4, -0.48, 0.15, 0.38, -0.2, 0.5]
   max_cycles: 1500              # 30 s
   reward_mode: shared
-  reward_weights: {phase: 2.0, action: 0.5}  # phase first; distance, speed as default
+  # phase first; distance, speed as default. drive: the three seeds before it let a common
+  # bias of the residuals integrate both u0_hip to about -0.9 (equation 5 keeps their mean
+  # at 0 and has no pull back on it): both walked slower, so they locked at the same stride
+  # as equation (5) but 0.02-0.06 s later, and the mean drive still crept after the lock,
+  # leaving up to 0.2-1.2 % step-length difference. lock: a bonus inside the benchmark's
+  # lock tolerance (0.05, with margin), for locking strides earlier, not cos's flat top.
+  reward_weights: {phase: 2.0, action: 0.5, drive: 1.0, lock: 0.5, lock_band: 0.04}
 ppo:
   n_steps: 256                  # x 32 envs = 8192 per rollout
   batch_size: 512

@@ -89,7 +89,8 @@ DV_INDEX = PAIR_EXTRA.start("hip_speed_difference")
 _AGE_INDEX = PAIR_EXTRA.start("other_right_touchdown_age")  # right, then left
 _PHASE_INDEX = PAIR_EXTRA.start("own_phase")
 _PULSE_INDEX = PAIR_EXTRA.start("pulse_right")  # right, then left
-_U0_HIP_INDEX = PAIR_EXTRA.start("u0_hip")
+U0_HIP_INDEX = PAIR_EXTRA.start("u0_hip")
+"""Observation column of the agent's own hip drive u0_hip (the higher center's output)."""
 _INTERACTION_INDEX = PAIR_EXTRA.start("interaction_on")
 assert DV_INDEX == DX_INDEX + 1 and PAIR_EXTRA.start("other_left_touchdown_age") == _AGE_INDEX + 1
 assert PAIR_EXTRA.start("pulse_left") == _PULSE_INDEX + 1
@@ -159,7 +160,7 @@ def pair_observation(core: BipedEnvCore, sim: PairBatch, interaction_on: np.ndar
     obs[:, _AGE_INDEX:_AGE_INDEX + 2] = time[:, None] - sim.last_touchdown[other]
     obs[:, _PHASE_INDEX] = sim.phase(time) if phase is None else phase
     obs[:, _PULSE_INDEX:_PULSE_INDEX + 2] = sim.pulse_input()
-    obs[:, _U0_HIP_INDEX] = sim.u0_hip
+    obs[:, U0_HIP_INDEX] = sim.u0_hip
     obs[:, _INTERACTION_INDEX] = interaction_on
     np.clip(obs, -OBS_BOUND, OBS_BOUND, out=obs)
     return obs.astype(np.float32)
@@ -174,9 +175,17 @@ def pair_rewards(w: PairRewardWeights, obs: np.ndarray, dphi: np.ndarray, down: 
     # arithmetic is term for term that of the float64 array expressions it replaced.
     dx, dv, lag = obs[0::2, DX_INDEX].tolist(), obs[0::2, DV_INDEX].tolist(), dphi[0::2].tolist()
     fallen, over, action = down.tolist(), np.asarray(ended).tolist(), last_action.tolist()
+    u0_hip = obs[:, U0_HIP_INDEX].tolist() if w.drive > 0.0 else None
     out = np.empty(len(obs))
     for k in range(len(obs) // 2):
         shared = w.phase * math.cos(2.0 * math.pi * lag[k]) - w.distance * abs(dx[k]) - w.speed * abs(dv[k])
+        if u0_hip is not None:
+            # Equation (5) moves the two drives in opposite directions; their mean has no
+            # restoring force, so a residual's bias would integrate it to the bound.
+            common = 0.5 * (u0_hip[2 * k] + u0_hip[2 * k + 1])
+            shared -= w.drive * common * common
+        if w.lock > 0.0 and abs(lag[k]) <= w.lock_band:
+            shared += w.lock
         # ``ended`` happens once per episode (the agents leave), so the fall term is paid once.
         alive = shared + (0.0 if over[k] else w.alive)
         own = [alive - w.fall * float(fallen[i]) for i in (2 * k, 2 * k + 1)]
@@ -194,8 +203,10 @@ class PairRewardWeights:
     """Per-agent reward = ``phase * cos(2 pi dphi) - distance * |dx| - speed * |dv| + alive``
     ``- fall`` (once, when the episode ends by a fall or divergence); dphi the phase
     difference (cycles), dx the hip x difference (m), dv the hip speed difference (m/s);
-    ``- action * a**2`` with a the agent's own clipped action (0 by default: a price for
-    a residual's departure from equation 5)."""
+    ``- action * a**2`` with a the agent's own clipped action (a price for a residual's
+    departure from equation 5); ``- drive * m**2`` with m the mean of the pair's two hip
+    drives u0_hip (equation 5 keeps it 0); ``+ lock`` while |dphi| <= ``lock_band``
+    (cycles, in (0, 0.5]). ``action``, ``drive`` and ``lock`` are 0 by default."""
 
     phase: float = 1.0
     distance: float = 0.5
@@ -203,10 +214,14 @@ class PairRewardWeights:
     alive: float = 0.5
     fall: float = 10.0
     action: float = 0.0
+    drive: float = 0.0
+    lock: float = 0.0
+    lock_band: float = 0.04
 
     def __post_init__(self) -> None:
         for f in fields(self):  # stored as floats; numpy scalars accepted, bools refused
             object.__setattr__(self, f.name, real(f"reward weight {f.name}", getattr(self, f.name), 0.0))
+        real("reward weight lock_band", self.lock_band, 0.0, 0.5, low_open=True)
 
 
 class TagaPairEnv(ParallelEnv):
@@ -264,7 +279,9 @@ class TagaPairEnv(ParallelEnv):
     ``PairRewardWeights`` (kwarg ``reward_weights``: the dataclass or a dict), per agent
     ``phase * cos(2 pi dphi) - distance * |dx| - speed * |dv| + alive - fall`` with dphi
     the difference of the two step phases (obs 66), dx, dv as obs 62-63; defaults 1.0,
-    0.5 /m, 0.5 s/m, 0.5, 10 (fall: once, when either biped falls or diverges).
+    0.5 /m, 0.5 s/m, 0.5, 10 (fall: once, when either biped falls or diverges). Optional
+    terms (0 by default): ``- action * a**2``, ``- drive * m**2`` (m the mean of the two
+    u0_hip) and ``+ lock`` while |dphi| <= ``lock_band``.
     ``reward_mode="shared"`` gives both agents the mean, ``"individual"`` each its own
     (they differ only in the alive and fall terms).
 

@@ -261,6 +261,9 @@ def test_render_rgb_array_and_human():
     ({"reward_mode": "selfish"}, "reward_mode"),
     ({"reward_weights": {"phase": -1.0}}, "phase"),
     ({"reward_weights": {"tempo": 1.0}}, "tempo"),
+    ({"reward_weights": {"lock_band": 0.7}}, "lock_band"),
+    ({"reward_weights": {"lock_band": 0.0}}, "lock_band"),
+    ({"reward_weights": {"drive": -1.0}}, "drive"),
     ({"terrain": "moon:3"}, "terrain"),
     ({"init_noise": 1.0}, "init_noise"),
     ({"render_mode": "ascii"}, "render_mode"),
@@ -313,6 +316,37 @@ def test_residual_mode_with_zero_action_is_the_analytic_coupler_bit_for_bit():
     for _ in range(300):
         _, rew_u, *_ = unpriced.step(push)
     assert np.isclose(rew_u["biped_0"] - rew_p["biped_0"], 0.5 * 0.4 ** 2, rtol=1e-5)
+
+
+def test_drive_and_lock_reward_terms():
+    """``reward_weights.drive`` charges the square of the pair's mean hip drive (0 under
+    equation 5, which moves the two drives oppositely; a common residual raises it) and
+    ``lock`` pays while the phase difference is inside ``lock_band``; the dynamics are
+    the same with and without them."""
+    from taga_envs.envs.pair import U0_HIP_INDEX
+
+    kwargs, _ = make_contender("pulse+eq5")
+    common = {**kwargs, "character": {"u0_offset": 0.15}, "phase_offset": 0.05, "max_cycles": 400,
+              "action_mode": "residual"}
+    plain = pair_v0.parallel_env(**common)
+    weights = {"drive": 2.0, "lock": 0.7, "lock_band": 0.03}
+    shaped = pair_v0.parallel_env(**{**common, "reward_weights": weights})
+    plain.reset(seed=1)
+    shaped.reset(seed=1)
+    push = {agent: np.full(1, 0.3, np.float32) for agent in plain.agents}
+    inside = outside = 0
+    for _ in range(300):
+        obs_p, rew_p, *_ = plain.step(push)
+        obs_s, rew_s, _, _, info = shaped.step(push)
+        assert all(np.array_equal(obs_p[k], obs_s[k]) for k in obs_p)
+        mean_drive = 0.5 * (float(obs_s["biped_0"][U0_HIP_INDEX]) + float(obs_s["biped_1"][U0_HIP_INDEX]))
+        locked = abs(info["biped_0"]["phase_difference"]) <= 0.03
+        inside, outside = inside + locked, outside + (not locked)
+        expected = -2.0 * mean_drive ** 2 + 0.7 * locked
+        assert np.isclose(rew_s["biped_0"] - rew_p["biped_0"], expected, rtol=1e-9, atol=1e-12)
+        assert rew_s["biped_0"] == rew_s["biped_1"]
+    assert mean_drive > 0.2, "a common positive residual raised the mean drive"
+    assert inside > 0 and outside > 0, "the run passed through the lock band and outside it"
 
 
 def test_residual_deadzone_is_equation5_inside_and_reaches_the_bound_outside():
