@@ -36,13 +36,14 @@ env:
                  0.48, -0.42, 0.4, -0.48, 0.15, 0.38, -0.2, 0.5]
   max_cycles: 1500              # 30 s
   reward_mode: shared
-  # phase first; distance, speed as default. drive: the three seeds before it let a common
-  # bias of the residuals integrate both u0_hip to about -0.9 (equation 5 keeps their mean
-  # at 0 and has no pull back on it): both walked slower, so they locked at the same stride
-  # as equation (5) but 0.02-0.06 s later, and the mean drive still crept after the lock,
-  # leaving up to 0.2-1.2 % step-length difference. lock: a bonus inside the benchmark's
-  # lock tolerance (0.05, with margin), for locking strides earlier, not cos's flat top.
-  reward_weights: {phase: 2.0, action: 0.5, drive: 1.0, lock: 0.5, lock_band: 0.04}
+  # phase first; distance, speed as default. lock: a bonus per step inside the benchmark's
+  # lock tolerance (0.05 cycles, with margin), where cos(2 pi dphi) is nearly flat; it
+  # made the coordinator lock strides earlier and close the step lengths (seed 0,
+  # default benchmark: max step-length difference 0.21 % -> 0.04 %). Tried beside it, on
+  # seed 0: drive 0.3 (a price on the mean of the two hip drives; see
+  # docs/pair-env-notes.md) and distance 1.0 / speed 0.1, both no better held out; drive
+  # 1.0 with lock 0.5 (two seeds) locked a stride later than equation 5 on most runs.
+  reward_weights: {phase: 2.0, action: 0.5, lock: 1.0, lock_band: 0.04}
 ppo:
   n_steps: 256                  # x 32 envs = 8192 per rollout
   batch_size: 512
