@@ -47,6 +47,8 @@ env:
   reward_weights:
     phase: 2.0
     action: 0.5
+    lock: 1.0
+    lock_band: 0.04
 curriculum: null
 ppo:
   n_steps: 256
@@ -76,7 +78,7 @@ eval:
   n_eval_episodes: 4
 checkpoint_freq: 500000
 progress_bar: false
-out_dir: /work/runs2/p0
+out_dir: /work/runs4/v1
 device: cpu
 time_limit_minutes: 30.0
 backend: sb3
