@@ -29,7 +29,7 @@ env:
   # it is equation (5) bit for bit. Added because the three seeds of the previous version
   # locked a few ms after equation (5) on most runs both lock (the same stride, a slightly
   # shifted gait). Measured with it: still later on 7-8 of 9 (the policy keeps acting,
-  # holding a 0.1-0.4 m hip offset that lowers the steady phase error), but 16/18 held-out
+  # with a common bias that slows both bipeds: docs/pair-env-notes.md), but 16/18 held-out
   # runs locked for two of three seeds (previous version 12-16).
   residual_deadzone: 0.1
   phase_offset: [0.2, -0.25, 0.35, -0.4, 0.5, 0.25, -0.35, 0.4,
