@@ -79,7 +79,9 @@ EQ5_C1 = 0.5
 """Position gain of equation (5) (1/m)."""
 EQ5_C2 = 2.0
 """Speed gain of equation (5) (s/m)."""
-ACTION_MODES = ("rate", "level", "residual")
+ACTION_MODES = ("rate", "level", "residual", "differential")
+RESIDUAL_MODES = ("residual", "differential")
+"""The action modes that add the action to equation (5)'s rate action."""
 REWARD_MODES = ("shared", "individual")
 DX_INDEX = PAIR_EXTRA.start("hip_distance")
 """Observation column of the hip distance dx (other - own, m) that equation (5) reads."""
@@ -106,11 +108,24 @@ def equation5_action(dx: np.ndarray, dv: np.ndarray, tau0: float = EQ5_TAU0, c1:
 
 
 def residual_action(mode: str, action: np.ndarray, deadzone: float) -> np.ndarray:
-    """The action that acts (and is priced) for a clipped ``action`` in ``mode``: in
-    ``residual`` mode ``sign(a) max(|a| - deadzone, 0) / (1 - deadzone)``, so that a whole
-    band |a| <= ``deadzone`` is equation (5) exactly and |a| = 1 still reaches the bound;
-    otherwise ``action`` itself."""
-    return deadband(action, deadzone) if mode == "residual" else action
+    """The action that acts (and is priced) for the clipped ``(2K,)`` ``action`` of K pairs
+    (partners in rows 2k, 2k + 1) in ``mode``. ``residual``: each ``sign(a) max(|a| -
+    deadzone, 0) / (1 - deadzone)``, so that a whole band |a| <= ``deadzone`` is equation
+    (5) exactly and |a| = 1 still reaches the bound. ``differential``: those residuals r,
+    then half the pair's difference, ``(r_i - r_j) / 2`` for biped i and ``(r_j - r_i) / 2``
+    for its partner j. Otherwise ``action`` itself."""
+    if mode not in RESIDUAL_MODES:
+        return action
+    residual = deadband(action, deadzone)
+    if mode == "residual":
+        return residual
+    # Equation (5) moves the two drives by opposite amounts, so their mean has no restoring
+    # force: a residual common to both agents would integrate it (a slower pair that locks
+    # later, docs/pair-env-notes.md). Only the difference acts, and the mean stays put.
+    half = 0.5 * (residual[0::2] - residual[1::2])
+    out = np.empty_like(residual)
+    out[0::2], out[1::2] = half, -half
+    return out
 
 
 def hip_drive_target(mode: str, u0_hip: np.ndarray, action: np.ndarray, obs_dx: np.ndarray,
@@ -118,10 +133,11 @@ def hip_drive_target(mode: str, u0_hip: np.ndarray, action: np.ndarray, obs_dx: 
     """u0_hip after one control step of ``action`` (clipped to [-1, 1]) in ``mode``:
     ``rate`` integrates ``RATE_SCALE * a``, ``level`` sets ``LEVEL_SCALE * a``, ``residual``
     integrates equation (5)'s rate action (from the last observation's dx, dv) plus ``a``,
-    the sum clipped to [-1, 1] (the same rate bound as equation 5 alone)."""
+    the sum clipped to [-1, 1] (the same rate bound as equation 5 alone); ``differential``
+    as ``residual`` (with ``residual_action``'s antisymmetric residual)."""
     if mode == "level":
         return LEVEL_SCALE * action
-    if mode == "residual":
+    if mode in RESIDUAL_MODES:
         action = np.clip(equation5_action(obs_dx, obs_dv) + action, -1.0, 1.0)
     return u0_hip + RATE_SCALE * control_dt * action
 
@@ -259,8 +275,10 @@ class TagaPairEnv(ParallelEnv):
     | ``"rate"`` (default) | d(u0_hip)/dt = 0.5 a (1/s), u0_hip kept in +-1 |
     | ``"level"`` | u0_hip = 1.0 a |
     | ``"residual"`` | d(u0_hip)/dt = 0.5 clip(e + r, -1, 1), e = equation (5)'s rate action (obs 62-63) |
+    | ``"differential"`` | as ``"residual"``, r = (r_own - r_other) / 2: the mean u0_hip stays put |
 
-    In ``residual`` mode ``r`` is ``a`` shrunk by ``residual_deadzone`` (0 by default).
+    In ``residual`` and ``differential`` mode ``r`` is ``a`` shrunk by ``residual_deadzone``
+    (0 by default).
     Actions are checked but ignored (u0_hip stays 0) with ``higher_center=False`` and
     until the interaction starts (obs 70).
 
@@ -325,7 +343,7 @@ class TagaPairEnv(ParallelEnv):
     sent and actions act. ``terrain``: a ``Terrain``, a CLI spec or a callable ``rng ->
     Terrain`` drawn at every reset.
     ``init_noise``: std (rad) of noise on each biped's initial link angles.
-    ``residual_deadzone`` (``residual`` mode, in [0, 0.5)): actions with |a| at most this
+    ``residual_deadzone`` (``residual``, ``differential`` mode, in [0, 0.5)): actions with |a| at most this
     act as 0, i.e. as equation (5) itself; larger ones are shifted and rescaled so that
     |a| = 1 still acts as 1 (``residual_action``). It lets a deterministic policy be the
     analytic coupler exactly where it has nothing to add.

@@ -43,7 +43,8 @@ def _same(a, b, where: str) -> None:
 
 
 @pytest.mark.parametrize(("n_pairs", "action_mode", "deadzone"),
-                         [(2, "rate", 0.0), (5, "level", 0.0), (3, "residual", 0.0), (2, "residual", 0.3)])
+                         [(2, "rate", 0.0), (5, "level", 0.0), (3, "residual", 0.0), (2, "residual", 0.3),
+                          (3, "differential", 0.2)])
 def test_batched_adapter_equals_separate_pair_envs_bit_for_bit(n_pairs, action_mode, deadzone):
     """2 pairs (4 bipeds: the batch speculates) and 5 pairs (10 bipeds: chunk by chunk),
     200 steps = 2 episode ends per pair; random actions in [-1.2, 1.2] (clipped)."""

@@ -349,6 +349,50 @@ def test_drive_and_lock_reward_terms():
     assert inside > 0 and outside > 0, "the run passed through the lock band and outside it"
 
 
+def test_differential_mode_acts_on_the_difference_only():
+    """``action_mode="differential"``: a residual common to both agents does nothing (the
+    same run as equation 5 alone, bit for bit), and an opposite one acts as in ``residual``
+    mode; the pair's mean hip drive stays at its start (0) while ``residual`` mode lets a
+    common residual move it."""
+    from taga_envs.envs.pair import U0_HIP_INDEX, residual_action
+
+    r = np.array([0.3, 0.1, -0.5, 0.7])
+    assert np.allclose(residual_action("differential", r, 0.0), [0.1, -0.1, -0.6, 0.6], rtol=0, atol=1e-15)
+    half = 0.5 * (0.5 - 0.1) / 0.9  # the dead band first: 0.05 acts as 0, -0.5 as -0.4 / 0.9
+    assert np.allclose(residual_action("differential", np.array([0.05, -0.5]), 0.1), [half, -half],
+                       rtol=0, atol=1e-15)
+    kwargs, coupler = make_contender("pulse+eq5")
+    setting = {"character": {"mass_scale": 1.1}, "phase_offset": 0.35, "max_cycles": 400}
+    analytic = pair_v0.parallel_env(**kwargs, **setting)
+    common = {**kwargs, **setting, "reward_weights": {"action": 0.5}}
+    differential = pair_v0.parallel_env(**{**common, "action_mode": "differential"})
+    residual = pair_v0.parallel_env(**{**common, "action_mode": "residual"})
+    obs_a, _ = analytic.reset(seed=3)
+    obs_d, _ = differential.reset(seed=3)
+    rng = np.random.default_rng(1)
+    for _ in range(300):
+        same = rng.uniform(-1.0, 1.0, 1).astype(np.float32)
+        obs_a, rew_a, *_ = analytic.step(coupler(obs_a))
+        obs_d, rew_d, *_ = differential.step(dict.fromkeys(obs_d, same))
+        assert all(np.array_equal(obs_a[k], obs_d[k]) for k in obs_a) and rew_a == rew_d
+    opposite = pair_v0.parallel_env(**{**common, "action_mode": "differential"})
+    one_sided = pair_v0.parallel_env(**{**common, "action_mode": "residual"})
+    for env in (opposite, one_sided, residual):
+        env.reset(seed=3)
+    bias = np.full(1, -0.4, np.float32)
+    for _ in range(300):
+        a = int(rng.integers(-6, 7)) / 8  # eighths: a +- 0.25 and their half difference are exact
+        obs_o, rew_o, *_ = opposite.step({"biped_0": np.array([a + 0.25], np.float32),
+                                          "biped_1": np.array([-a + 0.25], np.float32)})
+        obs_s, rew_s, *_ = one_sided.step({"biped_0": np.array([a], np.float32),
+                                           "biped_1": np.array([-a], np.float32)})
+        obs_r, *_ = residual.step({"biped_0": bias, "biped_1": bias})
+        assert all(np.array_equal(obs_o[k], obs_s[k]) for k in obs_o) and rew_o == rew_s
+    mean = {name: 0.5 * sum(float(o[k][U0_HIP_INDEX]) for k in o) for name, o in
+            (("differential", obs_o), ("residual", obs_r))}
+    assert abs(mean["differential"]) < 1e-12 and mean["residual"] < -0.3, mean
+
+
 def test_residual_deadzone_is_equation5_inside_and_reaches_the_bound_outside():
     """``residual_deadzone``: residuals with |a| <= the band act (and cost) nothing, so a
     policy inside it is the analytic coupler bit for bit; outside, the band is subtracted
