@@ -24,8 +24,10 @@ from hypothesis import strategies as st
 from taga_envs import pair_v0
 from taga_envs.cli import main as cli_main
 from taga_envs.envs.biped import TagaBipedEnv
+from taga_envs.envs.core import ACTION_MODES as BIPED_ACTION_MODES
 from taga_envs.envs.core import RewardWeights
 from taga_envs.envs.curriculum import Curriculum
+from taga_envs.envs.pair import ACTION_MODES as PAIR_ACTION_MODES
 from taga_envs.envs.vector import TagaBipedVectorEnv
 from taga_envs.model import (
     BipedParams,
@@ -231,7 +233,7 @@ PAIR_VALUES: dict[str, st.SearchStrategy] = {
     "pulse": st.one_of(st.booleans(), junk), "higher_center": st.one_of(st.booleans(), junk),
     "pulse_amplitude": st.one_of(st.floats(-12, 12), numbers, junk),
     "pulse_duration": st.one_of(st.floats(0, 1.2), numbers, junk),
-    "action_mode": st.one_of(st.sampled_from(["rate", "level", "u0"]), junk),
+    "action_mode": st.one_of(st.sampled_from(["rate", "level", "residual", "differential", "u0"]), junk),
     "phase_offset": st.one_of(st.floats(-1.2, 1.2), numbers, junk),
     "interaction_start": st.one_of(st.floats(0, 700), numbers, junk),
     "max_cycles": st.one_of(st.integers(-2, 5000), huge_ints, junk),
@@ -302,7 +304,8 @@ def actions(draw, shape: tuple[int, ...]) -> Any:
 @st.composite
 def env_and_action(draw):
     kind = draw(st.sampled_from(["single", "vector", "pair"]))
-    mode = draw(st.sampled_from(["rate", "level"] if kind == "pair" else ["u0", "u0+gains", "u0+gains+hip"]))
+    modes = PAIR_ACTION_MODES if kind == "pair" else BIPED_ACTION_MODES
+    mode = draw(st.sampled_from(modes))
     env = _env(kind, mode)
     if kind == "pair":
         action = {"biped_0": draw(actions((1,))), "biped_1": draw(actions((1,)))}
