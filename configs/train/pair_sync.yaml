@@ -42,7 +42,8 @@ env:
   # default benchmark: max step-length difference 0.21 % -> 0.04 %). Tried beside it, on
   # seed 0: drive 0.3 (a price on the mean of the two hip drives; see
   # docs/pair-env-notes.md) and distance 1.0 / speed 0.1, both no better held out; drive
-  # 1.0 with lock 0.5 (two seeds) locked a stride later than equation 5 on most runs.
+  # 1.0 with lock 0.5 (two seeds) locked a stride later than equation 5 on most runs;
+  # lock 2.0 (three seeds) and action_mode differential (three seeds) were worse.
   reward_weights: {phase: 2.0, action: 0.5, lock: 1.0, lock_band: 0.04}
 ppo:
   n_steps: 256                  # x 32 envs = 8192 per rollout
