@@ -343,10 +343,10 @@ class TagaPairEnv(ParallelEnv):
     sent and actions act. ``terrain``: a ``Terrain``, a CLI spec or a callable ``rng ->
     Terrain`` drawn at every reset.
     ``init_noise``: std (rad) of noise on each biped's initial link angles.
-    ``residual_deadzone`` (``residual``, ``differential`` mode, in [0, 0.5)): actions with |a| at most this
-    act as 0, i.e. as equation (5) itself; larger ones are shifted and rescaled so that
-    |a| = 1 still acts as 1 (``residual_action``). It lets a deterministic policy be the
-    analytic coupler exactly where it has nothing to add.
+    ``residual_deadzone`` (``residual`` and ``differential`` mode, in [0, 0.5)): actions
+    with |a| at most this act as 0, i.e. as equation (5) itself; larger ones are shifted
+    and rescaled so that |a| = 1 still acts as 1 (``residual_action``). It lets a
+    deterministic policy be the analytic coupler exactly where it has nothing to add.
     ``reset(seed=...)`` seeds the terrain, the noise and the action spaces: the same seed
     gives the same episode.
 

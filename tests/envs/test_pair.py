@@ -366,7 +366,6 @@ def test_differential_mode_acts_on_the_difference_only():
     analytic = pair_v0.parallel_env(**kwargs, **setting)
     common = {**kwargs, **setting, "reward_weights": {"action": 0.5}}
     differential = pair_v0.parallel_env(**{**common, "action_mode": "differential"})
-    residual = pair_v0.parallel_env(**{**common, "action_mode": "residual"})
     obs_a, _ = analytic.reset(seed=3)
     obs_d, _ = differential.reset(seed=3)
     rng = np.random.default_rng(1)
@@ -377,6 +376,7 @@ def test_differential_mode_acts_on_the_difference_only():
         assert all(np.array_equal(obs_a[k], obs_d[k]) for k in obs_a) and rew_a == rew_d
     opposite = pair_v0.parallel_env(**{**common, "action_mode": "differential"})
     one_sided = pair_v0.parallel_env(**{**common, "action_mode": "residual"})
+    residual = pair_v0.parallel_env(**{**common, "action_mode": "residual"})
     for env in (opposite, one_sided, residual):
         env.reset(seed=3)
     bias = np.full(1, -0.4, np.float32)

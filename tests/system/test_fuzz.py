@@ -233,7 +233,7 @@ PAIR_VALUES: dict[str, st.SearchStrategy] = {
     "pulse": st.one_of(st.booleans(), junk), "higher_center": st.one_of(st.booleans(), junk),
     "pulse_amplitude": st.one_of(st.floats(-12, 12), numbers, junk),
     "pulse_duration": st.one_of(st.floats(0, 1.2), numbers, junk),
-    "action_mode": st.one_of(st.sampled_from(["rate", "level", "residual", "differential", "u0"]), junk),
+    "action_mode": st.one_of(st.sampled_from([*PAIR_ACTION_MODES, "u0"]), junk),
     "phase_offset": st.one_of(st.floats(-1.2, 1.2), numbers, junk),
     "interaction_start": st.one_of(st.floats(0, 700), numbers, junk),
     "max_cycles": st.one_of(st.integers(-2, 5000), huge_ints, junk),
