@@ -45,7 +45,7 @@ from taga_envs.model.group import PairBatch, initial_state
 __all__ = ["PairBatchSB3VecEnv"]
 
 SHARED_SETTINGS = ("pulse", "pulse_amplitude", "pulse_duration", "higher_center", "action_mode",
-                   "residual_deadzone",
+                   "residual_deadzone", "residual_delay",
                    "interaction_start", "max_cycles", "chunks_per_step", "control_dt", "reward_mode",
                    "reward_weights", "init_noise")
 """``TagaPairEnv`` settings that must be the same for all pairs of one batch."""
@@ -154,9 +154,9 @@ class PairBatchSB3VecEnv(VecEnv):
         """Store the ``(2K, 1)`` actions."""
         self._actions = np.asarray(actions, dtype=np.float32).reshape(self.num_envs, 1)
 
-    def _interaction_on(self) -> np.ndarray:
-        """``(K,)`` whether each pair's interaction has started."""
-        return self.sim.episode_time()[0::2] >= self.interaction_time - 1e-9
+    def _interaction_on(self, delay: float = 0.0) -> np.ndarray:
+        """``(K,)`` whether each pair's interaction started at least ``delay`` s ago."""
+        return self.sim.episode_time()[0::2] >= self.interaction_time + delay - 1e-9
 
     def step_wait(self) -> VecEnvStepReturn:
         """Step all pairs in one ``PairBatch``; ended pairs are restarted before returning."""
@@ -164,7 +164,8 @@ class PairBatchSB3VecEnv(VecEnv):
         if not np.isfinite(a).all():
             raise ValueError(f"actions must be finite, got {self._actions.ravel()}")
         s = self.settings
-        a = residual_action(s.action_mode, np.clip(a, -1.0, 1.0), s.residual_deadzone)
+        a = residual_action(s.action_mode, np.clip(a, -1.0, 1.0), s.residual_deadzone,
+                            np.repeat(self._interaction_on(s.residual_delay), 2))
         self._last_action = a
         sim = self.sim
         if s.higher_center:

@@ -82,6 +82,7 @@ class PairEnvConfig(Config):
     terrain: Any = anything(None)
     init_noise: float = anything(0.0)
     residual_deadzone: float = anything(0.0)
+    residual_delay: float = anything(0.0, doc="s")
     render_mode: str | None = anything(None, yaml=False)
 
 

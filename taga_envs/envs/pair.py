@@ -107,16 +107,19 @@ def equation5_action(dx: np.ndarray, dv: np.ndarray, tau0: float = EQ5_TAU0, c1:
     return np.clip(rate / rate_scale, -1.0, 1.0).astype(np.float32).astype(np.float64)
 
 
-def residual_action(mode: str, action: np.ndarray, deadzone: float) -> np.ndarray:
+def residual_action(mode: str, action: np.ndarray, deadzone: float,
+                    acting: bool | np.ndarray = True) -> np.ndarray:
     """The action that acts (and is priced) for the clipped ``(2K,)`` ``action`` of K pairs
     (partners in rows 2k, 2k + 1) in ``mode``. ``residual``: each ``sign(a) max(|a| -
     deadzone, 0) / (1 - deadzone)``, so that a whole band |a| <= ``deadzone`` is equation
     (5) exactly and |a| = 1 still reaches the bound. ``differential``: those residuals r,
     then half the pair's difference, ``(r_i - r_j) / 2`` for biped i and ``(r_j - r_i) / 2``
-    for its partner j. Otherwise ``action`` itself."""
+    for its partner j. In both, rows where ``acting`` (a bool or ``(2K,)`` bools, the
+    same for partners) is False get 0: equation (5) alone (``residual_delay``).
+    Otherwise ``action`` itself."""
     if mode not in RESIDUAL_MODES:
         return action
-    residual = deadband(action, deadzone)
+    residual = np.where(acting, deadband(action, deadzone), 0.0)
     if mode == "residual":
         return residual
     # Equation (5) moves the two drives by opposite amounts, so their mean has no restoring
@@ -366,7 +369,8 @@ class TagaPairEnv(ParallelEnv):
                  control_dt: float = CONTROL_DT, dt: float = ENV_DT, reward_mode: str = "shared",
                  reward_weights: PairRewardWeights | Mapping[str, float] | None = None,
                  terrain: TerrainSource = None, init_noise: float = 0.0,
-                 residual_deadzone: float = 0.0, render_mode: str | None = None) -> None:
+                 residual_deadzone: float = 0.0, residual_delay: float = 0.0,
+                 render_mode: str | None = None) -> None:
         if not isinstance(params, BipedParams):
             raise InputTypeError(f"params must be a BipedParams, got {show(params)}")
         character = DEFAULT_CHARACTER if character is None else character
@@ -378,6 +382,7 @@ class TagaPairEnv(ParallelEnv):
         self.pulse_duration = _number("pulse_duration", pulse_duration, CHUNK_DT, 1.0)
         self.action_mode = choice("action_mode", action_mode, ACTION_MODES)
         self.residual_deadzone = check_deadzone("residual_deadzone", residual_deadzone)
+        self.residual_delay = _number("residual_delay", residual_delay, 0.0, 600.0)
         self.phase_offset = _number("phase_offset", phase_offset, -1.0, 1.0)
         self.interaction_start = _number("interaction_start", interaction_start, 0.0, 600.0)
         self.max_cycles = integer("max_cycles", max_cycles, 1, MAX_EPISODE_STEPS)
@@ -495,7 +500,8 @@ class TagaPairEnv(ParallelEnv):
         if not self.agents:
             raise RuntimeError("call reset() before step(), and again after the episode ended")
         sim = self.sim
-        a = residual_action(self.action_mode, self._actions(actions), self.residual_deadzone)
+        a = residual_action(self.action_mode, self._actions(actions), self.residual_deadzone,
+                            self._residual_on())
         self._last_action = a
         if self.higher_center and self._interaction_on():
             sim.set_u0_hip(hip_drive_target(self.action_mode, sim.u0_hip, a, self._last_dx,
@@ -526,6 +532,9 @@ class TagaPairEnv(ParallelEnv):
     # --- pieces ---------------------------------------------------------------------------
     def _interaction_on(self) -> bool:
         return self.sim.time >= self._interaction_time - 1e-9
+
+    def _residual_on(self) -> bool:
+        return self.sim.time >= self._interaction_time + self.residual_delay - 1e-9
 
     def _observe(self, phase: np.ndarray) -> np.ndarray:
         """The ``(2, 71)`` observations now (``phase``: ``sim.phase()``); keeps their dx, dv."""
@@ -607,6 +616,7 @@ class TagaPairEnv(ParallelEnv):
         return {"params": self.params, "pulse": self.pulse, "pulse_amplitude": self.pulse_amplitude,
                 "pulse_duration": self.pulse_duration, "higher_center": self.higher_center,
                 "action_mode": self.action_mode, "residual_deadzone": self.residual_deadzone,
+                "residual_delay": self.residual_delay,
                 "dt": self.sim.batch.dt, "control_dt": self.control_dt}
 
     def get_state(self) -> dict[str, Any]:

@@ -33,6 +33,7 @@ from taga_envs.envs.pair import (
     TagaPairEnv,
 )
 from taga_envs.envs.rollout import rollout
+from taga_envs.model.params import NOMINAL_STRIDE_PERIOD
 
 os.environ.setdefault("SDL_VIDEODRIVER", "dummy")
 ZERO = {agent: np.zeros(1, np.float32) for agent in AGENTS}
@@ -391,6 +392,33 @@ def test_differential_mode_acts_on_the_difference_only():
     mean = {name: 0.5 * sum(float(o[k][U0_HIP_INDEX]) for k in o) for name, o in
             (("differential", obs_o), ("residual", obs_r))}
     assert abs(mean["differential"]) < 1e-12 and mean["residual"] < -0.3, mean
+
+
+def test_residual_delay_is_equation5_until_it_ends():
+    """``residual_delay``: until that long after the interaction starts, any residual gives
+    the run of equation (5) alone, bit for bit and at no action price; from then on it
+    acts. A delay outside [0, 600] s is refused, naming it."""
+    kwargs, coupler = make_contender("pulse+eq5")
+    setting = {"character": {"mass_scale": 1.1}, "phase_offset": -0.3, "max_cycles": 300}
+    analytic = pair_v0.parallel_env(**kwargs, **setting)
+    delayed = pair_v0.parallel_env(**{**kwargs, **setting, "action_mode": "residual", "residual_delay": 1.0,
+                                      "reward_weights": {"action": 0.5}})
+    obs_a, _ = analytic.reset(seed=4)
+    obs_d, _ = delayed.reset(seed=4)
+    start = INTERACTION_START + 0.3 * NOMINAL_STRIDE_PERIOD  # biped_0 is held 0.3 strides
+    rng = np.random.default_rng(2)
+    first_difference = None
+    for _ in range(300):
+        time = delayed.sim.time
+        residual = {agent: rng.uniform(-0.5, 0.5, 1).astype(np.float32) for agent in obs_d}
+        obs_a, rew_a, *_ = analytic.step(coupler(obs_a))
+        obs_d, rew_d, *_ = delayed.step(residual)
+        same = all(np.array_equal(obs_a[k], obs_d[k]) for k in obs_a) and rew_a == rew_d
+        if first_difference is None and not same:
+            first_difference = time
+    assert first_difference is not None and abs(first_difference - (start + 1.0)) < 0.02 + 1e-9
+    with pytest.raises(ValueError, match="residual_delay"):
+        pair_v0.parallel_env(**{**kwargs, "action_mode": "residual", "residual_delay": -1.0})
 
 
 def test_residual_deadzone_is_equation5_inside_and_reaches_the_bound_outside():

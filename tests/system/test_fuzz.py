@@ -244,6 +244,8 @@ PAIR_VALUES: dict[str, st.SearchStrategy] = {
         st.dictionaries(st.sampled_from(["phase", "alive", "nope"]), numbers, max_size=2), junk),
     "terrain": st.one_of(terrain_specs(), terrains, junk),
     "init_noise": st.one_of(st.floats(0, 0.3), numbers, junk),
+    "residual_deadzone": st.one_of(st.floats(-0.1, 0.6), numbers, junk),
+    "residual_delay": st.one_of(st.floats(-1, 700), numbers, junk),
     "render_mode": st.one_of(st.just("rgb_array"), junk),
 }
 
