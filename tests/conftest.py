@@ -5,6 +5,8 @@ several test modules read, simulated once per session.
 examples, so CI runs the same inputs every time; ``HYPOTHESIS_PROFILE=long`` draws many
 more, randomly, for local hunting. A deadline per example catches hangs.
 
+``load_script(name)`` imports ``scripts/<name>.py`` (the scripts are not a package).
+
 The shared runs are read-only (their arrays refuse writes): every later test sees the
 same object, so a test that edits a trajectory edits a copy (``dataclasses.replace``,
 ``.copy()``).
@@ -15,6 +17,9 @@ from __future__ import annotations
 import dataclasses
 import importlib.util
 import os
+from collections.abc import Callable
+from pathlib import Path
+from types import ModuleType
 
 import numpy as np
 import pytest
@@ -61,3 +66,17 @@ def corrected_flat_run() -> Trajectory:
     """``CORRECTED_1991`` walking 20 s on flat ground (step 1e-4 s, a sample every 0.01 s):
     the reference gait of spec section 6."""
     return _read_only(simulate(CORRECTED_1991, Flat(), duration=20.0))
+
+
+@pytest.fixture(scope="session")
+def load_script() -> Callable[[str], ModuleType]:
+    """``load_script("seed_report")``: ``scripts/seed_report.py`` as a fresh module."""
+    scripts = Path(__file__).resolve().parents[1] / "scripts"
+
+    def load(name: str) -> ModuleType:
+        spec = importlib.util.spec_from_file_location(f"{name}_script", scripts / f"{name}.py")
+        module = importlib.util.module_from_spec(spec)
+        spec.loader.exec_module(module)
+        return module
+
+    return load

@@ -119,7 +119,9 @@ def residual_action(mode: str, action: np.ndarray, deadzone: float,
     Otherwise ``action`` itself."""
     if mode not in RESIDUAL_MODES:
         return action
-    residual = np.where(acting, deadband(action, deadzone), 0.0)
+    residual = deadband(action, deadzone)
+    if acting is not True:
+        residual = np.where(acting, residual, 0.0)
     if mode == "residual":
         return residual
     # Equation (5) moves the two drives by opposite amounts, so their mean has no restoring

@@ -3,17 +3,7 @@
 from __future__ import annotations
 
 import csv
-import importlib.util
 from pathlib import Path
-
-ROOT = Path(__file__).resolve().parents[2]
-
-
-def _script():
-    spec = importlib.util.spec_from_file_location("seed_report", ROOT / "scripts" / "seed_report.py")
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
 
 
 def _write(folder: Path, learned_success: list[bool]) -> Path:
@@ -31,8 +21,8 @@ def _write(folder: Path, learned_success: list[bool]) -> Path:
     return folder
 
 
-def test_report_gives_each_seed_then_mean_and_range(tmp_path):
-    script = _script()
+def test_report_gives_each_seed_then_mean_and_range(tmp_path, load_script):
+    script = load_script("seed_report")
     a = _write(tmp_path / "s0", [True, True])    # wins c1
     b = _write(tmp_path / "s1", [False, True])   # wins c1, loses c0
     table = script.report([a, b], "default").splitlines()
@@ -43,10 +33,10 @@ def test_report_gives_each_seed_then_mean_and_range(tmp_path):
     assert table[5].startswith("| min-max | 0.5-1 | 0.5-0.5 | 1-1 | 0-1 |")
 
 
-def test_a_folder_without_the_learned_biped_leaves_a_gap_not_an_error(tmp_path):
+def test_a_folder_without_the_learned_biped_leaves_a_gap_not_an_error(tmp_path, load_script):
     """Biped and pair models benchmarked apart: a folder holding no learned biped rows
     shows "-" for the biped columns and stays out of their mean."""
-    script = _script()
+    script = load_script("seed_report")
     a = _write(tmp_path / "s0", [True, True])
     empty = tmp_path / "s1"
     empty.mkdir()

@@ -3,11 +3,9 @@ parameter mapping, and ``scripts/calibrate.py`` in ``--smoke`` mode (files, resu
 
 from __future__ import annotations
 
-import importlib.util
 import json
 import pickle
 from dataclasses import replace
-from pathlib import Path
 
 import numpy as np
 import pytest
@@ -23,15 +21,6 @@ from taga_envs.analysis.claims import (
 )
 from taga_envs.analysis.gait import phase_at, steady, steady_period, walked
 from taga_envs.model import CORRECTED_1991, Flat, Push, simulate_batch
-
-ROOT = Path(__file__).resolve().parents[2]
-
-
-def _load_script():
-    spec = importlib.util.spec_from_file_location("calibrate_script", ROOT / "scripts" / "calibrate.py")
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
 
 
 @pytest.fixture(scope="module")
@@ -117,8 +106,8 @@ def test_parameter_mapping():
     assert len(PARAM_NAMES) == 11
 
 
-def test_calibrate_smoke_writes_files_and_resumes(tmp_path):
-    script = _load_script()
+def test_calibrate_smoke_writes_files_and_resumes(tmp_path, load_script):
+    script = load_script("calibrate")
     out = tmp_path / "calib"
     best = script.main(["--smoke", "--generations", "1", "--out", str(out), "--quiet"])
     log = (out / "log.jsonl").read_text().splitlines()

@@ -3,23 +3,13 @@ calibration gives (scores, CMA-ES path, best candidate), timings aside. Ray venv
 
 from __future__ import annotations
 
-import importlib.util
 import json
-from pathlib import Path
 
 import pytest
 
 pytestmark = pytest.mark.ray
 
-REPO = Path(__file__).resolve().parents[2]
 TIMINGS = {"wall_s", "total_wall_s", "commands", "command", "source"}
-
-
-def _script():
-    spec = importlib.util.spec_from_file_location("calibrate_script", REPO / "scripts" / "calibrate.py")
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
 
 
 def _without_timings(record):
@@ -28,10 +18,10 @@ def _without_timings(record):
     return record
 
 
-def test_calibration_on_ray_tasks_equals_the_local_run(tmp_path):
+def test_calibration_on_ray_tasks_equals_the_local_run(tmp_path, load_script):
     import ray
 
-    script = _script()
+    script = load_script("calibrate")
     script.main(["--smoke", "--generations", "1", "--out", str(tmp_path / "here"), "--quiet"])
     try:
         script.main(["--smoke", "--generations", "1", "--out", str(tmp_path / "ray"), "--quiet",
