@@ -164,8 +164,8 @@ class PairBatchSB3VecEnv(VecEnv):
         if not np.isfinite(a).all():
             raise ValueError(f"actions must be finite, got {self._actions.ravel()}")
         s = self.settings
-        a = residual_action(s.action_mode, np.clip(a, -1.0, 1.0), s.residual_deadzone,
-                            np.repeat(self._interaction_on(s.residual_delay), 2))
+        acting = s.residual_delay == 0.0 or np.repeat(self._interaction_on(s.residual_delay), 2)
+        a = residual_action(s.action_mode, np.clip(a, -1.0, 1.0), s.residual_deadzone, acting)
         self._last_action = a
         sim = self.sim
         if s.higher_center:

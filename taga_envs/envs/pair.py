@@ -536,7 +536,9 @@ class TagaPairEnv(ParallelEnv):
         return self.sim.time >= self._interaction_time - 1e-9
 
     def _residual_on(self) -> bool:
-        return self.sim.time >= self._interaction_time + self.residual_delay - 1e-9
+        # Without a delay nothing changes, the price of the residual before the interaction included.
+        start = self._interaction_time + self.residual_delay
+        return self.residual_delay == 0.0 or self.sim.time >= start - 1e-9
 
     def _observe(self, phase: np.ndarray) -> np.ndarray:
         """The ``(2, 71)`` observations now (``phase``: ``sim.phase()``); keeps their dx, dv."""
