@@ -45,7 +45,8 @@ env:
   # 1.0 with lock 0.5 (two seeds) locked a stride later than equation 5 on most runs;
   # lock 2.0 (three seeds) and action_mode differential (three seeds) were worse; so was
   # env.residual_delay 17 (three seeds: equation 5's lock times on every run, but 0.3-0.7 %
-  # step-length difference and fewer locks; docs/pair-env-notes.md).
+  # step-length difference and fewer locks) and 9 (three seeds: later again on 0-1 of 9,
+  # 0.2-0.7 %; docs/pair-env-notes.md).
   reward_weights: {phase: 2.0, action: 0.5, lock: 1.0, lock_band: 0.04}
 ppo:
   n_steps: 256                  # x 32 envs = 8192 per rollout
