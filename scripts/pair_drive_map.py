@@ -37,7 +37,10 @@ def _character(items: Sequence[str]) -> dict[str, float]:
     out = {}
     for item in items:
         key, _, value = item.partition("=")
-        out[key.strip()] = float(value)
+        try:
+            out[key.strip()] = float(value)
+        except ValueError:
+            raise SystemExit(f"--character: expected key=number, e.g. leg_scale=1.05, got {item!r}") from None
     return out
 
 
