@@ -36,6 +36,7 @@ from taga_envs.envs.pair import (
     pair_phase_difference,
     pair_rewards,
     phase_offset_hold,
+    residual_acting,
     residual_action,
 )
 from taga_envs.model import Flat
@@ -154,9 +155,9 @@ class PairBatchSB3VecEnv(VecEnv):
         """Store the ``(2K, 1)`` actions."""
         self._actions = np.asarray(actions, dtype=np.float32).reshape(self.num_envs, 1)
 
-    def _interaction_on(self, delay: float = 0.0) -> np.ndarray:
-        """``(K,)`` whether each pair's interaction started at least ``delay`` s ago."""
-        return self.sim.episode_time()[0::2] >= self.interaction_time + delay - 1e-9
+    def _interaction_on(self) -> np.ndarray:
+        """``(K,)`` whether each pair's interaction has started."""
+        return self.sim.episode_time()[0::2] >= self.interaction_time - 1e-9
 
     def step_wait(self) -> VecEnvStepReturn:
         """Step all pairs in one ``PairBatch``; ended pairs are restarted before returning."""
@@ -164,10 +165,10 @@ class PairBatchSB3VecEnv(VecEnv):
         if not np.isfinite(a).all():
             raise ValueError(f"actions must be finite, got {self._actions.ravel()}")
         s = self.settings
-        acting = s.residual_delay == 0.0 or np.repeat(self._interaction_on(s.residual_delay), 2)
+        sim = self.sim
+        acting = residual_acting(s.residual_delay, sim.episode_time(), np.repeat(self.interaction_time, 2))
         a = residual_action(s.action_mode, np.clip(a, -1.0, 1.0), s.residual_deadzone, acting)
         self._last_action = a
-        sim = self.sim
         if s.higher_center:
             on = np.repeat(self._interaction_on(), 2)
             target = hip_drive_target(s.action_mode, sim.u0_hip, a, self._last_dx, self._last_dv,

@@ -26,6 +26,7 @@ import numpy as np
 from agents.analytic_coupler import make_contender
 from taga_envs import pair_v0
 from taga_envs.analysis.sync import summary
+from taga_envs.envs.core import CONTROL_DT
 from taga_envs.envs.rollout import rollout
 
 
@@ -49,7 +50,7 @@ def drive_map(character: dict[str, float], phase_offset: float, own: Sequence[fl
     """One dict per grid point: the two hip drives held, ``steady_phase_error`` (cycles,
     the last 10 strides), ``step_length_difference`` (relative) and ``fell``."""
     kwargs, _ = make_contender("pulse+eq5")
-    steps = int(round(duration / 0.02))
+    steps = int(round(duration / CONTROL_DT))
     rows = []
     for u1 in other:
         for u0 in own:

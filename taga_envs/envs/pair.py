@@ -133,6 +133,14 @@ def residual_action(mode: str, action: np.ndarray, deadzone: float,
     return out
 
 
+def residual_acting(delay: float, time: float | np.ndarray, interaction_time: float | np.ndarray
+                    ) -> bool | np.ndarray:
+    """``residual_action``'s ``acting`` at episode ``time`` (s) for a ``residual_delay`` of
+    ``delay`` s after ``interaction_time``: True without a delay (so that nothing changes,
+    the price of the residual before the interaction included), else whether the delay is over."""
+    return delay == 0.0 or time >= interaction_time + delay - 1e-9
+
+
 def hip_drive_target(mode: str, u0_hip: np.ndarray, action: np.ndarray, obs_dx: np.ndarray,
                      obs_dv: np.ndarray, control_dt: float) -> np.ndarray:
     """u0_hip after one control step of ``action`` (clipped to [-1, 1]) in ``mode``:
@@ -503,7 +511,7 @@ class TagaPairEnv(ParallelEnv):
             raise RuntimeError("call reset() before step(), and again after the episode ended")
         sim = self.sim
         a = residual_action(self.action_mode, self._actions(actions), self.residual_deadzone,
-                            self._residual_on())
+                            residual_acting(self.residual_delay, sim.time, self._interaction_time))
         self._last_action = a
         if self.higher_center and self._interaction_on():
             sim.set_u0_hip(hip_drive_target(self.action_mode, sim.u0_hip, a, self._last_dx,
@@ -534,11 +542,6 @@ class TagaPairEnv(ParallelEnv):
     # --- pieces ---------------------------------------------------------------------------
     def _interaction_on(self) -> bool:
         return self.sim.time >= self._interaction_time - 1e-9
-
-    def _residual_on(self) -> bool:
-        # Without a delay nothing changes, the price of the residual before the interaction included.
-        start = self._interaction_time + self.residual_delay
-        return self.residual_delay == 0.0 or self.sim.time >= start - 1e-9
 
     def _observe(self, phase: np.ndarray) -> np.ndarray:
         """The ``(2, 71)`` observations now (``phase``: ``sim.phase()``); keeps their dx, dv."""
