@@ -46,7 +46,7 @@ from taga_envs.model.group import PairBatch, initial_state
 __all__ = ["PairBatchSB3VecEnv"]
 
 SHARED_SETTINGS = ("pulse", "pulse_amplitude", "pulse_duration", "higher_center", "action_mode",
-                   "residual_deadzone", "residual_delay",
+                   "residual_deadzone", "residual_delay", "u0_hip_limit",
                    "interaction_start", "max_cycles", "chunks_per_step", "control_dt", "reward_mode",
                    "reward_weights", "init_noise")
 """``TagaPairEnv`` settings that must be the same for all pairs of one batch."""
@@ -83,7 +83,7 @@ class PairBatchSB3VecEnv(VecEnv):
         dt = first.sim.batch.dt
         self.sim = PairBatch(params, Flat(), dt=dt,
                              pulse_amplitude=first.pulse_amplitude if first.pulse else 0.0,
-                             pulse_duration=first.pulse_duration)
+                             pulse_duration=first.pulse_duration, u0_hip_limit=first.u0_hip_limit)
         # The own-biped observation columns come from one core over all 2K bipeds, as
         # each TagaPairEnv's core reads its own batch.
         self.core = BipedEnvCore.over_batch(self.sim.batch, params=first.params[0], u0=[p.u0 for p in params],
@@ -172,7 +172,7 @@ class PairBatchSB3VecEnv(VecEnv):
         if s.higher_center:
             on = np.repeat(self._interaction_on(), 2)
             target = hip_drive_target(s.action_mode, sim.u0_hip, a, self._last_dx, self._last_dv,
-                                      s.control_dt)
+                                      s.control_dt, s.u0_hip_limit)
             sim.set_u0_hip(np.where(on, target, sim.u0_hip))
         self.core.hip_drive = np.repeat(sim.u0_hip[:, None], 2, axis=1)
         sim.advance(s.chunks_per_step)

@@ -23,7 +23,7 @@ from typing import Any
 from ..config import Config, ConfigError, Nested, anything, check_keys, custom, describe
 from ..model import NOMINAL
 from .core import ENV_DT, RewardWeights
-from .pair import INTERACTION_START, PULSE_AMPLITUDE, PULSE_DURATION, PairRewardWeights
+from .pair import INTERACTION_START, PULSE_AMPLITUDE, PULSE_DURATION, U0_HIP_LIMIT, PairRewardWeights
 
 __all__ = ["BipedEnvConfig", "PairEnvConfig", "env_kwargs", "yaml_keys"]
 
@@ -83,6 +83,7 @@ class PairEnvConfig(Config):
     init_noise: float = anything(0.0)
     residual_deadzone: float = anything(0.0)
     residual_delay: float = anything(0.0, doc="s")
+    u0_hip_limit: float = anything(U0_HIP_LIMIT)
     render_mode: str | None = anything(None, yaml=False)
 
 

@@ -66,10 +66,11 @@ from .core import (
 from .observation import PAIR_EXTRA, PAIR_OBS_SIZE, PAIR_OWN_ROW
 
 AGENTS = ("biped_0", "biped_1")
+U0_HIP_LIMIT_MAX = 3.0
+"""The largest ``u0_hip_limit`` the env takes (a hip drive past about -2 stops the walk:
+docs/pair-env-notes.md)."""
 RATE_SCALE = 0.5
 """``action_mode="rate"``: d(u0_hip)/dt = RATE_SCALE * a (1/s), a in [-1, 1]."""
-LEVEL_SCALE = 1.0
-"""``action_mode="level"``: u0_hip = LEVEL_SCALE * a, a in [-1, 1]."""
 DEFAULT_CHARACTER: dict[str, float] = {"u0_offset": 0.15, "leg_scale": 1.0, "mass_scale": 1.0}
 """biped_1's default difference from biped_0 (``character_params``): u0 + 0.15, a slightly
 faster walker (measured drift in ``docs/pair-env-notes.md``)."""
@@ -142,14 +143,15 @@ def residual_acting(delay: float, time: float | np.ndarray, interaction_time: fl
 
 
 def hip_drive_target(mode: str, u0_hip: np.ndarray, action: np.ndarray, obs_dx: np.ndarray,
-                     obs_dv: np.ndarray, control_dt: float) -> np.ndarray:
-    """u0_hip after one control step of ``action`` (clipped to [-1, 1]) in ``mode``:
-    ``rate`` integrates ``RATE_SCALE * a``, ``level`` sets ``LEVEL_SCALE * a``, ``residual``
+                     obs_dv: np.ndarray, control_dt: float, limit: float = U0_HIP_LIMIT) -> np.ndarray:
+    """u0_hip after one control step of ``action`` (clipped to [-1, 1]) in ``mode``, before
+    the clip to +-``limit`` (the env's ``u0_hip_limit``):
+    ``rate`` integrates ``RATE_SCALE * a``, ``level`` sets ``limit * a``, ``residual``
     integrates equation (5)'s rate action (from the last observation's dx, dv) plus ``a``,
     the sum clipped to [-1, 1] (the same rate bound as equation 5 alone); ``differential``
     as ``residual`` (with ``residual_action``'s antisymmetric residual)."""
     if mode == "level":
-        return LEVEL_SCALE * action
+        return limit * action
     if mode in RESIDUAL_MODES:
         action = np.clip(equation5_action(obs_dx, obs_dv) + action, -1.0, 1.0)
     return u0_hip + RATE_SCALE * control_dt * action
@@ -285,12 +287,13 @@ class TagaPairEnv(ParallelEnv):
 
     | action_mode | meaning |
     |---|---|
-    | ``"rate"`` (default) | d(u0_hip)/dt = 0.5 a (1/s), u0_hip kept in +-1 |
-    | ``"level"`` | u0_hip = 1.0 a |
+    | ``"rate"`` (default) | d(u0_hip)/dt = 0.5 a (1/s) |
+    | ``"level"`` | u0_hip = L a |
     | ``"residual"`` | d(u0_hip)/dt = 0.5 clip(e + r, -1, 1), e = equation (5)'s rate action (obs 62-63) |
     | ``"differential"`` | as ``"residual"``, r = (r_own - r_other) / 2: the mean u0_hip stays put |
 
-    In ``residual`` and ``differential`` mode ``r`` is ``a`` shrunk by ``residual_deadzone``
+    In every mode u0_hip is kept within +-L, L = ``u0_hip_limit`` (1.0 by default). In
+    ``residual`` and ``differential`` mode ``r`` is ``a`` shrunk by ``residual_deadzone``
     (0 by default).
     Actions are checked but ignored (u0_hip stays 0) with ``higher_center=False`` and
     until the interaction starts (obs 70).
@@ -360,8 +363,12 @@ class TagaPairEnv(ParallelEnv):
     with |a| at most this act as 0, i.e. as equation (5) itself; larger ones are shifted
     and rescaled so that |a| = 1 still acts as 1 (``residual_action``). It lets a
     deterministic policy be the analytic coupler exactly where it has nothing to add.
-    ``reset(seed=...)`` seeds the terrain, the noise and the action spaces: the same seed
-    gives the same episode.
+    ``residual_delay`` (s, in [0, 600]): in those modes the residual acts only from this
+    long after the interaction starts (equation 5 alone before). ``u0_hip_limit`` (in [0,
+    3]): the bound of every hip drive; equation (5) alone stays well inside 1, and a
+    slower pair (mean drive down to about -1.6) locks mismatches that it cannot
+    (``docs/pair-env-notes.md``). ``reset(seed=...)`` seeds the terrain, the noise and the
+    action spaces: the same seed gives the same episode.
 
     ## Version history
 
@@ -380,7 +387,7 @@ class TagaPairEnv(ParallelEnv):
                  reward_weights: PairRewardWeights | Mapping[str, float] | None = None,
                  terrain: TerrainSource = None, init_noise: float = 0.0,
                  residual_deadzone: float = 0.0, residual_delay: float = 0.0,
-                 render_mode: str | None = None) -> None:
+                 u0_hip_limit: float = U0_HIP_LIMIT, render_mode: str | None = None) -> None:
         if not isinstance(params, BipedParams):
             raise InputTypeError(f"params must be a BipedParams, got {show(params)}")
         character = DEFAULT_CHARACTER if character is None else character
@@ -393,6 +400,7 @@ class TagaPairEnv(ParallelEnv):
         self.action_mode = choice("action_mode", action_mode, ACTION_MODES)
         self.residual_deadzone = check_deadzone("residual_deadzone", residual_deadzone)
         self.residual_delay = _number("residual_delay", residual_delay, 0.0, 600.0)
+        self.u0_hip_limit = _number("u0_hip_limit", u0_hip_limit, 0.0, U0_HIP_LIMIT_MAX)
         self.phase_offset = _number("phase_offset", phase_offset, -1.0, 1.0)
         self.interaction_start = _number("interaction_start", interaction_start, 0.0, 600.0)
         self.max_cycles = integer("max_cycles", max_cycles, 1, MAX_EPISODE_STEPS)
@@ -427,7 +435,7 @@ class TagaPairEnv(ParallelEnv):
         self.agents: list[str] = []
         self.sim = PairBatch(self.params, Flat(), dt=dt,
                              pulse_amplitude=self.pulse_amplitude if self.pulse else 0.0,
-                             pulse_duration=self.pulse_duration)
+                             pulse_duration=self.pulse_duration, u0_hip_limit=self.u0_hip_limit)
         # The observation columns of TagaBiped-v0 come from a core over this pair's batch.
         self._core = BipedEnvCore.over_batch(self.sim.batch, params=params, u0=[p.u0 for p in self.params],
                                              control_dt=self.control_dt)
@@ -515,7 +523,7 @@ class TagaPairEnv(ParallelEnv):
         self._last_action = a
         if self.higher_center and self._interaction_on():
             sim.set_u0_hip(hip_drive_target(self.action_mode, sim.u0_hip, a, self._last_dx,
-                                            self._last_dv, self.control_dt))
+                                            self._last_dv, self.control_dt, self.u0_hip_limit))
         self._core.hip_drive[:] = sim.u0_hip[:, None]  # both hips (the core's own array: get_state copies)
         sim.advance(self.chunks_per_step)
         self.steps += 1
@@ -623,7 +631,7 @@ class TagaPairEnv(ParallelEnv):
         return {"params": self.params, "pulse": self.pulse, "pulse_amplitude": self.pulse_amplitude,
                 "pulse_duration": self.pulse_duration, "higher_center": self.higher_center,
                 "action_mode": self.action_mode, "residual_deadzone": self.residual_deadzone,
-                "residual_delay": self.residual_delay,
+                "residual_delay": self.residual_delay, "u0_hip_limit": self.u0_hip_limit,
                 "dt": self.sim.batch.dt, "control_dt": self.control_dt}
 
     def get_state(self) -> dict[str, Any]:

@@ -47,7 +47,8 @@ HIP_FLEXOR_NEURONS = (0, 2)
 """A right (left) touchdown pulses the target's right (left) hip flexor: neuron 1 (3) of
 spec section 4, index 0 (2) of ``extra``."""
 U0_HIP_LIMIT = 1.0
-"""u0_hip is kept within +-U0_HIP_LIMIT (it adds to u0 on neurons 1-4)."""
+"""u0_hip is kept within +-U0_HIP_LIMIT by default (it adds to u0 on neurons 1-4);
+``GroupBatch(u0_hip_limit=...)`` and the pair env's ``u0_hip_limit`` set another bound."""
 INTERACTION_START = 3.0
 """Pulses (and the pair env's actions) take effect this long (s) after the later biped
 started walking: both are past the start transient then (a pulse or a u0_hip change
@@ -168,6 +169,7 @@ class GroupBatch:
             chunk only around a touchdown that sends a pulse (same numbers, fewer kernel
             calls); default: on for at most ``SPECULATIVE_MAX_BIPEDS`` bipeds (with many
             groups some touchdown sends a pulse in almost every span).
+        u0_hip_limit: ``set_u0_hip`` keeps every hip drive within +-this.
 
     ``get_state()`` / ``set_state(snapshot)`` save and restore the groups bit for bit: the
     kernel arrays and every piece of the bookkeeping above (counts, pulse timers, holds,
@@ -180,7 +182,8 @@ class GroupBatch:
                  graph: CouplingGraph, dt: float = DT_MAX,
                  pulse_amplitude: np.ndarray | float = PULSE_AMPLITUDE,
                  pulse_duration: np.ndarray | float = PULSE_DURATION,
-                 pulse_start: np.ndarray | float = 0.0, speculative: bool | None = None) -> None:
+                 pulse_start: np.ndarray | float = 0.0, speculative: bool | None = None,
+                 u0_hip_limit: float = U0_HIP_LIMIT) -> None:
         if not isinstance(graph, CouplingGraph):
             raise InputTypeError(f"graph must be a CouplingGraph, got {show(graph)}")
         params = list(params)
@@ -220,6 +223,7 @@ class GroupBatch:
         self.pulse_start = np.broadcast_to(np.asarray(pulse_start, np.float64), (self.n,)).copy()
         self.speculative = self.n <= SPECULATIVE_MAX_BIPEDS if speculative is None else bool(speculative)
         """Step several chunks per kernel call where no pulse can switch (``advance``)."""
+        self.u0_hip_limit = float(u0_hip_limit)
         self.u0_hip = np.zeros(self.n)
         self.reset()
 
@@ -282,8 +286,8 @@ class GroupBatch:
         self._write_pulses()
 
     def set_u0_hip(self, u0_hip: np.ndarray) -> None:
-        """Hip-only tonic drive ``(MK,)`` (both hips, neurons 1-4), clipped to +-U0_HIP_LIMIT."""
-        self.u0_hip = np.clip(np.asarray(u0_hip, np.float64), -U0_HIP_LIMIT, U0_HIP_LIMIT)
+        """Hip-only tonic drive ``(MK,)`` (both hips, neurons 1-4), clipped to +-``u0_hip_limit``."""
+        self.u0_hip = np.clip(np.asarray(u0_hip, np.float64), -self.u0_hip_limit, self.u0_hip_limit)
         self.batch.params.reshape(-1)[self._hip_drive_index] = self.u0_hip[:, None]  # both hips
 
     def _write_pulses(self) -> None:
@@ -498,14 +502,16 @@ class PairBatch(GroupBatch):
     def __init__(self, params: Sequence[BipedParams], terrains: Terrain | Sequence[Terrain], *,
                  dt: float = DT_MAX, pulse_amplitude: np.ndarray | float = PULSE_AMPLITUDE,
                  pulse_duration: np.ndarray | float = PULSE_DURATION,
-                 pulse_start: np.ndarray | float = 0.0, speculative: bool | None = None) -> None:
+                 pulse_start: np.ndarray | float = 0.0, speculative: bool | None = None,
+                 u0_hip_limit: float = U0_HIP_LIMIT) -> None:
         params = list(params)
         if len(params) < 2 or len(params) % 2:
             raise ValueError(f"params must hold an even number (2K >= 2) of BipedParams, got {len(params)}")
         self.partner = np.arange(len(params)) ^ 1
         """``(2K,)`` each biped's partner."""
         super().__init__(params, terrains, graph=CouplingGraph.pair(), dt=dt, pulse_amplitude=pulse_amplitude,
-                         pulse_duration=pulse_duration, pulse_start=pulse_start, speculative=speculative)
+                         pulse_duration=pulse_duration, pulse_start=pulse_start, speculative=speculative,
+                         u0_hip_limit=u0_hip_limit)
 
     def reset_pairs(self, pairs: Sequence[int] | np.ndarray, states: np.ndarray | None = None,
                     hold: np.ndarray | None = None) -> None:

@@ -42,17 +42,20 @@ def _same(a, b, where: str) -> None:
         assert type(a) is type(b) and a == b, where
 
 
-@pytest.mark.parametrize(("n_pairs", "action_mode", "deadzone", "delay"),
-                         [(2, "rate", 0.0, 0.0), (5, "level", 0.0, 0.0), (3, "residual", 0.0, 0.0),
-                          (2, "residual", 0.3, 0.0), (3, "differential", 0.2, 0.0),
-                          (3, "residual", 0.1, 0.5)])
-def test_batched_adapter_equals_separate_pair_envs_bit_for_bit(n_pairs, action_mode, deadzone, delay):
+@pytest.mark.parametrize(("n_pairs", "action_mode", "deadzone", "delay", "limit"),
+                         [(2, "rate", 0.0, 0.0, 1.0), (5, "level", 0.0, 0.0, 1.0),
+                          (3, "residual", 0.0, 0.0, 1.0), (2, "residual", 0.3, 0.0, 1.0),
+                          (3, "differential", 0.2, 0.0, 1.0), (3, "residual", 0.1, 0.5, 1.0),
+                          (2, "rate", 0.0, 0.0, 0.2),
+                          (2, "level", 0.0, 0.0, 1.4)])
+def test_batched_adapter_equals_separate_pair_envs_bit_for_bit(n_pairs, action_mode, deadzone, delay, limit):
     """2 pairs (4 bipeds: the batch speculates) and 5 pairs (10 bipeds: chunk by chunk),
     200 steps = 2 episode ends per pair; random actions in [-1.2, 1.2] (clipped). With a
     residual delay of 0.5 s, the residual starts acting at different steps per pair (their
-    holds differ) and again after each restart."""
+    holds differ) and again after each restart. A ``u0_hip_limit`` of 0.2 is reached by
+    the random rate actions; 1.4 scales the level actions."""
     kwargs = {**PAIR_KWARGS, "action_mode": action_mode, "residual_deadzone": deadzone,
-              "residual_delay": delay}
+              "residual_delay": delay, "u0_hip_limit": limit}
     actions = np.random.default_rng(3).uniform(-1.2, 1.2, (200, 2 * n_pairs, 1)).astype(np.float32)
     batched = PairBatchSB3VecEnv(n_pairs, **kwargs)
     separate = PairSB3VecEnv(n_pairs, **kwargs)

@@ -421,6 +421,25 @@ def test_residual_delay_is_equation5_until_it_ends():
         pair_v0.parallel_env(**{**kwargs, "action_mode": "residual", "residual_delay": -1.0})
 
 
+def test_u0_hip_limit_bounds_the_hip_drive_in_every_mode():
+    """``u0_hip_limit``: a rate action held at -1 runs the drive down to -limit and no
+    further; ``level`` maps a in [-1, 1] onto [-limit, limit]; the default (1.0) is the
+    earlier bound; a limit outside [0, 3] is refused, naming it."""
+    steps = int(round((INTERACTION_START + 3.5) / 0.02))
+    for mode, action, limit, want in [("rate", -1.0, 1.6, -1.6), ("rate", -1.0, 1.0, -1.0),
+                                      ("level", -0.5, 1.6, -0.8), ("level", 1.0, 0.3, 0.3)]:
+        env = pair_v0.parallel_env(action_mode=mode, u0_hip_limit=limit, max_cycles=steps, character={})
+        env.reset(seed=0)
+        highest = 0.0
+        for _ in range(steps):
+            env.step({agent: np.array([action], np.float32) for agent in env.agents})
+            highest = max(highest, float(np.abs(env.sim.u0_hip).max()))
+        assert np.allclose(env.sim.u0_hip, want, rtol=0, atol=1e-12), (mode, limit, env.sim.u0_hip)
+        assert highest <= limit + 1e-12
+    with pytest.raises(ValueError, match=r"u0_hip_limit.*\[0.0, 3.0\]"):
+        pair_v0.parallel_env(u0_hip_limit=3.5)
+
+
 def test_residual_deadzone_is_equation5_inside_and_reaches_the_bound_outside():
     """``residual_deadzone``: residuals with |a| <= the band act (and cost) nothing, so a
     policy inside it is the analytic coupler bit for bit; outside, the band is subtracted
