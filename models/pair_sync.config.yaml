@@ -1,7 +1,7 @@
 name: pair_sync
 kind: pair
 seed: 0
-n_envs: 16
+n_envs: 20
 total_timesteps: 8000000
 env:
   params: claim
@@ -22,9 +22,15 @@ env:
   - u0_offset: 0.35
   - u0_offset: -0.35
   - mass_scale: 1.12
+  - leg_scale: 1.06
+  - leg_scale: 0.94
+  - mass_scale: 0.87
+  - mass_scale: 1.18
   pulse: true
   action_mode: residual
   residual_deadzone: 0.1
+  u0_hip_limit: 1.6
+  residual_delay: 8.5
   phase_offset:
   - 0.2
   - -0.25
@@ -42,7 +48,11 @@ env:
   - 0.38
   - -0.2
   - 0.5
-  max_cycles: 1500
+  - 0.45
+  - -0.3
+  - 0.5
+  - -0.45
+  max_cycles: 2000
   reward_mode: shared
   reward_weights:
     phase: 2.0
@@ -78,7 +88,7 @@ eval:
   n_eval_episodes: 4
 checkpoint_freq: 500000
 progress_bar: false
-out_dir: /work/runs4/v1
+out_dir: /work/runs_wd/seed0
 device: cpu
 time_limit_minutes: 30.0
 backend: sb3

@@ -4,11 +4,13 @@
 # e equation 5's rate action), so action 0 is the analytic coupler, which equalizes the
 # step lengths, and the residual pays action * a**2 per step: it is used to lock faster
 # and to close what equation (5) leaves (leg length x 1.03 settles at 0.05 cycles).
+# The hip drives may go to +-1.6 (u0_hip_limit; the env's default is 1.0): a slower pair
+# locks mismatches that equation (5) cannot, leg x 1.05 included (docs/pair-env-notes.md).
 # Observations are normalized (VecNormalize). Budget: 30 minutes of wall-clock.
 name: pair_sync
 kind: pair
 seed: 0
-n_envs: 16                      # pairs -> 32 SB3 envs
+n_envs: 20                      # pairs -> 40 SB3 envs
 total_timesteps: 8000000         # more than 30 minutes allow
 time_limit_minutes: 30
 normalize: true
@@ -18,11 +20,13 @@ env:
   # benchmark's (configs/bench/default.yaml), so the benchmark is held out. Run 1 (8
   # pairs, milder masses) fell once in the benchmark, with the heavier biped (mass x 1.1)
   # started near anti-phase: this set adds heavier and lighter bipeds and more starts
-  # near anti-phase.
+  # near anti-phase; the last four (leg x 1.06, x 0.94, mass x 0.87, x 1.18) came with
+  # the wider hip-drive bound, so that the policy meets mismatches that need it.
   character: [{u0_offset: 0.1}, {u0_offset: -0.2}, {leg_scale: 1.02}, {mass_scale: 1.05},
               {u0_offset: 0.25}, {u0_offset: -0.1}, {leg_scale: 0.98}, {mass_scale: 0.93},
               {mass_scale: 1.08}, {mass_scale: 1.13}, {mass_scale: 0.9}, {leg_scale: 1.04},
-              {leg_scale: 0.96}, {u0_offset: 0.35}, {u0_offset: -0.35}, {mass_scale: 1.12}]
+              {leg_scale: 0.96}, {u0_offset: 0.35}, {u0_offset: -0.35}, {mass_scale: 1.12},
+              {leg_scale: 1.06}, {leg_scale: 0.94}, {mass_scale: 0.87}, {mass_scale: 1.18}]
   pulse: true
   action_mode: residual
   # Residuals within +-0.1 act as 0: where the deterministic policy has nothing to add
@@ -32,9 +36,21 @@ env:
   # with a common bias that slows both bipeds: docs/pair-env-notes.md), but 16/18 held-out
   # runs locked for two of three seeds (previous version 12-16).
   residual_deadzone: 0.1
+  # With +-1.0 (three seeds, 16 pairs) the mean drive ran into the bound and leg x 1.05
+  # stayed unlocked; with 1.6 (three seeds, 20 pairs, 2.9 M steps, no delay) every seed
+  # locked all 12 default runs, and two of them all 18 held-out ones, but 0.03-0.1 s
+  # later than equation (5) where it locks early. Past about -2 the bipeds fall.
+  u0_hip_limit: 1.6
+  # Equation (5) alone for the first 8.5 s of interaction: it locks most pairs within
+  # them, at its own time, bit for bit; the residual then locks the rest (slowing the
+  # pair) and trims the step lengths. With 1.6 and this delay (three seeds, 3.8 M steps)
+  # two seeds locked every default and held-out run, never later on 7 of 9 and 7 of 7,
+  # within 0.033 % on the default benchmark (docs/pair-env-notes.md).
+  residual_delay: 8.5
   phase_offset: [0.2, -0.25, 0.35, -0.4, 0.5, 0.25, -0.35, 0.4,
-                 0.48, -0.42, 0.4, -0.48, 0.15, 0.38, -0.2, 0.5]
-  max_cycles: 1500              # 30 s
+                 0.48, -0.42, 0.4, -0.48, 0.15, 0.38, -0.2, 0.5,
+                 0.45, -0.3, 0.5, -0.45]
+  max_cycles: 2000              # 40 s: the residual acts for about the last 28 s
   reward_mode: shared
   # phase first; distance, speed as default. lock: a bonus per step inside the benchmark's
   # lock tolerance (0.05 cycles, with margin), where cos(2 pi dphi) is nearly flat; it
@@ -44,12 +60,11 @@ env:
   # docs/pair-env-notes.md) and distance 1.0 / speed 0.1, both no better held out; drive
   # 1.0 with lock 0.5 (two seeds) locked a stride later than equation 5 on most runs;
   # lock 2.0 (three seeds) and action_mode differential (three seeds) were worse; so was
-  # env.residual_delay 17 (three seeds: equation 5's lock times on every run, but 0.3-0.7 %
-  # step-length difference and fewer locks) and 9 (three seeds: later again on 0-1 of 9,
-  # 0.2-0.7 %; docs/pair-env-notes.md).
+  # env.residual_delay 17 and 9 with the +-1 bound (three seeds each: 0.2-0.7 %
+  # step-length difference and fewer locks; docs/pair-env-notes.md).
   reward_weights: {phase: 2.0, action: 0.5, lock: 1.0, lock_band: 0.04}
 ppo:
-  n_steps: 256                  # x 32 envs = 8192 per rollout
+  n_steps: 256                  # x 40 envs = 10240 per rollout
   batch_size: 512
   learning_rate: 1.0e-4         # run 1 (3e-4) peaked at 2M steps, then fell apart
   gamma: 0.995
