@@ -223,7 +223,7 @@ class GroupBatch:
         self.pulse_start = np.broadcast_to(np.asarray(pulse_start, np.float64), (self.n,)).copy()
         self.speculative = self.n <= SPECULATIVE_MAX_BIPEDS if speculative is None else bool(speculative)
         """Step several chunks per kernel call where no pulse can switch (``advance``)."""
-        self.u0_hip_limit = float(u0_hip_limit)
+        self.u0_hip_limit = real("u0_hip_limit", u0_hip_limit, 0.0)
         self.u0_hip = np.zeros(self.n)
         self.reset()
 

@@ -424,7 +424,8 @@ def test_residual_delay_is_equation5_until_it_ends():
 def test_u0_hip_limit_bounds_the_hip_drive_in_every_mode():
     """``u0_hip_limit``: a rate action held at -1 runs the drive down to -limit and no
     further; ``level`` maps a in [-1, 1] onto [-limit, limit]; the default (1.0) is the
-    earlier bound; a limit outside [0, 3] is refused, naming it."""
+    earlier bound; a limit outside [0, 3] is refused, naming it, and the engine's own
+    (``PairBatch``) refuses a negative one and clips to its bound."""
     steps = int(round((INTERACTION_START + 3.5) / 0.02))
     for mode, action, limit, want in [("rate", -1.0, 1.6, -1.6), ("rate", -1.0, 1.0, -1.0),
                                       ("level", -0.5, 1.6, -0.8), ("level", 1.0, 0.3, 0.3)]:
@@ -438,6 +439,14 @@ def test_u0_hip_limit_bounds_the_hip_drive_in_every_mode():
         assert highest <= limit + 1e-12
     with pytest.raises(ValueError, match=r"u0_hip_limit.*\[0.0, 3.0\]"):
         pair_v0.parallel_env(u0_hip_limit=3.5)
+    from taga_envs.model import NOMINAL, Flat
+    from taga_envs.model.group import PairBatch
+
+    with pytest.raises(ValueError, match="u0_hip_limit"):
+        PairBatch([NOMINAL, NOMINAL], Flat(), u0_hip_limit=-0.5)
+    sim = PairBatch([NOMINAL, NOMINAL], Flat(), u0_hip_limit=0.4)
+    sim.set_u0_hip(np.array([-2.0, 0.1]))
+    assert sim.u0_hip.tolist() == [-0.4, 0.1]
 
 
 def test_residual_deadzone_is_equation5_inside_and_reaches_the_bound_outside():
