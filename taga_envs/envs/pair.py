@@ -143,7 +143,7 @@ def residual_acting(delay: float, time: float | np.ndarray, interaction_time: fl
 
 
 def hip_drive_target(mode: str, u0_hip: np.ndarray, action: np.ndarray, obs_dx: np.ndarray,
-                     obs_dv: np.ndarray, control_dt: float, limit: float = U0_HIP_LIMIT) -> np.ndarray:
+                     obs_dv: np.ndarray, control_dt: float, limit: float) -> np.ndarray:
     """u0_hip after one control step of ``action`` (clipped to [-1, 1]) in ``mode``, before
     the clip to +-``limit`` (the env's ``u0_hip_limit``):
     ``rate`` integrates ``RATE_SCALE * a``, ``level`` sets ``limit * a``, ``residual``

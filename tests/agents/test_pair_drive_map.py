@@ -4,6 +4,13 @@ from __future__ import annotations
 
 import json
 
+import pytest
+
+from agents.analytic_coupler import make_contender
+from taga_envs import pair_v0
+from taga_envs.analysis.sync import summary
+from taga_envs.envs.rollout import rollout
+
 
 def test_equal_drives_on_identical_bipeds_walk_alike_and_a_lower_drive_shortens_the_step(tmp_path, capsys,
                                                                                           load_script):
@@ -25,13 +32,6 @@ def test_common_drive_zero_is_equation5_and_drives_past_the_bound_are_refused(tm
     """``--common``: a mean hip drive held at 0 is equation (5) alone (the same lock time,
     phase and step-length difference as the analytic coupler's run, exactly); -0.6 walks
     another gait; a drive outside ``--u0-hip-limit`` is refused before anything runs."""
-    import pytest
-
-    from agents.analytic_coupler import make_contender
-    from taga_envs import pair_v0
-    from taga_envs.analysis.sync import summary
-    from taga_envs.envs.rollout import rollout
-
     script = load_script("pair_drive_map")
     out = tmp_path / "common.json"
     args = ["--character", "u0_offset=0.15", "--phase-offset", "0.3", "--common=0,-0.6", "--duration", "16",

@@ -33,6 +33,8 @@ from taga_envs.envs.pair import (
     TagaPairEnv,
 )
 from taga_envs.envs.rollout import rollout
+from taga_envs.model import NOMINAL, Flat
+from taga_envs.model.group import PairBatch
 from taga_envs.model.params import NOMINAL_STRIDE_PERIOD
 
 os.environ.setdefault("SDL_VIDEODRIVER", "dummy")
@@ -439,9 +441,6 @@ def test_u0_hip_limit_bounds_the_hip_drive_in_every_mode():
         assert highest <= limit + 1e-12
     with pytest.raises(ValueError, match=r"u0_hip_limit.*\[0.0, 3.0\]"):
         pair_v0.parallel_env(u0_hip_limit=3.5)
-    from taga_envs.model import NOMINAL, Flat
-    from taga_envs.model.group import PairBatch
-
     with pytest.raises(ValueError, match="u0_hip_limit"):
         PairBatch([NOMINAL, NOMINAL], Flat(), u0_hip_limit=-0.5)
     sim = PairBatch([NOMINAL, NOMINAL], Flat(), u0_hip_limit=0.4)
