@@ -25,6 +25,7 @@ from stable_baselines3.common.vec_env.base_vec_env import VecEnvIndices, VecEnvO
 
 from agents.sb3_vec import env_indices, pair_kwargs
 from taga_envs.envs.core import BipedEnvCore, resolve_terrain, terrain_spec
+from taga_envs.envs.gate import PhaseGate, stride_window
 from taga_envs.envs.pair import (
     AGENTS,
     CHUNK_DT,
@@ -46,7 +47,7 @@ from taga_envs.model.group import PairBatch, initial_state
 __all__ = ["PairBatchSB3VecEnv"]
 
 SHARED_SETTINGS = ("pulse", "pulse_amplitude", "pulse_duration", "higher_center", "action_mode",
-                   "residual_deadzone", "residual_delay", "u0_hip_limit",
+                   "residual_deadzone", "residual_delay", "residual_gate", "u0_hip_limit",
                    "interaction_start", "max_cycles", "chunks_per_step", "control_dt", "reward_mode",
                    "reward_weights", "init_noise")
 """``TagaPairEnv`` settings that must be the same for all pairs of one batch."""
@@ -96,6 +97,7 @@ class PairBatchSB3VecEnv(VecEnv):
         self._last_dv = np.zeros(2 * self.n_pairs)
         self._last_action = np.zeros(2 * self.n_pairs)
         self._terrain_specs = ["flat"] * self.n_pairs  # each pair's terrain, for the infos
+        self.gate = PhaseGate(self.n_pairs, stride_window(first.control_dt), first.residual_delay)
         super().__init__(2 * self.n_pairs, first.observation_space(AGENTS[0]), first.action_space(AGENTS[0]))
         self._actions = np.zeros((self.num_envs, 1), np.float32)
 
@@ -116,6 +118,7 @@ class PairBatchSB3VecEnv(VecEnv):
             if seed is not None:
                 self.rngs[k] = np.random.default_rng(seed)
         self.sim.reset()
+        self.gate.restart()
         self._restart(np.arange(self.n_pairs))
         phase = self.sim.phase()
         obs = self._observe(phase)
@@ -145,6 +148,7 @@ class PairBatchSB3VecEnv(VecEnv):
             self.sim.pulse_start[2 * k:2 * k + 2] = self.interaction_time[k]
             states.append(s)
         self.sim.reset_pairs(pairs, np.concatenate(states), np.concatenate(holds))
+        self.gate.restart(pairs)
         bipeds = (2 * pairs[:, None] + np.arange(2)[None, :]).reshape(-1)
         self.core.hip_drive[bipeds] = 0.0
         self.steps[pairs] = 0
@@ -166,7 +170,11 @@ class PairBatchSB3VecEnv(VecEnv):
             raise ValueError(f"actions must be finite, got {self._actions.ravel()}")
         s = self.settings
         sim = self.sim
-        acting = residual_acting(s.residual_delay, sim.episode_time(), np.repeat(self.interaction_time, 2))
+        if s.residual_gate == "phase":
+            acting: bool | np.ndarray = np.repeat(self.gate.open, 2)
+        else:
+            acting = residual_acting(s.residual_delay, sim.episode_time(),
+                                     np.repeat(self.interaction_time, 2))
         a = residual_action(s.action_mode, np.clip(a, -1.0, 1.0), s.residual_deadzone, acting)
         self._last_action = a
         if s.higher_center:
@@ -183,6 +191,8 @@ class PairBatchSB3VecEnv(VecEnv):
         # The phase after the step, once: the observation, the rewards and the infos read it.
         phase = sim.phase()
         dphi = pair_phase_difference(sim, phase)
+        if s.residual_gate == "phase":
+            self.gate.update(np.abs(dphi[0::2]), sim.episode_time()[0::2] - self.interaction_time)
         obs = self._observe(phase)
         rewards = self._rewards(obs, dphi, down, ended)
         counts = sim.event_counts.copy()

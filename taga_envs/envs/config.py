@@ -83,6 +83,7 @@ class PairEnvConfig(Config):
     init_noise: float = anything(0.0)
     residual_deadzone: float = anything(0.0)
     residual_delay: float = anything(0.0, doc="s")
+    residual_gate: str = anything("time")
     u0_hip_limit: float = anything(U0_HIP_LIMIT)
     render_mode: str | None = anything(None, yaml=False)
 

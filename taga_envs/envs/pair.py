@@ -63,6 +63,7 @@ from .core import (
     set_rng_state,
     terrain_spec,
 )
+from .gate import RESIDUAL_GATES, PhaseGate, stride_window
 from .observation import PAIR_EXTRA, PAIR_OBS_SIZE, PAIR_OWN_ROW
 
 AGENTS = ("biped_0", "biped_1")
@@ -364,7 +365,10 @@ class TagaPairEnv(ParallelEnv):
     and rescaled so that |a| = 1 still acts as 1 (``residual_action``). It lets a
     deterministic policy be the analytic coupler exactly where it has nothing to add.
     ``residual_delay`` (s, in [0, 600]): in those modes the residual acts only from this
-    long after the interaction starts (equation 5 alone before). ``u0_hip_limit`` (in [0,
+    long after the interaction starts (equation 5 alone before). ``residual_gate``:
+    ``"time"`` (that), or ``"phase"``: equation (5) alone until the pair's stride-mean
+    phase difference is within 0.03 cycles, or (from ``residual_delay`` on) equation (5)
+    stalls; from then on the residual acts (``envs.gate.PhaseGate``). ``u0_hip_limit`` (in [0,
     3]): the bound of every hip drive; equation (5) alone stays well inside 1, and a
     slower pair (mean drive down to about -1.6) locks mismatches that it cannot
     (``docs/pair-env-notes.md``). ``reset(seed=...)`` seeds the terrain, the noise and the
@@ -387,7 +391,8 @@ class TagaPairEnv(ParallelEnv):
                  reward_weights: PairRewardWeights | Mapping[str, float] | None = None,
                  terrain: TerrainSource = None, init_noise: float = 0.0,
                  residual_deadzone: float = 0.0, residual_delay: float = 0.0,
-                 u0_hip_limit: float = U0_HIP_LIMIT, render_mode: str | None = None) -> None:
+                 residual_gate: str = "time", u0_hip_limit: float = U0_HIP_LIMIT,
+                 render_mode: str | None = None) -> None:
         if not isinstance(params, BipedParams):
             raise InputTypeError(f"params must be a BipedParams, got {show(params)}")
         character = DEFAULT_CHARACTER if character is None else character
@@ -400,6 +405,7 @@ class TagaPairEnv(ParallelEnv):
         self.action_mode = choice("action_mode", action_mode, ACTION_MODES)
         self.residual_deadzone = check_deadzone("residual_deadzone", residual_deadzone)
         self.residual_delay = _number("residual_delay", residual_delay, 0.0, 600.0)
+        self.residual_gate = choice("residual_gate", residual_gate, RESIDUAL_GATES)
         self.u0_hip_limit = _number("u0_hip_limit", u0_hip_limit, 0.0, U0_HIP_LIMIT_MAX)
         self.phase_offset = _number("phase_offset", phase_offset, -1.0, 1.0)
         self.interaction_start = _number("interaction_start", interaction_start, 0.0, 600.0)
@@ -448,6 +454,7 @@ class TagaPairEnv(ParallelEnv):
         self._last_dx = np.zeros(2)  # the last observation's dx, dv (residual mode's equation 5)
         self._last_dv = np.zeros(2)
         self._last_action = np.zeros(2)
+        self._gate = PhaseGate(1, stride_window(self.control_dt), self.residual_delay)
         # Built once per env, held by the env: a functools.lru_cache on the methods (the
         # PettingZoo habit) would hold every env ever made, and never free it.
         self.observation_spaces = {agent: spaces.Box(-OBS_BOUND, OBS_BOUND, (PAIR_OBS_SIZE,), np.float32)
@@ -485,6 +492,7 @@ class TagaPairEnv(ParallelEnv):
         self._interaction_time = self.interaction_start + int(hold.max()) * CHUNK_DT
         self.sim.pulse_start[:] = self._interaction_time
         self.sim.reset(states, hold)
+        self._gate.restart()
         self._core.hip_drive = np.zeros((2, 2))
         self.agents = list(AGENTS)
         self.steps = 0
@@ -518,8 +526,11 @@ class TagaPairEnv(ParallelEnv):
         if not self.agents:
             raise RuntimeError("call reset() before step(), and again after the episode ended")
         sim = self.sim
-        a = residual_action(self.action_mode, self._actions(actions), self.residual_deadzone,
-                            residual_acting(self.residual_delay, sim.time, self._interaction_time))
+        if self.residual_gate == "phase":
+            acting: bool | np.ndarray = np.repeat(self._gate.open, 2)
+        else:
+            acting = residual_acting(self.residual_delay, sim.time, self._interaction_time)
+        a = residual_action(self.action_mode, self._actions(actions), self.residual_deadzone, acting)
         self._last_action = a
         if self.higher_center and self._interaction_on():
             sim.set_u0_hip(hip_drive_target(self.action_mode, sim.u0_hip, a, self._last_dx,
@@ -533,6 +544,8 @@ class TagaPairEnv(ParallelEnv):
         # The phase after the step, once: the observation, the rewards and the infos read it.
         phase = sim.phase()
         dphi = pair_phase_difference(sim, phase)
+        if self.residual_gate == "phase":
+            self._gate.update(np.abs(dphi[0::2]), np.array([sim.time - self._interaction_time]))
         obs = self._observe(phase)
         rewards = self._rewards(obs, dphi, down, ended)
         counts = sim.event_counts.copy()
@@ -631,7 +644,8 @@ class TagaPairEnv(ParallelEnv):
         return {"params": self.params, "pulse": self.pulse, "pulse_amplitude": self.pulse_amplitude,
                 "pulse_duration": self.pulse_duration, "higher_center": self.higher_center,
                 "action_mode": self.action_mode, "residual_deadzone": self.residual_deadzone,
-                "residual_delay": self.residual_delay, "u0_hip_limit": self.u0_hip_limit,
+                "residual_delay": self.residual_delay, "residual_gate": self.residual_gate,
+                "u0_hip_limit": self.u0_hip_limit,
                 "dt": self.sim.batch.dt, "control_dt": self.control_dt}
 
     def get_state(self) -> dict[str, Any]:
@@ -642,7 +656,8 @@ class TagaPairEnv(ParallelEnv):
                 "steps": self.steps, "prev_counts": self._prev_counts.copy(),
                 "interaction_time": self._interaction_time, "agents": list(self.agents),
                 "hip_drive": self._core.hip_drive.copy(), "terrain_spec": self._terrain_spec,
-                "last_dx": self._last_dx.copy(), "last_dv": self._last_dv.copy()}
+                "last_dx": self._last_dx.copy(), "last_dv": self._last_dv.copy(),
+                "gate": self._gate.get_state()}
 
     def set_state(self, snapshot: dict[str, Any]) -> None:
         """Restore a ``get_state`` snapshot; the env continues bit for bit from there.
@@ -666,6 +681,7 @@ class TagaPairEnv(ParallelEnv):
         self._terrain_spec = str(snapshot["terrain_spec"])
         self._last_dx = np.array(snapshot["last_dx"], dtype=np.float64).reshape(2)
         self._last_dv = np.array(snapshot["last_dv"], dtype=np.float64).reshape(2)
+        self._gate.set_state(snapshot["gate"])
 
 
 TagaPairEnv.__doc__ = TagaPairEnv.__doc__.replace(

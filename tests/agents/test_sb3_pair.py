@@ -68,6 +68,35 @@ def test_batched_adapter_equals_separate_pair_envs_bit_for_bit(n_pairs, action_m
     _same(got, want, "run")
 
 
+def test_batched_adapter_equals_separate_pair_envs_with_the_phase_gate():
+    """``residual_gate="phase"``: each pair's gate opens at its own step (in band or
+    stalled) and closes again at its restart (an end: the random residuals make bipeds
+    fall); 3 pairs, 2 or more episodes each, equal bit for bit."""
+    kwargs = {**PAIR_KWARGS, "action_mode": "residual", "residual_deadzone": 0.1, "residual_delay": 1.5,
+              "residual_gate": "phase", "max_cycles": 240, "init_noise": 0.0,
+              "character": [{"u0_offset": 0.1}, {"leg_scale": 1.04}, {}], "phase_offset": [0.05, 0.3, 0.0]}
+    actions = np.random.default_rng(5).uniform(-1.0, 1.0, (480, 6, 1)).astype(np.float32)
+    batched = PairBatchSB3VecEnv(3, **kwargs)
+    separate = PairSB3VecEnv(3, **kwargs)
+    batched.seed(7)
+    separate.seed(7)
+    got, want = [batched.reset()], [separate.reset()]
+    opened = []
+    for a in actions:
+        batched.step_async(a)
+        separate.step_async(a)
+        got.append(batched.step_wait())
+        want.append(separate.step_wait())
+        opened.append(batched.gate.open.copy())
+    _same(got, want, "run")
+    first_open = [int(np.argmax(col)) if col.any() else None for col in np.array(opened).T]
+    opened_at = [step for step in first_open if step is not None]
+    assert len(set(opened_at)) >= 2, f"gates open, at different steps: {first_open}"
+    opened = np.array(opened)
+    ends = np.array([step[2][0::2] for step in got[1:]])
+    assert ends.sum() >= 6 and not opened[ends].any(), "every gate is closed again at its pair's restart"
+
+
 def test_fixed_seeds_replay_and_unseeded_pairs_differ():
     venv = PairBatchSB3VecEnv(2, seeds=[11, 11], **{**PAIR_KWARGS, "character": {}, "phase_offset": 0.2})
     first = venv.reset()

@@ -314,8 +314,11 @@ def test_envs_refuse_snapshots_of_another_kind_or_configuration_and_stay_unchang
         pair_v0.parallel_env(character={}).set_state(pair.get_state())
 
 
-def test_the_pair_env_restored_continues_bit_for_bit_across_pulses_and_touchdowns():
-    env = pair_v0.parallel_env(interaction_start=0.5, max_cycles=2000)
+@pytest.mark.parametrize("gate", [{}, {"action_mode": "residual", "residual_gate": "phase"}])
+def test_the_pair_env_restored_continues_bit_for_bit_across_pulses_and_touchdowns(gate):
+    """With the phase gate the snapshot is taken before it opens: the restored env must
+    carry its phase history to open it at the same step."""
+    env = pair_v0.parallel_env(interaction_start=0.5, max_cycles=2000, **gate)
     env.reset(seed=3)
     rng = np.random.default_rng(2)
     actions = rng.uniform(-1, 1, (200, 2)).astype(np.float32)
@@ -332,11 +335,13 @@ def test_the_pair_env_restored_continues_bit_for_bit_across_pulses_and_touchdown
                         infos["biped_1"]["touchdowns"].tobytes()))
         return out, e.sim.get_state()["events"]
 
+    assert not env._gate.open.any()
     first, events = trace(env)
     assert env.sim.pulses_received.sum() > 4 and len(events[0][0]) > 3
+    assert env._gate.open.all() == bool(gate)
     env.set_state(snapshot)
     assert trace(env)[0] == first
-    fresh = pair_v0.parallel_env(interaction_start=0.5, max_cycles=2000)
+    fresh = pair_v0.parallel_env(interaction_start=0.5, max_cycles=2000, **gate)
     fresh.set_state(snapshot)
     again, again_events = trace(fresh)
     assert again == first

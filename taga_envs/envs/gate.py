@@ -1,0 +1,98 @@
+"""``PhaseGate``: when a pair's learned residual starts acting (``residual_gate="phase"``).
+
+Equation (5) locks most pairs on its own; a residual that acts while it converges moves
+the gait and, measured, locks a few ms to a stride later (docs/pair-env-notes.md). The
+phase gate keeps each pair on equation (5) alone, bit for bit, until the pair's phase
+difference says that equation (5) has done what it can:
+
+* *in band*: the mean |dphi| over the last stride is at most ``GATE_BAND`` (the pair is
+  locked, or passing through 0 on its way to a steady error), or
+* *stalled*: from ``delay`` s after the interaction starts, one stride of equation (5)
+  shrank that mean by less than ``GATE_PROGRESS`` of itself (it settles at an error, or
+  drifts away). The delay lets the slow start from anti-phase pass, where the pair
+  leaves the unstable 0.5 slowly.
+
+The gate latches: once open, the residual acts until the episode ends. Every row is a
+pair; the arithmetic of one row does not depend on the others, so one env (one row) and
+the batched adapter (K rows) give the same bits.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..model.params import NOMINAL_STRIDE_PERIOD
+
+RESIDUAL_GATES = ("time", "phase")
+"""``residual_gate`` values: ``time`` (the residual acts from ``residual_delay`` s after the
+interaction starts) and ``phase`` (``PhaseGate``)."""
+GATE_BAND = 0.03
+"""Stride-mean |dphi| (cycles) at or below which the gate opens: inside the benchmark's
+lock tolerance (0.05), with margin."""
+GATE_PROGRESS = 0.03
+"""Smallest shrink of the stride-mean |dphi| per stride (a fraction of it) that still
+counts as equation (5) converging."""
+
+
+class PhaseGate:
+    """The latched gate of K pairs (see the module docstring).
+
+    Args:
+        pairs: K.
+        window: control steps in one stride (``stride_window``).
+        delay: s after the interaction starts before a stall may open the gate.
+    """
+
+    def __init__(self, pairs: int, window: int, delay: float) -> None:
+        self.window = int(window)
+        self.delay = float(delay)
+        # (K, 2 window) |dphi| samples, oldest first; a row is summed along its own length,
+        # so that a pair's sums do not depend on how many pairs there are.
+        self.history = np.zeros((pairs, 2 * self.window))
+        self.samples = np.zeros(pairs, np.int64)
+        self.open = np.zeros(pairs, bool)
+
+    def restart(self, pairs: np.ndarray | slice = slice(None)) -> None:
+        """Close the gate of ``pairs`` (indices or a slice) and forget their history."""
+        self.history[pairs] = 0.0
+        self.samples[pairs] = 0
+        self.open[pairs] = False
+
+    def update(self, abs_dphi: np.ndarray, since_interaction: np.ndarray) -> np.ndarray:
+        """Record each pair's ``abs_dphi`` (``(K,)`` cycles, after a control step) at
+        ``since_interaction`` (``(K,)`` s; negative before the interaction, which records
+        nothing); returns the ``(K,)`` gate, open from the next step on."""
+        on = since_interaction >= -1e-9
+        history = self.history
+        history[:, :-1] = history[:, 1:]
+        history[:, -1] = abs_dphi
+        self.samples = np.where(on, self.samples + 1, 0)
+        w = self.window
+        now = history[:, w:].sum(axis=1) / w
+        before = history[:, :w].sum(axis=1) / w
+        in_band = (self.samples >= w) & (now <= GATE_BAND)
+        stalled = ((self.samples >= 2 * w) & (since_interaction >= self.delay - 1e-9)
+                   & (now > (1.0 - GATE_PROGRESS) * before))
+        self.open |= in_band | stalled
+        return self.open
+
+    def get_state(self) -> dict[str, np.ndarray]:
+        """Copies of the history, sample counts and gates."""
+        return {"history": self.history.copy(), "samples": self.samples.copy(), "open": self.open.copy()}
+
+    def set_state(self, state: dict[str, np.ndarray]) -> None:
+        """Restore ``get_state``'s copies (shapes checked)."""
+        history = np.array(state["history"], dtype=np.float64)
+        if history.shape != self.history.shape:
+            raise ValueError(f"gate history must have shape {self.history.shape}, got {history.shape}")
+        self.history = history
+        self.samples = np.array(state["samples"], dtype=np.int64).reshape(self.samples.shape)
+        self.open = np.array(state["open"], dtype=bool).reshape(self.open.shape)
+
+
+def stride_window(control_dt: float) -> int:
+    """Control steps of ``control_dt`` s in one nominal stride (``NOMINAL_STRIDE_PERIOD``)."""
+    return max(1, int(round(NOMINAL_STRIDE_PERIOD / control_dt)))
+
+
+__all__ = ["GATE_BAND", "GATE_PROGRESS", "RESIDUAL_GATES", "PhaseGate", "stride_window"]
