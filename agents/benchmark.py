@@ -32,7 +32,7 @@ from typing import Any
 import numpy as np
 import yaml
 
-from agents.config import BenchConfig
+from agents.config import BenchConfig, merge
 from taga_envs.console import OneLineParser
 from taga_envs.envs.core import CONTROL_DT, episode_succeeded
 from taga_envs.model import NOMINAL, Push
@@ -115,6 +115,14 @@ def _run_config(model_path: str | Path) -> dict[str, Any] | None:
         if path.is_file():
             return yaml.safe_load(path.read_text())
     return None
+
+
+def _model_env(model_path: str | Path) -> dict[str, Any]:
+    """The env kwargs a model is run with: its run config's ``env`` with ``eval.env``'s
+    overrides on top (what ``evaluate`` uses, so a setting for deployment, e.g.
+    ``residual_gate``, goes in ``eval.env``); ``{}`` without a config."""
+    run_cfg = _run_config(model_path) or {}
+    return merge(run_cfg.get("env") or {}, (run_cfg.get("eval") or {}).get("env") or {})
 
 
 class LearnedCoordinator:
@@ -250,7 +258,7 @@ def bench_biped(cfg: Mapping[str, Any]) -> list[dict[str, Any]]:
         model = _load_model(cfg["model"])
         mode = {1: "u0", 9: "u0+gains", 11: "u0+gains+hip"}[int(model.action_space.shape[0])]
         # The dead band the model was trained with is part of its action mapping.
-        deadzone = float(((_run_config(cfg["model"]) or {}).get("env") or {}).get("action_deadzone", 0.0))
+        deadzone = float(_model_env(cfg["model"]).get("action_deadzone", 0.0))
         contenders.append(("learned", model, mode, deadzone))
     groups: dict[tuple, list[dict[str, Any]]] = {}
     for c in conds:
@@ -281,7 +289,7 @@ def _pair_contenders(cfg: Mapping[str, Any]) -> list[tuple[str, dict[str, Any], 
         out.append((name, kwargs, policy))
     if cfg.get("model"):
         kwargs, _ = make_contender("pulse+eq5")
-        run_cfg = _run_config(cfg["model"]) or {}
+        model_env = _model_env(cfg["model"])
         for key in (
             "pulse",
             "pulse_amplitude",
@@ -295,8 +303,8 @@ def _pair_contenders(cfg: Mapping[str, Any]) -> list[tuple[str, dict[str, Any], 
             "reward_mode",
             "higher_center",
         ):
-            if key in (run_cfg.get("env") or {}):
-                kwargs[key] = run_cfg["env"][key]
+            if key in model_env:
+                kwargs[key] = model_env[key]
         out.append(("learned", kwargs, LearnedCoordinator(_load_model(cfg["model"]))))
     return out
 

@@ -25,7 +25,9 @@ ppo                SB3 ``PPO`` hyperparameters (``PPOSettings``); ``policy_kwarg
                    is a name (``tanh``, ``relu``, ``elu``)
 eval               ``seeds`` (held-out reset seeds, one eval env each), ``terrains`` (biped:
                    one terrain spec per seed, e.g. ``irregular:101,0.04``), ``env`` (overrides
-                   of ``env`` for evaluation), ``eval_freq`` (env steps), ``n_eval_episodes``
+                   of ``env`` for evaluation: ``evaluate``, ``EvalCallback``, and ``bench``,
+                   which takes the action mapping's keys, e.g. ``residual_gate``, from them),
+                   ``eval_freq`` (env steps), ``n_eval_episodes``
 checkpoint_freq    env steps between checkpoints (``checkpoints/``)
 normalize          observation (and reward) normalization, SB3 ``VecNormalize``: ``false``
                    (default), ``true`` (``norm_obs`` and ``norm_reward``, ``clip_obs`` 10) or a

@@ -152,6 +152,15 @@ def test_bench_finds_a_models_config_beside_it(tmp_path: Path) -> None:
     assert benchmark._run_config(tmp_path / "pair_b.zip")["env"]["action_mode"] == "rate"
 
 
+def test_bench_runs_a_model_with_its_eval_env_overrides(tmp_path: Path) -> None:
+    (tmp_path / "config.yaml").write_text(yaml.safe_dump({
+        "env": {"residual_delay": 8.5, "residual_gate": "time", "u0_hip_limit": 1.6},
+        "eval": {"env": {"residual_gate": "phase", "phase_offset": -0.3}}}))
+    env = benchmark._model_env(tmp_path / "model.zip")
+    assert (env["residual_gate"], env["residual_delay"], env["phase_offset"]) == ("phase", 8.5, -0.3)
+    assert benchmark._model_env(tmp_path / "none" / "deeper" / "model.zip") == {}
+
+
 def test_head_to_head_compares_the_same_runs() -> None:
     def biped(name: str, cond: str, seed: int, ok: bool) -> dict:
         return {"suite": "biped", "contender": name, "condition": cond, "seed": seed, "success": ok}
