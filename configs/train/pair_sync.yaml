@@ -61,7 +61,8 @@ env:
   # 1.0 with lock 0.5 (two seeds) locked a stride later than equation 5 on most runs;
   # lock 2.0 (three seeds) and action_mode differential (three seeds) were worse; so was
   # env.residual_delay 17 and 9 with the +-1 bound (three seeds each: 0.2-0.7 %
-  # step-length difference and fewer locks; docs/pair-env-notes.md).
+  # step-length difference and fewer locks; docs/pair-env-notes.md), and lock_band 0.015
+  # (three seeds behind the phase gate: 0.10-0.60 %).
   reward_weights: {phase: 2.0, action: 0.5, lock: 1.0, lock_band: 0.04}
 ppo:
   n_steps: 256                  # x 40 envs = 10240 per rollout
