@@ -32,7 +32,7 @@ from typing import Any
 import numpy as np
 import yaml
 
-from agents.config import BenchConfig, merge
+from agents.config import BenchConfig, eval_env_kwargs
 from taga_envs.console import OneLineParser
 from taga_envs.envs.core import CONTROL_DT, episode_succeeded
 from taga_envs.model import NOMINAL, Push
@@ -121,8 +121,7 @@ def _model_env(model_path: str | Path) -> dict[str, Any]:
     """The env kwargs a model is run with: its run config's ``env`` with ``eval.env``'s
     overrides on top (what ``evaluate`` uses, so a setting for deployment, e.g.
     ``residual_gate``, goes in ``eval.env``); ``{}`` without a config."""
-    run_cfg = _run_config(model_path) or {}
-    return merge(run_cfg.get("env") or {}, (run_cfg.get("eval") or {}).get("env") or {})
+    return eval_env_kwargs(_run_config(model_path) or {})
 
 
 class LearnedCoordinator:

@@ -69,6 +69,12 @@ def merge(base: Mapping[str, Any], over: Mapping[str, Any]) -> dict[str, Any]:
     return out
 
 
+def eval_env_kwargs(cfg: Mapping[str, Any]) -> dict[str, Any]:
+    """The env kwargs a run's model is evaluated and benchmarked with: ``env`` with
+    ``eval.env``'s overrides merged on top (missing sections count as empty)."""
+    return merge(cfg.get("env") or {}, (cfg.get("eval") or {}).get("env") or {})
+
+
 def read_yaml(path: Path, *, with_base: bool = False) -> dict[str, Any]:
     """A YAML mapping from ``path`` (``ValueError`` naming the file); with ``with_base``,
     ``base: other.yaml`` (relative to the file) is read and this file merged over it."""
@@ -292,7 +298,7 @@ class TrainConfig(Config):
 
         settings = self.to_dict()
         for key in ("env", "eval.env"):
-            kwargs = settings["env"] if key == "env" else merge(settings["env"], settings["eval"]["env"])
+            kwargs = settings["env"] if key == "env" else eval_env_kwargs(settings)
             try:
                 make_vec_env(settings, n=1, env_kwargs=kwargs).close()
             except ValueError as exc:

@@ -56,7 +56,7 @@ from typing import Any
 import numpy as np
 import yaml
 
-from agents.config import TrainConfig, merge
+from agents.config import TrainConfig, eval_env_kwargs
 from taga_envs.console import OneLineParser
 from taga_envs.envs.config import BipedEnvConfig, PairEnvConfig, env_kwargs
 
@@ -130,7 +130,7 @@ def make_eval_env(cfg: Mapping[str, Any], n: int | None = None, **extra: Any) ->
     terrains = ev.get("terrains")
     n = len(seeds) if n is None else n
     seeds_n = [seeds[i % len(seeds)] + (i // len(seeds)) * 7919 for i in range(n)]
-    kwargs = merge(cfg["env"], ev.get("env") or {})
+    kwargs = eval_env_kwargs(cfg)
     if terrains is not None:
         kwargs["terrain"] = [terrains[i % len(terrains)] for i in range(n)]
     return make_vec_env(

@@ -82,8 +82,9 @@ eval:
   # A held-out mismatch and start phase; and how the model is deployed (evaluate, bench,
   # the eval callback): the phase gate, equation (5) alone until the pair is within 0.03
   # cycles or, from 4 s of interaction on, stalls. Training with the phase gate (three
-  # seeds, 8 M steps) learned much less; the time-gated policy run behind it is no later
-  # than equation (5) on every run both lock, in both suites (docs/pair-env-notes.md).
+  # seeds, 8 M steps) learned much less; the time-gated headline run behind it is no
+  # later than equation (5) on every run both lock, in both suites (not every seed is:
+  # docs/pair-env-notes.md).
   env: {phase_offset: -0.3, character: {u0_offset: -0.2}, residual_gate: phase, residual_delay: 4.0}
   eval_freq: 250000
   n_eval_episodes: 4
