@@ -145,6 +145,19 @@ def test_bad_bench_config_names_key() -> None:
         benchmark.load_bench_config({"pair": {"mismatchez": []}})
 
 
+@pytest.mark.parametrize("path", sorted((ROOT / "configs" / "bench").glob("*.yaml")), ids=lambda p: p.name)
+def test_every_bench_config_loads_and_its_pair_mismatches_make_envs(path: Path) -> None:
+    """A suite with a bad mismatch key or value fails here, not minutes into a bench run."""
+    from taga_envs import pair_v0
+
+    cfg = benchmark.load_bench_config(path)
+    assert cfg["biped"] is not None or cfg["pair"] is not None
+    for mismatch in (cfg["pair"] or {}).get("mismatches", []):
+        env = pair_v0.parallel_env(character=dict(mismatch))
+        assert env.unwrapped.character == dict(mismatch)
+        env.close()
+
+
 def test_bench_finds_a_models_config_beside_it(tmp_path: Path) -> None:
     (tmp_path / "pair_a.config.yaml").write_text(yaml.safe_dump({"env": {"action_mode": "level"}}))
     (tmp_path / "config.yaml").write_text(yaml.safe_dump({"env": {"action_mode": "rate"}}))
