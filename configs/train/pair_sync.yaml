@@ -11,7 +11,9 @@ name: pair_sync
 kind: pair
 seed: 0
 n_envs: 20                      # pairs -> 40 SB3 envs
-total_timesteps: 8000000         # more than 30 minutes allow
+total_timesteps: 4000000         # about 13 min here; the headline had 3.8 M. Three seeds
+                                 # run to 8.0 M were worse at the end than at 4.0 M
+                                 # (their checkpoints, docs/pair-env-notes.md)
 time_limit_minutes: 30
 normalize: true
 env:
