@@ -11,6 +11,10 @@ difference says that equation (5) has done what it can:
   shrank that mean by less than ``GATE_PROGRESS`` of itself (it settles at an error, or
   drifts away). The delay lets the slow start from anti-phase pass, where the pair
   leaves the unstable 0.5 slowly.
+* *settled*: the means of the last two strides are both within ``GATE_SETTLED`` (the
+  benchmark's lock tolerance). From anti-phase, equation (5) creeps from 0.05 to 0.03
+  over several strides, still shrinking by more than ``GATE_PROGRESS``; the pair is
+  locked meanwhile, and what is left is its step lengths, which the residual settles.
 
 The gate latches: once open, the residual acts until the episode ends. Every row is a
 pair; the arithmetic of one row does not depend on the others, so one env (one row) and
@@ -32,6 +36,9 @@ lock tolerance (0.05), with margin."""
 GATE_PROGRESS = 0.03
 """Smallest shrink of the stride-mean |dphi| per stride (a fraction of it) that still
 counts as equation (5) converging."""
+GATE_SETTLED = 0.05
+"""Stride-mean |dphi| (cycles) that two strides in a row at or below open the gate: the
+benchmark's lock tolerance."""
 
 
 class PhaseGate:
@@ -71,9 +78,10 @@ class PhaseGate:
         now = history[:, w:].sum(axis=1) / w
         before = history[:, :w].sum(axis=1) / w
         in_band = (self.samples >= w) & (now <= GATE_BAND)
-        stalled = ((self.samples >= 2 * w) & (since_interaction >= self.delay - 1e-9)
-                   & (now > (1.0 - GATE_PROGRESS) * before))
-        self.open |= in_band | stalled
+        two = self.samples >= 2 * w
+        stalled = two & (since_interaction >= self.delay - 1e-9) & (now > (1.0 - GATE_PROGRESS) * before)
+        settled = two & (now <= GATE_SETTLED) & (before <= GATE_SETTLED)
+        self.open |= in_band | stalled | settled
         return self.open
 
     def get_state(self) -> dict[str, np.ndarray]:
@@ -95,4 +103,4 @@ def stride_window(control_dt: float) -> int:
     return max(1, int(round(NOMINAL_STRIDE_PERIOD / control_dt)))
 
 
-__all__ = ["GATE_BAND", "GATE_PROGRESS", "RESIDUAL_GATES", "PhaseGate", "stride_window"]
+__all__ = ["GATE_BAND", "GATE_PROGRESS", "GATE_SETTLED", "RESIDUAL_GATES", "PhaseGate", "stride_window"]

@@ -8,7 +8,7 @@ import pytest
 
 from agents.analytic_coupler import make_contender
 from taga_envs import pair_v0
-from taga_envs.envs.gate import GATE_BAND, GATE_PROGRESS, PhaseGate, stride_window
+from taga_envs.envs.gate import GATE_BAND, GATE_PROGRESS, GATE_SETTLED, PhaseGate, stride_window
 
 WINDOW = stride_window(0.02)
 
@@ -25,6 +25,8 @@ def _first_open(trace: np.ndarray, since: np.ndarray, delay: float) -> int | Non
             return i
         if samples >= 2 * WINDOW and since[i] >= delay - 1e-9 and now > (1 - GATE_PROGRESS) * before:
             return i
+        if samples >= 2 * WINDOW and max(now, before) <= GATE_SETTLED:
+            return i
     return None
 
 
@@ -37,8 +39,12 @@ def test_the_gate_opens_in_band_on_a_stall_after_the_delay_and_latches():
     settled = np.where(np.arange(steps) < 4 * WINDOW, converging, 0.1)
     # Through 0 on the way to a steady error: in band, then out of it again.
     crossing = np.abs(0.2 - np.arange(steps) / (2.0 * WINDOW) * 0.1)
+    # Creeping from 0.065 towards 0.03 by 5 % a stride: converging, never in band in these
+    # strides, but two strides inside the lock tolerance open it.
+    creeping = 0.065 * 0.95 ** (np.arange(steps) / WINDOW)
+    assert creeping[-1] > GATE_BAND and creeping[-2 * WINDOW] < GATE_SETTLED
     for trace, delay, opens in ((converging, 1.0, False), (settled, 1.0, True), (settled, 20.0, False),
-                                (crossing, 50.0, True)):
+                                (crossing, 50.0, True), (creeping, 50.0, True)):
         gate = PhaseGate(1, WINDOW, delay)
         history = [bool(gate.update(trace[i:i + 1], since[i:i + 1])[0]) for i in range(steps)]
         want = _first_open(trace, since, delay)
