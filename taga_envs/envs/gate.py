@@ -9,8 +9,9 @@ difference says that equation (5) has done what it can:
   locked, or passing through 0 on its way to a steady error), or
 * *stalled*: from ``delay`` s after the interaction starts, one stride of equation (5)
   shrank that mean by less than ``GATE_PROGRESS`` of itself (it settles at an error, or
-  drifts away). The delay lets the slow start from anti-phase pass, where the pair
-  leaves the unstable 0.5 slowly.
+  drifts away), and the mean is at most ``GATE_STALL_MAX``. The delay and that bound
+  let the slow start from anti-phase pass, where the pair leaves the unstable 0.5
+  slowly: no progress there is not equation (5) settling at an error.
 * *settled*: the means of the last two strides are both within ``GATE_SETTLED`` (the
   benchmark's lock tolerance). From anti-phase, equation (5) creeps from 0.05 to 0.03
   over several strides, still shrinking by more than ``GATE_PROGRESS``; the pair is
@@ -36,6 +37,9 @@ lock tolerance (0.05), with margin."""
 GATE_PROGRESS = 0.03
 """Smallest shrink of the stride-mean |dphi| per stride (a fraction of it) that still
 counts as equation (5) converging."""
+GATE_STALL_MAX = 0.4
+"""Stride-mean |dphi| (cycles) above which no progress does not count as a stall: the pair
+is still near anti-phase (0.5), which it leaves slowly."""
 GATE_SETTLED = 0.05
 """Stride-mean |dphi| (cycles) that two strides in a row at or below open the gate: the
 benchmark's lock tolerance."""
@@ -79,7 +83,8 @@ class PhaseGate:
         before = history[:, :w].sum(axis=1) / w
         in_band = (self.samples >= w) & (now <= GATE_BAND)
         two = self.samples >= 2 * w
-        stalled = two & (since_interaction >= self.delay - 1e-9) & (now > (1.0 - GATE_PROGRESS) * before)
+        stalled = (two & (since_interaction >= self.delay - 1e-9) & (now > (1.0 - GATE_PROGRESS) * before)
+                   & (now <= GATE_STALL_MAX))
         settled = two & (now <= GATE_SETTLED) & (before <= GATE_SETTLED)
         self.open |= in_band | stalled | settled
         return self.open
@@ -103,4 +108,5 @@ def stride_window(control_dt: float) -> int:
     return max(1, int(round(NOMINAL_STRIDE_PERIOD / control_dt)))
 
 
-__all__ = ["GATE_BAND", "GATE_PROGRESS", "GATE_SETTLED", "RESIDUAL_GATES", "PhaseGate", "stride_window"]
+__all__ = ["GATE_BAND", "GATE_PROGRESS", "GATE_SETTLED", "GATE_STALL_MAX", "RESIDUAL_GATES", "PhaseGate",
+           "stride_window"]

@@ -368,7 +368,7 @@ class TagaPairEnv(ParallelEnv):
     long after the interaction starts (equation 5 alone before). ``residual_gate``:
     ``"time"`` (that), or ``"phase"``: equation (5) alone until the pair's stride-mean
     phase difference is within 0.03 cycles, or two strides in a row within 0.05, or (from
-    ``residual_delay`` on) equation (5) stalls; from then on the residual acts
+    ``residual_delay`` on) equation (5) stalls below 0.4; from then on the residual acts
     (``envs.gate.PhaseGate``). ``u0_hip_limit`` (in [0,
     3]): the bound of every hip drive; equation (5) alone stays well inside 1, and a
     slower pair (mean drive down to about -1.6) locks mismatches that it cannot

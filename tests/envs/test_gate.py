@@ -8,7 +8,14 @@ import pytest
 
 from agents.analytic_coupler import make_contender
 from taga_envs import pair_v0
-from taga_envs.envs.gate import GATE_BAND, GATE_PROGRESS, GATE_SETTLED, PhaseGate, stride_window
+from taga_envs.envs.gate import (
+    GATE_BAND,
+    GATE_PROGRESS,
+    GATE_SETTLED,
+    GATE_STALL_MAX,
+    PhaseGate,
+    stride_window,
+)
 
 WINDOW = stride_window(0.02)
 
@@ -23,7 +30,8 @@ def _first_open(trace: np.ndarray, since: np.ndarray, delay: float) -> int | Non
         before = float(np.mean(trace[i - 2 * WINDOW + 1:i - WINDOW + 1])) if i + 1 >= 2 * WINDOW else np.inf
         if samples >= WINDOW and now <= GATE_BAND:
             return i
-        if samples >= 2 * WINDOW and since[i] >= delay - 1e-9 and now > (1 - GATE_PROGRESS) * before:
+        if (samples >= 2 * WINDOW and since[i] >= delay - 1e-9 and now > (1 - GATE_PROGRESS) * before
+                and now <= GATE_STALL_MAX):
             return i
         if samples >= 2 * WINDOW and max(now, before) <= GATE_SETTLED:
             return i
@@ -43,10 +51,13 @@ def test_the_gate_opens_in_band_on_a_stall_after_the_delay_and_latches():
     # strides, but two strides inside the lock tolerance open it.
     creeping = 0.065 * 0.95 ** (np.arange(steps) / WINDOW)
     assert creeping[-1] > GATE_BAND and creeping[-2 * WINDOW] < GATE_SETTLED
+    # Held near anti-phase: no progress, but not a stall; then leaving it, stalled at 0.3.
+    anti = np.where(np.arange(steps) < 5 * WINDOW, 0.45, 0.3)
     for trace, delay, opens in ((converging, 1.0, False), (settled, 1.0, True), (settled, 20.0, False),
-                                (crossing, 50.0, True), (creeping, 50.0, True)):
+                                (crossing, 50.0, True), (creeping, 50.0, True), (anti, 1.0, True),
+                                (anti[:5 * WINDOW], 1.0, False)):
         gate = PhaseGate(1, WINDOW, delay)
-        history = [bool(gate.update(trace[i:i + 1], since[i:i + 1])[0]) for i in range(steps)]
+        history = [bool(gate.update(trace[i:i + 1], since[i:i + 1])[0]) for i in range(len(trace))]
         want = _first_open(trace, since, delay)
         assert (want is not None) == opens
         got = history.index(True) if any(history) else None
