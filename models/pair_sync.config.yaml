@@ -86,8 +86,8 @@ eval:
       u0_offset: -0.2
     # Deployment (evaluate and bench; added after training, which ran the time gate of
     # env.residual_delay 8.5): the residual waits for the phase gate, equation (5) alone
-    # until the pair is within 0.03 cycles or, from 4 s of interaction on, stalls
-    # (docs/pair-env-notes.md, "residual_gate").
+    # until the pair is within 0.03 cycles, or two strides within 0.05, or, from 4 s of
+    # interaction on, stalls below 0.4 (docs/pair-env-notes.md, "residual_gate").
     residual_gate: phase
     residual_delay: 4.0
   eval_freq: 250000

@@ -83,8 +83,9 @@ eval:
   seeds: [2000, 2001]
   # A held-out mismatch and start phase; and how the model is deployed (evaluate, bench,
   # the eval callback): the phase gate, equation (5) alone until the pair is within 0.03
-  # cycles or, from 4 s of interaction on, stalls. Training with the phase gate (three
-  # seeds, 8 M steps) learned much less; the time-gated headline run behind it is no
+  # cycles, or two strides within 0.05, or, from 4 s of interaction on, stalls below 0.4
+  # (envs/gate.py). Training with the phase gate (three seeds, 8 M and 4 M steps)
+  # learned much less; the time-gated headline run behind it is no
   # later than equation (5) on every run both lock, in both suites (not every seed is:
   # docs/pair-env-notes.md).
   env: {phase_offset: -0.3, character: {u0_offset: -0.2}, residual_gate: phase, residual_delay: 4.0}
