@@ -306,15 +306,52 @@ def _rollout_reporter(report: Callable[[Mapping[str, Any]], None]) -> Any:
 
 
 def train(config: str | Path | Mapping[str, Any], overrides: Mapping[str, Any] | None = None,
-          report: Callable[[Mapping[str, Any]], None] | None = None) -> Path:
+          report: Callable[[Mapping[str, Any]], None] | None = None,
+          init_from: str | Path | None = None) -> Path:
     """Train PPO from a config (YAML path or dict, ``overrides`` merged on top); returns the
     run folder with ``config.yaml``, ``tb/``, ``checkpoints/``, ``eval/`` and ``model.zip``.
-    ``report`` receives the episode figures after every rollout (SB3) or iteration (RLlib)."""
-    return train_run(config, overrides, report)[0]
+    ``report`` receives the episode figures after every rollout (SB3) or iteration (RLlib).
+    ``init_from``: an SB3 model (``.zip``) to go on training instead of a fresh policy:
+    its network and, with ``normalize``, its VecNormalize statistics (``load_policy``'s
+    file beside it, which must exist); the config's PPO settings apply to the new steps."""
+    return train_run(config, overrides, report, init_from)[0]
+
+
+def _continued(init_from: str | Path, cfg: Mapping[str, Any], env: Any, tensorboard_log: str) -> Any:
+    """The PPO model of ``init_from`` on ``env``, with ``cfg``'s PPO settings for what follows
+    (the network is the model's own: ``policy_kwargs`` are not applied)."""
+    from stable_baselines3 import PPO
+    from stable_baselines3.common.utils import get_schedule_fn
+
+    path = Path(init_from)
+    if not path.is_file():
+        raise ValueError(f"init_from: no model file {str(path)!r}")
+    settings = {k: v for k, v in _ppo_kwargs(cfg).items() if k != "policy_kwargs"}
+    for key in ("learning_rate", "clip_range"):
+        if key in settings:
+            settings[key] = get_schedule_fn(settings[key])
+    if "learning_rate" in settings:
+        settings["lr_schedule"] = settings["learning_rate"]
+    return PPO.load(path, env=env, device=cfg["device"], custom_objects=settings,
+                    seed=cfg["seed"], tensorboard_log=tensorboard_log)
+
+
+def _initial_normalizer(init_from: str | Path, env: Any) -> Any:
+    """``env`` behind the VecNormalize statistics saved with the model ``init_from``, training."""
+    from stable_baselines3.common.vec_env import VecNormalize
+
+    stats = normalizer_path(init_from)
+    if stats is None:
+        raise ValueError(f"init_from: {str(init_from)!r} has no VecNormalize statistics beside it "
+                         f"(<stem>.vecnormalize.pkl), and the config normalizes")
+    normalized = VecNormalize.load(str(stats), env)
+    normalized.training = True
+    return normalized
 
 
 def train_run(config: str | Path | Mapping[str, Any], overrides: Mapping[str, Any] | None = None,
-              report: Callable[[Mapping[str, Any]], None] | None = None) -> tuple[Path, Any, Any]:
+              report: Callable[[Mapping[str, Any]], None] | None = None,
+              init_from: str | Path | None = None) -> tuple[Path, Any, Any]:
     """``train``, returning ``(run folder, the trained PPO model, its training VecEnv)`` (the
     env closed; with ``normalize`` a ``VecNormalize`` whose statistics were saved; an RLlib
     run returns ``(run folder, None, None)``)."""
@@ -326,6 +363,8 @@ def train_run(config: str | Path | Mapping[str, Any], overrides: Mapping[str, An
     run_dir = _run_dir(cfg)
     (run_dir / "config.yaml").write_text(yaml.safe_dump(cfg, sort_keys=False))
     if cfg["backend"] == "rllib":
+        if init_from is not None:
+            raise ValueError("init_from: continuing a model is for the SB3 backend")
         from agents import rllib_backend
 
         env_config = _env_kwargs(cfg, cfg["env"])
@@ -336,7 +375,10 @@ def train_run(config: str | Path | Mapping[str, Any], overrides: Mapping[str, An
     # Envs: one kernel call steps all training envs; the eval envs replay held-out seeds.
     # With ``normalize`` both are VecNormalize-wrapped; EvalCallback copies the training
     # statistics into the eval env before every evaluation.
-    env = _normalized(cfg, VecMonitor(make_vec_env(cfg)), training=True)
+    if init_from is not None and cfg["normalize"]:
+        env = _initial_normalizer(init_from, VecMonitor(make_vec_env(cfg)))
+    else:
+        env = _normalized(cfg, VecMonitor(make_vec_env(cfg)), training=True)
     env.seed(cfg["seed"])
     eval_env = _normalized(cfg, VecMonitor(make_eval_env(cfg)), training=False)
     n_sb3 = env.num_envs
@@ -360,15 +402,18 @@ def train_run(config: str | Path | Mapping[str, Any], overrides: Mapping[str, An
                               if cfg["normalize"] else None),
     )
 
-    model = PPO(
-        cfg["ppo"].get("policy", "MlpPolicy"),
-        env,
-        seed=cfg["seed"],
-        device=cfg["device"],
-        tensorboard_log=str(run_dir / "tb"),
-        verbose=0,
-        **_ppo_kwargs(cfg),
-    )
+    if init_from is not None:
+        model = _continued(init_from, cfg, env, str(run_dir / "tb"))
+    else:
+        model = PPO(
+            cfg["ppo"].get("policy", "MlpPolicy"),
+            env,
+            seed=cfg["seed"],
+            device=cfg["device"],
+            tensorboard_log=str(run_dir / "tb"),
+            verbose=0,
+            **_ppo_kwargs(cfg),
+        )
     callbacks = [checkpoint, evaluation]
     if cfg["curriculum"] is not None:
         callbacks.append(_curriculum_logger())
@@ -509,6 +554,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     p_train.add_argument("--total-timesteps", type=int, default=None)
     p_train.add_argument("--out-dir", default=None)
     p_train.add_argument("--seed", type=int, default=None, help="overrides the config's seed")
+    p_train.add_argument("--init-from", default=None, metavar="MODEL.zip",
+                         help="go on training this model (and its VecNormalize statistics)")
     p_eval = sub.add_parser("evaluate", help="reload a run and measure it")
     p_eval.add_argument("run_dir")
     p_eval.add_argument("--episodes", type=int, default=3)
@@ -524,7 +571,7 @@ def main(argv: Sequence[str] | None = None) -> int:
                 overrides["out_dir"] = args.out_dir
             if args.seed is not None:
                 overrides["seed"] = args.seed
-            print(train(args.config, overrides or None))
+            print(train(args.config, overrides or None, init_from=args.init_from))
         else:
             evaluate(args.run_dir, episodes=args.episodes, gif=args.gif, checkpoint=args.checkpoint)
     except ValueError as exc:

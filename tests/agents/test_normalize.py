@@ -52,6 +52,31 @@ def test_vecnormalize_statistics_round_trip_with_the_model(normalized_run):
     assert isinstance(ppo.load_policy(ckpt), ppo.NormalizedPolicy)
 
 
+def test_training_goes_on_from_a_model_and_its_statistics(normalized_run, tmp_path):
+    """``init_from``: the network and the VecNormalize statistics of a saved model are where
+    training starts; the config's PPO settings apply (a learning rate of 1e-8 leaves the
+    weights where they were), and the statistics go on counting from the saved ones."""
+    import torch
+
+    run_dir, model, env = normalized_run
+    before = {k: v.clone() for k, v in model.policy.state_dict().items()}
+    again, continued, env2 = ppo.train_run(
+        TRAIN / "tiny_biped.yaml", init_from=run_dir / "model.zip",
+        overrides={"out_dir": str(tmp_path), "normalize": True, "total_timesteps": 1024,
+                   "env": {"action_deadzone": 0.0}, "ppo": {"learning_rate": 1e-8}})
+    assert continued.num_timesteps == 1024
+    assert continued.policy.optimizer.param_groups[0]["lr"] == pytest.approx(1e-8)
+    after = continued.policy.state_dict()
+    assert before.keys() == after.keys()
+    for key in before:
+        torch.testing.assert_close(after[key], before[key], rtol=0, atol=1e-6)
+    assert env2.obs_rms.count == pytest.approx(env.obs_rms.count + 1024, abs=8)
+    assert (again / "model.vecnormalize.pkl").is_file()
+    with pytest.raises(ValueError, match="init_from"):
+        ppo.train_run(TRAIN / "tiny_biped.yaml", init_from=tmp_path / "none.zip",
+                      overrides={"out_dir": str(tmp_path / "x")})
+
+
 def test_evaluate_uses_the_saved_normalization(normalized_run, tmp_path):
     run_dir = normalized_run[0]
     with_stats = ppo.evaluate(run_dir, episodes=2, max_steps=40, verbose=False)
