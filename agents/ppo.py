@@ -321,7 +321,11 @@ def _continued(init_from: str | Path, cfg: Mapping[str, Any], env: Any, tensorbo
     """The PPO model of ``init_from`` on ``env``, with ``cfg``'s PPO settings for what follows
     (the network is the model's own: ``policy_kwargs`` are not applied)."""
     from stable_baselines3 import PPO
-    from stable_baselines3.common.utils import get_schedule_fn
+
+    try:  # SB3 >= 2.6; get_schedule_fn is deprecated there
+        from stable_baselines3.common.utils import FloatSchedule as schedule  # noqa: N813
+    except ImportError:  # pragma: no cover - older SB3
+        from stable_baselines3.common.utils import get_schedule_fn as schedule
 
     path = Path(init_from)
     if not path.is_file():
@@ -329,7 +333,7 @@ def _continued(init_from: str | Path, cfg: Mapping[str, Any], env: Any, tensorbo
     settings = {k: v for k, v in _ppo_kwargs(cfg).items() if k != "policy_kwargs"}
     for key in ("learning_rate", "clip_range"):
         if key in settings:
-            settings[key] = get_schedule_fn(settings[key])
+            settings[key] = schedule(settings[key])
     if "learning_rate" in settings:
         settings["lr_schedule"] = settings["learning_rate"]
     return PPO.load(path, env=env, device=cfg["device"], custom_objects=settings,
