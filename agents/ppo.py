@@ -322,21 +322,10 @@ def _continued(init_from: str | Path, cfg: Mapping[str, Any], env: Any, tensorbo
     (the network is the model's own: ``policy_kwargs`` are not applied)."""
     from stable_baselines3 import PPO
 
-    try:  # SB3 >= 2.6; get_schedule_fn is deprecated there
-        from stable_baselines3.common.utils import FloatSchedule as schedule  # noqa: N813
-    except ImportError:  # pragma: no cover - older SB3
-        from stable_baselines3.common.utils import get_schedule_fn as schedule
-
-    path = Path(init_from)
-    if not path.is_file():
-        raise ValueError(f"init_from: no model file {str(path)!r}")
+    # The settings replace the saved ones before PPO.load runs _setup_model, which builds
+    # the learning-rate and clip-range schedules from them, as for a new model.
     settings = {k: v for k, v in _ppo_kwargs(cfg).items() if k != "policy_kwargs"}
-    for key in ("learning_rate", "clip_range"):
-        if key in settings:
-            settings[key] = schedule(settings[key])
-    if "learning_rate" in settings:
-        settings["lr_schedule"] = settings["learning_rate"]
-    return PPO.load(path, env=env, device=cfg["device"], custom_objects=settings,
+    return PPO.load(Path(init_from), env=env, device=cfg["device"], custom_objects=settings,
                     seed=cfg["seed"], tensorboard_log=tensorboard_log)
 
 
@@ -364,11 +353,14 @@ def train_run(config: str | Path | Mapping[str, Any], overrides: Mapping[str, An
     from stable_baselines3.common.vec_env import VecMonitor
 
     cfg = resolved_config(config, overrides)
+    if init_from is not None:  # refused before anything is built or written
+        if cfg["backend"] == "rllib":
+            raise ValueError("init_from: continuing a model is for the SB3 backend")
+        if not Path(init_from).is_file():
+            raise ValueError(f"init_from: no model file {str(init_from)!r}")
     run_dir = _run_dir(cfg)
     (run_dir / "config.yaml").write_text(yaml.safe_dump(cfg, sort_keys=False))
     if cfg["backend"] == "rllib":
-        if init_from is not None:
-            raise ValueError("init_from: continuing a model is for the SB3 backend")
         from agents import rllib_backend
 
         env_config = _env_kwargs(cfg, cfg["env"])

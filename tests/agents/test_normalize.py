@@ -75,6 +75,7 @@ def test_training_goes_on_from_a_model_and_its_statistics(normalized_run, tmp_pa
     with pytest.raises(ValueError, match="init_from"):
         ppo.train_run(TRAIN / "tiny_biped.yaml", init_from=tmp_path / "none.zip",
                       overrides={"out_dir": str(tmp_path / "x")})
+    assert not (tmp_path / "x").exists(), "refused before the run folder is made"
 
 
 def test_evaluate_uses_the_saved_normalization(normalized_run, tmp_path):
