@@ -39,6 +39,7 @@ from taga_envs.envs.pair import (
     phase_offset_hold,
     residual_acting,
     residual_action,
+    set_biped_params,
 )
 from taga_envs.model import Flat
 from taga_envs.model.fields import perturb_link_angles
@@ -135,6 +136,8 @@ class PairBatchSB3VecEnv(VecEnv):
         states, holds = [], []
         for k in pairs:
             pair, rng = self.pairs[k], self.rngs[k]
+            if pair.draw_episode(rng):  # the settings env holds the episode's draw
+                set_biped_params(self.sim, self.core, 2 * k + 1, pair.params[1])
             terrain = resolve_terrain(pair.terrain_source, rng)
             self._terrain_specs[k] = terrain_spec(terrain)
             for i in (2 * k, 2 * k + 1):

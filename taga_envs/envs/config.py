@@ -85,6 +85,8 @@ class PairEnvConfig(Config):
     residual_delay: float = anything(0.0, doc="s")
     residual_gate: str = anything("time")
     u0_hip_limit: float = anything(U0_HIP_LIMIT)
+    character_ranges: Any = anything(None, doc="boxes key -> [low, high], one drawn per reset")
+    phase_offset_range: Any = anything(None, doc="[low, high] cycles, drawn per reset")
     render_mode: str | None = anything(None, yaml=False)
 
 

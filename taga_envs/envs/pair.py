@@ -64,6 +64,7 @@ from .core import (
     terrain_spec,
 )
 from .gate import RESIDUAL_GATES, PhaseGate, stride_window
+from .mismatch import character_boxes, draw_character, draw_phase_offset, phase_range
 from .observation import PAIR_EXTRA, PAIR_OBS_SIZE, PAIR_OWN_ROW
 
 AGENTS = ("biped_0", "biped_1")
@@ -167,6 +168,12 @@ def phase_offset_hold(phase_offset: float) -> np.ndarray:
 
 def _number(name: str, value: Any, low: float, high: float) -> float:
     return real(name, value, low, high)
+
+
+def set_biped_params(sim: PairBatch, core: BipedEnvCore, biped: int, params: BipedParams) -> None:
+    """Give ``biped`` of ``sim`` new ``params`` (a drawn character), its observed u0 included."""
+    sim.batch.set_params(biped, params)
+    core.u0[biped] = params.u0
 
 
 def pair_phase_difference(sim: PairBatch, phase: np.ndarray | None = None) -> np.ndarray:
@@ -372,7 +379,11 @@ class TagaPairEnv(ParallelEnv):
     (``envs.gate.PhaseGate``). ``u0_hip_limit`` (in [0,
     3]): the bound of every hip drive; equation (5) alone stays well inside 1, and a
     slower pair (mean drive down to about -1.6) locks mismatches that it cannot
-    (``docs/pair-env-notes.md``). ``reset(seed=...)`` seeds the terrain, the noise and the
+    (``docs/pair-env-notes.md``). ``character_ranges`` (instead of ``character``): a
+    list of boxes ``{key: [low, high]}`` over the character keys; every reset picks a box
+    and draws biped_1's character in it; ``phase_offset_range`` ``[low, high]`` draws the
+    start phase (``envs.mismatch``; ``env.character`` and ``env.phase_offset`` hold the
+    episode's draw). ``reset(seed=...)`` seeds those draws, the terrain, the noise and the
     action spaces: the same seed gives the same episode.
 
     ## Version history
@@ -393,9 +404,14 @@ class TagaPairEnv(ParallelEnv):
                  terrain: TerrainSource = None, init_noise: float = 0.0,
                  residual_deadzone: float = 0.0, residual_delay: float = 0.0,
                  residual_gate: str = "time", u0_hip_limit: float = U0_HIP_LIMIT,
+                 character_ranges: Any = None, phase_offset_range: Any = None,
                  render_mode: str | None = None) -> None:
         if not isinstance(params, BipedParams):
             raise InputTypeError(f"params must be a BipedParams, got {show(params)}")
+        self.character_ranges = character_boxes(character_ranges)
+        self.phase_offset_range = phase_range(phase_offset_range)
+        if self.character_ranges is not None and character is not None:
+            raise ValueError("give character or character_ranges, not both")
         character = DEFAULT_CHARACTER if character is None else character
         self.params = (params, character_params(params, character))
         self.character = dict(character)
@@ -482,6 +498,8 @@ class TagaPairEnv(ParallelEnv):
             self._rng = np.random.default_rng(seed)
             for i, agent in enumerate(AGENTS):
                 self.action_space(agent).seed(int(seed) + i)
+        if self.draw_episode(self._rng):
+            set_biped_params(self.sim, self._core, 1, self.params[1])
         terrain = resolve_terrain(self.terrain_source, self._rng)
         self._terrain_spec = terrain_spec(terrain)
         for i in range(2):
@@ -505,6 +523,21 @@ class TagaPairEnv(ParallelEnv):
         if self.render_mode == "human":
             self.render()
         return self._per_agent(obs), infos
+
+    def draw_episode(self, rng: np.random.Generator) -> bool:
+        """Draw the next episode's ``character`` (and ``params``) and ``phase_offset`` from
+        ``rng`` where ``character_ranges`` / ``phase_offset_range`` are set (before the
+        terrain: a pair without ranges draws nothing); True if the character changed."""
+        if self.phase_offset_range is not None:
+            self.phase_offset = draw_phase_offset(rng, self.phase_offset_range)
+        if self.character_ranges is None:
+            return False
+        self._set_character(draw_character(rng, self.character_ranges))
+        return True
+
+    def _set_character(self, character: Mapping[str, float]) -> None:
+        partner = character_params(self.params[0], character)  # checks before anything changes
+        self.character, self.params = dict(character), (self.params[0], partner)
 
     def _actions(self, actions: Mapping[str, Any]) -> np.ndarray:
         """The ``(2,)`` clipped actions, checked: a dict of both agents' finite ``(1,)`` actions."""
@@ -642,7 +675,9 @@ class TagaPairEnv(ParallelEnv):
     # --- state save and restore -------------------------------------------------------------
     def _config(self) -> dict[str, Any]:
         """What a snapshot must match: it restores state, never these settings."""
-        return {"params": self.params, "pulse": self.pulse, "pulse_amplitude": self.pulse_amplitude,
+        # A drawn character is the episode's state (the snapshot's "character"), not a setting.
+        params = self.params if self.character_ranges is None else (self.params[0], self.character_ranges)
+        return {"params": params, "pulse": self.pulse, "pulse_amplitude": self.pulse_amplitude,
                 "pulse_duration": self.pulse_duration, "higher_center": self.higher_center,
                 "action_mode": self.action_mode, "residual_deadzone": self.residual_deadzone,
                 "residual_delay": self.residual_delay, "residual_gate": self.residual_gate,
@@ -658,7 +693,8 @@ class TagaPairEnv(ParallelEnv):
                 "interaction_time": self._interaction_time, "agents": list(self.agents),
                 "hip_drive": self._core.hip_drive.copy(), "terrain_spec": self._terrain_spec,
                 "last_dx": self._last_dx.copy(), "last_dv": self._last_dv.copy(),
-                "gate": self._gate.get_state()}
+                "gate": self._gate.get_state(), "character": dict(self.character),
+                "phase_offset": self.phase_offset}
 
     def set_state(self, snapshot: dict[str, Any]) -> None:
         """Restore a ``get_state`` snapshot; the env continues bit for bit from there.
@@ -669,7 +705,20 @@ class TagaPairEnv(ParallelEnv):
         agents = list(snapshot["agents"])
         if agents not in ([], list(AGENTS)):
             raise ValueError(f"snapshot['agents'] must be [] or {list(AGENTS)}, got {show(agents)}")
-        self.sim.set_state(snapshot["sim"])
+        phase_offset = _number("snapshot['phase_offset']", snapshot["phase_offset"], -1.0, 1.0)
+        if self.character_ranges is not None:
+            before = self.character
+            self._set_character(snapshot["character"])
+            set_biped_params(self.sim, self._core, 1, self.params[1])
+            try:
+                self.sim.set_state(snapshot["sim"])
+            except (ValueError, TypeError):
+                self._set_character(before)
+                set_biped_params(self.sim, self._core, 1, self.params[1])
+                raise
+        else:
+            self.sim.set_state(snapshot["sim"])
+        self.phase_offset = phase_offset
         self._rng = np.random.Generator(type(self._rng.bit_generator)())
         set_rng_state(self._rng, snapshot["rng"])
         for agent, state in zip(AGENTS, snapshot["action_space_rngs"], strict=True):

@@ -342,6 +342,14 @@ class BipedBatch:
         self._set_rows(i, rows)
         self._pad_lanes()
 
+    def set_params(self, i: int, params: BipedParams) -> None:
+        """Give biped ``i`` new parameters (its state is kept: call before ``reset``)."""
+        if not isinstance(params, BipedParams):
+            raise ValueError(f"params must be a BipedParams, got {type(params).__name__}")
+        self.params_list[i] = params
+        self._set_rows(i, _body_rows(params))
+        self._pad_lanes()
+
     def set_terrain(self, i: int, terrain: Terrain) -> None:
         """Give biped ``i`` a new terrain (takes effect at once; call before ``reset``)."""
         if not isinstance(terrain, Terrain):

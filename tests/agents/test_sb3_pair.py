@@ -97,6 +97,35 @@ def test_batched_adapter_equals_separate_pair_envs_with_the_phase_gate():
     assert ends.sum() >= 6 and not opened[ends].any(), "every gate is closed again at its pair's restart"
 
 
+def test_batched_adapter_equals_separate_pair_envs_with_drawn_mismatches():
+    """``character_ranges`` and ``phase_offset_range``: every restart draws a new character
+    (the kernel's parameter rows and the observed u0 change) and start phase per pair;
+    3 pairs, 4 episodes each, equal bit for bit, and the draws differ between episodes."""
+    kwargs = {**PAIR_KWARGS, "action_mode": "residual", "character": None, "phase_offset": 0.0,
+              "character_ranges": [{"u0_offset": [-0.4, 0.4]},
+                                   {"leg_scale": [0.94, 1.06], "mass_scale": [0.9, 1.1]}],
+              "phase_offset_range": [-0.5, 0.5]}
+    actions = np.random.default_rng(4).uniform(-1.0, 1.0, (210, 6, 1)).astype(np.float32)
+    batched = PairBatchSB3VecEnv(3, **kwargs)
+    separate = PairSB3VecEnv(3, **kwargs)
+    batched.seed(11)
+    separate.seed(11)
+    got, want = [batched.reset()], [separate.reset()]
+    drawn = [[(dict(p.character), p.phase_offset) for p in batched.pairs]]
+    for a in actions:
+        batched.step_async(a)
+        separate.step_async(a)
+        got.append(batched.step_wait())
+        want.append(separate.step_wait())
+        if got[-1][2].any():
+            drawn.append([(dict(p.character), p.phase_offset) for p in batched.pairs])
+    _same(got, want, "run")
+    assert len(drawn) == 4 and all(len({str(d[k]) for d in drawn}) == 4 for k in range(3))
+    u0 = batched.core.u0[1::2] - batched.core.u0[0::2]
+    offsets = [p.character.get("u0_offset", 0.0) for p in batched.pairs]
+    assert np.allclose(u0, offsets), "the observed u0 of biped_1 is the drawn one"
+
+
 def test_fixed_seeds_replay_and_unseeded_pairs_differ():
     venv = PairBatchSB3VecEnv(2, seeds=[11, 11], **{**PAIR_KWARGS, "character": {}, "phase_offset": 0.2})
     first = venv.reset()

@@ -222,6 +222,56 @@ def test_same_seed_gives_identical_episode():
     assert not np.array_equal(first[-1], other[-1])
 
 
+DRAWN = {"character_ranges": [{"u0_offset": [-0.3, 0.3]},
+                              {"leg_scale": [0.95, 1.05], "mass_scale": [0.9, 1.1]}],
+         "phase_offset_range": [-0.5, 0.5], "interaction_start": 0.5, "max_cycles": 150,
+         "action_mode": "residual"}
+
+
+def test_drawn_mismatch_is_the_fixed_env_it_drew_and_seeded():
+    """A reset with ranges draws a character and start phase from the seed: the episode is
+    the one a fixed env of that character and phase gives (bit for bit), the same seed
+    draws the same, another seed another, and the draws stay within their boxes."""
+    env = pair_v0.parallel_env(**DRAWN)
+    rng = np.random.default_rng(2)
+    actions = rng.uniform(-1, 1, (150, 2)).astype(np.float32)
+    draws = {}
+    for seed in (5, 6, 5):
+        obs, _ = env.reset(seed=seed)
+        character, offset = dict(env.character), env.phase_offset
+        fixed = pair_v0.parallel_env(**{k: v for k, v in DRAWN.items() if "range" not in k},
+                                     character=character, phase_offset=offset)
+        want, _ = fixed.reset(seed=seed)
+        for a in actions:
+            act = {agent: a[i:i + 1] for i, agent in enumerate(AGENTS)}
+            assert all(np.array_equal(obs[x], want[x]) for x in AGENTS)
+            if not env.agents:
+                break
+            obs, *_ = env.step(act)
+            want, *_ = fixed.step(act)
+        draws.setdefault(seed, []).append((character, offset))
+        assert -0.5 <= offset <= 0.5
+        assert set(character) in ({"u0_offset"}, {"leg_scale", "mass_scale"})
+        assert all(0.9 <= v <= 1.1 or abs(v) <= 0.3 for v in character.values())
+    assert draws[5][0] == draws[5][1] and draws[5][0] != draws[6][0]
+
+
+def test_snapshot_restores_the_drawn_character():
+    """``set_state`` of a snapshot taken in one drawn episode, into the env after it drew
+    another, puts that episode's character back: it continues bit for bit."""
+    env = pair_v0.parallel_env(**DRAWN)
+    env.reset(seed=1)
+    for _ in range(40):
+        env.step(ZERO)
+    snapshot, character = env.get_state(), dict(env.character)
+    tail = [env.step(ZERO)[0]["biped_1"] for _ in range(30)]
+    env.reset(seed=2)
+    assert env.character != character
+    env.set_state(snapshot)
+    assert env.character == character
+    assert all(np.array_equal(env.step(ZERO)[0]["biped_1"], want) for want in tail)
+
+
 def test_rewards_shared_and_individual():
     for mode in ("shared", "individual"):
         env = pair_v0.parallel_env(reward_mode=mode, max_cycles=10)
@@ -270,6 +320,15 @@ def test_render_rgb_array_and_human():
     ({"terrain": "moon:3"}, "terrain"),
     ({"init_noise": 1.0}, "init_noise"),
     ({"render_mode": "ascii"}, "render_mode"),
+    ({"character_ranges": {"height": [0.9, 1.1]}}, "height"),
+    ({"character_ranges": [{"leg_scale": [0.9, 1.5]}]}, "leg_scale"),
+    ({"character_ranges": [{"mass_scale": [1.1, 0.9]}]}, "mass_scale"),
+    ({"character_ranges": [{"u0_offset": 0.3}]}, "u0_offset"),
+    ({"character_ranges": []}, "character_ranges"),
+    ({"character_ranges": [{}]}, "character_ranges"),
+    ({"character_ranges": {"u0_offset": [0, 0.2]}, "character": {"u0_offset": 0.1}}, "character_ranges"),
+    ({"phase_offset_range": [0.2]}, "phase_offset_range"),
+    ({"phase_offset_range": [-2.0, 0.0]}, "phase_offset_range"),
 ])
 def test_invalid_kwargs_raise_value_error_naming_the_field(kwargs, field):
     with pytest.raises(ValueError, match=field):
