@@ -23,7 +23,11 @@ env:
   # pairs, milder masses) fell once in the benchmark, with the heavier biped (mass x 1.1)
   # started near anti-phase: this set adds heavier and lighter bipeds and more starts
   # near anti-phase; the last four (leg x 1.06, x 0.94, mass x 0.87, x 1.18) came with
-  # the wider hip-drive bound, so that the policy meets mismatches that need it.
+  # the wider hip-drive bound, so that the policy meets mismatches that need it. The
+  # last, mass x 1.18, falls at 2.76 s before the interaction (CORRECTED_1991 walks x 1.15,
+  # not x 1.16); the headline was trained with it, and x 1.14 in its place (three seeds)
+  # was worse. Drawing the characters and starts per reset (env.character_ranges,
+  # env.phase_offset_range) was worse too (docs/pair-env-notes.md).
   character: [{u0_offset: 0.1}, {u0_offset: -0.2}, {leg_scale: 1.02}, {mass_scale: 1.05},
               {u0_offset: 0.25}, {u0_offset: -0.1}, {leg_scale: 0.98}, {mass_scale: 0.93},
               {mass_scale: 1.08}, {mass_scale: 1.13}, {mass_scale: 0.9}, {leg_scale: 1.04},
