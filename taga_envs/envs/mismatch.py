@@ -19,7 +19,8 @@ import numpy as np
 from ..model.group import CHARACTER_RANGES
 from ..validation import InputTypeError, real, show
 
-__all__ = ["CharacterBoxes", "character_boxes", "draw_character", "draw_phase_offset", "phase_range"]
+__all__ = ["PHASE_OFFSET_LIMITS", "CharacterBoxes", "character_boxes", "draw_character", "draw_phase_offset",
+           "phase_range"]
 
 CharacterBoxes = tuple[tuple[tuple[str, float, float], ...], ...]
 """Validated boxes: per box, ``(key, low, high)`` in ``CHARACTER_RANGES`` order."""

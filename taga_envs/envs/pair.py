@@ -64,7 +64,7 @@ from .core import (
     terrain_spec,
 )
 from .gate import RESIDUAL_GATES, PhaseGate, stride_window
-from .mismatch import character_boxes, draw_character, draw_phase_offset, phase_range
+from .mismatch import PHASE_OFFSET_LIMITS, character_boxes, draw_character, draw_phase_offset, phase_range
 from .observation import PAIR_EXTRA, PAIR_OBS_SIZE, PAIR_OWN_ROW
 
 AGENTS = ("biped_0", "biped_1")
@@ -424,7 +424,7 @@ class TagaPairEnv(ParallelEnv):
         self.residual_delay = _number("residual_delay", residual_delay, 0.0, 600.0)
         self.residual_gate = choice("residual_gate", residual_gate, RESIDUAL_GATES)
         self.u0_hip_limit = _number("u0_hip_limit", u0_hip_limit, 0.0, U0_HIP_LIMIT_MAX)
-        self.phase_offset = _number("phase_offset", phase_offset, -1.0, 1.0)
+        self.phase_offset = _number("phase_offset", phase_offset, *PHASE_OFFSET_LIMITS)
         self.interaction_start = _number("interaction_start", interaction_start, 0.0, 600.0)
         self.max_cycles = integer("max_cycles", max_cycles, 1, MAX_EPISODE_STEPS)
         control_dt = _number("control_dt", control_dt, CHUNK_DT, 1.0)
@@ -538,6 +538,11 @@ class TagaPairEnv(ParallelEnv):
     def _set_character(self, character: Mapping[str, float]) -> None:
         partner = character_params(self.params[0], character)  # checks before anything changes
         self.character, self.params = dict(character), (self.params[0], partner)
+
+    def _use_character(self, character: Mapping[str, float]) -> None:
+        """``_set_character``, and this env's biped_1 walks with it."""
+        self._set_character(character)
+        set_biped_params(self.sim, self._core, 1, self.params[1])
 
     def _actions(self, actions: Mapping[str, Any]) -> np.ndarray:
         """The ``(2,)`` clipped actions, checked: a dict of both agents' finite ``(1,)`` actions."""
@@ -705,19 +710,16 @@ class TagaPairEnv(ParallelEnv):
         agents = list(snapshot["agents"])
         if agents not in ([], list(AGENTS)):
             raise ValueError(f"snapshot['agents'] must be [] or {list(AGENTS)}, got {show(agents)}")
-        phase_offset = _number("snapshot['phase_offset']", snapshot["phase_offset"], -1.0, 1.0)
-        if self.character_ranges is not None:
-            before = self.character
-            self._set_character(snapshot["character"])
-            set_biped_params(self.sim, self._core, 1, self.params[1])
-            try:
-                self.sim.set_state(snapshot["sim"])
-            except (ValueError, TypeError):
-                self._set_character(before)
-                set_biped_params(self.sim, self._core, 1, self.params[1])
-                raise
-        else:
+        phase_offset = _number("snapshot['phase_offset']", snapshot["phase_offset"], *PHASE_OFFSET_LIMITS)
+        drawn, before = self.character_ranges is not None, self.character
+        if drawn:  # the batch refuses a snapshot of other params: the drawn ones go first
+            self._use_character(snapshot["character"])
+        try:
             self.sim.set_state(snapshot["sim"])
+        except (ValueError, TypeError):
+            if drawn:
+                self._use_character(before)
+            raise
         self.phase_offset = phase_offset
         self._rng = np.random.Generator(type(self._rng.bit_generator)())
         set_rng_state(self._rng, snapshot["rng"])

@@ -27,6 +27,27 @@ def _run(venv, actions: np.ndarray) -> list[tuple]:
     return out
 
 
+def _lockstep(n_pairs: int, kwargs: dict, seed: int, actions: np.ndarray, watch=None) -> tuple:
+    """Both adapters of ``n_pairs`` pairs, seeded alike and stepped with ``actions``:
+    ``(batched, got, want)``; ``watch(batched, step)`` sees the batched adapter after the
+    reset (``step`` None) and after each step (its returns)."""
+    batched = PairBatchSB3VecEnv(n_pairs, **kwargs)
+    separate = PairSB3VecEnv(n_pairs, **kwargs)
+    batched.seed(seed)
+    separate.seed(seed)
+    got, want = [batched.reset()], [separate.reset()]
+    if watch is not None:
+        watch(batched, None)
+    for a in actions:
+        batched.step_async(a)
+        separate.step_async(a)
+        got.append(batched.step_wait())
+        want.append(separate.step_wait())
+        if watch is not None:
+            watch(batched, got[-1])
+    return batched, got, want
+
+
 def _same(a, b, where: str) -> None:
     if isinstance(a, dict):
         assert a.keys() == b.keys(), where
@@ -76,18 +97,13 @@ def test_batched_adapter_equals_separate_pair_envs_with_the_phase_gate():
               "residual_gate": "phase", "max_cycles": 240, "init_noise": 0.0,
               "character": [{"u0_offset": 0.1}, {"leg_scale": 1.04}, {}], "phase_offset": [0.05, 0.3, 0.0]}
     actions = np.random.default_rng(5).uniform(-1.0, 1.0, (480, 6, 1)).astype(np.float32)
-    batched = PairBatchSB3VecEnv(3, **kwargs)
-    separate = PairSB3VecEnv(3, **kwargs)
-    batched.seed(7)
-    separate.seed(7)
-    got, want = [batched.reset()], [separate.reset()]
     opened = []
-    for a in actions:
-        batched.step_async(a)
-        separate.step_async(a)
-        got.append(batched.step_wait())
-        want.append(separate.step_wait())
-        opened.append(batched.gate.open.copy())
+
+    def record(venv, step) -> None:
+        if step is not None:
+            opened.append(venv.gate.open.copy())
+
+    _, got, want = _lockstep(3, kwargs, 7, actions, record)
     _same(got, want, "run")
     first_open = [int(np.argmax(col)) if col.any() else None for col in np.array(opened).T]
     opened_at = [step for step in first_open if step is not None]
@@ -106,19 +122,13 @@ def test_batched_adapter_equals_separate_pair_envs_with_drawn_mismatches():
                                    {"leg_scale": [0.94, 1.06], "mass_scale": [0.9, 1.1]}],
               "phase_offset_range": [-0.5, 0.5]}
     actions = np.random.default_rng(4).uniform(-1.0, 1.0, (210, 6, 1)).astype(np.float32)
-    batched = PairBatchSB3VecEnv(3, **kwargs)
-    separate = PairSB3VecEnv(3, **kwargs)
-    batched.seed(11)
-    separate.seed(11)
-    got, want = [batched.reset()], [separate.reset()]
-    drawn = [[(dict(p.character), p.phase_offset) for p in batched.pairs]]
-    for a in actions:
-        batched.step_async(a)
-        separate.step_async(a)
-        got.append(batched.step_wait())
-        want.append(separate.step_wait())
-        if got[-1][2].any():
-            drawn.append([(dict(p.character), p.phase_offset) for p in batched.pairs])
+    drawn = []
+
+    def record(venv, step) -> None:
+        if step is None or step[2].any():  # the first episode's draw, then each restart's
+            drawn.append([(dict(p.character), p.phase_offset) for p in venv.pairs])
+
+    batched, got, want = _lockstep(3, kwargs, 11, actions, record)
     _same(got, want, "run")
     assert len(drawn) == 4 and all(len({str(d[k]) for d in drawn}) == 4 for k in range(3))
     u0 = batched.core.u0[1::2] - batched.core.u0[0::2]
