@@ -146,12 +146,15 @@ def test_bad_bench_config_names_key() -> None:
 
 
 @pytest.mark.parametrize("path", sorted((ROOT / "configs" / "bench").glob("*.yaml")), ids=lambda p: p.name)
-def test_every_bench_config_loads_and_its_pair_mismatches_make_envs(path: Path) -> None:
-    """A suite with a bad mismatch key or value fails here, not minutes into a bench run."""
+def test_every_bench_config_loads_and_its_conditions_make_envs(path: Path) -> None:
+    """A suite with a bad terrain, mismatch key or value fails here, not minutes into a bench run."""
     from taga_envs import pair_v0
+    from taga_envs.model.terrain import parse_terrain
 
     cfg = benchmark.load_bench_config(path)
     assert cfg["biped"] is not None or cfg["pair"] is not None
+    for condition in benchmark.biped_conditions(cfg["biped"]) if cfg["biped"] else []:
+        parse_terrain(condition["terrain"])
     for mismatch in (cfg["pair"] or {}).get("mismatches", []):
         env = pair_v0.parallel_env(character=dict(mismatch))
         assert env.unwrapped.character == dict(mismatch)
