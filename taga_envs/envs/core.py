@@ -39,6 +39,7 @@ from .fastpath import (
 from .observation import BIPED_OBSERVATION, PROBE_INPUTS, STATE_INPUTS, fastpath_columns
 
 ACTION_MODES = ("u0", "u0+gains", "u0+gains+hip")
+ACTION_NORMS = ("squared", "absolute")  # RewardWeights.action_norm: the action price on a**2 or |a|
 ENV_DT = 2e-4
 """RK4 step of the envs (s): the stable bound of spec section 5 (why: ``docs/env-notes.md``)."""
 CONTROL_DT = 0.02
@@ -107,7 +108,11 @@ def terrain_spec(terrain: Terrain) -> str:
 class RewardWeights:
     """Reward = forward * (dx/dt, or -|dx/dt - target_speed|) + alive
     - energy * (sum |torque x joint speed|, W) - fall (once, on a fall or divergence)
-    - action * mean(a**2) (the clipped action: a price for leaving the nominal CPG, 0 by default)."""
+    - action * mean(a**2) (the clipped action after the dead band: a price for leaving the
+    nominal CPG, 0 by default), or action * mean(|a|) with ``action_norm`` "absolute": a price
+    whose slope does not vanish at 0, so that a small correction costs as much per unit as a
+    large one and the policy gains by staying at the CPG (inside the dead band) where acting
+    pays less than the price."""
 
     forward: float = 1.0
     alive: float = 0.5
@@ -115,10 +120,12 @@ class RewardWeights:
     fall: float = 10.0
     target_speed: float | None = None
     action: float = 0.0
+    action_norm: str = "squared"
 
     def __post_init__(self) -> None:
         for name in ("forward", "alive", "energy", "fall", "action"):  # stored as floats, bools refused
             object.__setattr__(self, name, real(f"reward weight {name}", getattr(self, name), 0.0))
+        choice("reward weight action_norm", self.action_norm, ACTION_NORMS)
         if self.target_speed is not None:
             object.__setattr__(self, "target_speed", real("target_speed", self.target_speed, 0.0, 5.0,
                                                           low_open=True, high_open=True))
@@ -313,7 +320,9 @@ class BipedEnvCore:
                                       self.batch.params.reshape(-1), self._drive_index):
             raise ValueError("action must be finite (got NaN or inf)")
         if self.reward.action > 0.0:
-            np.mean(np.square(np.clip(a, -1.0, 1.0)), axis=1, out=self._action_cost)
+            clipped = np.clip(a, -1.0, 1.0)
+            cost = np.abs(clipped) if self.reward.action_norm == "absolute" else np.square(clipped)
+            np.mean(cost, axis=1, out=self._action_cost)
 
     def _write_drives(self) -> None:
         self._bind()

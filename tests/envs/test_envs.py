@@ -330,6 +330,27 @@ def test_action_price_is_paid_per_step_and_zero_by_default():
         RewardWeights(action=-1.0)
 
 
+def test_absolute_action_price_is_mean_abs_and_a_bad_norm_is_named():
+    """``action_norm`` "absolute" prices mean(|clip(a)|) per step (0.5 x 0.1 = 0.05 for
+    every component at 0.1, four times the squared price there); another norm is refused
+    with the field and the allowed values."""
+    from taga_envs.envs.core import RewardWeights
+
+    plain = TagaBipedEnv()
+    priced = TagaBipedEnv(reward_weights=RewardWeights(action=0.5, action_norm="absolute"))
+    plain.reset(seed=2)
+    priced.reset(seed=2)
+    action = np.linspace(-1.5, 1.5, 9).astype(np.float32)
+    for step in range(10):
+        act = action if step % 2 else np.full(9, 0.1, dtype=np.float32)
+        price = 0.5 * np.mean(np.abs(np.clip(act.astype(np.float64), -1, 1)))
+        _, r_plain, *_ = plain.step(act)
+        _, r_priced, *_ = priced.step(act)
+        assert np.isclose(r_plain - r_priced, price, rtol=1e-12, atol=1e-12)
+    with pytest.raises(ValueError, match=r"action_norm must be one of \('squared', 'absolute'\)"):
+        RewardWeights(action=0.5, action_norm="l1")
+
+
 def test_action_deadzone_inside_is_the_fixed_cpg_and_outside_reaches_the_bound():
     """``action_deadzone``: every component within the band acts as 0 (the episode is the
     fixed CPG's bit for bit, and costs no action price); outside it the band is subtracted
