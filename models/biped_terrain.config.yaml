@@ -14,13 +14,14 @@ env:
     alive: 2.0
     energy: 0.0
     fall: 10.0
-    action: 0.5
+    action: 1.0
+    action_norm: absolute
 curriculum: configs/terrain/randomized.yaml
 ppo:
   n_steps: 256
   batch_size: 512
   learning_rate: 0.0003
-  gamma: 0.99
+  gamma: 0.995
   gae_lambda: 0.95
   ent_coef: 0.0
   clip_range: 0.2
@@ -48,7 +49,7 @@ eval:
   n_eval_episodes: 4
 checkpoint_freq: 500000
 progress_bar: false
-out_dir: /work/runs2/b0
+out_dir: /work/runs_bt/g3
 device: cpu
 time_limit_minutes: 30.0
 backend: sb3

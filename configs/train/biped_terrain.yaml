@@ -2,7 +2,7 @@
 # (configs/terrain/randomized.yaml: slopes to +-24 %, hills, sinusoids 2-16 m x 2-20 cm,
 # irregular ground, composites, forward and backward pushes of random size and phase;
 # every episode draws one family uniformly). The action is a residual on the nominal CPG
-# (action 0 walks by itself) and costs action * mean(a**2) per step, so the policy leaves
+# (action 0 walks by itself) and costs action * mean(|a|) per step, so the policy leaves
 # the CPG only where that pays (where the CPG alone would fall). Observations are
 # normalized (VecNormalize, saved with the model). The budget is wall-clock: training stops
 # after 30 minutes (time_limit_minutes) or total_timesteps, whichever comes first.
@@ -30,14 +30,18 @@ env:
   # falls, stuck at the +-10 % slopes level after 2M steps. No energy term: with 0.0005
   # (about 0.4 per step) the three seeds of the previous version walked a cheaper gait than
   # the CPG's (cost of transport 0.62 vs 0.90) that fell to pushes the CPG survives; the
-  # action price alone keeps the policy at the CPG where the CPG walks.
+  # action price alone keeps the policy at the CPG where the CPG walks. The price is on
+  # |a| (1.0), not a**2 (0.5, the previous headline): with the square a small correction
+  # costs almost nothing. Seed 0 of each lost 0 of 64 default runs; on five biped suites
+  # made later (420 runs) this one lost none, the squared price 10, all backward pushes
+  # (docs/biped-agent-notes.md; the other seeds of this config lose more).
   target_speed: 1.3
-  reward_weights: {forward: 1.0, alive: 2.0, energy: 0.0, fall: 10.0, action: 0.5}
+  reward_weights: {forward: 1.0, alive: 2.0, energy: 0.0, fall: 10.0, action: 1.0, action_norm: absolute}
 ppo:
   n_steps: 256                  # x 16 envs = 4096 per rollout
   batch_size: 512
   learning_rate: 3.0e-4
-  gamma: 0.99
+  gamma: 0.995                  # a 4-s horizon: the falls it must avoid come 5-7 s after a push
   gae_lambda: 0.95
   ent_coef: 0.0
   clip_range: 0.2
