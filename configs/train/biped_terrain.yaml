@@ -30,7 +30,8 @@ env:
   # falls, stuck at the +-10 % slopes level after 2M steps. No energy term: with 0.0005
   # (about 0.4 per step) the three seeds of the previous version walked a cheaper gait than
   # the CPG's (cost of transport 0.62 vs 0.90) that fell to pushes the CPG survives; the
-  # action price alone keeps the policy at the CPG where the CPG walks. The price is on
+  # action price alone keeps the policy near the CPG (not inside the dead band: measured
+  # on flat ground, some component is outside it on every step). The price is on
   # |a| (1.0), not a**2 (0.5, the previous headline): with the square a small correction
   # costs almost nothing. Seed 0 of each lost 0 of 64 default runs; on five biped suites
   # made later (420 runs) this one lost none, the squared price 10, all backward pushes

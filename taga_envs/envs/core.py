@@ -111,8 +111,7 @@ class RewardWeights:
     - action * mean(a**2) (the clipped action after the dead band: a price for leaving the
     nominal CPG, 0 by default), or action * mean(|a|) with ``action_norm`` "absolute": a price
     whose slope does not vanish at 0, so that a small correction costs as much per unit as a
-    large one and the policy gains by staying at the CPG (inside the dead band) where acting
-    pays less than the price."""
+    large one."""
 
     forward: float = 1.0
     alive: float = 0.5
