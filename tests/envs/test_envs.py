@@ -310,43 +310,28 @@ def test_random_actions_never_diverge_at_the_default_step():
     assert episodes >= 3
 
 
-def test_action_price_is_paid_per_step_and_zero_by_default():
-    """``RewardWeights.action`` subtracts action * mean(clip(a)**2) from each step's reward;
-    the default weight 0 leaves the rewards bit for bit."""
+@pytest.mark.parametrize(("norm", "cost"), [("squared", np.square), ("absolute", np.abs)])
+def test_action_price_is_paid_per_step_and_zero_by_default(norm, cost):
+    """``RewardWeights.action`` subtracts action * mean(cost(clip(a))) from each step's
+    reward, cost a**2 or, with ``action_norm`` "absolute", |a| (0.5 x 0.1 = 0.05 for every
+    component at 0.1, ten times the squared price there); the default weight 0 leaves the
+    rewards bit for bit, and another norm is refused with the field and the allowed values."""
     from taga_envs.envs.core import RewardWeights
 
     plain = TagaBipedEnv()
-    priced = TagaBipedEnv(reward_weights=RewardWeights(action=0.5))
+    priced = TagaBipedEnv(reward_weights=RewardWeights(action=0.5, action_norm=norm))
     plain.reset(seed=1)
     priced.reset(seed=1)
-    action = np.linspace(-1.5, 1.5, 9).astype(np.float32)  # some beyond the box: clipped
-    price = 0.5 * np.mean(np.clip(action.astype(np.float64), -1, 1) ** 2)
-    for _ in range(20):
+    spread = np.linspace(-1.5, 1.5, 9).astype(np.float32)  # some beyond the box: clipped
+    for step in range(20):
+        action = spread if step % 2 else np.full(9, 0.1, dtype=np.float32)
+        price = 0.5 * np.mean(cost(np.clip(action.astype(np.float64), -1, 1)))
         _, r_plain, *_ = plain.step(action)
         _, r_priced, *_ = priced.step(action)
         assert np.isclose(r_plain - r_priced, price, rtol=1e-12, atol=1e-12)
-    assert RewardWeights().action == 0.0
+    assert RewardWeights().action == 0.0 and RewardWeights().action_norm == "squared"
     with pytest.raises(ValueError, match="action"):
         RewardWeights(action=-1.0)
-
-
-def test_absolute_action_price_is_mean_abs_and_a_bad_norm_is_named():
-    """``action_norm`` "absolute" prices mean(|clip(a)|) per step (0.5 x 0.1 = 0.05 for
-    every component at 0.1, four times the squared price there); another norm is refused
-    with the field and the allowed values."""
-    from taga_envs.envs.core import RewardWeights
-
-    plain = TagaBipedEnv()
-    priced = TagaBipedEnv(reward_weights=RewardWeights(action=0.5, action_norm="absolute"))
-    plain.reset(seed=2)
-    priced.reset(seed=2)
-    action = np.linspace(-1.5, 1.5, 9).astype(np.float32)
-    for step in range(10):
-        act = action if step % 2 else np.full(9, 0.1, dtype=np.float32)
-        price = 0.5 * np.mean(np.abs(np.clip(act.astype(np.float64), -1, 1)))
-        _, r_plain, *_ = plain.step(act)
-        _, r_priced, *_ = priced.step(act)
-        assert np.isclose(r_plain - r_priced, price, rtol=1e-12, atol=1e-12)
     with pytest.raises(ValueError, match=r"action_norm must be one of \('squared', 'absolute'\)"):
         RewardWeights(action=0.5, action_norm="l1")
 
