@@ -223,6 +223,8 @@ class TrainConfig(Config):
     backend: str = choice("sb3", "rllib", default="sb3")
     rllib: RLlibSettings = nested(RLlibSettings)
     normalize: NormalizeSettings | None = custom(_normalize, default=None, text="true, false or a mapping")
+    shadow_fall: float = number(0.0, 1.0e6, default=0.0,
+                                doc="extra fall penalty where the fixed CPG is still up (agents.cpg_shadow)")
 
     @property
     def env_config_class(self) -> type:
@@ -239,6 +241,8 @@ class TrainConfig(Config):
         if self.ppo.batch_size > rollout:
             raise ConfigError("ppo.batch_size", f"= {self.ppo.batch_size} exceeds the rollout size "
                               f"n_steps x envs = {rollout}")
+        if self.shadow_fall > 0.0 and (self.kind != "biped" or self.backend != "sb3"):
+            raise ConfigError("shadow_fall", "the fixed-CPG shadow is for kind: biped with backend: sb3")
         if self.curriculum is not None:
             if self.kind != "biped":
                 raise ConfigError("curriculum", "only kind: biped takes a curriculum")

@@ -36,6 +36,8 @@ normalize          observation (and reward) normalization, SB3 ``VecNormalize``:
 progress_bar       SB3's progress bar (needs tqdm and rich), default false
 out_dir            parent of run folders, default ``runs``
 device             torch device, default ``cpu``
+shadow_fall        biped: extra penalty on a fall where a fixed-CPG shadow of the same episode is
+                   still up (``agents.cpg_shadow``), default 0 (no shadow)
 =================  ==========================================================================
 
 A run folder holds ``config.yaml`` (the resolved config), ``tb/`` (TensorBoard),
@@ -102,11 +104,14 @@ def make_vec_env(
     env_kwargs: Mapping[str, Any] | None = None,
     seeds: Sequence[int] | None = None,
     curriculum: bool = True,
+    shadow: bool = True,
     **extra: Any,
 ) -> Any:
-    """The training ``VecEnv`` (not monitored): ``TagaSB3VecEnv`` or, for pairs,
+    """The training ``VecEnv`` (not monitored): ``TagaSB3VecEnv`` (``CPGShadowVecEnv`` with
+    ``shadow_fall`` and ``shadow``; evaluation passes ``shadow=False``) or, for pairs,
     ``PairBatchSB3VecEnv`` (all pairs in one batch; ``PairSB3VecEnv``, the same numbers
     from separate envs, where frames are asked for with ``render_mode``)."""
+    from agents.cpg_shadow import CPGShadowVecEnv
     from agents.sb3_pair import PairBatchSB3VecEnv
     from agents.sb3_vec import PairSB3VecEnv, TagaSB3VecEnv
 
@@ -119,6 +124,8 @@ def make_vec_env(
         return PairBatchSB3VecEnv(n, seeds=seeds, **kwargs)
     if curriculum and cfg.get("curriculum"):
         kwargs["curriculum"] = cfg["curriculum"]
+    if shadow and cfg.get("shadow_fall"):
+        return CPGShadowVecEnv(n, penalty=cfg["shadow_fall"], seeds=seeds, **kwargs)
     return TagaSB3VecEnv(n, seeds=seeds, **kwargs)
 
 
@@ -139,6 +146,7 @@ def make_eval_env(cfg: Mapping[str, Any], n: int | None = None, **extra: Any) ->
         env_kwargs=kwargs,
         seeds=seeds_n,
         curriculum=terrains is None and "terrain" not in (ev.get("env") or {}),
+        shadow=False,
         **extra,
     )
 

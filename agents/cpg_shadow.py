@@ -1,0 +1,80 @@
+"""A fixed-CPG shadow of every training biped: falls the CPG would not have taken cost more.
+
+The target of the biped's higher center is to never fall where the fixed CPG walks. The
+training reward cannot see that condition on its own: a fall costs the same whether the
+CPG alone would have fallen there as well (a +24 % slope, a 450 N push) or would have
+walked on (the policy acted where it had nothing to add). ``CPGShadowVecEnv`` steps, beside
+the N learners, N *shadow* bipeds with action 0 (the nominal CPG, bit for bit the fixed
+CPG of the benchmark): each shadow starts every episode from its learner's reset state
+(terrain, pending pushes, initial noise, copied with ``get_state``/``set_state``) and is
+stepped in the same kernel-sized batch. A learner that falls while its shadow is still up
+pays ``penalty`` on top of the env's own fall weight: an *avoidable* fall.
+
+The shadow is privileged training information (the policy never observes it) and costs
+one more kernel call of N bipeds per step. Evaluation and ``bench`` never use it.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+from stable_baselines3.common.vec_env.base_vec_env import VecEnvObs, VecEnvStepReturn
+
+from agents.sb3_vec import TagaSB3VecEnv
+from taga_envs.envs.vector import TagaBipedVectorEnv
+from taga_envs.validation import real
+
+__all__ = ["CPGShadowVecEnv"]
+
+MAX_PENALTY = 1.0e6
+"""Largest avoidable-fall penalty (reward units)."""
+
+
+class CPGShadowVecEnv(TagaSB3VecEnv):
+    """``TagaSB3VecEnv`` whose falls cost ``penalty`` more where the fixed CPG is still up.
+
+    Args:
+        num_envs: number of learner bipeds (and of shadows).
+        penalty: extra reward taken on a learner's fall while its shadow (action 0 from the
+            same reset) has not fallen, in reward units, >= 0.
+        seeds, **env_kwargs: as ``TagaSB3VecEnv``.
+
+    ``infos[i]["avoidable_fall"]`` is set on every episode end: True where the learner fell
+    and its shadow was up after the same step.
+    """
+
+    def __init__(self, num_envs: int = 1, *, penalty: float, seeds: Any = None, **env_kwargs: Any) -> None:
+        self.penalty = real("shadow_fall", penalty, 0.0, MAX_PENALTY)
+        super().__init__(num_envs, seeds=seeds, **env_kwargs)
+        self.shadow = TagaBipedVectorEnv(num_envs, **env_kwargs)
+        self.shadow.reset(seed=0)  # any start: every shadow episode is copied from its learner
+        self._zeros = np.zeros((num_envs, self.venv.core.n_actions), np.float32)
+        self.shadow_up = np.ones(num_envs, dtype=bool)
+
+    def _sync(self, envs: np.ndarray) -> None:
+        """Copy the learners' fresh episodes ``envs`` into their shadows."""
+        for i in envs:
+            self.shadow.set_state(self.venv.get_state(index=int(i)))
+        self.shadow_up[envs] = True
+
+    def reset(self) -> VecEnvObs:
+        """Reset every learner and start every shadow from its learner's state."""
+        obs = super().reset()
+        self._sync(np.arange(self.num_envs))
+        return obs
+
+    def step_wait(self) -> VecEnvStepReturn:
+        """Step learners and shadows; a learner's fall with its shadow up costs ``penalty``."""
+        _, _, shadow_terminated, _, _ = self.shadow.step(self._zeros)
+        self.shadow_up &= ~shadow_terminated
+        obs, reward, dones, infos = super().step_wait()
+        ended = np.nonzero(dones)[0]
+        for i in ended:
+            avoidable = not infos[i]["TimeLimit.truncated"] and bool(self.shadow_up[i])
+            infos[i]["avoidable_fall"] = avoidable
+            if avoidable:
+                reward[i] -= np.float32(self.penalty)
+        if ended.size:
+            self._sync(ended)
+        return obs, reward, dones, infos

@@ -1,0 +1,77 @@
+"""The fixed-CPG shadow: the same episodes as the plain adapter, a penalty only on avoidable falls."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+import yaml
+
+from agents import ppo
+from agents.config import TrainConfig
+from agents.cpg_shadow import CPGShadowVecEnv
+from agents.sb3_vec import TagaSB3VecEnv
+
+ROOT = Path(__file__).resolve().parents[2]
+TINY = ROOT / "configs" / "train" / "tiny_biped.yaml"
+PENALTY = 100.0
+KWARGS = dict(action_mode="u0+gains", action_deadzone=0.1, max_episode_steps=150, init_noise=0.01,
+              curriculum=str(ROOT / "configs" / "terrain" / "randomized.yaml"))
+
+
+def test_shadow_changes_only_the_reward_of_falls_the_cpg_does_not_take() -> None:
+    """Envs 0-1 halve every sensory gain (they fall where the CPG walks), envs 2-3 send action 0 (they
+    are the CPG, so their falls are never avoidable); the plain adapter on the same seeds
+    gives the same observations and ends, and the same rewards except -PENALTY on each
+    avoidable fall."""
+    shadowed, plain = CPGShadowVecEnv(4, penalty=PENALTY, **KWARGS), TagaSB3VecEnv(4, **KWARGS)
+    shadowed.seed(3)
+    plain.seed(3)
+    np.testing.assert_array_equal(shadowed.reset(), plain.reset())
+    avoidable = {0: 0, 1: 0, 2: 0, 3: 0}
+    for _ in range(300):
+        actions = np.zeros((4, 9), np.float32)
+        actions[:2, 1:] = -1.0
+        obs, reward, dones, infos = shadowed.step(actions)
+        obs_p, reward_p, dones_p, infos_p = plain.step(actions)
+        np.testing.assert_array_equal(obs, obs_p)
+        np.testing.assert_array_equal(dones, dones_p)
+        for i in range(4):
+            if dones[i]:
+                if infos[i]["TimeLimit.truncated"]:
+                    assert not infos[i]["avoidable_fall"]  # only a fall can be avoidable
+                avoidable[i] += infos[i]["avoidable_fall"]
+            extra = PENALTY if dones[i] and infos[i]["avoidable_fall"] else 0.0
+            assert reward[i] == np.float32(reward_p[i] - extra)
+    assert avoidable[2] == avoidable[3] == 0
+    assert avoidable[0] + avoidable[1] > 0  # halved gains fall where the CPG walks
+
+
+def test_shadow_is_the_fixed_cpg_of_the_same_episode() -> None:
+    """After a reset the shadow holds the learner's state; stepped with action 0 it is
+    the fixed CPG bit for bit (a learner also sending 0 stays equal to it)."""
+    env = CPGShadowVecEnv(2, penalty=PENALTY, **KWARGS)
+    env.seed(5)
+    env.reset()
+    np.testing.assert_array_equal(env.shadow.core.observe()["obs"], env.venv.core.observe()["obs"])
+    for _ in range(40):
+        env.step(np.zeros((2, 9), np.float32))
+    np.testing.assert_array_equal(env.shadow.core.observe()["obs"], env.venv.core.observe()["obs"])
+
+
+def test_shadow_fall_config_makes_the_shadow_env_and_is_checked(tmp_path: Path) -> None:
+    cfg = ppo.resolved_config(TINY, {"shadow_fall": 50.0})
+    env = ppo.make_vec_env(cfg)
+    assert isinstance(env, CPGShadowVecEnv) and env.penalty == 50.0
+    assert not isinstance(ppo.make_eval_env(cfg), CPGShadowVecEnv)  # evaluation sees the plain env
+    assert not isinstance(ppo.make_vec_env(ppo.resolved_config(TINY)), CPGShadowVecEnv)
+    for override, message in (({"shadow_fall": -1.0}, r"shadow_fall: -1\.0 is outside"),
+                              ({"shadow_fall": 5.0, "backend": "rllib"},
+                               "shadow_fall: the fixed-CPG shadow is for kind: biped")):
+        path = tmp_path / "bad.yaml"
+        path.write_text(yaml.safe_dump({"base": str(TINY), **override}))
+        with pytest.raises(ValueError, match=message):
+            TrainConfig.from_yaml(path)
+    with pytest.raises(ValueError, match="shadow_fall"):
+        CPGShadowVecEnv(1, penalty=float("nan"))
