@@ -225,6 +225,8 @@ class TrainConfig(Config):
     normalize: NormalizeSettings | None = custom(_normalize, default=None, text="true, false or a mapping")
     shadow_fall: float = number(0.0, 1.0e6, default=0.0,
                                 doc="extra fall penalty where the fixed CPG is still up (agents.cpg_shadow)")
+    shadow_speed_term: str = choice("always", "after_shadow_fall", default="always",
+                                    doc="with shadow_fall: pay the speed term always or once the shadow fell")
 
     @property
     def env_config_class(self) -> type:

@@ -10,6 +10,11 @@ CPG of the benchmark): each shadow starts every episode from its learner's reset
 stepped in the same kernel-sized batch. A learner that falls while its shadow is still up
 pays ``penalty`` on top of the env's own fall weight: an *avoidable* fall.
 
+With ``speed_term="after_shadow_fall"`` the env's speed term (``RewardWeights.forward`` x
+progress) is also taken out of the reward while the shadow is up: there the fixed CPG
+walks, and the learner has nothing to gain by leaving it (alive bonus, fall and action
+prices remain); once the shadow has fallen, the learner is paid for walking on as usual.
+
 The shadow is privileged training information (the policy never observes it) and costs
 one more kernel call of N bipeds per step. Evaluation and ``bench`` never use it.
 """
@@ -23,9 +28,11 @@ from stable_baselines3.common.vec_env.base_vec_env import VecEnvObs, VecEnvStepR
 
 from agents.sb3_vec import TagaSB3VecEnv
 from taga_envs.envs.vector import TagaBipedVectorEnv
-from taga_envs.validation import real
+from taga_envs.validation import choice, real
 
-__all__ = ["CPGShadowVecEnv"]
+__all__ = ["SPEED_TERMS", "CPGShadowVecEnv"]
+SPEED_TERMS = ("always", "after_shadow_fall")
+"""When the env's speed term is paid: always, or only once the shadow has fallen."""
 
 MAX_PENALTY = 1.0e6
 """Largest avoidable-fall penalty (reward units)."""
@@ -38,18 +45,22 @@ class CPGShadowVecEnv(TagaSB3VecEnv):
         num_envs: number of learner bipeds (and of shadows).
         penalty: extra reward taken on a learner's fall while its shadow (action 0 from the
             same reset) has not fallen, in reward units, >= 0.
+        speed_term: ``SPEED_TERMS``: "always" (the env's reward) or "after_shadow_fall".
         seeds, **env_kwargs: as ``TagaSB3VecEnv``.
 
-    ``infos[i]["avoidable_fall"]`` is set on every episode end: True where the learner fell
-    and its shadow was up after the same step.
+    ``infos[i]["shadow_up"]`` tells, every step, whether learner i's shadow was up after
+    it; ``infos[i]["avoidable_fall"]`` is set on every episode end: True where the learner
+    fell with its shadow up.
     """
 
-    def __init__(self, num_envs: int = 1, *, penalty: float, seeds: Any = None, **env_kwargs: Any) -> None:
+    def __init__(self, num_envs: int = 1, *, penalty: float, speed_term: str = "always", seeds: Any = None,
+                 **env_kwargs: Any) -> None:
         self.penalty = real("shadow_fall", penalty, 0.0, MAX_PENALTY)
+        self.speed_term = choice("shadow_speed_term", speed_term, SPEED_TERMS)
         super().__init__(num_envs, seeds=seeds, **env_kwargs)
         self.shadow = TagaBipedVectorEnv(num_envs, **env_kwargs)
         self.shadow.reset(seed=0)  # any start: every shadow episode is copied from its learner
-        self._zeros = np.zeros((num_envs, self.venv.core.n_actions), np.float32)
+        self._shadow_actions = np.zeros((num_envs, self.venv.core.n_actions), np.float32)
         self.shadow_up = np.ones(num_envs, dtype=bool)
 
     def _sync(self, envs: np.ndarray) -> None:
@@ -66,9 +77,13 @@ class CPGShadowVecEnv(TagaSB3VecEnv):
 
     def step_wait(self) -> VecEnvStepReturn:
         """Step learners and shadows; a learner's fall with its shadow up costs ``penalty``."""
-        _, _, shadow_terminated, _, _ = self.shadow.step(self._zeros)
+        _, _, shadow_terminated, _, _ = self.shadow.step(self._shadow_actions)
         self.shadow_up &= ~shadow_terminated
         obs, reward, dones, infos = super().step_wait()
+        if self.speed_term == "after_shadow_fall":
+            reward = reward - self._speed_term(infos) * self.shadow_up
+        for i, item in enumerate(infos):
+            item["shadow_up"] = bool(self.shadow_up[i])
         ended = np.nonzero(dones)[0]
         for i in ended:
             avoidable = not infos[i]["TimeLimit.truncated"] and bool(self.shadow_up[i])
@@ -78,3 +93,10 @@ class CPGShadowVecEnv(TagaSB3VecEnv):
         if ended.size:
             self._sync(ended)
         return obs, reward, dones, infos
+
+    def _speed_term(self, infos: list[dict[str, Any]]) -> np.ndarray:
+        """The env's speed term of this step per learner (float32, as the rewards)."""
+        weights = self.venv.core.reward
+        speed = np.array([item["speed"] for item in infos])
+        progress = speed if weights.target_speed is None else -np.abs(speed - weights.target_speed)
+        return (weights.forward * progress).astype(np.float32)

@@ -38,6 +38,8 @@ out_dir            parent of run folders, default ``runs``
 device             torch device, default ``cpu``
 shadow_fall        biped: extra penalty on a fall where a fixed-CPG shadow of the same episode is
                    still up (``agents.cpg_shadow``), default 0 (no shadow)
+shadow_speed_term  with ``shadow_fall``: ``always`` (default) or ``after_shadow_fall`` (no speed
+                   term while the shadow walks)
 =================  ==========================================================================
 
 A run folder holds ``config.yaml`` (the resolved config), ``tb/`` (TensorBoard),
@@ -125,7 +127,8 @@ def make_vec_env(
     if curriculum and cfg.get("curriculum"):
         kwargs["curriculum"] = cfg["curriculum"]
     if shadow and cfg.get("shadow_fall"):
-        return CPGShadowVecEnv(n, penalty=cfg["shadow_fall"], seeds=seeds, **kwargs)
+        return CPGShadowVecEnv(n, penalty=cfg["shadow_fall"], speed_term=cfg["shadow_speed_term"],
+                               seeds=seeds, **kwargs)
     return TagaSB3VecEnv(n, seeds=seeds, **kwargs)
 
 

@@ -10,8 +10,9 @@ import yaml
 
 from agents import ppo
 from agents.config import TrainConfig
-from agents.cpg_shadow import CPGShadowVecEnv
+from agents.cpg_shadow import SPEED_TERMS, CPGShadowVecEnv
 from agents.sb3_vec import TagaSB3VecEnv
+from taga_envs.envs.core import RewardWeights
 
 ROOT = Path(__file__).resolve().parents[2]
 TINY = ROOT / "configs" / "train" / "tiny_biped.yaml"
@@ -20,32 +21,47 @@ KWARGS = dict(action_mode="u0+gains", action_deadzone=0.1, max_episode_steps=150
               curriculum=str(ROOT / "configs" / "terrain" / "randomized.yaml"))
 
 
-def test_shadow_changes_only_the_reward_of_falls_the_cpg_does_not_take() -> None:
-    """Envs 0-1 halve every sensory gain (they fall where the CPG walks), envs 2-3 send action 0 (they
-    are the CPG, so their falls are never avoidable); the plain adapter on the same seeds
-    gives the same observations and ends, and the same rewards except -PENALTY on each
-    avoidable fall."""
-    shadowed, plain = CPGShadowVecEnv(4, penalty=PENALTY, **KWARGS), TagaSB3VecEnv(4, **KWARGS)
+@pytest.mark.parametrize("speed_term", SPEED_TERMS)
+def test_shadow_changes_only_the_reward_of_falls_the_cpg_does_not_take(speed_term: str) -> None:
+    """Envs 0-1 halve every sensory gain (they fall where the CPG walks), envs 2-3 send
+    action 0 (they are the CPG, so their falls are never avoidable; env 3's shadow is made
+    to fall, so that its learner walks on with the shadow down); the plain adapter on
+    the same seeds gives the same observations and ends, and the same rewards except
+    -PENALTY on each avoidable fall and, with "after_shadow_fall", without the speed term
+    (1.0 x -|speed - 1.3|) on every step the shadow is up."""
+    kwargs = dict(KWARGS, reward_weights=RewardWeights(target_speed=1.3))
+    shadowed = CPGShadowVecEnv(4, penalty=PENALTY, speed_term=speed_term, **kwargs)
+    plain = TagaSB3VecEnv(4, **kwargs)
     shadowed.seed(3)
     plain.seed(3)
     np.testing.assert_array_equal(shadowed.reset(), plain.reset())
+    shadowed._shadow_actions[3, 1:] = -1.0  # env 3's shadow falls first: its learner outlives it
     avoidable = {0: 0, 1: 0, 2: 0, 3: 0}
+    down_steps = 0
     for _ in range(300):
         actions = np.zeros((4, 9), np.float32)
         actions[:2, 1:] = -1.0
+        actions[1, 0] = 1.0
         obs, reward, dones, infos = shadowed.step(actions)
         obs_p, reward_p, dones_p, infos_p = plain.step(actions)
         np.testing.assert_array_equal(obs, obs_p)
         np.testing.assert_array_equal(dones, dones_p)
         for i in range(4):
+            up = infos[i]["shadow_up"]
+            down_steps += not up
+            fell = bool(dones[i]) and not infos[i]["TimeLimit.truncated"]
             if dones[i]:
-                if infos[i]["TimeLimit.truncated"]:
-                    assert not infos[i]["avoidable_fall"]  # only a fall can be avoidable
+                assert infos[i]["avoidable_fall"] == (fell and up)
                 avoidable[i] += infos[i]["avoidable_fall"]
-            extra = PENALTY if dones[i] and infos[i]["avoidable_fall"] else 0.0
-            assert reward[i] == np.float32(reward_p[i] - extra)
+            expected = np.float32(reward_p[i])
+            if speed_term == "after_shadow_fall" and up:
+                expected = expected - np.float32(-abs(infos_p[i]["speed"] - 1.3))
+            if fell and up:
+                expected = expected - np.float32(PENALTY)
+            assert reward[i] == expected
     assert avoidable[2] == avoidable[3] == 0
     assert avoidable[0] + avoidable[1] > 0  # halved gains fall where the CPG walks
+    assert down_steps > 0
 
 
 def test_shadow_is_the_fixed_cpg_of_the_same_episode() -> None:
@@ -67,6 +83,7 @@ def test_shadow_fall_config_makes_the_shadow_env_and_is_checked(tmp_path: Path) 
     assert not isinstance(ppo.make_eval_env(cfg), CPGShadowVecEnv)  # evaluation sees the plain env
     assert not isinstance(ppo.make_vec_env(ppo.resolved_config(TINY)), CPGShadowVecEnv)
     for override, message in (({"shadow_fall": -1.0}, r"shadow_fall: -1\.0 is outside"),
+                              ({"shadow_speed_term": "never"}, "shadow_speed_term: must be one of"),
                               ({"shadow_fall": 5.0, "backend": "rllib"},
                                "shadow_fall: the fixed-CPG shadow is for kind: biped")):
         path = tmp_path / "bad.yaml"
