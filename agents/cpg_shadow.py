@@ -7,7 +7,7 @@ walked on (the policy acted where it had nothing to add). ``CPGShadowVecEnv`` st
 the N learners, N *shadow* bipeds with action 0 (the nominal CPG, bit for bit the fixed
 CPG of the benchmark): each shadow starts every episode from its learner's reset state
 (terrain, pending pushes, initial noise, copied with ``get_state``/``set_state``) and is
-stepped in the same kernel-sized batch. A learner that falls while its shadow is still up
+stepped in lockstep with it (one batch of N shadows). A learner that falls while its shadow is still up
 pays ``penalty`` on top of the env's own fall weight: an *avoidable* fall.
 
 With ``speed_term="after_shadow_fall"`` the env's speed term (``RewardWeights.forward`` x
