@@ -227,6 +227,8 @@ class TrainConfig(Config):
                                 doc="extra fall penalty where the fixed CPG is still up (agents.cpg_shadow)")
     shadow_speed_term: str = choice("always", "after_shadow_fall", default="always",
                                     doc="with shadow_fall: pay the speed term always or once the shadow fell")
+    shadow_action_price: float = number(0.0, 1.0e3, default=0.0,
+                                        doc="extra price on mean |a| while the fixed-CPG shadow is up")
 
     @property
     def env_config_class(self) -> type:
@@ -243,8 +245,9 @@ class TrainConfig(Config):
         if self.ppo.batch_size > rollout:
             raise ConfigError("ppo.batch_size", f"= {self.ppo.batch_size} exceeds the rollout size "
                               f"n_steps x envs = {rollout}")
-        if self.shadow_fall > 0.0 and (self.kind != "biped" or self.backend != "sb3"):
-            raise ConfigError("shadow_fall", "the fixed-CPG shadow is for kind: biped with backend: sb3")
+        for key in ("shadow_fall", "shadow_action_price"):
+            if getattr(self, key) > 0.0 and (self.kind != "biped" or self.backend != "sb3"):
+                raise ConfigError(key, "the fixed-CPG shadow is for kind: biped with backend: sb3")
         if self.curriculum is not None:
             if self.kind != "biped":
                 raise ConfigError("curriculum", "only kind: biped takes a curriculum")

@@ -15,6 +15,10 @@ progress) is also taken out of the reward while the shadow is up: there the fixe
 walks, and the learner has nothing to gain by leaving it (alive bonus, fall and action
 prices remain); once the shadow has fallen, the learner is paid for walking on as usual.
 
+``action_price`` > 0 makes leaving the CPG dearer while the shadow walks: every step the
+shadow is up costs ``action_price`` x mean(|a|) more (|a| after the env's dead band, as
+the env's own absolute action price), on top of the env's price, which stays.
+
 The shadow is privileged training information (the policy never observes it) and costs
 one more kernel call of N bipeds per step. Evaluation and ``bench`` never use it.
 """
@@ -27,6 +31,7 @@ import numpy as np
 from stable_baselines3.common.vec_env.base_vec_env import VecEnvObs, VecEnvStepReturn
 
 from agents.sb3_vec import TagaSB3VecEnv
+from taga_envs.envs.core import deadband
 from taga_envs.envs.vector import TagaBipedVectorEnv
 from taga_envs.validation import choice, real
 
@@ -36,6 +41,8 @@ SPEED_TERMS = ("always", "after_shadow_fall")
 
 MAX_PENALTY = 1.0e6
 """Largest avoidable-fall penalty (reward units)."""
+MAX_ACTION_PRICE = 1.0e3
+"""Largest extra action price while the shadow is up (reward units per unit mean |a|)."""
 
 
 class CPGShadowVecEnv(TagaSB3VecEnv):
@@ -46,6 +53,8 @@ class CPGShadowVecEnv(TagaSB3VecEnv):
         penalty: extra reward taken on a learner's fall while its shadow (action 0 from the
             same reset) has not fallen, in reward units, >= 0.
         speed_term: ``SPEED_TERMS``: "always" (the env's reward) or "after_shadow_fall".
+        action_price: extra price per step on mean(|a|) (after the dead band) while the
+            shadow is up, reward units, >= 0 (0: none).
         seeds, **env_kwargs: as ``TagaSB3VecEnv``.
 
     ``infos[i]["shadow_up"]`` tells, every step, whether learner i's shadow was up after
@@ -53,10 +62,11 @@ class CPGShadowVecEnv(TagaSB3VecEnv):
     fell with its shadow up.
     """
 
-    def __init__(self, num_envs: int = 1, *, penalty: float, speed_term: str = "always", seeds: Any = None,
-                 **env_kwargs: Any) -> None:
+    def __init__(self, num_envs: int = 1, *, penalty: float, speed_term: str = "always",
+                 action_price: float = 0.0, seeds: Any = None, **env_kwargs: Any) -> None:
         self.penalty = real("shadow_fall", penalty, 0.0, MAX_PENALTY)
         self.speed_term = choice("shadow_speed_term", speed_term, SPEED_TERMS)
+        self.action_price = real("shadow_action_price", action_price, 0.0, MAX_ACTION_PRICE)
         super().__init__(num_envs, seeds=seeds, **env_kwargs)
         self.shadow = TagaBipedVectorEnv(num_envs, **env_kwargs)
         self.shadow.reset(seed=0)  # any start: every shadow episode is copied from its learner
@@ -82,6 +92,8 @@ class CPGShadowVecEnv(TagaSB3VecEnv):
         obs, reward, dones, infos = super().step_wait()
         if self.speed_term == "after_shadow_fall":
             reward = reward - self._speed_term(infos) * self.shadow_up
+        if self.action_price > 0.0:
+            reward = reward - (self.action_price * self._action_size() * self.shadow_up).astype(np.float32)
         for i, item in enumerate(infos):
             item["shadow_up"] = bool(self.shadow_up[i])
         ended = np.nonzero(dones)[0]
@@ -93,6 +105,11 @@ class CPGShadowVecEnv(TagaSB3VecEnv):
         if ended.size:
             self._sync(ended)
         return obs, reward, dones, infos
+
+    def _action_size(self) -> np.ndarray:
+        """mean(|a|) per learner of this step's actions, clipped and through the env's dead band."""
+        acted = deadband(np.clip(self._actions, -1.0, 1.0), self.venv.core.action_deadzone)
+        return np.mean(np.abs(acted), axis=1)
 
     def _speed_term(self, infos: list[dict[str, Any]]) -> np.ndarray:
         """The env's speed term of this step per learner (float32, as the rewards)."""

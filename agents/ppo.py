@@ -10,37 +10,39 @@ Config (YAML, rl-zoo3 style; ``base: other.yaml`` merges this file over another)
 ``agents.config.TrainConfig`` (every key's type and range declared there; errors name the
 file and the dotted key):
 
-=================  ==========================================================================
-key                meaning
-=================  ==========================================================================
-name               run name; the folder is ``<out_dir>/<name>-<timestamp>/``
-kind               ``biped`` (``TagaBiped-v0`` higher center) or ``pair`` (both higher centers
-                   of ``taga_pair_v0``, one parameter-shared policy)
-seed               int: PPO, torch and the envs (env i gets ``seed + i``)
-n_envs             bipeds (biped) or pairs (pair: 2 SB3 envs per pair), one kernel call each step
-total_timesteps    SB3 env steps over all envs
-env                kwargs of ``TagaBipedVectorEnv`` / ``TagaPairEnv`` (YAML-representable ones)
-curriculum         path of a ``configs/terrain/*.yaml`` curriculum (biped only) or null
-ppo                SB3 ``PPO`` hyperparameters (``PPOSettings``); ``policy_kwargs.activation_fn``
-                   is a name (``tanh``, ``relu``, ``elu``)
-eval               ``seeds`` (held-out reset seeds, one eval env each), ``terrains`` (biped:
-                   one terrain spec per seed, e.g. ``irregular:101,0.04``), ``env`` (overrides
-                   of ``env`` for evaluation: ``evaluate``, ``EvalCallback``, and ``bench``,
-                   which takes the action mapping's keys, e.g. ``residual_gate``, from them),
-                   ``eval_freq`` (env steps), ``n_eval_episodes``
-checkpoint_freq    env steps between checkpoints (``checkpoints/``)
-normalize          observation (and reward) normalization, SB3 ``VecNormalize``: ``false``
-                   (default), ``true`` (``norm_obs`` and ``norm_reward``, ``clip_obs`` 10) or a
-                   mapping of ``NormalizeSettings``; its statistics are saved beside every model
-                   (``<model>.vecnormalize.pkl``) and used, frozen, by ``evaluate`` and ``bench``
-progress_bar       SB3's progress bar (needs tqdm and rich), default false
-out_dir            parent of run folders, default ``runs``
-device             torch device, default ``cpu``
-shadow_fall        biped: extra penalty on a fall where a fixed-CPG shadow of the same episode is
-                   still up (``agents.cpg_shadow``), default 0 (no shadow)
-shadow_speed_term  with ``shadow_fall``: ``always`` (default) or ``after_shadow_fall`` (no speed
-                   term while the shadow walks)
-=================  ==========================================================================
+=====================  ==========================================================================
+key                    meaning
+=====================  ==========================================================================
+name                   run name; the folder is ``<out_dir>/<name>-<timestamp>/``
+kind                   ``biped`` (``TagaBiped-v0`` higher center) or ``pair`` (both higher centers
+                       of ``taga_pair_v0``, one parameter-shared policy)
+seed                   int: PPO, torch and the envs (env i gets ``seed + i``)
+n_envs                 bipeds (biped) or pairs (pair: 2 SB3 envs per pair), one kernel call each step
+total_timesteps        SB3 env steps over all envs
+env                    kwargs of ``TagaBipedVectorEnv`` / ``TagaPairEnv`` (YAML-representable ones)
+curriculum             path of a ``configs/terrain/*.yaml`` curriculum (biped only) or null
+ppo                    SB3 ``PPO`` hyperparameters (``PPOSettings``); ``policy_kwargs.activation_fn``
+                       is a name (``tanh``, ``relu``, ``elu``)
+eval                   ``seeds`` (held-out reset seeds, one eval env each), ``terrains`` (biped:
+                       one terrain spec per seed, e.g. ``irregular:101,0.04``), ``env`` (overrides
+                       of ``env`` for evaluation: ``evaluate``, ``EvalCallback``, and ``bench``,
+                       which takes the action mapping's keys, e.g. ``residual_gate``, from them),
+                       ``eval_freq`` (env steps), ``n_eval_episodes``
+checkpoint_freq        env steps between checkpoints (``checkpoints/``)
+normalize              observation (and reward) normalization, SB3 ``VecNormalize``: ``false``
+                       (default), ``true`` (``norm_obs`` and ``norm_reward``, ``clip_obs`` 10) or a
+                       mapping of ``NormalizeSettings``; its statistics are saved beside every model
+                       (``<model>.vecnormalize.pkl``) and used, frozen, by ``evaluate`` and ``bench``
+progress_bar           SB3's progress bar (needs tqdm and rich), default false
+out_dir                parent of run folders, default ``runs``
+device                 torch device, default ``cpu``
+shadow_fall            biped: extra penalty on a fall where a fixed-CPG shadow of the same episode is
+                       still up (``agents.cpg_shadow``), default 0 (no shadow)
+shadow_speed_term      with ``shadow_fall``: ``always`` (default) or ``after_shadow_fall`` (no speed
+                       term while the shadow walks)
+shadow_action_price    biped: extra price on mean(|a|) (after the dead band) on every step the
+                       fixed-CPG shadow is up, default 0
+=====================  ==========================================================================
 
 A run folder holds ``config.yaml`` (the resolved config), ``tb/`` (TensorBoard),
 ``checkpoints/``, ``eval/`` (``EvalCallback``: ``best_model.zip``, ``evaluations.npz``) and
@@ -126,8 +128,9 @@ def make_vec_env(
         return PairBatchSB3VecEnv(n, seeds=seeds, **kwargs)
     if curriculum and cfg.get("curriculum"):
         kwargs["curriculum"] = cfg["curriculum"]
-    if shadow and cfg.get("shadow_fall"):
+    if shadow and (cfg.get("shadow_fall") or cfg.get("shadow_action_price")):
         return CPGShadowVecEnv(n, penalty=cfg["shadow_fall"], speed_term=cfg["shadow_speed_term"],
+                               action_price=cfg["shadow_action_price"],
                                seeds=seeds, **kwargs)
     return TagaSB3VecEnv(n, seeds=seeds, **kwargs)
 

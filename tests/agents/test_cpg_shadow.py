@@ -64,6 +64,32 @@ def test_shadow_changes_only_the_reward_of_falls_the_cpg_does_not_take(speed_ter
     assert down_steps > 0
 
 
+def test_action_price_is_charged_only_while_the_shadow_is_up() -> None:
+    """With ``action_price`` the reward is the plain adapter's less price x mean(|a|)
+    after the dead band (0.1) on every step the shadow is up: nothing for components
+    inside the band, nothing once the shadow has fallen (env 1's shadow is made to fall)."""
+    price = 3.0
+    shadowed = CPGShadowVecEnv(2, penalty=0.0, action_price=price, **KWARGS)
+    plain = TagaSB3VecEnv(2, **KWARGS)
+    shadowed.seed(3)
+    plain.seed(3)
+    shadowed.reset()
+    plain.reset()
+    shadowed._shadow_actions[1, 1:] = -1.0
+    charged = {True: 0, False: 0}
+    for t in range(300):
+        actions = np.full((2, 9), 0.05, np.float32)  # inside the band: no price
+        actions[:, 0] = 0.3 if t % 2 else -0.3  # |a| 0.3 -> (0.3 - 0.1) / 0.9 after the band
+        _, reward, _, infos = shadowed.step(actions)
+        _, reward_p, _, _ = plain.step(actions)
+        for i in range(2):
+            up = infos[i]["shadow_up"]
+            extra = np.float32(price * (0.2 / 0.9) / 9) if up else np.float32(0.0)
+            np.testing.assert_allclose(reward_p[i] - reward[i], extra, rtol=1e-5, atol=1e-6)
+            charged[up] += 1
+    assert charged[True] > 0 and charged[False] > 0
+
+
 def test_shadow_is_the_fixed_cpg_of_the_same_episode() -> None:
     """After a reset the shadow holds the learner's state; stepped with action 0 it is
     the fixed CPG bit for bit (a learner also sending 0 stays equal to it)."""
@@ -82,10 +108,15 @@ def test_shadow_fall_config_makes_the_shadow_env_and_is_checked(tmp_path: Path) 
     assert isinstance(env, CPGShadowVecEnv) and env.penalty == 50.0
     assert not isinstance(ppo.make_eval_env(cfg), CPGShadowVecEnv)  # evaluation sees the plain env
     assert not isinstance(ppo.make_vec_env(ppo.resolved_config(TINY)), CPGShadowVecEnv)
+    priced = ppo.make_vec_env(ppo.resolved_config(TINY, {"shadow_action_price": 2.0}))
+    assert isinstance(priced, CPGShadowVecEnv) and priced.action_price == 2.0 and priced.penalty == 0.0
     for override, message in (({"shadow_fall": -1.0}, r"shadow_fall: -1\.0 is outside"),
                               ({"shadow_speed_term": "never"}, "shadow_speed_term: must be one of"),
                               ({"shadow_fall": 5.0, "backend": "rllib"},
-                               "shadow_fall: the fixed-CPG shadow is for kind: biped")):
+                               "shadow_fall: the fixed-CPG shadow is for kind: biped"),
+                              ({"shadow_action_price": -0.5}, r"shadow_action_price: -0\.5 is outside"),
+                              ({"shadow_action_price": 1.0, "backend": "rllib"},
+                               "shadow_action_price: the fixed-CPG shadow is for kind: biped")):
         path = tmp_path / "bad.yaml"
         path.write_text(yaml.safe_dump({"base": str(TINY), **override}))
         with pytest.raises(ValueError, match=message):
