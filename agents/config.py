@@ -52,6 +52,12 @@ NORMALIZE_DEFAULTS: dict[str, Any] = {"norm_obs": True, "norm_reward": True, "cl
 """``VecNormalize`` settings of ``normalize: true`` (SB3's defaults)."""
 SAMPLERS = ("choice", "uniform", "loguniform", "randint", "grid")
 METRIC = "episode_return_mean"
+SHADOW_SPEED_TERMS = ("always", "after_shadow_fall")
+"""``shadow_speed_term``: the env's speed term paid always, or only once the shadow has fallen."""
+MAX_SHADOW_FALL = 1.0e6
+"""Largest ``shadow_fall`` (reward units)."""
+MAX_SHADOW_ACTION_PRICE = 1.0e3
+"""Largest ``shadow_action_price`` (reward units per unit mean |a|)."""
 
 
 # --- reading YAML -----------------------------------------------------------------------------
@@ -223,11 +229,11 @@ class TrainConfig(Config):
     backend: str = choice("sb3", "rllib", default="sb3")
     rllib: RLlibSettings = nested(RLlibSettings)
     normalize: NormalizeSettings | None = custom(_normalize, default=None, text="true, false or a mapping")
-    shadow_fall: float = number(0.0, 1.0e6, default=0.0,
+    shadow_fall: float = number(0.0, MAX_SHADOW_FALL, default=0.0,
                                 doc="extra fall penalty where the fixed CPG is still up (agents.cpg_shadow)")
-    shadow_speed_term: str = choice("always", "after_shadow_fall", default="always",
+    shadow_speed_term: str = choice(*SHADOW_SPEED_TERMS, default="always",
                                     doc="with shadow_fall: pay the speed term always or once the shadow fell")
-    shadow_action_price: float = number(0.0, 1.0e3, default=0.0,
+    shadow_action_price: float = number(0.0, MAX_SHADOW_ACTION_PRICE, default=0.0,
                                         doc="extra price on mean |a| while the fixed-CPG shadow is up")
 
     @property

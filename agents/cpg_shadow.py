@@ -30,19 +30,13 @@ from typing import Any
 import numpy as np
 from stable_baselines3.common.vec_env.base_vec_env import VecEnvObs, VecEnvStepReturn
 
+from agents.config import MAX_SHADOW_ACTION_PRICE, MAX_SHADOW_FALL, SHADOW_SPEED_TERMS
 from agents.sb3_vec import TagaSB3VecEnv
 from taga_envs.envs.core import deadband
 from taga_envs.envs.vector import TagaBipedVectorEnv
 from taga_envs.validation import choice, real
 
-__all__ = ["SPEED_TERMS", "CPGShadowVecEnv"]
-SPEED_TERMS = ("always", "after_shadow_fall")
-"""When the env's speed term is paid: always, or only once the shadow has fallen."""
-
-MAX_PENALTY = 1.0e6
-"""Largest avoidable-fall penalty (reward units)."""
-MAX_ACTION_PRICE = 1.0e3
-"""Largest extra action price while the shadow is up (reward units per unit mean |a|)."""
+__all__ = ["CPGShadowVecEnv"]
 
 
 class CPGShadowVecEnv(TagaSB3VecEnv):
@@ -52,7 +46,7 @@ class CPGShadowVecEnv(TagaSB3VecEnv):
         num_envs: number of learner bipeds (and of shadows).
         penalty: extra reward taken on a learner's fall while its shadow (action 0 from the
             same reset) has not fallen, in reward units, >= 0.
-        speed_term: ``SPEED_TERMS``: "always" (the env's reward) or "after_shadow_fall".
+        speed_term: ``agents.config.SHADOW_SPEED_TERMS``: "always" (the env's reward) or "after_shadow_fall".
         action_price: extra price per step on mean(|a|) (after the dead band) while the
             shadow is up, reward units, >= 0 (0: none).
         seeds, **env_kwargs: as ``TagaSB3VecEnv``.
@@ -64,9 +58,9 @@ class CPGShadowVecEnv(TagaSB3VecEnv):
 
     def __init__(self, num_envs: int = 1, *, penalty: float, speed_term: str = "always",
                  action_price: float = 0.0, seeds: Any = None, **env_kwargs: Any) -> None:
-        self.penalty = real("shadow_fall", penalty, 0.0, MAX_PENALTY)
-        self.speed_term = choice("shadow_speed_term", speed_term, SPEED_TERMS)
-        self.action_price = real("shadow_action_price", action_price, 0.0, MAX_ACTION_PRICE)
+        self.penalty = real("shadow_fall", penalty, 0.0, MAX_SHADOW_FALL)
+        self.speed_term = choice("shadow_speed_term", speed_term, SHADOW_SPEED_TERMS)
+        self.action_price = real("shadow_action_price", action_price, 0.0, MAX_SHADOW_ACTION_PRICE)
         super().__init__(num_envs, seeds=seeds, **env_kwargs)
         self.shadow = TagaBipedVectorEnv(num_envs, **env_kwargs)
         self.shadow.reset(seed=0)  # any start: every shadow episode is copied from its learner

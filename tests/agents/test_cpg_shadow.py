@@ -9,8 +9,8 @@ import pytest
 import yaml
 
 from agents import ppo
-from agents.config import TrainConfig
-from agents.cpg_shadow import SPEED_TERMS, CPGShadowVecEnv
+from agents.config import SHADOW_SPEED_TERMS, TrainConfig
+from agents.cpg_shadow import CPGShadowVecEnv
 from agents.sb3_vec import TagaSB3VecEnv
 from taga_envs.envs.core import RewardWeights
 
@@ -21,7 +21,7 @@ KWARGS = dict(action_mode="u0+gains", action_deadzone=0.1, max_episode_steps=150
               curriculum=str(ROOT / "configs" / "terrain" / "randomized.yaml"))
 
 
-@pytest.mark.parametrize("speed_term", SPEED_TERMS)
+@pytest.mark.parametrize("speed_term", SHADOW_SPEED_TERMS)
 def test_shadow_changes_only_the_reward_of_falls_the_cpg_does_not_take(speed_term: str) -> None:
     """Envs 0-1 halve every sensory gain (they fall where the CPG walks), envs 2-3 send
     action 0 (they are the CPG, so their falls are never avoidable; env 3's shadow is made
