@@ -32,7 +32,7 @@ from stable_baselines3.common.vec_env.base_vec_env import VecEnvObs, VecEnvStepR
 
 from agents.config import MAX_SHADOW_ACTION_PRICE, MAX_SHADOW_FALL, SHADOW_SPEED_TERMS
 from agents.sb3_vec import TagaSB3VecEnv
-from taga_envs.envs.core import deadband
+from taga_envs.envs.core import acted_action
 from taga_envs.envs.vector import TagaBipedVectorEnv
 from taga_envs.validation import choice, real
 
@@ -102,8 +102,7 @@ class CPGShadowVecEnv(TagaSB3VecEnv):
 
     def _action_size(self) -> np.ndarray:
         """mean(|a|) per learner of this step's actions, clipped and through the env's dead band."""
-        acted = deadband(np.clip(self._actions, -1.0, 1.0), self.venv.core.action_deadzone)
-        return np.mean(np.abs(acted), axis=1)
+        return np.mean(np.abs(acted_action(self._actions, self.venv.core.action_deadzone)), axis=1)
 
     def _speed_term(self, infos: list[dict[str, Any]]) -> np.ndarray:
         """The env's speed term of this step per learner (float32, as the rewards)."""

@@ -139,6 +139,12 @@ def deadband(action: np.ndarray, width: float) -> np.ndarray:
     return np.sign(action) * np.maximum(np.abs(action) - width, 0.0) / (1.0 - width)
 
 
+def acted_action(action: np.ndarray, width: float) -> np.ndarray:
+    """``action`` as it takes effect and is priced: clipped to [-1, 1], then ``deadband``
+    of ``width``."""
+    return deadband(np.clip(action, -1.0, 1.0), width)
+
+
 def check_deadzone(name: str, width: Any) -> float:
     """A dead band width in [0, 0.5) (``deadband``)."""
     return real(name, width, 0.0, 0.5, high_open=True)
@@ -311,7 +317,7 @@ class BipedEnvCore:
                              f"{self.action_mode!r}, got {np.shape(actions)}")
         self._bind()
         if self.action_deadzone > 0.0:
-            a = deadband(np.clip(a, -1.0, 1.0), self.action_deadzone)
+            a = acted_action(a, self.action_deadzone)
         # float() / int() at every call: numba compiles one specialization per argument
         # type, and an int or an np.float32 here would compile the helper again.
         if not fastpath.apply_actions(a, float(self.params.u0), U0_RANGE, GAIN_OCTAVES, HIP_RANGE,
