@@ -235,6 +235,8 @@ class TrainConfig(Config):
                                     doc="with shadow_fall: pay the speed term always or once the shadow fell")
     shadow_action_price: float = number(0.0, MAX_SHADOW_ACTION_PRICE, default=0.0,
                                         doc="extra price on mean |a| while the fixed-CPG shadow is up")
+    shadow_replay: float = number(0.0, 1.0, default=0.0,
+                                  doc="probability that an episode restarts one with an avoidable fall")
 
     @property
     def env_config_class(self) -> type:
@@ -251,7 +253,7 @@ class TrainConfig(Config):
         if self.ppo.batch_size > rollout:
             raise ConfigError("ppo.batch_size", f"= {self.ppo.batch_size} exceeds the rollout size "
                               f"n_steps x envs = {rollout}")
-        for key in ("shadow_fall", "shadow_action_price"):
+        for key in ("shadow_fall", "shadow_action_price", "shadow_replay"):
             if getattr(self, key) > 0.0 and (self.kind != "biped" or self.backend != "sb3"):
                 raise ConfigError(key, "the fixed-CPG shadow is for kind: biped with backend: sb3")
         if self.curriculum is not None:

@@ -19,12 +19,20 @@ prices remain); once the shadow has fallen, the learner is paid for walking on a
 shadow is up costs ``action_price`` x mean(|a|) more (|a| after the env's dead band, as
 the env's own absolute action price), on top of the env's price, which stays.
 
+``replay`` > 0 brings those episodes back: the start of every episode with an avoidable
+fall (its reset state: terrain, pending pushes, initial noise) goes into a buffer of the
+last ``REPLAY_BUFFER``, and each new episode restarts one of them, drawn uniformly, with
+probability ``replay`` (the row keeps its own generator and curriculum, so its later
+fresh episodes are the draws they would have been). The learner meets again the terrains
+and pushes where it fell and the CPG walked, which the mixture draws rarely.
+
 The shadow is privileged training information (the policy never observes it) and costs
 one more kernel call of N bipeds per step. Evaluation and ``bench`` never use it.
 """
 
 from __future__ import annotations
 
+import logging
 from typing import Any
 
 import numpy as np
@@ -32,11 +40,19 @@ from stable_baselines3.common.vec_env.base_vec_env import VecEnvObs, VecEnvStepR
 
 from agents.config import MAX_SHADOW_ACTION_PRICE, MAX_SHADOW_FALL, SHADOW_SPEED_TERMS
 from agents.sb3_vec import TagaSB3VecEnv
-from taga_envs.envs.core import acted_action
+from taga_envs.envs.core import acted_action, set_rng_state
 from taga_envs.envs.vector import TagaBipedVectorEnv
 from taga_envs.validation import choice, real
 
-__all__ = ["CPGShadowVecEnv"]
+__all__ = ["REPLAY_BUFFER", "REPLAY_SEED", "CPGShadowVecEnv"]
+
+REPLAY_BUFFER = 256
+"""Episode starts the replay keeps (the latest avoidable falls)."""
+REPLAY_SEED = 12345
+"""The replay's draws come from ``np.random.default_rng(REPLAY_SEED + seed)`` (``seed()``)."""
+REPLAY_LOG_RATE = 0.01
+"""Share of the steps with an episode end that log the buffer's figures (``logging``, INFO)."""
+_log = logging.getLogger(__name__)
 
 
 class CPGShadowVecEnv(TagaSB3VecEnv):
@@ -49,38 +65,74 @@ class CPGShadowVecEnv(TagaSB3VecEnv):
         speed_term: ``agents.config.SHADOW_SPEED_TERMS``: "always" (the env's reward) or "after_shadow_fall".
         action_price: extra price per step on mean(|a|) (after the dead band) while the
             shadow is up, reward units, >= 0 (0: none).
+        replay: probability in [0, 1] that an episode restarts one with an avoidable fall
+            (0: none).
         seeds, **env_kwargs: as ``TagaSB3VecEnv``.
 
     ``infos[i]["shadow_up"]`` tells, every step, whether learner i's shadow was up after
     it; ``infos[i]["avoidable_fall"]`` is set on every episode end: True where the learner
-    fell with its shadow up.
+    fell with its shadow up. ``replay_figures`` counts the buffer, the starts added and
+    the episodes replayed.
     """
 
     def __init__(self, num_envs: int = 1, *, penalty: float, speed_term: str = "always",
-                 action_price: float = 0.0, seeds: Any = None, **env_kwargs: Any) -> None:
+                 action_price: float = 0.0, replay: float = 0.0, seeds: Any = None,
+                 **env_kwargs: Any) -> None:
         self.penalty = real("shadow_fall", penalty, 0.0, MAX_SHADOW_FALL)
         self.speed_term = choice("shadow_speed_term", speed_term, SHADOW_SPEED_TERMS)
         self.action_price = real("shadow_action_price", action_price, 0.0, MAX_SHADOW_ACTION_PRICE)
+        self.replay = real("shadow_replay", replay, 0.0, 1.0)
+        self._replay_rng = np.random.default_rng(REPLAY_SEED)
+        self._replay_buffer: list[dict[str, Any]] = []
+        self._replay_counts = {"added": 0, "replayed": 0}
         super().__init__(num_envs, seeds=seeds, **env_kwargs)
+        self._starts: list[dict[str, Any] | None] = [None] * num_envs
         self.shadow = TagaBipedVectorEnv(num_envs, **env_kwargs)
         self.shadow.reset(seed=0)  # any start: every shadow episode is copied from its learner
         self._shadow_actions = np.zeros((num_envs, self.venv.core.n_actions), np.float32)
         self.shadow_up = np.ones(num_envs, dtype=bool)
 
+    @property
+    def replay_figures(self) -> dict[str, int]:
+        """``buffer`` (starts held), ``added`` and ``replayed`` (episodes) so far."""
+        return {"buffer": len(self._replay_buffer), **self._replay_counts}
+
+    def seed(self, seed: int | None = None) -> Any:
+        """As ``TagaSB3VecEnv.seed``; also reseeds the replay's draws (``REPLAY_SEED``)."""
+        if seed is not None:
+            self._replay_rng = np.random.default_rng(REPLAY_SEED + int(seed))
+        return super().seed(seed)
+
     def _sync(self, envs: np.ndarray) -> None:
-        """Copy the learners' fresh episodes ``envs`` into their shadows."""
+        """Start the learners' fresh episodes ``envs`` (maybe replayed) and copy them into
+        their shadows."""
         for i in envs:
-            self.shadow.set_state(self.venv.get_state(index=int(i)))
+            i = int(i)
+            if self._replay_buffer and self._replay_rng.random() < self.replay:
+                pick = int(self._replay_rng.integers(len(self._replay_buffer)))
+                self._restart(i, self._replay_buffer[pick])
+            self._starts[i] = self.venv.get_state(index=i)
+            self.shadow.set_state(self.venv.get_state(index=i))  # its own copy: the start is kept
         self.shadow_up[envs] = True
+
+    def _restart(self, i: int, start: dict[str, Any]) -> None:
+        """Learner ``i`` from the episode start ``start``, with its own generator and curriculum."""
+        own = self.venv.get_state(index=i)
+        self.venv.set_state(start, index=i)
+        set_rng_state(self.venv._rngs[i], own["rngs"][0])
+        if self.venv.curricula is not None:
+            self.venv.curricula[i].load_state_dict(own["curricula"][0])
+        self._replay_counts["replayed"] += 1
 
     def reset(self) -> VecEnvObs:
         """Reset every learner and start every shadow from its learner's state."""
-        obs = super().reset()
+        super().reset()
         self._sync(np.arange(self.num_envs))
-        return obs
+        return self.venv.core.observe()["obs"].copy()
 
     def step_wait(self) -> VecEnvStepReturn:
         """Step learners and shadows; a learner's fall with its shadow up costs ``penalty``."""
+        starts = list(self._starts)
         _, _, shadow_terminated, _, _ = self.shadow.step(self._shadow_actions)
         self.shadow_up &= ~shadow_terminated
         obs, reward, dones, infos = super().step_wait()
@@ -97,7 +149,18 @@ class CPGShadowVecEnv(TagaSB3VecEnv):
             if avoidable:
                 reward[i] -= np.float32(self.penalty)
         if ended.size:
-            self._sync(ended)
+            self._sync(ended)  # a replayed start changes the state the reset left
+            obs[ended] = self.venv.core.observe()["obs"][ended]
+        if self.replay > 0.0:
+            # Starts of this step's avoidable falls join after this step's draws.
+            for i in ended:
+                if infos[i]["avoidable_fall"]:
+                    self._replay_buffer.append(starts[i])
+                    self._replay_counts["added"] += 1
+                    if len(self._replay_buffer) > REPLAY_BUFFER:
+                        self._replay_buffer.pop(0)
+            if ended.size and self._replay_rng.random() < REPLAY_LOG_RATE:
+                _log.info("shadow replay: %s", self.replay_figures)
         return obs, reward, dones, infos
 
     def _action_size(self) -> np.ndarray:

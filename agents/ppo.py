@@ -42,6 +42,8 @@ shadow_speed_term      with ``shadow_fall``: ``always`` (default) or ``after_sha
                        term while the shadow walks)
 shadow_action_price    biped: extra price on mean(|a|) (after the dead band) on every step the
                        fixed-CPG shadow is up, default 0
+shadow_replay          biped: probability that a training episode restarts one where the learner
+                       fell with its fixed-CPG shadow up (hard-example replay), default 0
 =====================  ==========================================================================
 
 A run folder holds ``config.yaml`` (the resolved config), ``tb/`` (TensorBoard),
@@ -128,9 +130,9 @@ def make_vec_env(
         return PairBatchSB3VecEnv(n, seeds=seeds, **kwargs)
     if curriculum and cfg.get("curriculum"):
         kwargs["curriculum"] = cfg["curriculum"]
-    if shadow and (cfg.get("shadow_fall") or cfg.get("shadow_action_price")):
+    if shadow and (cfg.get("shadow_fall") or cfg.get("shadow_action_price") or cfg.get("shadow_replay")):
         return CPGShadowVecEnv(n, penalty=cfg["shadow_fall"], speed_term=cfg["shadow_speed_term"],
-                               action_price=cfg["shadow_action_price"],
+                               action_price=cfg["shadow_action_price"], replay=cfg["shadow_replay"],
                                seeds=seeds, **kwargs)
     return TagaSB3VecEnv(n, seeds=seeds, **kwargs)
 

@@ -10,7 +10,7 @@ import yaml
 
 from agents import ppo
 from agents.config import SHADOW_SPEED_TERMS, TrainConfig
-from agents.cpg_shadow import CPGShadowVecEnv
+from agents.cpg_shadow import REPLAY_BUFFER, CPGShadowVecEnv
 from agents.sb3_vec import TagaSB3VecEnv
 from taga_envs.envs.core import RewardWeights
 
@@ -110,16 +110,62 @@ def test_shadow_fall_config_makes_the_shadow_env_and_is_checked(tmp_path: Path) 
     assert not isinstance(ppo.make_vec_env(ppo.resolved_config(TINY)), CPGShadowVecEnv)
     priced = ppo.make_vec_env(ppo.resolved_config(TINY, {"shadow_action_price": 2.0}))
     assert isinstance(priced, CPGShadowVecEnv) and priced.action_price == 2.0 and priced.penalty == 0.0
+    replaying = ppo.make_vec_env(ppo.resolved_config(TINY, {"shadow_replay": 0.25}))
+    assert isinstance(replaying, CPGShadowVecEnv) and replaying.replay == 0.25 and replaying.penalty == 0.0
     for override, message in (({"shadow_fall": -1.0}, r"shadow_fall: -1\.0 is outside"),
                               ({"shadow_speed_term": "never"}, "shadow_speed_term: must be one of"),
                               ({"shadow_fall": 5.0, "backend": "rllib"},
                                "shadow_fall: the fixed-CPG shadow is for kind: biped"),
                               ({"shadow_action_price": -0.5}, r"shadow_action_price: -0\.5 is outside"),
                               ({"shadow_action_price": 1.0, "backend": "rllib"},
-                               "shadow_action_price: the fixed-CPG shadow is for kind: biped")):
+                               "shadow_action_price: the fixed-CPG shadow is for kind: biped"),
+                              ({"shadow_replay": 1.5}, r"shadow_replay: 1\.5 is outside"),
+                              ({"shadow_replay": 0.5, "backend": "rllib"},
+                               "shadow_replay: the fixed-CPG shadow is for kind: biped")):
         path = tmp_path / "bad.yaml"
         path.write_text(yaml.safe_dump({"base": str(TINY), **override}))
         with pytest.raises(ValueError, match=message):
             TrainConfig.from_yaml(path)
     with pytest.raises(ValueError, match="shadow_fall"):
         CPGShadowVecEnv(1, penalty=float("nan"))
+
+
+def _episode_starts(env: CPGShadowVecEnv, steps: int) -> tuple[list[list[np.ndarray]], int]:
+    """The first observation of every episode of each of ``env``'s rows over ``steps``
+    steps (rows 0-1 halve every sensory gain: they fall where the CPG walks), and the
+    number of avoidable falls."""
+    starts = [[row.copy()] for row in env.reset()]
+    avoidable = 0
+    actions = np.zeros((env.num_envs, 9), np.float32)
+    actions[:2, 1:] = -1.0
+    for _ in range(steps):
+        obs, _, dones, infos = env.step(actions)
+        for i in np.nonzero(dones)[0]:
+            starts[i].append(obs[i].copy())
+            avoidable += infos[i]["avoidable_fall"]
+    return starts, avoidable
+
+
+def test_replay_restarts_avoidable_falls_and_leaves_the_fresh_episodes_as_they_were() -> None:
+    """With ``replay`` 0.5 every avoidable fall's episode start joins the buffer and some
+    episodes restart one of them (the first observation of that episode); every other
+    episode of a row is the one the same row has at that place without replay (a replay
+    takes the place of one fresh draw and does not move the row's later draws)."""
+    replayed = CPGShadowVecEnv(3, penalty=PENALTY, replay=0.5, **KWARGS)
+    plain = CPGShadowVecEnv(3, penalty=PENALTY, **KWARGS)
+    replayed.seed(4)
+    plain.seed(4)
+    starts, avoidable = _episode_starts(replayed, 1200)
+    fresh, _ = _episode_starts(plain, 2400)
+    figures = replayed.replay_figures
+    assert figures["added"] == avoidable > 0 and figures["buffer"] == min(avoidable, REPLAY_BUFFER)
+    assert plain.replay_figures == {"buffer": 0, "added": 0, "replayed": 0}
+    falls = [s for row in range(2) for s in starts[row]]
+    again = 0
+    for row in range(3):
+        assert len(fresh[row]) >= len(starts[row])
+        for start, own in zip(starts[row], fresh[row], strict=False):
+            if not np.array_equal(start, own):
+                assert any(np.array_equal(start, s) for s in falls)  # a replayed start
+                again += 1
+    assert again == figures["replayed"] > 0
