@@ -182,6 +182,10 @@ class TagaBipedVectorEnv(VectorEnv):
             # Ignored actions of restarting envs must not trip the finiteness check; the
             # caller's array is never written (np.where makes a new one).
             a = np.where(restart[:, None], 0.0, a)
+        # Checked before the autoresets: they draw from the envs' generators, so a step
+        # refused after them would leave the envs reset and reset them again next step.
+        if not np.isfinite(a).all():
+            raise ValueError("action must be finite (got NaN or inf)")
         for i in np.nonzero(restart)[0]:
             self._reset_env(int(i))
         self.core.apply_actions(a)

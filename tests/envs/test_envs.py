@@ -368,3 +368,21 @@ def test_action_deadzone_inside_is_the_fixed_cpg_and_outside_reaches_the_bound()
         banded.step(np.full((2, 9), np.nan))
     with pytest.raises(ValueError, match="action_deadzone"):
         TagaBipedVectorEnv(1, action_deadzone=0.5)
+
+
+def test_vector_env_refused_step_resets_no_env():
+    """A NaN action is refused before the pending autoresets draw from their generators:
+    the refused step changes nothing, and the next step equals an env never given it."""
+    pair = [TagaBipedVectorEnv(2, init_noise=0.05, max_episode_steps=2) for _ in range(2)]
+    zero = np.zeros((2, 9))
+    for vec in pair:
+        vec.reset(seed=0)
+        vec.step(zero)
+        vec.step(zero)  # both envs truncated: autoreset pending
+        vec.reset_env(1)
+    bad = zero.copy()
+    bad[1, 0] = np.nan  # env 1 acts; env 0's row would be ignored
+    with pytest.raises(ValueError, match="finite"):
+        pair[0].step(bad)
+    first, second = (vec.step(zero)[0] for vec in pair)
+    np.testing.assert_array_equal(first, second)
