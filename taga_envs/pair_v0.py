@@ -15,8 +15,9 @@ from __future__ import annotations
 
 from typing import Any
 
-from pettingzoo.utils import parallel_to_aec
+from pettingzoo.utils.conversions import parallel_to_aec_wrapper
 from pettingzoo.utils.env import AECEnv
+from pettingzoo.utils.wrappers import OrderEnforcingWrapper
 
 from .envs.pair import TagaPairEnv
 
@@ -28,9 +29,23 @@ def parallel_env(**kwargs: Any) -> TagaPairEnv:
     return TagaPairEnv(**kwargs)
 
 
+class _PairAEC(parallel_to_aec_wrapper):
+    """PettingZoo's parallel-to-AEC conversion, checking each action at its own ``step``.
+
+    The conversion buffers biped_0's action until biped_1 acts; a bad one buffered would
+    make biped_1's valid step raise, and every later step, until a reset."""
+
+    def step(self, action: Any) -> None:
+        agent = self.agent_selection
+        if not (self.terminations[agent] or self.truncations[agent]):  # a dead agent passes None
+            self.env.check_action(agent, action)
+        super().step(action)
+
+
 def raw_env(**kwargs: Any) -> AECEnv:
-    """The AEC env without wrappers: ``parallel_to_aec(TagaPairEnv(**kwargs))``."""
-    return parallel_to_aec(TagaPairEnv(**kwargs))
+    """The AEC env: ``parallel_to_aec(TagaPairEnv(**kwargs))``, each action checked at
+    its own ``step`` (a refused one is not buffered)."""
+    return OrderEnforcingWrapper(_PairAEC(TagaPairEnv(**kwargs)))
 
 
 def env(**kwargs: Any) -> AECEnv:

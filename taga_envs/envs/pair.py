@@ -554,12 +554,17 @@ class TagaPairEnv(ParallelEnv):
         for agent in AGENTS:
             if agent not in actions:
                 raise ValueError(f"actions has no entry for live agent {agent!r}")
-            value = action_array(f"action for {agent}", actions[agent], (1,))
-            a = float(value[0])  # one element: Python float arithmetic beats np.clip on a scalar
-            if not math.isfinite(a):
-                raise ValueError(f"action for {agent} must be finite, got {value}")
-            clipped.append(min(max(a, -1.0), 1.0))
+            clipped.append(self.check_action(agent, actions[agent]))
         return np.array(clipped)
+
+    def check_action(self, agent: str, action: Any) -> float:
+        """``agent``'s action (a finite ``(1,)`` array) clipped to [-1, 1], or a
+        ``ValueError`` naming the agent (the AEC env checks each action at its own step)."""
+        value = action_array(f"action for {agent}", action, (1,))
+        a = float(value[0])  # one element: Python float arithmetic beats np.clip on a scalar
+        if not math.isfinite(a):
+            raise ValueError(f"action for {agent} must be finite, got {value}")
+        return min(max(a, -1.0), 1.0)
 
     def step(self, actions: Mapping[str, Any]):
         if not self.agents:

@@ -543,3 +543,18 @@ def test_residual_deadzone_is_equation5_inside_and_reaches_the_bound_outside():
     assert np.isclose(rew_o["biped_0"], rew_p["biped_0"], rtol=1e-5, atol=1e-6)
     with pytest.raises(ValueError, match="residual_deadzone"):
         pair_v0.parallel_env(**{**common, "residual_deadzone": 0.5})
+
+
+def test_aec_refuses_a_bad_action_at_its_own_step_and_buffers_nothing():
+    aec = pair_v0.env()
+    aec.reset(seed=0)
+    with pytest.raises(ValueError, match="action for biped_0 must be finite"):
+        aec.step(np.array([np.nan], np.float32))
+    assert aec.agent_selection == "biped_0"  # still biped_0's turn
+    aec.step(np.zeros(1, np.float32))
+    aec.step(np.zeros(1, np.float32))  # biped_1's valid step steps the pair
+    assert aec.agent_selection == "biped_0"
+    aec.step(np.zeros(1, np.float32))
+    with pytest.raises(ValueError, match="action for biped_1 must have shape"):
+        aec.step(np.zeros(2, np.float32))
+    aec.step(np.zeros(1, np.float32))
