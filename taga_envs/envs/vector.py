@@ -152,7 +152,9 @@ class TagaBipedVectorEnv(VectorEnv):
         if seed is None:
             return [None] * self.num_envs
         if isinstance(seed, (int, np.integer)) and not isinstance(seed, (bool, np.bool_)):
-            return [int(seed) + i for i in range(self.num_envs)]
+            # Checked here, before reset records the cut episodes in the curricula.
+            first = integer("seed", seed, 0)
+            return [first + i for i in range(self.num_envs)]
         if not isinstance(seed, (list, tuple, np.ndarray)):
             raise InputTypeError(f"seed must be an int, a list of num_envs ints or None, got {show(seed)}")
         seeds = list(seed)

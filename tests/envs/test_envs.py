@@ -386,3 +386,14 @@ def test_vector_env_refused_step_resets_no_env():
         pair[0].step(bad)
     first, second = (vec.step(zero)[0] for vec in pair)
     np.testing.assert_array_equal(first, second)
+
+
+def test_vector_env_refuses_a_negative_seed_before_recording_the_curriculum():
+    vec = TagaBipedVectorEnv(2, curriculum=_quick_curriculum(), max_episode_steps=150)
+    vec.reset(seed=0)
+    for _ in range(5):
+        vec.step(np.zeros((2, 9)))
+    before = [c.state_dict() for c in vec.curricula]
+    with pytest.raises(ValueError, match="seed"):
+        vec.reset(seed=-1)
+    assert [c.state_dict() for c in vec.curricula] == before
