@@ -11,7 +11,7 @@ from gymnasium import spaces
 from ..extras import require_pygame
 from ..model import MAX_PUSHES, NOMINAL, BipedParams, Push, Terrain
 from ..model.batch import check_pushes, check_snapshot
-from ..validation import action_array, integer
+from ..validation import action_array, flag, integer, show
 from .core import (
     CONTROL_DT,
     ENV_DT,
@@ -23,6 +23,7 @@ from .core import (
     TerrainSource,
     check_config,
     check_render_mode,
+    check_rng_state,
     env_config,
     episode_succeeded,
     resolve_terrain,
@@ -273,13 +274,24 @@ class TagaBipedEnv(gym.Env):
         configuration."""
         check_snapshot(snapshot, "TagaBipedEnv")
         check_config(snapshot["config"], self._config())
+        # Every part is checked before any is restored: a refused snapshot changes nothing.
+        self.core.check_state(snapshot["core"], np.arange(1))
+        check_rng_state(self.np_random, snapshot["rng"], "snapshot['rng']")
+        check_rng_state(self.action_space.np_random, snapshot["action_space_rng"],
+                        "snapshot['action_space_rng']")
+        if self.curriculum is not None:
+            self.curriculum.copy().load_state_dict(snapshot["curriculum"])
+        episode_open = flag("snapshot['episode_open']", snapshot["episode_open"])
+        spec = snapshot["terrain_spec"]
+        if not isinstance(spec, str):
+            raise ValueError(f"snapshot['terrain_spec'] must be a string, got {show(spec)}")
         self.core.set_state(snapshot["core"], np.arange(1))
         set_rng_state(self.np_random, snapshot["rng"])
         set_rng_state(self.action_space.np_random, snapshot["action_space_rng"])
         if self.curriculum is not None:
             self.curriculum.load_state_dict(snapshot["curriculum"])
-        self._episode_open = bool(snapshot["episode_open"])
-        self._terrain_spec = str(snapshot["terrain_spec"])
+        self._episode_open = episode_open
+        self._terrain_spec = spec
 
 
 TagaBipedEnv.__doc__ = TagaBipedEnv.__doc__.replace(

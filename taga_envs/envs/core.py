@@ -199,11 +199,22 @@ def rng_state(rng: np.random.Generator) -> dict[str, Any]:
     return rng.bit_generator.state
 
 
-def set_rng_state(rng: np.random.Generator, state: Mapping[str, Any]) -> None:
-    """Put ``rng`` back at ``state`` (from ``rng_state``), in place."""
-    if not isinstance(state, Mapping) or state.get("bit_generator") != type(rng.bit_generator).__name__:
-        raise ValueError(f"snapshot: an RNG state of {type(rng.bit_generator).__name__} was expected, "
-                         f"got {show(state)}")
+def check_rng_state(rng: np.random.Generator, state: Any, name: str = "snapshot") -> None:
+    """Raise a ``ValueError`` naming ``name`` unless ``state`` is a valid state of
+    ``rng``'s bit generator (tried on a scratch one: ``rng`` is not changed)."""
+    kind = type(rng.bit_generator)
+    if not isinstance(state, Mapping) or state.get("bit_generator") != kind.__name__:
+        raise ValueError(f"{name}: an RNG state of {kind.__name__} was expected, got {show(state)}")
+    try:
+        kind().state = dict(state)
+    except (TypeError, ValueError, KeyError) as err:  # numpy's own errors name no field
+        raise ValueError(f"{name}: not a valid {kind.__name__} state ({err}): {show(state)}") from None
+
+
+def set_rng_state(rng: np.random.Generator, state: Mapping[str, Any], name: str = "snapshot") -> None:
+    """Put ``rng`` back at ``state`` (from ``rng_state``), in place; a bad state raises a
+    ``ValueError`` naming ``name`` and leaves ``rng`` as it was."""
+    check_rng_state(rng, state, name)
     rng.bit_generator.state = dict(state)
 
 
@@ -468,13 +479,24 @@ class BipedEnvCore:
     def set_state(self, snapshot: Mapping[str, Any], indices: np.ndarray) -> None:
         """Restore a ``get_state`` snapshot into bipeds ``indices`` (checked first: a
         refused snapshot changes nothing)."""
-        check_snapshot(snapshot, "BipedEnvCore")
-        for name in self._RUNNING:
-            mine, saved = getattr(self, name), snapshot[name.lstrip("_")]
-            if not isinstance(saved, np.ndarray) or saved.shape != (len(indices), *mine.shape[1:]) \
-                    or saved.dtype != mine.dtype:
-                raise ValueError(f"snapshot[{name.lstrip('_')!r}] must be a {mine.dtype} array of shape "
-                                 f"{(len(indices), *mine.shape[1:])}")
+        self.check_state(snapshot, indices)
         self.batch.set_state(snapshot["batch"], indices)
         for name in self._RUNNING:
             getattr(self, name)[indices] = snapshot[name.lstrip("_")]
+
+    def check_state(self, snapshot: Mapping[str, Any], indices: np.ndarray) -> None:
+        """Raise the ``ValueError`` ``set_state`` would, changing nothing (the envs check
+        every part of their snapshot before restoring any)."""
+        check_snapshot(snapshot, "BipedEnvCore")
+        for name in self._RUNNING:
+            key = name.lstrip("_")
+            mine, saved = getattr(self, name), snapshot.get(key)
+            if not isinstance(saved, np.ndarray) or saved.shape != (len(indices), *mine.shape[1:]) \
+                    or saved.dtype != mine.dtype:
+                raise ValueError(f"snapshot[{key!r}] must be a {mine.dtype} array of shape "
+                                 f"{(len(indices), *mine.shape[1:])}")
+            if saved.dtype.kind == "f" and not np.isfinite(saved).all():
+                raise ValueError(f"snapshot[{key!r}] must be finite (got NaN or inf)")
+        if (snapshot["steps"] < 0).any():
+            raise ValueError(f"snapshot['steps'] must be >= 0, got {show(snapshot['steps'])}")
+        self.batch.check_state(snapshot["batch"], indices)

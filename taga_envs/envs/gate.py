@@ -24,9 +24,13 @@ the batched adapter (K rows) give the same bits.
 
 from __future__ import annotations
 
+from collections.abc import Mapping
+from typing import Any
+
 import numpy as np
 
 from ..model.params import NOMINAL_STRIDE_PERIOD
+from ..validation import show
 
 RESIDUAL_GATES = ("time", "phase")
 """``residual_gate`` values: ``time`` (the residual acts from ``residual_delay`` s after the
@@ -94,13 +98,28 @@ class PhaseGate:
         return {"history": self.history.copy(), "samples": self.samples.copy(), "open": self.open.copy()}
 
     def set_state(self, state: dict[str, np.ndarray]) -> None:
-        """Restore ``get_state``'s copies (shapes checked)."""
-        history = np.array(state["history"], dtype=np.float64)
-        if history.shape != self.history.shape:
-            raise ValueError(f"gate history must have shape {self.history.shape}, got {history.shape}")
-        self.history = history
-        self.samples = np.array(state["samples"], dtype=np.int64).reshape(self.samples.shape)
-        self.open = np.array(state["open"], dtype=bool).reshape(self.open.shape)
+        """Restore ``get_state``'s copies (checked first: a refused state changes nothing)."""
+        self.history, self.samples, self.open = self.check_state(state)
+
+    def check_state(self, state: Any) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """``get_state``'s history, samples and gates as fresh arrays, or a ``ValueError``
+        naming the bad entry (a finite float history, non-negative int samples, bool gates,
+        each of this gate's shape)."""
+        if not isinstance(state, Mapping) or set(state) != {"history", "samples", "open"}:
+            raise ValueError(f"gate state must be a dict of history, samples and open, got {show(state)}")
+        out = []
+        for key, mine, kinds in (("history", self.history, "f"), ("samples", self.samples, "iu"),
+                                 ("open", self.open, "b")):
+            value = state[key]
+            ok = isinstance(value, np.ndarray) and value.dtype.kind in kinds and value.shape == mine.shape
+            if not ok:
+                raise ValueError(f"gate {key} must be a {mine.dtype} array of shape {mine.shape}, "
+                                 f"got {show(value)}")
+            out.append(value.astype(mine.dtype))  # a copy: the snapshot stays the caller's
+        history, samples, gates = out
+        if not np.isfinite(history).all() or (samples < 0).any():
+            raise ValueError("gate history must be finite and gate samples >= 0")
+        return history, samples, gates
 
 
 def stride_window(control_dt: float) -> int:

@@ -56,6 +56,7 @@ from .core import (
     check_config,
     check_deadzone,
     check_render_mode,
+    check_rng_state,
     check_snapshot,
     deadband,
     resolve_terrain,
@@ -716,6 +717,7 @@ class TagaPairEnv(ParallelEnv):
         if agents not in ([], list(AGENTS)):
             raise ValueError(f"snapshot['agents'] must be [] or {list(AGENTS)}, got {show(agents)}")
         phase_offset = _number("snapshot['phase_offset']", snapshot["phase_offset"], *PHASE_OFFSET_LIMITS)
+        parts = self._check_state(snapshot)  # all but the sim (checked against its character below)
         drawn, before = self.character_ranges is not None, self.character
         if drawn:  # the batch refuses a snapshot of other params: the drawn ones go first
             self._use_character(snapshot["character"])
@@ -730,15 +732,40 @@ class TagaPairEnv(ParallelEnv):
         set_rng_state(self._rng, snapshot["rng"])
         for agent, state in zip(AGENTS, snapshot["action_space_rngs"], strict=True):
             set_rng_state(self.action_spaces[agent].np_random, state)
-        self.steps = int(snapshot["steps"])
-        self._prev_counts = np.array(snapshot["prev_counts"], dtype=np.float64)
-        self._interaction_time = float(snapshot["interaction_time"])
+        self.steps = parts["steps"]
+        self._prev_counts = parts["prev_counts"]
+        self._interaction_time = parts["interaction_time"]
         self.agents = agents
-        self._core.hip_drive = np.array(snapshot["hip_drive"], dtype=np.float64)
-        self._terrain_spec = str(snapshot["terrain_spec"])
-        self._last_dx = np.array(snapshot["last_dx"], dtype=np.float64).reshape(2)
-        self._last_dv = np.array(snapshot["last_dv"], dtype=np.float64).reshape(2)
+        self._core.hip_drive = parts["hip_drive"]
+        self._terrain_spec = snapshot["terrain_spec"]
+        self._last_dx, self._last_dv = parts["last_dx"], parts["last_dv"]
         self._gate.set_state(snapshot["gate"])
+
+    def _check_state(self, snapshot: Mapping[str, Any]) -> dict[str, Any]:
+        """The snapshot's env-level values checked (``ValueError`` naming the key, nothing
+        changed): RNG states, step count, touchdown counts, interaction time (s), hip
+        drives, terrain spec, last dx (m) / dv (m/s), phase gate."""
+        check_rng_state(self._rng, snapshot["rng"], "snapshot['rng']")
+        rngs = snapshot["action_space_rngs"]
+        if not isinstance(rngs, (list, tuple)) or len(rngs) != len(AGENTS):
+            raise ValueError(f"snapshot['action_space_rngs'] must be a list of {len(AGENTS)} RNG states")
+        for j, (agent, state) in enumerate(zip(AGENTS, rngs, strict=True)):
+            check_rng_state(self.action_spaces[agent].np_random, state, f"snapshot['action_space_rngs'][{j}]")
+        spec = snapshot["terrain_spec"]
+        if not isinstance(spec, str):
+            raise ValueError(f"snapshot['terrain_spec'] must be a string, got {show(spec)}")
+        self._gate.check_state(snapshot["gate"])
+        parts: dict[str, Any] = {
+            "steps": integer("snapshot['steps']", snapshot["steps"], 0),
+            "interaction_time": real("snapshot['interaction_time']", snapshot["interaction_time"]),
+        }
+        shapes = {"prev_counts": (2, 2), "hip_drive": (2, 2), "last_dx": (2,), "last_dv": (2,)}
+        for key, shape in shapes.items():
+            value = action_array(f"snapshot[{key!r}]", snapshot[key], shape)
+            if not np.isfinite(value).all():
+                raise ValueError(f"snapshot[{key!r}] must be finite, got {show(snapshot[key])}")
+            parts[key] = value.copy()  # never the snapshot's own array
+        return parts
 
 
 TagaPairEnv.__doc__ = TagaPairEnv.__doc__.replace(

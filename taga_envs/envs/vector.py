@@ -33,6 +33,7 @@ from .core import (
     TerrainSource,
     check_config,
     check_render_mode,
+    check_rng_state,
     env_config,
     resolve_terrain,
     rng_state,
@@ -257,15 +258,13 @@ class TagaBipedVectorEnv(VectorEnv):
             envs = np.arange(self.num_envs)
         else:
             envs = np.array([self._env_index(snapshot["index"] if index is None else index)])
-        if self.curricula is not None:  # checked before anything changes
-            for j, i in enumerate(envs):
-                self.curricula[i].copy().load_state_dict(snapshot["curricula"][j])
+        self._check_state(snapshot, envs)  # every part before any is restored
         self.core.set_state(snapshot["core"], envs)
         for j, i in enumerate(envs):
             self._rngs[i] = np.random.Generator(type(self._rngs[i].bit_generator)())
             set_rng_state(self._rngs[i], snapshot["rngs"][j])
             self._terrains[i] = snapshot["terrains"][j]
-            self._terrain_specs[i] = str(snapshot["terrain_specs"][j])
+            self._terrain_specs[i] = snapshot["terrain_specs"][j]
             if self.curricula is not None:
                 self.curricula[i].load_state_dict(snapshot["curricula"][j])
         if snapshot["action_space_rng"] is not None:
@@ -273,3 +272,32 @@ class TagaBipedVectorEnv(VectorEnv):
         self._autoreset[envs] = snapshot["autoreset"]
         self._episode_open[envs] = snapshot["episode_open"]
         self._terrain_info = None
+
+    def _check_state(self, snapshot: dict[str, Any], envs: np.ndarray) -> None:
+        """Raise the ``ValueError`` (naming the snapshot key) that makes ``set_state``
+        refuse ``snapshot`` for ``envs``, changing nothing."""
+        k = len(envs)
+        for key in ("rngs", "terrains", "terrain_specs"):
+            value = snapshot[key]
+            if not isinstance(value, (list, tuple)) or len(value) != k:
+                raise ValueError(f"snapshot[{key!r}] must be a list of {k} entries, got {show(value)}")
+        for j, i in enumerate(envs):
+            check_rng_state(self._rngs[i], snapshot["rngs"][j], f"snapshot['rngs'][{j}]")
+            terrain, spec = snapshot["terrains"][j], snapshot["terrain_specs"][j]
+            if not isinstance(terrain, Terrain):
+                raise ValueError(f"snapshot['terrains'][{j}] must be a Terrain, got {show(terrain)}")
+            if not isinstance(spec, str):
+                raise ValueError(f"snapshot['terrain_specs'][{j}] must be a string, got {show(spec)}")
+        if snapshot["action_space_rng"] is not None:
+            check_rng_state(self.action_space.np_random, snapshot["action_space_rng"],
+                            "snapshot['action_space_rng']")
+        for key in ("autoreset", "episode_open"):
+            value = snapshot[key]
+            if not isinstance(value, np.ndarray) or value.dtype != bool or value.shape != (k,):
+                raise ValueError(f"snapshot[{key!r}] must be a bool array of shape ({k},), got {show(value)}")
+        if self.curricula is not None:
+            if not isinstance(snapshot["curricula"], (list, tuple)) or len(snapshot["curricula"]) != k:
+                raise ValueError(f"snapshot['curricula'] must be a list of {k} entries")
+            for j, i in enumerate(envs):
+                self.curricula[i].copy().load_state_dict(snapshot["curricula"][j])
+        self.core.check_state(snapshot["core"], envs)

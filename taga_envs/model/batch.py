@@ -792,6 +792,25 @@ class BipedBatch:
         object, another kernel layout or ``dt``, or bipeds with other ``BipedParams``;
         nothing changes then. A biped's terrain table is rewritten only if its terrain
         changed since the snapshot."""
+        target = self.check_state(snapshot, indices)
+        terrains, pushes = snapshot["terrains"], snapshot["pushes"]
+        for j, i in enumerate(target):
+            current = self.terrains[i]
+            if not (current is terrains[j] or current == terrains[j]):
+                self.set_terrain(int(i), terrains[j])  # rewrites the table only when it changed
+        params = snapshot["params"].copy()
+        params[:, P_TABLE_OFFSET] = self._get(self.params, P_TABLE_OFFSET)[target]  # where the table is now
+        self.state.reshape(-1)[self._columns(self.state, N_STATE)[target]] = snapshot["state"]
+        self.aux.reshape(-1)[self._columns(self.aux, N_AUX)[target]] = snapshot["aux"]
+        self.params.reshape(-1)[self._columns(self.params, N_PARAM)[target]] = params
+        self._pad_lanes()
+        for j, i in enumerate(target):
+            self._pushes[i] = list(pushes[j])
+
+    def check_state(self, snapshot: Mapping[str, Any], indices: Sequence[int] | np.ndarray | None = None
+                    ) -> np.ndarray:
+        """The lanes ``set_state(snapshot, indices)`` writes, or the ``ValueError`` it
+        raises; changes nothing (owners check every part of their snapshot first)."""
         check_snapshot(snapshot, "BipedBatch")
         if snapshot["layout"] != SNAPSHOT_LAYOUT or snapshot["dt"] != self.dt:
             raise ValueError(f"snapshot: kernel layout {snapshot['layout']} / dt {snapshot['dt']} differ "
@@ -810,8 +829,12 @@ class BipedBatch:
             arr = snapshot[name]
             if not isinstance(arr, np.ndarray) or arr.shape != (k, width) or arr.dtype != np.float64:
                 raise ValueError(f"snapshot[{name!r}] must be a float64 array of shape {(k, width)}")
+        # The kernel never leaves a non-finite state (it freezes a diverging lane at its last
+        # good one), and one restored would crash the next step.
+        if not np.isfinite(snapshot["state"]).all():
+            raise ValueError("snapshot['state'] must be finite (got NaN or inf)")
         terrains, pushes, biped_params = snapshot["terrains"], snapshot["pushes"], snapshot["biped_params"]
-        if not (len(terrains) == len(pushes) == len(biped_params) == k):
+        if not all(isinstance(v, (list, tuple)) and len(v) == k for v in (terrains, pushes, biped_params)):
             raise ValueError(f"snapshot: terrains, pushes and biped_params must hold {k} entries each")
         for j, i in enumerate(target):
             mine = self.params_list[i]
@@ -820,18 +843,9 @@ class BipedBatch:
                                  f"{int(i)} of this batch (a snapshot restores state, not parameters)")
             if not isinstance(terrains[j], Terrain):
                 raise ValueError(f"snapshot: terrains[{j}] is not a Terrain")
-        for j, i in enumerate(target):
-            current = self.terrains[i]
-            if not (current is terrains[j] or current == terrains[j]):
-                self.set_terrain(int(i), terrains[j])  # rewrites the table only when it changed
-        params = snapshot["params"].copy()
-        params[:, P_TABLE_OFFSET] = self._get(self.params, P_TABLE_OFFSET)[target]  # where the table is now
-        self.state.reshape(-1)[self._columns(self.state, N_STATE)[target]] = snapshot["state"]
-        self.aux.reshape(-1)[self._columns(self.aux, N_AUX)[target]] = snapshot["aux"]
-        self.params.reshape(-1)[self._columns(self.params, N_PARAM)[target]] = params
-        self._pad_lanes()
-        for j, i in enumerate(target):
-            self._pushes[i] = list(pushes[j])
+            if not isinstance(pushes[j], (list, tuple)) or not all(isinstance(p, Push) for p in pushes[j]):
+                raise ValueError(f"snapshot: pushes[{j}] must be a tuple of Push")
+        return target
 
 
 SNAPSHOT_LAYOUT = (N_STATE, N_AUX, N_PARAM, N_PUSH, N_RAMP, LANES)

@@ -17,7 +17,7 @@ from typing import Any
 
 import numpy as np
 
-from ..validation import InputTypeError, real, show
+from ..validation import InputTypeError, integer, real, show
 from .batch import INITIAL_HIP_HEIGHT, INITIAL_LEFT_ANGLE, INITIAL_RIGHT_ANGLE, BipedBatch, check_snapshot
 from .layout import (
     N_STATE,
@@ -473,23 +473,39 @@ class GroupBatch:
     def set_state(self, snapshot: Mapping[str, Any]) -> None:
         """Restore a ``get_state`` snapshot of a batch of the same kind, size and params
         (refused with ``ValueError`` otherwise, nothing changed); it then continues bit for bit."""
+        chunk, exact_until, events = self.check_state(snapshot)
+        self.batch.set_state(snapshot["batch"])
+        for name in self._BOOKKEEPING:
+            setattr(self, name, snapshot[name.lstrip("_")].copy())
+        self.chunk, self._exact_until, self.events = chunk, exact_until, events
+        self.event_counts = np.array([[len(side) for side in biped] for biped in self.events], np.float64)
+
+    def check_state(self, snapshot: Mapping[str, Any]) -> tuple[int, int, list[Any]]:
+        """The chunk clock, exact-until chunk and touchdown events ``set_state`` restores,
+        or the ``ValueError`` it raises (naming the snapshot key); changes nothing."""
         check_snapshot(snapshot, self._KIND)
         for name in self._BOOKKEEPING:
             mine, saved = getattr(self, name), snapshot[name.lstrip("_")]
             if not isinstance(saved, np.ndarray) or saved.shape != mine.shape or saved.dtype != mine.dtype:
                 raise ValueError(f"snapshot[{name.lstrip('_')!r}] must be a {mine.dtype} array of shape "
                                  f"{mine.shape}")
+        chunk = integer("snapshot['chunk']", snapshot["chunk"], 0)
+        exact_until = integer("snapshot['exact_until']", snapshot["exact_until"])
         events = snapshot["events"]
-        if len(events) != self.n or any(len(e) != 2 for e in events):
+        if not isinstance(events, (list, tuple)) or len(events) != self.n \
+                or any(not isinstance(e, (list, tuple)) or len(e) != 2 for e in events):
             raise ValueError(f"snapshot['events'] must hold 2 event arrays for each of {self.n} bipeds")
-        self.batch.set_state(snapshot["batch"])
-        for name in self._BOOKKEEPING:
-            setattr(self, name, snapshot[name.lstrip("_")].copy())
-        self.chunk = int(snapshot["chunk"])
-        self._exact_until = int(snapshot["exact_until"])
-        self.events = [[[(float(t), float(x)) for t, x in np.asarray(side).reshape(-1, 2)] for side in biped]
-                       for biped in events]
-        self.event_counts = np.array([[len(side) for side in biped] for biped in self.events], np.float64)
+        restored = []
+        for i, biped in enumerate(events):
+            sides = []
+            for side, times in enumerate(biped):
+                arr = np.asarray(times)
+                if arr.dtype.kind not in "iuf" or arr.size % 2 or not np.isfinite(arr).all():
+                    raise ValueError(f"snapshot['events'][{i}][{side}] must be finite (time, x) pairs")
+                sides.append([(float(t), float(x)) for t, x in arr.reshape(-1, 2)])
+            restored.append(sides)
+        self.batch.check_state(snapshot["batch"])
+        return chunk, exact_until, restored
 
 
 class PairBatch(GroupBatch):

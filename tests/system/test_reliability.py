@@ -314,6 +314,66 @@ def test_envs_refuse_snapshots_of_another_kind_or_configuration_and_stay_unchang
         pair_v0.parallel_env(character={}).set_state(pair.get_state())
 
 
+def _corrupt(snapshot: dict, path: tuple, value) -> dict:
+    """A deep copy of ``snapshot`` with the entry at ``path`` replaced by ``value``."""
+    bad = pickle.loads(pickle.dumps(snapshot))
+    holder = bad
+    for key in path[:-1]:
+        holder = holder[key]
+    holder[path[-1]] = value
+    return bad
+
+
+_JUNK_RNG = {"bit_generator": "PCG64", "state": "junk"}
+_NAN_STATE = np.full((1, 36), np.nan)
+
+
+@pytest.mark.parametrize(("kind", "path", "value", "match"), [
+    ("biped", ("rng",), _JUNK_RNG, r"snapshot\['rng'\]"),
+    ("biped", ("action_space_rng",), _JUNK_RNG, "action_space_rng"),
+    ("biped", ("curriculum", "level_index"), 7, "level_index"),
+    ("biped", ("core", "steps"), np.array([-5]), "steps"),
+    ("biped", ("core", "batch", "state"), _NAN_STATE, "state"),
+    ("biped", ("episode_open",), "yes", "episode_open"),
+    ("vector", ("terrain_specs",), [], "terrain_specs"),
+    ("vector", ("terrains",), ["flat", "flat"], "terrains"),
+    ("vector", ("autoreset",), np.zeros(1, bool), "autoreset"),
+    ("vector", ("rngs",), [_JUNK_RNG, _JUNK_RNG], "rngs"),
+    ("vector", ("action_space_rng",), _JUNK_RNG, "action_space_rng"),
+    ("vector", ("curricula",), [{}, {}], "state"),
+    ("pair", ("gate",), None, "gate"),
+    ("pair", ("steps",), "abc", "steps"),
+    ("pair", ("last_dx",), np.zeros(3), "last_dx"),
+    ("pair", ("hip_drive",), np.zeros(3), "hip_drive"),
+    ("pair", ("prev_counts",), np.zeros(7), "prev_counts"),
+    ("pair", ("rng",), _JUNK_RNG, "rng"),
+    ("pair", ("sim", "chunk"), "abc", "chunk"),
+])
+def test_a_refused_snapshot_names_its_key_and_changes_nothing(kind, path, value, match):
+    """The snapshot is taken, the env steps on, then a corrupted copy is refused: the env
+    must still be where it stepped to (no part of the snapshot applied)."""
+    if kind == "biped":
+        env = TagaBipedEnv(curriculum=_curriculum(), init_noise=0.02)
+        env.reset(seed=0)
+        act = ZERO9
+    elif kind == "vector":
+        env = TagaBipedVectorEnv(2, curriculum=_curriculum(), init_noise=0.02)
+        env.reset(seed=0)
+        act = np.zeros((2, 9))
+    else:
+        env = pair_v0.parallel_env(init_noise=0.02)
+        env.reset(seed=0)
+        act = {"biped_0": np.zeros(1, np.float32), "biped_1": np.zeros(1, np.float32)}
+    snapshot = env.get_state()
+    for _ in range(3):
+        env.step(act)
+    before = pickle.dumps(env.get_state())
+    with pytest.raises(ValueError, match=match):
+        env.set_state(_corrupt(snapshot, path, value))
+    assert pickle.dumps(env.get_state()) == before
+    env.set_state(snapshot)  # the good one still restores
+
+
 @pytest.mark.parametrize("gate", [{}, {"action_mode": "residual", "residual_gate": "phase"}])
 def test_the_pair_env_restored_continues_bit_for_bit_across_pulses_and_touchdowns(gate):
     """With the phase gate the snapshot is taken before it opens: the restored env must
