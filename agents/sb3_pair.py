@@ -23,7 +23,7 @@ import numpy as np
 from stable_baselines3.common.vec_env import VecEnv
 from stable_baselines3.common.vec_env.base_vec_env import VecEnvIndices, VecEnvObs, VecEnvStepReturn
 
-from agents.sb3_vec import env_indices, pair_kwargs
+from agents.sb3_vec import env_indices, float32_actions, pair_kwargs
 from taga_envs.envs.core import BipedEnvCore, resolve_terrain, terrain_spec
 from taga_envs.envs.gate import PhaseGate, stride_window
 from taga_envs.envs.pair import (
@@ -160,7 +160,7 @@ class PairBatchSB3VecEnv(VecEnv):
     # --- stepping -------------------------------------------------------------------------
     def step_async(self, actions: np.ndarray) -> None:
         """Store the ``(2K, 1)`` actions."""
-        self._actions = np.asarray(actions, dtype=np.float32).reshape(self.num_envs, 1)
+        self._actions = float32_actions(actions, self.num_envs, 1)
 
     def _interaction_on(self) -> np.ndarray:
         """``(K,)`` whether each pair's interaction has started."""

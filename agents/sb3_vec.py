@@ -30,17 +30,26 @@ from taga_envs.validation import action_array
 __all__ = ["PairSB3VecEnv", "TagaSB3VecEnv"]
 
 
-def _float32_actions(actions: Any, num_envs: int) -> np.ndarray:
-    """SB3's actions as a float32 ``(num_envs, k)`` array; strings, dicts and other
-    non-numbers raise ``InputTypeError`` naming ``actions``."""
+_FLOAT32_MAX = float(np.finfo(np.float32).max)
+
+
+def float32_actions(actions: Any, num_envs: int, n_actions: int) -> np.ndarray:
+    """SB3's actions as a float32 ``(num_envs, n_actions)`` array.
+
+    SB3 passes exactly that shape (its policies' ``predict`` and PPO's rollouts give
+    ``(num_envs, *action_space.shape)``); ``(num_envs,)`` is taken too where
+    ``n_actions`` is 1 (one action per env, unambiguous). Any other shape raises a
+    ``ValueError`` (never reshaped: a transposed array would scramble the envs' actions);
+    strings, bools, dicts and other non-numbers an ``InputTypeError`` naming ``actions``.
+    Finite values beyond the float32 range become its largest value, not inf (the env
+    clips every action to [-1, 1] anyway); NaN stays NaN for the env to refuse."""
     try:
-        shape = np.shape(actions)
-    except ValueError:  # ragged nesting
-        raise ValueError("actions must be a rectangular array of real numbers") from None
-    arr = action_array("actions", actions, shape).astype(np.float32)
-    if arr.size % num_envs:
-        raise ValueError(f"actions must have num_envs = {num_envs} rows, got shape {shape}")
-    return arr.reshape(num_envs, -1)
+        flat = n_actions == 1 and np.ndim(actions) == 1
+    except ValueError:  # ragged nesting: action_array names it
+        flat = False
+    shape = (num_envs,) if flat else (num_envs, n_actions)
+    arr = action_array("actions", actions, shape, " (num_envs, n_actions)")
+    return np.clip(arr, -_FLOAT32_MAX, _FLOAT32_MAX).astype(np.float32).reshape(num_envs, n_actions)
 
 
 def env_indices(indices: VecEnvIndices, n: int) -> list[int]:
@@ -86,7 +95,7 @@ class TagaSB3VecEnv(VecEnv):
 
     def step_async(self, actions: np.ndarray) -> None:
         """Store the actions ``(num_envs, n_actions)`` for ``step_wait``."""
-        self._actions = _float32_actions(actions, self.num_envs)
+        self._actions = float32_actions(actions, self.num_envs, self.venv.core.n_actions)
 
     def step_wait(self) -> VecEnvStepReturn:
         """One kernel call for all bipeds; ended bipeds are reset before returning."""
@@ -215,7 +224,7 @@ class PairSB3VecEnv(VecEnv):
 
     def step_async(self, actions: np.ndarray) -> None:
         """Store the ``(2K, 1)`` actions."""
-        self._actions = _float32_actions(actions, self.num_envs).reshape(self.num_envs, 1)
+        self._actions = float32_actions(actions, self.num_envs, 1)
 
     def step_wait(self) -> VecEnvStepReturn:
         """Step every pair; ended pairs are reset before returning."""

@@ -192,3 +192,31 @@ def test_batched_adapter_sb3_contract():
         PairBatchSB3VecEnv(1, render_mode="rgb_array")
     with pytest.raises(ValueError, match="max_cycles"):
         PairBatchSB3VecEnv(2, max_cycles=[12, 13])
+
+
+@pytest.mark.parametrize("make", [lambda: PairBatchSB3VecEnv(1), lambda: PairSB3VecEnv(1)])
+@pytest.mark.parametrize("actions", [np.zeros((1, 4)), np.zeros((2, 2)), np.zeros(8), np.zeros((4, 1, 1)),
+                                     "ab", np.zeros((2, 1), bool), {"biped_0": 0.0}, [[0.0], [0.0, 1.0]]])
+def test_the_pair_adapters_refuse_actions_of_another_shape_or_type(make, actions):
+    venv = make()
+    venv.reset()
+    with pytest.raises(ValueError, match="actions"):
+        venv.step_async(actions)
+
+
+def test_the_adapters_take_exactly_num_envs_by_n_actions():
+    from agents.sb3_vec import TagaSB3VecEnv
+
+    venv = TagaSB3VecEnv(2)
+    venv.reset()
+    for bad in (np.zeros((9, 2)), np.zeros(18), np.zeros((3, 6))):
+        with pytest.raises(ValueError, match=r"shape \(2, 9\)"):
+            venv.step_async(bad)
+    venv.step_async(np.full((2, 9), 1e300))  # finite: clipped like the env clips 5.0, not inf
+    venv.step_wait()
+    pair = PairBatchSB3VecEnv(1)
+    pair.reset()
+    pair.step_async(np.zeros(2, np.float32))  # (num_envs,) for a one-action space
+    pair.step_wait()
+    pair.step_async(np.full((2, 1), -1e300))
+    pair.step_wait()
