@@ -32,7 +32,7 @@ from typing import Any
 import numpy as np
 import yaml
 
-from agents.config import BenchConfig, eval_env_kwargs
+from agents.config import BenchConfig, eval_env_kwargs, read_yaml
 from taga_envs.console import OneLineParser
 from taga_envs.envs.core import CONTROL_DT, episode_succeeded
 from taga_envs.model import NOMINAL, Push
@@ -550,7 +550,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser.add_argument("--pair-model", default=None)
     args = parser.parse_args(argv)
     try:
-        raw = yaml.safe_load(Path(args.config).read_text()) if args.config else {}
+        raw = read_yaml(Path(args.config)) if args.config else {}  # duplicate keys refused
         raw = dict(raw or {})
         raw.setdefault("out_dir", args.out_dir)
         for suite, model in (("biped", args.biped_model), ("pair", args.pair_model)):

@@ -44,6 +44,7 @@ from taga_envs.config import (
     text,
 )
 from taga_envs.envs.config import BipedEnvConfig, PairEnvConfig, env_kwargs
+from taga_envs.envs.curriculum import load_unique_yaml
 
 REPO_ROOT = Path(__file__).resolve().parents[1]
 ACTIVATIONS = ("tanh", "relu", "elu", "leaky_relu")
@@ -86,7 +87,10 @@ def read_yaml(path: Path, *, with_base: bool = False) -> dict[str, Any]:
     ``base: other.yaml`` (relative to the file) is read and this file merged over it."""
     if not path.is_file():
         raise ValueError(f"{path}: config file not found")
-    data = yaml.safe_load(path.read_text())
+    try:
+        data = load_unique_yaml(path.read_text())
+    except yaml.YAMLError as err:  # a duplicate key among them: PyYAML would keep the last
+        raise ConfigError("", f"malformed YAML: {err}", str(path)) from None
     if data is None:
         data = {}
     if not isinstance(data, Mapping):

@@ -84,7 +84,7 @@ from taga_envs.model import MAX_PUSHES as N_PUSH
 from taga_envs.model import MAX_SLOPE_CHANGES as N_RAMP
 from taga_envs.model import Composite, Flat, Hill, Irregular, Push, Sinusoid, Slope, Terrain, parse_terrain
 
-__all__ = ["TERRAIN_KINDS", "Curriculum", "CurriculumError", "Level"]
+__all__ = ["TERRAIN_KINDS", "Curriculum", "CurriculumError", "Level", "load_unique_yaml"]
 
 TERRAIN_KINDS: dict[str, type[Terrain]] = {
     "flat": Flat,
@@ -347,6 +347,12 @@ class _DuplicateKeyLoader(yaml.SafeLoader):
                     None, None, f"duplicate key {key!r}", key_node.start_mark)
             seen.add(key)
         return super().construct_mapping(node, deep=deep)
+
+
+def load_unique_yaml(text: str) -> Any:
+    """``yaml.safe_load(text)``, but a duplicate mapping key raises ``yaml.YAMLError``
+    (PyYAML keeps the last value silently; the train and bench configs read theirs here)."""
+    return yaml.load(text, Loader=_DuplicateKeyLoader)
 
 
 @dataclass(frozen=True)

@@ -63,3 +63,14 @@ def test_bench_and_sweep_configs(tmp_path):
     bad.write_text(f"train: {TINY}\nscheduler: {{type: asha, grace_period: 0}}\n")
     with pytest.raises(ValueError, match=r"sweep\.yaml: scheduler\.grace_period: 0 must be >= 1"):
         SweepConfig.load(bad)
+
+
+def test_duplicate_yaml_keys_are_refused_in_train_and_bench_configs(tmp_path):
+    train = tmp_path / "dup.yaml"
+    train.write_text(f"base: {TINY}\nseed: 1\nseed: 2\n")
+    with pytest.raises(ValueError, match=r"dup\.yaml: malformed YAML: .*duplicate key 'seed'"):
+        TrainConfig.from_yaml(train)
+    bench = tmp_path / "bench.yaml"
+    bench.write_text("biped:\n  duration: 5\n  duration: 6\n")
+    with pytest.raises(ValueError, match=r"bench\.yaml: malformed YAML: .*duplicate key 'duration'"):
+        BenchConfig.load(bench)
