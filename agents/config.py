@@ -82,9 +82,10 @@ def eval_env_kwargs(cfg: Mapping[str, Any]) -> dict[str, Any]:
     return merge(cfg.get("env") or {}, (cfg.get("eval") or {}).get("env") or {})
 
 
-def read_yaml(path: Path, *, with_base: bool = False) -> dict[str, Any]:
+def read_yaml(path: Path, *, with_base: bool = False, _chain: tuple[Path, ...] = ()) -> dict[str, Any]:
     """A YAML mapping from ``path`` (``ValueError`` naming the file); with ``with_base``,
-    ``base: other.yaml`` (relative to the file) is read and this file merged over it."""
+    ``base: other.yaml`` (relative to the file) is read and this file merged over it
+    (a ``base`` chain that comes back to a file raises a ``ConfigError`` naming it)."""
     if not path.is_file():
         raise ValueError(f"{path}: config file not found")
     try:
@@ -98,7 +99,12 @@ def read_yaml(path: Path, *, with_base: bool = False) -> dict[str, Any]:
     if with_base and "base" in data:
         base_path = Path(str(data["base"]))
         base_path = base_path if base_path.is_absolute() else path.parent / base_path
-        data = merge(read_yaml(base_path, with_base=True), {k: v for k, v in data.items() if k != "base"})
+        chain = (*_chain, path.resolve())
+        if base_path.resolve() in chain:  # else it recurses until Python's limit, slowly
+            files = " -> ".join(str(p) for p in (*chain, base_path.resolve()))
+            raise ConfigError("base", f"the base chain comes back to a file: {files}", str(path))
+        data = merge(read_yaml(base_path, with_base=True, _chain=chain),
+                     {k: v for k, v in data.items() if k != "base"})
     return dict(data)
 
 

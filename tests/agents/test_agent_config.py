@@ -74,3 +74,13 @@ def test_duplicate_yaml_keys_are_refused_in_train_and_bench_configs(tmp_path):
     bench.write_text("biped:\n  duration: 5\n  duration: 6\n")
     with pytest.raises(ValueError, match=r"bench\.yaml: malformed YAML: .*duplicate key 'duration'"):
         BenchConfig.load(bench)
+
+
+def test_a_base_chain_that_comes_back_is_refused_naming_it(tmp_path):
+    (tmp_path / "cyc.yaml").write_text("base: cyc.yaml\n")
+    with pytest.raises(ValueError, match=r"cyc\.yaml: base: the base chain comes back to a file: .*cyc"):
+        TrainConfig.from_yaml(tmp_path / "cyc.yaml")
+    (tmp_path / "a.yaml").write_text("base: b.yaml\n")
+    (tmp_path / "b.yaml").write_text("base: a.yaml\n")
+    with pytest.raises(ValueError, match=r"base: .*a\.yaml -> .*b\.yaml -> .*a\.yaml"):
+        TrainConfig.from_yaml(tmp_path / "a.yaml")
