@@ -250,6 +250,8 @@ class BipedBatch:
         params_list = [params] * (n or 1) if isinstance(params, BipedParams) else list(params)
         if not params_list or not all(isinstance(p, BipedParams) for p in params_list):
             raise ValueError("params must be a BipedParams or a non-empty sequence of them")
+        if n is not None and len(params_list) != n:
+            raise ValueError(f"params: a sequence of {len(params_list)} BipedParams for n = {n} bipeds")
         self.n = len(params_list)
         if terrains is None:
             terrains = Flat()
@@ -342,8 +344,14 @@ class BipedBatch:
         self._set_rows(i, rows)
         self._pad_lanes()
 
+    def _biped(self, i: Any) -> int:
+        """``i`` as a biped index in ``[0, n)``: a negative or padding index would write
+        the kernel rows of a padding lane, a float or string is no index."""
+        return integer("i", i, 0, self.n - 1)
+
     def set_params(self, i: int, params: BipedParams) -> None:
         """Give biped ``i`` new parameters (its state is kept: call before ``reset``)."""
+        i = self._biped(i)
         if not isinstance(params, BipedParams):
             raise ValueError(f"params must be a BipedParams, got {type(params).__name__}")
         self.params_list[i] = params
@@ -352,6 +360,7 @@ class BipedBatch:
 
     def set_terrain(self, i: int, terrain: Terrain) -> None:
         """Give biped ``i`` a new terrain (takes effect at once; call before ``reset``)."""
+        i = self._biped(i)
         if not isinstance(terrain, Terrain):
             raise ValueError(f"terrain must be a Terrain, got {type(terrain).__name__}")
         spec = terrain.spec()
@@ -416,8 +425,8 @@ class BipedBatch:
         run_blocks(op, self.n_blocks, args, threaded=threaded)
 
     def step(self, n_steps: int) -> None:
-        """Advance every biped by ``n_steps`` RK4 steps of ``dt``."""
-        if n_steps <= 0:
+        """Advance every biped by ``n_steps`` (an int; none if <= 0) RK4 steps of ``dt``."""
+        if integer("n_steps", n_steps) <= 0:  # checked: 1.5 would run int(1.5) steps, '3' a TypeError
             return
         self._run(kernel.OP_STEP, n_steps)
 
@@ -475,6 +484,7 @@ class BipedBatch:
     def set_pushes(self, i: int, pushes: Sequence[Push]) -> None:
         """Replace biped ``i``'s external-force windows (at most ``N_PUSH``: ``Push`` or
         ``(force_x, duration, start[, force_y])`` tuples)."""
+        i = self._biped(i)
         pushes = check_pushes("pushes", pushes, N_PUSH)
         rows: dict[int, float] = {}
         for w in range(N_PUSH):

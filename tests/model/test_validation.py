@@ -180,3 +180,25 @@ def test_polynomial_sincos_matches_libm(x):
     s, c = sincos(x)
     assert abs(s - math.sin(x)) <= 2e-16 * max(1.0, abs(x))
     assert abs(c - math.cos(x)) <= 2e-16 * max(1.0, abs(x))
+
+
+
+@pytest.mark.parametrize("i", [-1, 3, 7, 1.0, "1", True])
+@pytest.mark.parametrize("method", ["set_terrain", "set_pushes", "set_params"])
+def test_batch_biped_indices_are_integers_in_range(method, i):
+    batch = BipedBatch(CORRECTED_1991, n=3)
+    before = batch.params.copy()
+    arg = {"set_terrain": Slope(0.1), "set_pushes": [], "set_params": CORRECTED_1991}[method]
+    with pytest.raises(ValueError, match=r"^i (must|=|is)"):
+        getattr(batch, method)(i, arg)
+    assert np.array_equal(before, batch.params), "padding lane 7 (i = -1) must stay untouched"
+
+
+def test_batch_step_counts_are_integers_and_params_match_n():
+    batch = BipedBatch(CORRECTED_1991, n=3)
+    for n_steps in ("3", 1.5, None):
+        with pytest.raises(ValueError, match="n_steps"):
+            batch.step(n_steps)
+    with pytest.raises(ValueError, match="params"):
+        BipedBatch([CORRECTED_1991, CORRECTED_1991], n=3)
+    batch.step(np.int64(2))
