@@ -23,6 +23,7 @@ from .core import (
     TerrainSource,
     check_config,
     check_render_mode,
+    check_reset_options,
     check_rng_state,
     env_config,
     episode_succeeded,
@@ -190,6 +191,7 @@ class TagaBipedEnv(gym.Env):
         return resolve_terrain(self.terrain_source, self.np_random), self.pushes
 
     def reset(self, *, seed: int | None = None, options: dict | None = None):
+        check_reset_options(options)
         seed = None if seed is None else integer("seed", seed, 0)  # numpy ints too, bools refused
         if self._episode_open and self.curriculum is not None and self.core.steps[0] > 0:
             self.curriculum.record(self.core.cut_success(0))  # cut by a TimeLimit or an early reset

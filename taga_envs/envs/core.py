@@ -165,6 +165,17 @@ def check_control_dt(control_dt: float, dt: float) -> int:
     return int(round(steps))
 
 
+def check_reset_options(options: Any, *, any_mapping: bool = False) -> None:
+    """Refuse (``ValueError`` naming ``options``) anything but None or an empty mapping as
+    ``reset``'s ``options``: the envs take no reset options, and one ignored silently
+    would look as if it had taken effect. ``any_mapping``: any mapping passes (the pair
+    env: PettingZoo's own API tests reset with ``options={"options": 1}``)."""
+    if options is None or (isinstance(options, Mapping) and (any_mapping or len(options) == 0)):
+        return
+    allowed = "None or a dict" if any_mapping else "None or an empty dict"
+    raise ValueError(f"options must be {allowed} (the env takes no reset options), got {show(options)}")
+
+
 def check_max_episode_steps(value: int | None) -> int | None:
     """``max_episode_steps`` as an int in [1, ``MAX_EPISODE_STEPS``], or None (no limit of
     the env's own: a ``TimeLimit`` wrapper's)."""

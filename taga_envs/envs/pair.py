@@ -56,6 +56,7 @@ from .core import (
     check_config,
     check_deadzone,
     check_render_mode,
+    check_reset_options,
     check_rng_state,
     check_snapshot,
     deadband,
@@ -494,6 +495,7 @@ class TagaPairEnv(ParallelEnv):
     # --- episode --------------------------------------------------------------------------
     def reset(self, seed: int | None = None, options: dict | None = None
               ) -> tuple[dict[str, np.ndarray], dict[str, dict]]:
+        check_reset_options(options, any_mapping=True)
         if seed is not None:
             seed = integer("seed", seed, 0)
             self._rng = np.random.default_rng(seed)

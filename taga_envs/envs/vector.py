@@ -33,6 +33,7 @@ from .core import (
     TerrainSource,
     check_config,
     check_render_mode,
+    check_reset_options,
     check_rng_state,
     env_config,
     resolve_terrain,
@@ -164,6 +165,7 @@ class TagaBipedVectorEnv(VectorEnv):
         return [None if s is None else integer(f"seed[{i}]", s, 0) for i, s in enumerate(seeds)]
 
     def reset(self, *, seed: int | list[int | None] | None = None, options: dict | None = None):
+        check_reset_options(options)
         seeds = self._seeds(seed)
         if self.curricula is not None:  # episodes cut by this reset count, judged as truncations
             for i in np.nonzero(self._episode_open & (self.core.steps > 0))[0]:

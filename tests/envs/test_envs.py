@@ -397,3 +397,12 @@ def test_vector_env_refuses_a_negative_seed_before_recording_the_curriculum():
     with pytest.raises(ValueError, match="seed"):
         vec.reset(seed=-1)
     assert [c.state_dict() for c in vec.curricula] == before
+
+
+@pytest.mark.parametrize("options", ["garbage", 5, [1], {"terrain": "flat"}])
+def test_reset_refuses_options_it_would_ignore(options):
+    for env in (TagaBipedEnv(), TagaBipedVectorEnv(2)):
+        with pytest.raises(ValueError, match="options must be None or an empty dict"):
+            env.reset(seed=0, options=options)
+        env.reset(seed=0, options={})
+        env.reset(seed=0, options=None)

@@ -558,3 +558,11 @@ def test_aec_refuses_a_bad_action_at_its_own_step_and_buffers_nothing():
     with pytest.raises(ValueError, match="action for biped_1 must have shape"):
         aec.step(np.zeros(2, np.float32))
     aec.step(np.zeros(1, np.float32))
+
+
+@pytest.mark.parametrize("options", ["garbage", 5, [1]])
+def test_pair_reset_refuses_options_that_are_no_dict(options):
+    env = pair_v0.parallel_env()
+    with pytest.raises(ValueError, match="options must be None or a dict"):
+        env.reset(seed=0, options=options)
+    env.reset(seed=0, options={"options": 1})  # what PettingZoo's API tests pass
