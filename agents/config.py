@@ -480,5 +480,24 @@ class SweepConfig(Config):
         train = (train if train.is_absolute() else path.parent / train).resolve()
         if not train.is_file():
             raise ConfigError("train", f"file {cfg.train!r} not found", source)
+        for key, spec in cfg.search_space.items():  # a misspelt key would sweep nothing, silently
+            try:
+                TrainConfig.load(train, _dotted_override(key, _sample(spec)), check_envs=False)
+            except ValueError as err:
+                raise ConfigError(f"search_space.{key}", f"not a valid train config key or value ({err})",
+                                  source) from None
         return build(cls, {**cfg.to_dict(), "train": str(train), "name": cfg.name or path.stem}, source)
+
+
+def _sample(spec: Any) -> Any:
+    """One value a search-space entry can take (a fixed value, a list's first, a range's low end)."""
+    return next(iter(spec.values()))[0] if isinstance(spec, Mapping) else spec
+
+
+def _dotted_override(dotted: str, value: Any) -> dict[str, Any]:
+    """``("ppo.learning_rate", x)`` -> ``{"ppo": {"learning_rate": x}}`` (as a trial merges it)."""
+    out: Any = value
+    for head in reversed(dotted.split(".")):
+        out = {head: out}
+    return out
 

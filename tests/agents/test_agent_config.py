@@ -84,3 +84,14 @@ def test_a_base_chain_that_comes_back_is_refused_naming_it(tmp_path):
     (tmp_path / "b.yaml").write_text("base: a.yaml\n")
     with pytest.raises(ValueError, match=r"base: .*a\.yaml -> .*b\.yaml -> .*a\.yaml"):
         TrainConfig.from_yaml(tmp_path / "a.yaml")
+
+
+def test_sweep_search_space_keys_must_be_train_config_keys(tmp_path):
+    sweep = tmp_path / "sweep.yaml"
+    sweep.write_text(f"train: {TINY}\nsearch_space:\n  ppo.learnin_rate: {{loguniform: [1.0e-4, 1.0e-3]}}\n")
+    with pytest.raises(ValueError, match=r"sweep\.yaml: search_space\.ppo\.learnin_rate: .*unknown key"):
+        SweepConfig.load(sweep)
+    sweep.write_text(f"train: {TINY}\nsearch_space:\n  ppo.learning_rate: {{loguniform: [1.0e-4, 1.0e-3]}}\n"
+                     "  env.reward_weights.alive: {uniform: [1.0, 3.0]}\n  seed: {choice: [0, 1]}\n")
+    keys = set(SweepConfig.load(sweep).search_space)
+    assert keys == {"ppo.learning_rate", "env.reward_weights.alive", "seed"}
