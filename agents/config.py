@@ -45,6 +45,9 @@ from taga_envs.config import (
 )
 from taga_envs.envs.config import BipedEnvConfig, PairEnvConfig, env_kwargs
 from taga_envs.envs.curriculum import load_unique_yaml
+from taga_envs.model import NOMINAL
+from taga_envs.model.group import character_params
+from taga_envs.model.params import NOMINAL_STRIDE_PERIOD
 
 REPO_ROOT = Path(__file__).resolve().parents[1]
 ACTIVATIONS = ("tanh", "relu", "elu", "leaky_relu")
@@ -345,7 +348,8 @@ class PushSuite(Config):
     """Pushes of the biped suite: forces (N) x phases (of the NOMINAL stride)."""
 
     forces: tuple[float, ...] = listof(number(), default=(200.0, 280.0, 400.0), doc="N")
-    phases: tuple[float, ...] = listof(number(), default=(0.0, 0.25, 0.5, 0.75), doc="stride fraction")
+    phases: tuple[float, ...] = listof(number(0.0, 1.0, high_open=True), default=(0.0, 0.25, 0.5, 0.75),
+                                       doc="stride fraction")
     start: float = number(0.0, default=8.0, doc="s")
     duration: float = number(0.0, low_open=True, default=0.2, doc="s")
 
@@ -356,7 +360,7 @@ class BipedSuite(Config):
 
     duration: float = number(0.1, 600.0, default=20.0, doc="s per run")
     seeds: tuple[int, ...] = listof(integer(0), default=(0,))
-    init_noise: float = number(0.0, default=0.0)
+    init_noise: float = number(0.0, 0.2, default=0.0, doc="rad (the env's limit)")
     model: str | None = optional(text(), doc="a model.zip or an RLlib run folder")
     slopes: tuple[float, ...] = listof(number(-1.0, 1.0), default=(-0.20, -0.15, -0.10, -0.05, 0.0, 0.05,
                                                                   0.10, 0.15))
@@ -366,6 +370,24 @@ class BipedSuite(Config):
     irregular_roughness: float = number(0.0, 1.0, default=0.04, doc="m")
     pushes: PushSuite | None = custom(lambda v: None if v is None else Nested(PushSuite)(v),
                                       default=PushSuite, text="a mapping of push settings or null")
+
+    def _check_together(self) -> None:
+        p = self.pushes
+        if p is not None and p.forces and p.phases:  # a push after the run's end would be skipped silently
+            last = p.start + max(p.phases) * NOMINAL_STRIDE_PERIOD
+            if last >= self.duration:
+                raise ConfigError("pushes.start", f"the push at phase {max(p.phases):g} starts at "
+                                  f"{last:.3f} s, not before the run's duration = {self.duration:g} s")
+
+
+def _character(value: Any) -> Mapping[str, Any]:
+    """A pair mismatch: biped_1's ``character_params`` dict (known keys, values in range)."""
+    check_mapping(value)
+    try:
+        character_params(NOMINAL, value)
+    except ValueError as err:
+        raise ConfigError("", str(err)) from None
+    return value
 
 
 @dataclass(frozen=True)
@@ -377,7 +399,7 @@ class PairSuite(Config):
     model: str | None = optional(text())
     tol: float = number(0.0, 1.0, low_open=True, default=0.05, doc="cycles")
     mismatches: tuple[Mapping[str, Any], ...] = listof(
-        check_mapping, default=({"u0_offset": 0.15}, {"u0_offset": -0.3}, {"leg_scale": 1.03}),
+        _character, default=({"u0_offset": 0.15}, {"u0_offset": -0.3}, {"leg_scale": 1.03}),
         doc="biped_1's character")
     phase_offsets: tuple[float, ...] = listof(number(-1.0, 1.0), default=(0.3, -0.3, 0.45), doc="cycles")
 

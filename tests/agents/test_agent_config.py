@@ -95,3 +95,15 @@ def test_sweep_search_space_keys_must_be_train_config_keys(tmp_path):
                      "  env.reward_weights.alive: {uniform: [1.0, 3.0]}\n  seed: {choice: [0, 1]}\n")
     keys = set(SweepConfig.load(sweep).search_space)
     assert keys == {"ppo.learning_rate", "env.reward_weights.alive", "seed"}
+
+
+@pytest.mark.parametrize(("bench", "message"), [
+    ({"biped": {"duration": 5.0, "pushes": {"start": 8.0}}}, r"biped\.pushes\.start: the push at phase"),
+    ({"biped": {"pushes": {"phases": [-10]}}}, r"biped\.pushes\.phases\[0\]: -10"),
+    ({"biped": {"init_noise": 5.0}}, r"biped\.init_noise: 5\.0 is outside the allowed range"),
+    ({"pair": {"mismatches": [{"bogus": 1}]}}, r"pair\.mismatches\[0\]: character has unknown key"),
+    ({"pair": {"mismatches": [{}, {"u0_offset": 5}]}}, r"pair\.mismatches\[1\]: character\['u0_offset'\]"),
+])
+def test_bench_config_checks_pushes_noise_and_mismatches_at_load(bench, message):
+    with pytest.raises(ValueError, match=rf"<dict>: {message}"):
+        BenchConfig.load(bench)
