@@ -15,6 +15,7 @@ their values are checked by building the envs once, as training will.
 from __future__ import annotations
 
 import copy
+import logging
 from collections.abc import Mapping
 from dataclasses import dataclass
 from pathlib import Path
@@ -45,9 +46,11 @@ from taga_envs.config import (
 )
 from taga_envs.envs.config import BipedEnvConfig, PairEnvConfig, env_kwargs
 from taga_envs.envs.curriculum import load_unique_yaml
+from taga_envs.envs.mismatch import PHASE_OFFSET_LIMITS
 from taga_envs.model import NOMINAL
 from taga_envs.model.group import character_params
 from taga_envs.model.params import NOMINAL_STRIDE_PERIOD
+from taga_envs.validation import real
 
 REPO_ROOT = Path(__file__).resolve().parents[1]
 ACTIVATIONS = ("tanh", "relu", "elu", "leaky_relu")
@@ -333,11 +336,36 @@ class TrainConfig(Config):
                 make_vec_env(settings, n=1, env_kwargs=kwargs).close()
             except ValueError as exc:
                 raise ConfigError(key, str(exc), source) from exc
+            if self.kind == "pair":
+                self._check_pair_lists(key, kwargs, source)
         if self.eval.terrains is not None:
             try:
                 make_eval_env(settings).close()
             except ValueError as exc:
                 raise ConfigError("eval.terrains", str(exc), source) from exc
+
+
+    def _check_pair_lists(self, key: str, kwargs: Mapping[str, Any], source: str) -> None:
+        """Every entry of a per-pair list (``character: [...]``, pair k takes entry
+        ``k % len``), not only pair 0's that the one-pair env above was built with; an
+        ``env`` list longer than ``n_envs`` is logged (its tail is never used)."""
+        from agents.sb3_vec import PER_PAIR_KEYS
+
+        checks = {"character": lambda v: character_params(NOMINAL, v),
+                  "phase_offset": lambda v: real("phase_offset", v, *PHASE_OFFSET_LIMITS)}
+        for name in PER_PAIR_KEYS:
+            values = kwargs.get(name)
+            if not isinstance(values, (list, tuple)):
+                continue
+            for k, value in enumerate(values):
+                try:
+                    checks[name](value)
+                except ValueError as exc:
+                    raise ConfigError(f"{key}.{name}[{k}]", str(exc), source) from None
+            if key == "env" and len(values) > self.n_envs:
+                logging.getLogger(__name__).warning(
+                    "%s: %s.%s has %d entries for n_envs = %d pairs: entries %d on are never used",
+                    source, key, name, len(values), self.n_envs, self.n_envs)
 
 
 # --- bench ------------------------------------------------------------------------------------

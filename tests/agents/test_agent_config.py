@@ -107,3 +107,15 @@ def test_sweep_search_space_keys_must_be_train_config_keys(tmp_path):
 def test_bench_config_checks_pushes_noise_and_mismatches_at_load(bench, message):
     with pytest.raises(ValueError, match=rf"<dict>: {message}"):
         BenchConfig.load(bench)
+
+
+def test_train_config_checks_every_entry_of_a_pair_env_list(tmp_path, caplog):
+    path = tmp_path / "pair.yaml"
+    tiny_pair = ROOT / "configs" / "train" / "tiny_pair.yaml"
+    path.write_text(yaml.safe_dump({"base": str(tiny_pair),
+                                    "env": {"character": [{"u0_offset": 0.1}, {"u0_offset": 9}]}}))
+    with pytest.raises(ValueError, match=r"pair\.yaml: env\.character\[1\]: character\['u0_offset'\]"):
+        TrainConfig.from_yaml(path)
+    path.write_text(yaml.safe_dump({"base": str(tiny_pair), "env": {"phase_offset": [0.1, 0.2, 0.3]}}))
+    TrainConfig.from_yaml(path)
+    assert "env.phase_offset has 3 entries for n_envs = 2 pairs" in caplog.text
