@@ -15,6 +15,7 @@ their values are checked by building the envs once, as training will.
 from __future__ import annotations
 
 import copy
+import logging
 from collections.abc import Mapping
 from dataclasses import dataclass
 from pathlib import Path
@@ -44,6 +45,12 @@ from taga_envs.config import (
     text,
 )
 from taga_envs.envs.config import BipedEnvConfig, PairEnvConfig, env_kwargs
+from taga_envs.envs.curriculum import load_unique_yaml
+from taga_envs.envs.mismatch import PHASE_OFFSET_LIMITS
+from taga_envs.model import NOMINAL
+from taga_envs.model.group import character_params
+from taga_envs.model.params import NOMINAL_STRIDE_PERIOD
+from taga_envs.validation import real
 
 REPO_ROOT = Path(__file__).resolve().parents[1]
 ACTIVATIONS = ("tanh", "relu", "elu", "leaky_relu")
@@ -81,12 +88,16 @@ def eval_env_kwargs(cfg: Mapping[str, Any]) -> dict[str, Any]:
     return merge(cfg.get("env") or {}, (cfg.get("eval") or {}).get("env") or {})
 
 
-def read_yaml(path: Path, *, with_base: bool = False) -> dict[str, Any]:
+def read_yaml(path: Path, *, with_base: bool = False, _chain: tuple[Path, ...] = ()) -> dict[str, Any]:
     """A YAML mapping from ``path`` (``ValueError`` naming the file); with ``with_base``,
-    ``base: other.yaml`` (relative to the file) is read and this file merged over it."""
+    ``base: other.yaml`` (relative to the file) is read and this file merged over it
+    (a ``base`` chain that comes back to a file raises a ``ConfigError`` naming it)."""
     if not path.is_file():
         raise ValueError(f"{path}: config file not found")
-    data = yaml.safe_load(path.read_text())
+    try:
+        data = load_unique_yaml(path.read_text())
+    except yaml.YAMLError as err:  # a duplicate key among them: PyYAML would keep the last
+        raise ConfigError("", f"malformed YAML: {err}", str(path)) from None
     if data is None:
         data = {}
     if not isinstance(data, Mapping):
@@ -94,7 +105,12 @@ def read_yaml(path: Path, *, with_base: bool = False) -> dict[str, Any]:
     if with_base and "base" in data:
         base_path = Path(str(data["base"]))
         base_path = base_path if base_path.is_absolute() else path.parent / base_path
-        data = merge(read_yaml(base_path, with_base=True), {k: v for k, v in data.items() if k != "base"})
+        chain = (*_chain, path.resolve())
+        if base_path.resolve() in chain:  # else it recurses until Python's limit, slowly
+            files = " -> ".join(str(p) for p in (*chain, base_path.resolve()))
+            raise ConfigError("base", f"the base chain comes back to a file: {files}", str(path))
+        data = merge(read_yaml(base_path, with_base=True, _chain=chain),
+                     {k: v for k, v in data.items() if k != "base"})
     return dict(data)
 
 
@@ -320,11 +336,36 @@ class TrainConfig(Config):
                 make_vec_env(settings, n=1, env_kwargs=kwargs).close()
             except ValueError as exc:
                 raise ConfigError(key, str(exc), source) from exc
+            if self.kind == "pair":
+                self._check_pair_lists(key, kwargs, source)
         if self.eval.terrains is not None:
             try:
                 make_eval_env(settings).close()
             except ValueError as exc:
                 raise ConfigError("eval.terrains", str(exc), source) from exc
+
+
+    def _check_pair_lists(self, key: str, kwargs: Mapping[str, Any], source: str) -> None:
+        """Every entry of a per-pair list (``character: [...]``, pair k takes entry
+        ``k % len``), not only pair 0's that the one-pair env above was built with; an
+        ``env`` list longer than ``n_envs`` is logged (its tail is never used)."""
+        from agents.sb3_vec import PER_PAIR_KEYS
+
+        checks = {"character": lambda v: character_params(NOMINAL, v),
+                  "phase_offset": lambda v: real("phase_offset", v, *PHASE_OFFSET_LIMITS)}
+        for name in PER_PAIR_KEYS:
+            values = kwargs.get(name)
+            if not isinstance(values, (list, tuple)):
+                continue
+            for k, value in enumerate(values):
+                try:
+                    checks[name](value)
+                except ValueError as exc:
+                    raise ConfigError(f"{key}.{name}[{k}]", str(exc), source) from None
+            if key == "env" and len(values) > self.n_envs:
+                logging.getLogger(__name__).warning(
+                    "%s: %s.%s has %d entries for n_envs = %d pairs: entries %d on are never used",
+                    source, key, name, len(values), self.n_envs, self.n_envs)
 
 
 # --- bench ------------------------------------------------------------------------------------
@@ -335,7 +376,8 @@ class PushSuite(Config):
     """Pushes of the biped suite: forces (N) x phases (of the NOMINAL stride)."""
 
     forces: tuple[float, ...] = listof(number(), default=(200.0, 280.0, 400.0), doc="N")
-    phases: tuple[float, ...] = listof(number(), default=(0.0, 0.25, 0.5, 0.75), doc="stride fraction")
+    phases: tuple[float, ...] = listof(number(0.0, 1.0, high_open=True), default=(0.0, 0.25, 0.5, 0.75),
+                                       doc="stride fraction")
     start: float = number(0.0, default=8.0, doc="s")
     duration: float = number(0.0, low_open=True, default=0.2, doc="s")
 
@@ -346,7 +388,7 @@ class BipedSuite(Config):
 
     duration: float = number(0.1, 600.0, default=20.0, doc="s per run")
     seeds: tuple[int, ...] = listof(integer(0), default=(0,))
-    init_noise: float = number(0.0, default=0.0)
+    init_noise: float = number(0.0, 0.2, default=0.0, doc="rad (the env's limit)")
     model: str | None = optional(text(), doc="a model.zip or an RLlib run folder")
     slopes: tuple[float, ...] = listof(number(-1.0, 1.0), default=(-0.20, -0.15, -0.10, -0.05, 0.0, 0.05,
                                                                   0.10, 0.15))
@@ -356,6 +398,24 @@ class BipedSuite(Config):
     irregular_roughness: float = number(0.0, 1.0, default=0.04, doc="m")
     pushes: PushSuite | None = custom(lambda v: None if v is None else Nested(PushSuite)(v),
                                       default=PushSuite, text="a mapping of push settings or null")
+
+    def _check_together(self) -> None:
+        p = self.pushes
+        if p is not None and p.forces and p.phases:  # a push after the run's end would be skipped silently
+            last = p.start + max(p.phases) * NOMINAL_STRIDE_PERIOD
+            if last >= self.duration:
+                raise ConfigError("pushes.start", f"the push at phase {max(p.phases):g} starts at "
+                                  f"{last:.3f} s, not before the run's duration = {self.duration:g} s")
+
+
+def _character(value: Any) -> Mapping[str, Any]:
+    """A pair mismatch: biped_1's ``character_params`` dict (known keys, values in range)."""
+    check_mapping(value)
+    try:
+        character_params(NOMINAL, value)
+    except ValueError as err:
+        raise ConfigError("", str(err)) from None
+    return value
 
 
 @dataclass(frozen=True)
@@ -367,7 +427,7 @@ class PairSuite(Config):
     model: str | None = optional(text())
     tol: float = number(0.0, 1.0, low_open=True, default=0.05, doc="cycles")
     mismatches: tuple[Mapping[str, Any], ...] = listof(
-        check_mapping, default=({"u0_offset": 0.15}, {"u0_offset": -0.3}, {"leg_scale": 1.03}),
+        _character, default=({"u0_offset": 0.15}, {"u0_offset": -0.3}, {"leg_scale": 1.03}),
         doc="biped_1's character")
     phase_offsets: tuple[float, ...] = listof(number(-1.0, 1.0), default=(0.3, -0.3, 0.45), doc="cycles")
 
@@ -470,5 +530,24 @@ class SweepConfig(Config):
         train = (train if train.is_absolute() else path.parent / train).resolve()
         if not train.is_file():
             raise ConfigError("train", f"file {cfg.train!r} not found", source)
+        for key, spec in cfg.search_space.items():  # a misspelt key would sweep nothing, silently
+            try:
+                TrainConfig.load(train, _dotted_override(key, _sample(spec)), check_envs=False)
+            except ValueError as err:
+                raise ConfigError(f"search_space.{key}", f"not a valid train config key or value ({err})",
+                                  source) from None
         return build(cls, {**cfg.to_dict(), "train": str(train), "name": cfg.name or path.stem}, source)
+
+
+def _sample(spec: Any) -> Any:
+    """One value a search-space entry can take (a fixed value, a list's first, a range's low end)."""
+    return next(iter(spec.values()))[0] if isinstance(spec, Mapping) else spec
+
+
+def _dotted_override(dotted: str, value: Any) -> dict[str, Any]:
+    """``("ppo.learning_rate", x)`` -> ``{"ppo": {"learning_rate": x}}`` (as a trial merges it)."""
+    out: Any = value
+    for head in reversed(dotted.split(".")):
+        out = {head: out}
+    return out
 

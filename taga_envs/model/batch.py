@@ -250,6 +250,8 @@ class BipedBatch:
         params_list = [params] * (n or 1) if isinstance(params, BipedParams) else list(params)
         if not params_list or not all(isinstance(p, BipedParams) for p in params_list):
             raise ValueError("params must be a BipedParams or a non-empty sequence of them")
+        if n is not None and len(params_list) != n:
+            raise ValueError(f"params: a sequence of {len(params_list)} BipedParams for n = {n} bipeds")
         self.n = len(params_list)
         if terrains is None:
             terrains = Flat()
@@ -342,8 +344,14 @@ class BipedBatch:
         self._set_rows(i, rows)
         self._pad_lanes()
 
+    def _biped(self, i: Any) -> int:
+        """``i`` as a biped index in ``[0, n)``: a negative or padding index would write
+        the kernel rows of a padding lane, a float or string is no index."""
+        return integer("i", i, 0, self.n - 1)
+
     def set_params(self, i: int, params: BipedParams) -> None:
         """Give biped ``i`` new parameters (its state is kept: call before ``reset``)."""
+        i = self._biped(i)
         if not isinstance(params, BipedParams):
             raise ValueError(f"params must be a BipedParams, got {type(params).__name__}")
         self.params_list[i] = params
@@ -352,6 +360,7 @@ class BipedBatch:
 
     def set_terrain(self, i: int, terrain: Terrain) -> None:
         """Give biped ``i`` a new terrain (takes effect at once; call before ``reset``)."""
+        i = self._biped(i)
         if not isinstance(terrain, Terrain):
             raise ValueError(f"terrain must be a Terrain, got {type(terrain).__name__}")
         spec = terrain.spec()
@@ -416,8 +425,8 @@ class BipedBatch:
         run_blocks(op, self.n_blocks, args, threaded=threaded)
 
     def step(self, n_steps: int) -> None:
-        """Advance every biped by ``n_steps`` RK4 steps of ``dt``."""
-        if n_steps <= 0:
+        """Advance every biped by ``n_steps`` (an int; none if <= 0) RK4 steps of ``dt``."""
+        if integer("n_steps", n_steps) <= 0:  # checked: 1.5 would run int(1.5) steps, '3' a TypeError
             return
         self._run(kernel.OP_STEP, n_steps)
 
@@ -475,6 +484,7 @@ class BipedBatch:
     def set_pushes(self, i: int, pushes: Sequence[Push]) -> None:
         """Replace biped ``i``'s external-force windows (at most ``N_PUSH``: ``Push`` or
         ``(force_x, duration, start[, force_y])`` tuples)."""
+        i = self._biped(i)
         pushes = check_pushes("pushes", pushes, N_PUSH)
         rows: dict[int, float] = {}
         for w in range(N_PUSH):
@@ -792,6 +802,25 @@ class BipedBatch:
         object, another kernel layout or ``dt``, or bipeds with other ``BipedParams``;
         nothing changes then. A biped's terrain table is rewritten only if its terrain
         changed since the snapshot."""
+        target = self.check_state(snapshot, indices)
+        terrains, pushes = snapshot["terrains"], snapshot["pushes"]
+        for j, i in enumerate(target):
+            current = self.terrains[i]
+            if not (current is terrains[j] or current == terrains[j]):
+                self.set_terrain(int(i), terrains[j])  # rewrites the table only when it changed
+        params = snapshot["params"].copy()
+        params[:, P_TABLE_OFFSET] = self._get(self.params, P_TABLE_OFFSET)[target]  # where the table is now
+        self.state.reshape(-1)[self._columns(self.state, N_STATE)[target]] = snapshot["state"]
+        self.aux.reshape(-1)[self._columns(self.aux, N_AUX)[target]] = snapshot["aux"]
+        self.params.reshape(-1)[self._columns(self.params, N_PARAM)[target]] = params
+        self._pad_lanes()
+        for j, i in enumerate(target):
+            self._pushes[i] = list(pushes[j])
+
+    def check_state(self, snapshot: Mapping[str, Any], indices: Sequence[int] | np.ndarray | None = None
+                    ) -> np.ndarray:
+        """The lanes ``set_state(snapshot, indices)`` writes, or the ``ValueError`` it
+        raises; changes nothing (owners check every part of their snapshot first)."""
         check_snapshot(snapshot, "BipedBatch")
         if snapshot["layout"] != SNAPSHOT_LAYOUT or snapshot["dt"] != self.dt:
             raise ValueError(f"snapshot: kernel layout {snapshot['layout']} / dt {snapshot['dt']} differ "
@@ -810,8 +839,12 @@ class BipedBatch:
             arr = snapshot[name]
             if not isinstance(arr, np.ndarray) or arr.shape != (k, width) or arr.dtype != np.float64:
                 raise ValueError(f"snapshot[{name!r}] must be a float64 array of shape {(k, width)}")
+        # The kernel never leaves a non-finite state (it freezes a diverging lane at its last
+        # good one), and one restored would crash the next step.
+        if not np.isfinite(snapshot["state"]).all():
+            raise ValueError("snapshot['state'] must be finite (got NaN or inf)")
         terrains, pushes, biped_params = snapshot["terrains"], snapshot["pushes"], snapshot["biped_params"]
-        if not (len(terrains) == len(pushes) == len(biped_params) == k):
+        if not all(isinstance(v, (list, tuple)) and len(v) == k for v in (terrains, pushes, biped_params)):
             raise ValueError(f"snapshot: terrains, pushes and biped_params must hold {k} entries each")
         for j, i in enumerate(target):
             mine = self.params_list[i]
@@ -820,18 +853,9 @@ class BipedBatch:
                                  f"{int(i)} of this batch (a snapshot restores state, not parameters)")
             if not isinstance(terrains[j], Terrain):
                 raise ValueError(f"snapshot: terrains[{j}] is not a Terrain")
-        for j, i in enumerate(target):
-            current = self.terrains[i]
-            if not (current is terrains[j] or current == terrains[j]):
-                self.set_terrain(int(i), terrains[j])  # rewrites the table only when it changed
-        params = snapshot["params"].copy()
-        params[:, P_TABLE_OFFSET] = self._get(self.params, P_TABLE_OFFSET)[target]  # where the table is now
-        self.state.reshape(-1)[self._columns(self.state, N_STATE)[target]] = snapshot["state"]
-        self.aux.reshape(-1)[self._columns(self.aux, N_AUX)[target]] = snapshot["aux"]
-        self.params.reshape(-1)[self._columns(self.params, N_PARAM)[target]] = params
-        self._pad_lanes()
-        for j, i in enumerate(target):
-            self._pushes[i] = list(pushes[j])
+            if not isinstance(pushes[j], (list, tuple)) or not all(isinstance(p, Push) for p in pushes[j]):
+                raise ValueError(f"snapshot: pushes[{j}] must be a tuple of Push")
+        return target
 
 
 SNAPSHOT_LAYOUT = (N_STATE, N_AUX, N_PARAM, N_PUSH, N_RAMP, LANES)

@@ -63,3 +63,59 @@ def test_bench_and_sweep_configs(tmp_path):
     bad.write_text(f"train: {TINY}\nscheduler: {{type: asha, grace_period: 0}}\n")
     with pytest.raises(ValueError, match=r"sweep\.yaml: scheduler\.grace_period: 0 must be >= 1"):
         SweepConfig.load(bad)
+
+
+def test_duplicate_yaml_keys_are_refused_in_train_and_bench_configs(tmp_path):
+    train = tmp_path / "dup.yaml"
+    train.write_text(f"base: {TINY}\nseed: 1\nseed: 2\n")
+    with pytest.raises(ValueError, match=r"dup\.yaml: malformed YAML: .*duplicate key 'seed'"):
+        TrainConfig.from_yaml(train)
+    bench = tmp_path / "bench.yaml"
+    bench.write_text("biped:\n  duration: 5\n  duration: 6\n")
+    with pytest.raises(ValueError, match=r"bench\.yaml: malformed YAML: .*duplicate key 'duration'"):
+        BenchConfig.load(bench)
+
+
+def test_a_base_chain_that_comes_back_is_refused_naming_it(tmp_path):
+    (tmp_path / "cyc.yaml").write_text("base: cyc.yaml\n")
+    with pytest.raises(ValueError, match=r"cyc\.yaml: base: the base chain comes back to a file: .*cyc"):
+        TrainConfig.from_yaml(tmp_path / "cyc.yaml")
+    (tmp_path / "a.yaml").write_text("base: b.yaml\n")
+    (tmp_path / "b.yaml").write_text("base: a.yaml\n")
+    with pytest.raises(ValueError, match=r"base: .*a\.yaml -> .*b\.yaml -> .*a\.yaml"):
+        TrainConfig.from_yaml(tmp_path / "a.yaml")
+
+
+def test_sweep_search_space_keys_must_be_train_config_keys(tmp_path):
+    sweep = tmp_path / "sweep.yaml"
+    sweep.write_text(f"train: {TINY}\nsearch_space:\n  ppo.learnin_rate: {{loguniform: [1.0e-4, 1.0e-3]}}\n")
+    with pytest.raises(ValueError, match=r"sweep\.yaml: search_space\.ppo\.learnin_rate: .*unknown key"):
+        SweepConfig.load(sweep)
+    sweep.write_text(f"train: {TINY}\nsearch_space:\n  ppo.learning_rate: {{loguniform: [1.0e-4, 1.0e-3]}}\n"
+                     "  env.reward_weights.alive: {uniform: [1.0, 3.0]}\n  seed: {choice: [0, 1]}\n")
+    keys = set(SweepConfig.load(sweep).search_space)
+    assert keys == {"ppo.learning_rate", "env.reward_weights.alive", "seed"}
+
+
+@pytest.mark.parametrize(("bench", "message"), [
+    ({"biped": {"duration": 5.0, "pushes": {"start": 8.0}}}, r"biped\.pushes\.start: the push at phase"),
+    ({"biped": {"pushes": {"phases": [-10]}}}, r"biped\.pushes\.phases\[0\]: -10"),
+    ({"biped": {"init_noise": 5.0}}, r"biped\.init_noise: 5\.0 is outside the allowed range"),
+    ({"pair": {"mismatches": [{"bogus": 1}]}}, r"pair\.mismatches\[0\]: character has unknown key"),
+    ({"pair": {"mismatches": [{}, {"u0_offset": 5}]}}, r"pair\.mismatches\[1\]: character\['u0_offset'\]"),
+])
+def test_bench_config_checks_pushes_noise_and_mismatches_at_load(bench, message):
+    with pytest.raises(ValueError, match=rf"<dict>: {message}"):
+        BenchConfig.load(bench)
+
+
+def test_train_config_checks_every_entry_of_a_pair_env_list(tmp_path, caplog):
+    path = tmp_path / "pair.yaml"
+    tiny_pair = ROOT / "configs" / "train" / "tiny_pair.yaml"
+    path.write_text(yaml.safe_dump({"base": str(tiny_pair),
+                                    "env": {"character": [{"u0_offset": 0.1}, {"u0_offset": 9}]}}))
+    with pytest.raises(ValueError, match=r"pair\.yaml: env\.character\[1\]: character\['u0_offset'\]"):
+        TrainConfig.from_yaml(path)
+    path.write_text(yaml.safe_dump({"base": str(tiny_pair), "env": {"phase_offset": [0.1, 0.2, 0.3]}}))
+    TrainConfig.from_yaml(path)
+    assert "env.phase_offset has 3 entries for n_envs = 2 pairs" in caplog.text

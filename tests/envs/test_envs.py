@@ -368,3 +368,41 @@ def test_action_deadzone_inside_is_the_fixed_cpg_and_outside_reaches_the_bound()
         banded.step(np.full((2, 9), np.nan))
     with pytest.raises(ValueError, match="action_deadzone"):
         TagaBipedVectorEnv(1, action_deadzone=0.5)
+
+
+def test_vector_env_refused_step_resets_no_env():
+    """A NaN action is refused before the pending autoresets draw from their generators:
+    the refused step changes nothing, and the next step equals an env never given it."""
+    pair = [TagaBipedVectorEnv(2, init_noise=0.05, max_episode_steps=2) for _ in range(2)]
+    zero = np.zeros((2, 9))
+    for vec in pair:
+        vec.reset(seed=0)
+        vec.step(zero)
+        vec.step(zero)  # both envs truncated: autoreset pending
+        vec.reset_env(1)
+    bad = zero.copy()
+    bad[1, 0] = np.nan  # env 1 acts; env 0's row would be ignored
+    with pytest.raises(ValueError, match="finite"):
+        pair[0].step(bad)
+    first, second = (vec.step(zero)[0] for vec in pair)
+    np.testing.assert_array_equal(first, second)
+
+
+def test_vector_env_refuses_a_negative_seed_before_recording_the_curriculum():
+    vec = TagaBipedVectorEnv(2, curriculum=_quick_curriculum(), max_episode_steps=150)
+    vec.reset(seed=0)
+    for _ in range(5):
+        vec.step(np.zeros((2, 9)))
+    before = [c.state_dict() for c in vec.curricula]
+    with pytest.raises(ValueError, match="seed"):
+        vec.reset(seed=-1)
+    assert [c.state_dict() for c in vec.curricula] == before
+
+
+@pytest.mark.parametrize("options", ["garbage", 5, [1], {"terrain": "flat"}])
+def test_reset_refuses_options_it_would_ignore(options):
+    for env in (TagaBipedEnv(), TagaBipedVectorEnv(2)):
+        with pytest.raises(ValueError, match="options must be None or an empty dict"):
+            env.reset(seed=0, options=options)
+        env.reset(seed=0, options={})
+        env.reset(seed=0, options=None)
