@@ -54,8 +54,12 @@ INTERACTION_START = 3.0
 started walking: both are past the start transient then (a pulse or a u0_hip change
 during the first two strides can make a biped fall)."""
 CHARACTER_RANGES: dict[str, tuple[float, float]] = {
-    "u0_offset": (-2.0, 2.0), "leg_scale": (0.8, 1.25), "mass_scale": (0.5, 2.0)}
-"""Allowed range of each ``character_params`` key."""
+    "u0_offset": (-2.0, 2.0), "leg_scale": (0.8, 1.25), "mass_scale": (0.65, 2.0)}
+"""Allowed range of each ``character_params`` key. ``mass_scale`` starts at 0.65: below,
+the envs' dt = 2e-4 s is too coarse for the lighter body (measured, 10 s on flat ground:
+x 0.5 diverges at 8 ms, x 0.55 and 0.6 fall within 0.03 s, where dt = 1e-4 s walks them;
+from 0.65 on both steps agree). Light bodies on short legs (leg x <= 0.9), which fall
+at about 0.3 s at either step, fall sooner or are flagged diverged at 2e-4."""
 # The batch fields read or written every chunk or step (``BipedBatch.flat_index`` names).
 _TOUCHDOWN_FIELDS = ("td_count_right", "td_count_left", "td_time_right", "td_time_left", "td_x_right",
                      "td_x_left")

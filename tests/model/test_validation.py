@@ -202,3 +202,22 @@ def test_batch_step_counts_are_integers_and_params_match_n():
     with pytest.raises(ValueError, match="params"):
         BipedBatch([CORRECTED_1991, CORRECTED_1991], n=3)
     batch.step(np.int64(2))
+
+
+def test_character_mass_scale_starts_where_the_envs_dt_walks_the_lighter_body() -> None:
+    """mass x 0.6 at dt = 2e-4 falls within 0.03 s where dt = 1e-4 walks it (a numerical
+    fall, not the body's), so it is refused, naming the range; the lightest allowed body,
+    x 0.65, walks at the envs' dt as it does at half of it."""
+    import warnings
+
+    from taga_envs.model.group import CHARACTER_RANGES, character_params
+    from taga_envs.model.simulate import simulate
+
+    with pytest.raises(ValueError, match=r"mass_scale.*0\.6"):
+        character_params(NOMINAL, {"mass_scale": 0.6})
+    light = character_params(NOMINAL, {"mass_scale": CHARACTER_RANGES["mass_scale"][0]})
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", RuntimeWarning)
+        runs = [simulate(light, duration=3.0, dt=dt) for dt in (2e-4, 1e-4)]
+    assert not any(r.fell or r.diverged for r in runs)
+    assert abs(runs[0].hip_x[-1] - runs[1].hip_x[-1]) < 0.05
