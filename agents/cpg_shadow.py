@@ -40,7 +40,7 @@ from stable_baselines3.common.vec_env.base_vec_env import VecEnvObs, VecEnvStepR
 
 from agents.config import MAX_SHADOW_ACTION_PRICE, MAX_SHADOW_FALL, SHADOW_SPEED_TERMS
 from agents.sb3_vec import TagaSB3VecEnv
-from taga_envs.envs.core import acted_action, set_rng_state
+from taga_envs.envs.core import acted_action
 from taga_envs.envs.vector import TagaBipedVectorEnv
 from taga_envs.validation import choice, real
 
@@ -117,11 +117,7 @@ class CPGShadowVecEnv(TagaSB3VecEnv):
 
     def _restart(self, i: int, start: dict[str, Any]) -> None:
         """Learner ``i`` from the episode start ``start``, with its own generator and curriculum."""
-        own = self.venv.get_state(index=i)
-        self.venv.set_state(start, index=i)
-        set_rng_state(self.venv._rngs[i], own["rngs"][0])
-        if self.venv.curricula is not None:
-            self.venv.curricula[i].load_state_dict(own["curricula"][0])
+        self.venv.restore_episode(start, i)
         self._replay_counts["replayed"] += 1
 
     def reset(self) -> VecEnvObs:

@@ -275,6 +275,19 @@ class TagaBipedVectorEnv(VectorEnv):
         self._episode_open[envs] = snapshot["episode_open"]
         self._terrain_info = None
 
+    def restore_episode(self, snapshot: dict[str, Any], index: int) -> None:
+        """Restore a one-env ``get_state`` snapshot into env ``index`` (body, CPG,
+        terrain, pending pushes, time) but keep that env's own generator and curriculum,
+        so that its later episodes are the draws they would have been (the training
+        shadow's hard-example replay restarts old episodes this way). Refused as
+        ``set_state`` refuses, changing nothing."""
+        own = self.get_state(index=index)
+        self.set_state(snapshot, index=index)
+        i = self._env_index(index)
+        set_rng_state(self._rngs[i], own["rngs"][0])
+        if self.curricula is not None:
+            self.curricula[i].load_state_dict(own["curricula"][0])
+
     def _check_state(self, snapshot: dict[str, Any], envs: np.ndarray) -> None:
         """Raise the ``ValueError`` (naming the snapshot key) that makes ``set_state``
         refuse ``snapshot`` for ``envs``, changing nothing."""

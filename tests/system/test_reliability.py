@@ -725,3 +725,28 @@ def test_the_soak_script_prints_its_table():
     for row in rows[2:]:
         cells = [c.strip() for c in row.split("|")[1:-1]]
         assert int(cells[1]) >= 400 and float(cells[3]) > 0  # steps done, RSS measured
+
+
+def test_restore_episode_restarts_an_old_episode_and_keeps_the_envs_own_draws():
+    """``restore_episode`` puts env 1 back at another env's episode start (the same
+    observation, and the same steps after it as that episode's), while env 1's next
+    reset draws what it would have drawn without the restore (its generator and
+    curriculum stay its own)."""
+    curriculum = str(Path(__file__).resolve().parents[2] / "configs" / "terrain" / "randomized.yaml")
+    kwargs = dict(max_episode_steps=40, init_noise=0.02, curriculum=curriculum)
+    env, untouched = TagaBipedVectorEnv(2, **kwargs), TagaBipedVectorEnv(2, **kwargs)
+    obs, _ = env.reset(seed=[3, 4])
+    untouched.reset(seed=[3, 4])
+    start = env.get_state(index=0)
+    zeros = np.zeros((2, 9))
+    first = [env.step(zeros)[0][0].copy() for _ in range(5)]
+    env.restore_episode(start, 1)
+    np.testing.assert_array_equal(env.core.observe()["obs"][1], obs[0])
+    again = [env.step(zeros)[0][1].copy() for _ in range(5)]
+    np.testing.assert_array_equal(np.array(again), np.array(first))
+    with pytest.raises(ValueError):
+        env.restore_episode({**start, "kind": "TagaPairEnv"}, 1)
+    env.reset_env(1)
+    untouched.reset_env(1)
+    np.testing.assert_array_equal(env.core.observe()["obs"][1], untouched.core.observe()["obs"][1])
+    assert env.step(zeros)[4]["terrain"][1] == untouched.step(zeros)[4]["terrain"][1]
