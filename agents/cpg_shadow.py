@@ -33,6 +33,7 @@ one more kernel call of N bipeds per step. Evaluation and ``bench`` never use it
 from __future__ import annotations
 
 import logging
+from collections import deque
 from typing import Any
 
 import numpy as np
@@ -51,7 +52,9 @@ REPLAY_BUFFER = 256
 REPLAY_SEED = 12345
 """The replay's draws come from ``np.random.default_rng(REPLAY_SEED + seed)`` (``seed()``)."""
 REPLAY_LOG_RATE = 0.01
-"""Share of the steps with an episode end that log the buffer's figures (``logging``, INFO)."""
+"""Share of the steps with an episode end that log the buffer's figures (``logging``, INFO).
+The draw that decides it comes from the replay's generator, so it is part of the replay's
+stream: the headline's training (``configs/train/biped_replay.yaml``) was made with it."""
 _log = logging.getLogger(__name__)
 
 
@@ -83,7 +86,7 @@ class CPGShadowVecEnv(TagaSB3VecEnv):
         self.action_price = real("shadow_action_price", action_price, 0.0, MAX_SHADOW_ACTION_PRICE)
         self.replay = real("shadow_replay", replay, 0.0, 1.0)
         self._replay_rng = np.random.default_rng(REPLAY_SEED)
-        self._replay_buffer: list[dict[str, Any]] = []
+        self._replay_buffer: deque[dict[str, Any]] = deque(maxlen=REPLAY_BUFFER)
         self._replay_counts = {"added": 0, "replayed": 0}
         super().__init__(num_envs, seeds=seeds, **env_kwargs)
         self._starts: list[dict[str, Any] | None] = [None] * num_envs
@@ -111,8 +114,9 @@ class CPGShadowVecEnv(TagaSB3VecEnv):
             if self._replay_buffer and self._replay_rng.random() < self.replay:
                 pick = int(self._replay_rng.integers(len(self._replay_buffer)))
                 self._restart(i, self._replay_buffer[pick])
-            self._starts[i] = self.venv.get_state(index=i)
-            self.shadow.set_state(self.venv.get_state(index=i))  # its own copy: the start is kept
+            if self.replay > 0.0:  # kept (its own copy) for the buffer, should it end in a fall
+                self._starts[i] = self.venv.get_state(index=i)
+            self.shadow.set_state(self.venv.get_state(index=i))
         self.shadow_up[envs] = True
 
     def _restart(self, i: int, start: dict[str, Any]) -> None:
@@ -128,7 +132,6 @@ class CPGShadowVecEnv(TagaSB3VecEnv):
 
     def step_wait(self) -> VecEnvStepReturn:
         """Step learners and shadows; a learner's fall with its shadow up costs ``penalty``."""
-        starts = list(self._starts)
         _, _, shadow_terminated, _, _ = self.shadow.step(self._shadow_actions)
         self.shadow_up &= ~shadow_terminated
         obs, reward, dones, infos = super().step_wait()
@@ -139,22 +142,22 @@ class CPGShadowVecEnv(TagaSB3VecEnv):
         for i, item in enumerate(infos):
             item["shadow_up"] = bool(self.shadow_up[i])
         ended = np.nonzero(dones)[0]
+        falls = []
         for i in ended:
             avoidable = not infos[i]["TimeLimit.truncated"] and bool(self.shadow_up[i])
             infos[i]["avoidable_fall"] = avoidable
             if avoidable:
                 reward[i] -= np.float32(self.penalty)
+                if self.replay > 0.0:
+                    falls.append(self._starts[i])
         if ended.size:
-            self._sync(ended)  # a replayed start changes the state the reset left
-            obs[ended] = self.venv.core.observe()["obs"][ended]
+            self._sync(ended)
+            if self.replay > 0.0:  # a replayed start changes the state the reset left
+                obs[ended] = self.venv.core.observe()["obs"][ended]
         if self.replay > 0.0:
-            # Starts of this step's avoidable falls join after this step's draws.
-            for i in ended:
-                if infos[i]["avoidable_fall"]:
-                    self._replay_buffer.append(starts[i])
-                    self._replay_counts["added"] += 1
-                    if len(self._replay_buffer) > REPLAY_BUFFER:
-                        self._replay_buffer.pop(0)
+            # This step's avoidable falls join the buffer after this step's draws.
+            self._replay_buffer.extend(falls)
+            self._replay_counts["added"] += len(falls)
             if ended.size and self._replay_rng.random() < REPLAY_LOG_RATE:
                 _log.info("shadow replay: %s", self.replay_figures)
         return obs, reward, dones, infos

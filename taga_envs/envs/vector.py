@@ -281,12 +281,13 @@ class TagaBipedVectorEnv(VectorEnv):
         so that its later episodes are the draws they would have been (the training
         shadow's hard-example replay restarts old episodes this way). Refused as
         ``set_state`` refuses, changing nothing."""
-        own = self.get_state(index=index)
-        self.set_state(snapshot, index=index)
         i = self._env_index(index)
-        set_rng_state(self._rngs[i], own["rngs"][0])
-        if self.curricula is not None:
-            self.curricula[i].load_state_dict(own["curricula"][0])
+        own_rng = rng_state(self._rngs[i])
+        own_curriculum = None if self.curricula is None else self.curricula[i].state_dict()
+        self.set_state(snapshot, index=index)
+        set_rng_state(self._rngs[i], own_rng)
+        if own_curriculum is not None:
+            self.curricula[i].load_state_dict(own_curriculum)
 
     def _check_state(self, snapshot: dict[str, Any], envs: np.ndarray) -> None:
         """Raise the ``ValueError`` (naming the snapshot key) that makes ``set_state``
