@@ -65,6 +65,9 @@ MAX_SHADOW_FALL = 1.0e6
 """Largest ``shadow_fall`` (reward units)."""
 MAX_SHADOW_ACTION_PRICE = 1.0e3
 """Largest ``shadow_action_price`` (reward units per unit mean |a|)."""
+WHOLE_TRAINING_KEYS = ("kind", "backend", "normalize", "out_dir", "time_limit_minutes", "stages")
+"""Train config keys a ``stages`` entry may not change: they belong to the whole training (a
+stage goes on with the previous stage's model and its VecNormalize statistics)."""
 
 
 # --- reading YAML -----------------------------------------------------------------------------
@@ -224,6 +227,24 @@ def _normalize(value: Any) -> NormalizeSettings | None:
     return build(NormalizeSettings, value)
 
 
+def _stages(value: Any) -> tuple[dict[str, Any], ...]:
+    """A list of mappings, each the overrides of one follow-on stage (checked whole in
+    ``TrainConfig.load``); none of them changes a key of ``WHOLE_TRAINING_KEYS``."""
+    if value is None:
+        return ()
+    if not isinstance(value, (list, tuple)):
+        raise ConfigError("", f"must be a list of mappings, got {show(value)}", type_error=True)
+    for k, stage in enumerate(value):
+        if not isinstance(stage, Mapping):
+            raise ConfigError(f"[{k}]", f"must be a mapping of train config keys, got {show(stage)}",
+                              type_error=True)
+        for key in stage:
+            if key in WHOLE_TRAINING_KEYS:
+                raise ConfigError(f"[{k}].{key}", "belongs to the whole training, not to one stage "
+                                  f"(a stage may not set {', '.join(WHOLE_TRAINING_KEYS)})")
+    return tuple(copy.deepcopy(dict(stage)) for stage in value)
+
+
 @dataclass(frozen=True)
 class TrainConfig(Config):
     """A train YAML (see ``agents.ppo``'s docstring for what each key does)."""
@@ -253,6 +274,18 @@ class TrainConfig(Config):
                                         doc="extra price on mean |a| while the fixed-CPG shadow is up")
     shadow_replay: float = number(0.0, 1.0, default=0.0,
                                   doc="probability that an episode restarts one with an avoidable fall")
+    stages: tuple[dict[str, Any], ...] = custom(_stages, default=(), text="a list of mappings",
+                                                doc="follow-on trainings, each from the previous model")
+
+    def stage_configs(self) -> list[TrainConfig]:
+        """The trainings this config runs, in order: itself without ``stages``, then each
+        entry of ``stages`` merged over that (a stage's ``name`` defaults to
+        ``<name>_stage<k>``, k from 2)."""
+        first = {k: v for k, v in self.to_dict().items() if k != "stages"}
+        out = [build(TrainConfig, first)]
+        for k, stage in enumerate(self.stages, start=2):
+            out.append(build(TrainConfig, merge(merge(first, {"name": f"{self.name}_stage{k}"}), stage)))
+        return out
 
     @property
     def env_config_class(self) -> type:
@@ -310,6 +343,16 @@ class TrainConfig(Config):
         cfg = build(cls, raw, name)
         if check_envs:
             cfg._check_envs(name)
+        first = {k: v for k, v in raw.items() if k != "stages"}
+        for k, stage in enumerate(cfg.stages):
+            if cfg.backend != "sb3":
+                raise ConfigError("stages", "follow-on stages are for backend: sb3", name)
+            try:
+                cls.load(merge(first, stage), check_envs=check_envs)
+            except ConfigError as err:
+                raise ConfigError(f"stages[{k}].{err.path}" if err.path else f"stages[{k}]",
+                                  err.detail, name, type_error=err.type_error,
+                                  value_first=err.value_first) from None
         return cfg
 
     @classmethod

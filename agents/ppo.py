@@ -44,6 +44,10 @@ shadow_action_price    biped: extra price on mean(|a|) (after the dead band) on 
                        fixed-CPG shadow is up, default 0
 shadow_replay          biped: probability that a training episode restarts one where the learner
                        fell with its fixed-CPG shadow up (hard-example replay), default 0
+stages                 follow-on trainings (SB3): a list of mappings, each merged over this config
+                       (without ``stages``); stage k goes on from stage k-1's model and VecNormalize
+                       statistics. ``time_limit_minutes`` is the budget of all stages together, and
+                       ``kind``, ``backend``, ``normalize``, ``out_dir`` are the whole training's
 =====================  ==========================================================================
 
 A run folder holds ``config.yaml`` (the resolved config), ``tb/`` (TensorBoard),
@@ -179,19 +183,16 @@ def _ppo_kwargs(cfg: Mapping[str, Any]) -> dict[str, Any]:
     return ppo
 
 
-def _wall_clock_limit(minutes: float) -> Any:
-    """An SB3 callback that stops ``learn`` once ``minutes`` of wall-clock have passed
-    (the training budget is time on this machine, not steps)."""
+def _wall_clock_limit(deadline: float) -> Any:
+    """An SB3 callback that stops ``learn`` at ``deadline`` (``time.monotonic()`` seconds):
+    the training budget is time on this machine, not steps."""
     import time
 
     from stable_baselines3.common.callbacks import BaseCallback
 
     class WallClockLimit(BaseCallback):
-        def _on_training_start(self) -> None:
-            self.deadline = time.monotonic() + 60.0 * minutes
-
         def _on_step(self) -> bool:
-            return time.monotonic() < self.deadline
+            return time.monotonic() < deadline
 
     return WallClockLimit()
 
@@ -363,10 +364,9 @@ def train_run(config: str | Path | Mapping[str, Any], overrides: Mapping[str, An
               init_from: str | Path | None = None) -> tuple[Path, Any, Any]:
     """``train``, returning ``(run folder, the trained PPO model, its training VecEnv)`` (the
     env closed; with ``normalize`` a ``VecNormalize`` whose statistics were saved; an RLlib
-    run returns ``(run folder, None, None)``)."""
-    from stable_baselines3 import PPO
-    from stable_baselines3.common.callbacks import CallbackList, CheckpointCallback, EvalCallback
-    from stable_baselines3.common.vec_env import VecMonitor
+    run returns ``(run folder, None, None)``). With ``stages`` the model and env are the last
+    stage's."""
+    import time
 
     cfg = resolved_config(config, overrides)
     if init_from is not None:  # refused before anything is built or written
@@ -383,6 +383,58 @@ def train_run(config: str | Path | Mapping[str, Any], overrides: Mapping[str, An
         if cfg["curriculum"]:
             env_config["curriculum"] = cfg["curriculum"]
         return rllib_backend.train(cfg, env_config, run_dir, report=report), None, None
+    limit = cfg["time_limit_minutes"]
+    deadline = None if limit is None else time.monotonic() + 60.0 * float(limit)
+    if not cfg["stages"]:
+        model, env = _train_sb3(cfg, run_dir, report, init_from, deadline)
+        return run_dir, model, env
+    return _train_stages(cfg, run_dir, report, init_from, deadline)
+
+
+def _train_stages(cfg: Mapping[str, Any], run_dir: Path, report: Callable[[Mapping[str, Any]], None] | None,
+                  init_from: str | Path | None, deadline: float | None) -> tuple[Path, Any, Any]:
+    """The trainings of ``stage_configs`` one after another, each a run folder
+    ``<run_dir>/stage<k>-<name>/`` going on from the previous stage's model (its
+    VecNormalize statistics with it), all within one wall-clock budget; the last model
+    (and statistics) is copied to ``<run_dir>/model.zip`` and ``training.json`` sums the
+    stages. A stage the budget leaves no time for is not run (``training.json`` says so)."""
+    import shutil
+    import time
+
+    started = _dt.datetime.now()
+    stages: list[dict[str, Any]] = []
+    model = env = None
+    for k, stage in enumerate(TrainConfig.load(cfg).stage_configs(), start=1):
+        if deadline is not None and time.monotonic() >= deadline:
+            stages.append({"name": stage.name, "steps": 0, "skipped": "the wall-clock budget was spent"})
+            continue
+        stage_cfg = stage.to_dict()
+        stage_dir = run_dir / f"stage{k}-{stage.name}"
+        stage_dir.mkdir()
+        (stage_dir / "config.yaml").write_text(yaml.safe_dump(stage_cfg, sort_keys=False))
+        model, env = _train_sb3(stage_cfg, stage_dir, report, init_from, deadline)
+        stages.append({"name": stage.name, **json.loads((stage_dir / "training.json").read_text())})
+        init_from = stage_dir / "model.zip"
+    if init_from is not None:  # the last trained stage's model (or the given one)
+        shutil.copyfile(init_from, run_dir / "model.zip")
+        stats = normalizer_path(init_from)
+        if stats is not None:
+            shutil.copyfile(stats, run_dir / "model.vecnormalize.pkl")
+    wall = (_dt.datetime.now() - started).total_seconds()
+    steps = sum(stage["steps"] for stage in stages)
+    (run_dir / "training.json").write_text(json.dumps(
+        {"steps": steps, "wall_clock_s": round(wall, 1), "steps_per_s": round(steps / max(wall, 1e-9), 1),
+         "stages": stages}, indent=2))
+    return run_dir, model, env
+
+
+def _train_sb3(cfg: Mapping[str, Any], run_dir: Path, report: Callable[[Mapping[str, Any]], None] | None,
+               init_from: str | Path | None, deadline: float | None) -> tuple[Any, Any]:
+    """One SB3 training of ``cfg`` (no ``stages``) into ``run_dir``, stopped at ``deadline``
+    (``time.monotonic()`` seconds) if given: ``(model, its closed training VecEnv)``."""
+    from stable_baselines3 import PPO
+    from stable_baselines3.common.callbacks import CallbackList, CheckpointCallback, EvalCallback
+    from stable_baselines3.common.vec_env import VecMonitor
 
     # Envs: one kernel call steps all training envs; the eval envs replay held-out seeds.
     # With ``normalize`` both are VecNormalize-wrapped; EvalCallback copies the training
@@ -429,8 +481,8 @@ def train_run(config: str | Path | Mapping[str, Any], overrides: Mapping[str, An
     callbacks = [checkpoint, evaluation]
     if cfg["curriculum"] is not None:
         callbacks.append(_curriculum_logger())
-    if cfg["time_limit_minutes"] is not None:
-        callbacks.append(_wall_clock_limit(float(cfg["time_limit_minutes"])))
+    if deadline is not None:
+        callbacks.append(_wall_clock_limit(deadline))
     if report is not None:
         callbacks.append(_rollout_reporter(report))
     started = _dt.datetime.now()
@@ -452,7 +504,7 @@ def train_run(config: str | Path | Mapping[str, Any], overrides: Mapping[str, An
          "steps_per_s": round(model.num_timesteps / max(wall, 1e-9), 1)}, indent=2))
     env.close()
     eval_env.close()
-    return run_dir, model, env
+    return model, env
 
 
 # --- 4. evaluate ------------------------------------------------------------------------------
@@ -563,7 +615,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     sub = parser.add_subparsers(dest="command", required=True)
     p_train = sub.add_parser("train", help="train PPO from a YAML config")
     p_train.add_argument("--config", required=True, help="configs/train/*.yaml")
-    p_train.add_argument("--total-timesteps", type=int, default=None)
+    p_train.add_argument("--total-timesteps", type=int, default=None,
+                         help="overrides the config's (with stages: of every stage that sets none)")
     p_train.add_argument("--out-dir", default=None)
     p_train.add_argument("--seed", type=int, default=None, help="overrides the config's seed")
     p_train.add_argument("--init-from", default=None, metavar="MODEL.zip",
