@@ -102,14 +102,16 @@ class TagaSB3VecEnv(VecEnv):
         obs, reward, terminated, truncated, info = self.venv.step(self._actions)
         obs = obs.copy()
         dones = terminated | truncated
+        # Columns of one value per env become Python scalars in one tolist() each (as
+        # .item() would, row by row, at several times the cost: this runs every step).
+        columns = [(k, info[k].tolist() if np.ndim(info[k]) == 1 else list(info[k]))
+                   for k in (*INFO_KEYS, "level") if k in info]
+        time_limited = (truncated & ~terminated).tolist()
         infos: list[dict[str, Any]] = []
         for i in range(self.num_envs):
-            item = {
-                k: (info[k][i].copy() if np.ndim(info[k][i]) else info[k][i].item())
-                for k in (*INFO_KEYS, "level")
-                if k in info
-            }
-            item["TimeLimit.truncated"] = bool(truncated[i] and not terminated[i])
+            item = {k: (values[i].copy() if isinstance(values[i], np.ndarray) else values[i])
+                    for k, values in columns}
+            item["TimeLimit.truncated"] = time_limited[i]
             infos.append(item)
         ended = np.nonzero(dones)[0]
         if ended.size:
