@@ -1,0 +1,23 @@
+# The biped higher center in one 30-minute training of two stages (time_limit_minutes is
+# both stages together): 5.5 M agent steps of biped_terrain.yaml, then 2.0 M more with the
+# fixed-CPG shadow and hard-example replay. The headline (models/biped_terrain.zip) is two
+# trainings, 30 minutes of biped_terrain.yaml and 2.0 M steps of biped_replay.yaml (42
+# minutes); this is the same recipe cut to fit 30 minutes here.
+#   taga-envs train --config configs/train/biped_onerun.yaml
+# The second stage: every training biped gets a shadow, the fixed CPG from the same reset
+# (agents/cpg_shadow.py); a fall while the shadow still walks costs shadow_fall more, and the
+# start of that episode (terrain, pending pushes, initial noise) goes into a buffer that half
+# of the later episodes restart from. Its learning rate is 1e-4, not the headline's 3e-5:
+# after the shorter first stage 3e-5 left backward pushes lost with all three seeds.
+# Measured (docs/biped-agent-notes.md, stop 32): seed 0 loses 1 of the 938 runs of the ten
+# biped suites (the headline none); seeds 1 and 2 lose backward pushes on the push suites.
+base: biped_terrain.yaml
+name: biped_onerun
+total_timesteps: 5500000         # the first stage
+time_limit_minutes: 30           # both stages together
+stages:
+  - name: biped_onerun_replay
+    total_timesteps: 2000000
+    shadow_fall: 200.0
+    shadow_replay: 0.5
+    ppo: {learning_rate: 1.0e-4}
