@@ -397,16 +397,20 @@ def _train_stages(cfg: Mapping[str, Any], run_dir: Path, report: Callable[[Mappi
     ``<run_dir>/stage<k>-<name>/`` going on from the previous stage's model (its
     VecNormalize statistics with it), all within one wall-clock budget; the last model
     (and statistics) is copied to ``<run_dir>/model.zip`` and ``training.json`` sums the
-    stages. A stage the budget leaves no time for is not run (``training.json`` says so)."""
+    stages. A stage the budget leaves no time for, or one after an interrupted stage
+    (Ctrl-C), is not run (``training.json`` says so)."""
     import shutil
     import time
 
     started = _dt.datetime.now()
     stages: list[dict[str, Any]] = []
     model = env = None
+    stop = None
     for k, stage in enumerate(TrainConfig.load(cfg).stage_configs(), start=1):
-        if deadline is not None and time.monotonic() >= deadline:
-            stages.append({"name": stage.name, "steps": 0, "skipped": "the wall-clock budget was spent"})
+        if stop is None and deadline is not None and time.monotonic() >= deadline:
+            stop = "the wall-clock budget was spent"
+        if stop is not None:
+            stages.append({"name": stage.name, "steps": 0, "skipped": stop})
             continue
         stage_cfg = stage.to_dict()
         stage_dir = run_dir / f"stage{k}-{stage.name}"
@@ -415,6 +419,8 @@ def _train_stages(cfg: Mapping[str, Any], run_dir: Path, report: Callable[[Mappi
         model, env = _train_sb3(stage_cfg, stage_dir, report, init_from, deadline)
         stages.append({"name": stage.name, **json.loads((stage_dir / "training.json").read_text())})
         init_from = stage_dir / "model.zip"
+        if stages[-1].get("interrupted"):
+            stop = f"stage {k} was interrupted"
     if init_from is not None:  # the last trained stage's model (or the given one)
         shutil.copyfile(init_from, run_dir / "model.zip")
         stats = normalizer_path(init_from)
@@ -493,15 +499,19 @@ def _train_sb3(cfg: Mapping[str, Any], run_dir: Path, report: Callable[[Mapping[
             progress_bar=cfg["progress_bar"],
             tb_log_name="ppo",
         )
+        interrupted = False
     except KeyboardInterrupt:  # an interrupted run keeps what it learned so far
         print(f"interrupted at {model.num_timesteps} steps; saving {run_dir / 'model.zip'}")
+        interrupted = True
     model.save(run_dir / "model.zip")
     if cfg["normalize"]:
         env.save(str(run_dir / "model.vecnormalize.pkl"))
     wall = (_dt.datetime.now() - started).total_seconds()
-    (run_dir / "training.json").write_text(json.dumps(
-        {"steps": int(model.num_timesteps), "wall_clock_s": round(wall, 1),
-         "steps_per_s": round(model.num_timesteps / max(wall, 1e-9), 1)}, indent=2))
+    report_json: dict[str, Any] = {"steps": int(model.num_timesteps), "wall_clock_s": round(wall, 1),
+                                   "steps_per_s": round(model.num_timesteps / max(wall, 1e-9), 1)}
+    if interrupted:
+        report_json["interrupted"] = True
+    (run_dir / "training.json").write_text(json.dumps(report_json, indent=2))
     env.close()
     eval_env.close()
     return model, env

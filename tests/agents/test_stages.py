@@ -63,6 +63,19 @@ def test_a_spent_budget_skips_the_later_stages(tmp_path):
     assert (run_dir / "model.zip").read_bytes() == next(run_dir.glob("stage1-*/model.zip")).read_bytes()
 
 
+def test_an_interrupted_stage_ends_the_run(tmp_path):
+    """Ctrl-C in stage 1 keeps its model (as in a one-stage run) and runs no later stage."""
+
+    def interrupt(_figures):
+        raise KeyboardInterrupt
+
+    run_dir = ppo.train(TINY, overrides={"out_dir": str(tmp_path), "stages": [SECOND]}, report=interrupt)
+    first, second = json.loads((run_dir / "training.json").read_text())["stages"]
+    assert first["interrupted"] and 0 < first["steps"] < 2048
+    assert second == {"name": "tiny_biped_stage2", "steps": 0, "skipped": "stage 1 was interrupted"}
+    assert (run_dir / "model.zip").read_bytes() == next(run_dir.glob("stage1-*/model.zip")).read_bytes()
+
+
 @pytest.mark.parametrize(
     ("stages", "key"),
     [
