@@ -1,8 +1,9 @@
-# The biped higher center in one 30-minute training of two stages (time_limit_minutes is
-# both stages together): 5.5 M agent steps of biped_terrain.yaml, then 2.0 M more with the
-# fixed-CPG shadow and hard-example replay. The headline (models/biped_terrain.zip) is two
-# trainings, 30 minutes of biped_terrain.yaml and 2.0 M steps of biped_replay.yaml (42
-# minutes); this is the same recipe cut to fit 30 minutes here.
+# The biped higher center in one training of two stages: 5.5 M agent steps of
+# biped_terrain.yaml, then 2.0 M more with the fixed-CPG shadow and hard-example replay.
+# The headline (models/biped_terrain.zip) is two trainings, 30 minutes of biped_terrain.yaml
+# and 2.0 M steps of biped_replay.yaml (42 minutes); this is the same recipe cut to about 30
+# minutes. Measured alone here (one torch thread): 21.3 min + 10.1 min (3310 steps/s with
+# the shadow), 31.4 min; with a 30-minute budget the second stage stops at 1.73 M steps.
 #   taga-envs train --config configs/train/biped_onerun.yaml
 # The second stage: every training biped gets a shadow, the fixed CPG from the same reset
 # (agents/cpg_shadow.py); a fall while the shadow still walks costs shadow_fall more, and the
@@ -14,7 +15,7 @@
 base: biped_terrain.yaml
 name: biped_onerun
 total_timesteps: 5500000         # the first stage
-time_limit_minutes: 30           # both stages together
+time_limit_minutes: 35           # both stages together: room for the measured 31.4 min
 stages:
   - name: biped_onerun_replay
     total_timesteps: 2000000
