@@ -60,11 +60,30 @@ def _npz_eval(path: Path) -> dict[str, tuple[np.ndarray, np.ndarray]]:
     return out
 
 
+def _stage_dirs(run_dir: Path) -> list[Path]:
+    """The ``stage<k>-<name>/`` run folders of a staged run, in stage order (none otherwise)."""
+    found = [(int(p.name[5:].split("-", 1)[0]), p) for p in run_dir.glob("stage*-*")
+             if p.is_dir() and p.name[5:].split("-", 1)[0].isdigit()]
+    return [p for _, p in sorted(found)]
+
+
 def learning_curves(run_dir: str | Path) -> dict[str, tuple[np.ndarray, np.ndarray]]:
-    """``name -> (env steps, values)`` for the ``CURVE_TAGS`` names a run logged."""
+    """``name -> (env steps, values)`` for the ``CURVE_TAGS`` names a run logged. A staged
+    run's stages follow one another: each stage's steps start where the previous stage's
+    training ended (SB3 counts every stage from 0)."""
     run_dir = Path(run_dir)
     if not run_dir.is_dir():
         raise ValueError(f"{run_dir}: not a run folder")
+    stages = _stage_dirs(run_dir)
+    if stages and not (run_dir / "tb").is_dir():
+        parts: dict[str, list[tuple[np.ndarray, np.ndarray]]] = {}
+        offset = 0
+        for stage in stages:
+            for name, (steps, values) in learning_curves(stage).items():
+                parts.setdefault(name, []).append((steps + offset, values))
+            offset += int(json.loads((stage / "training.json").read_text())["steps"])
+        return {name: (np.concatenate([s for s, _ in runs]), np.concatenate([v for _, v in runs]))
+                for name, runs in parts.items()}
     scalars = _event_scalars(run_dir / "tb") if (run_dir / "tb").is_dir() else {}
     curves = {name: scalars[tag] for name, tag in CURVE_TAGS.items() if tag in scalars}
     npz = run_dir / "eval" / "evaluations.npz"

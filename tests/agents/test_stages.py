@@ -11,6 +11,7 @@ import torch
 
 from agents import ppo
 from agents.config import ConfigError, TrainConfig
+from agents.curves import learning_curves
 
 ROOT = Path(__file__).resolve().parents[2]
 TINY = ROOT / "configs" / "train" / "tiny_biped.yaml"
@@ -51,6 +52,11 @@ def test_stages_equal_the_trainings_run_one_after_another(tmp_path):
     assert stage2["shadow_replay"] == 0.5 and stage2["ppo"]["learning_rate"] == 1.0e-5
     assert stage2["n_envs"] == 4 and stage2["stages"] == []
     assert ppo.evaluate(run_dir, episodes=1, max_steps=20, verbose=False)["episodes"] == 1
+    # Learning curves of the whole run: stage 2's points follow stage 1's, 2048 steps on.
+    whole = learning_curves(run_dir)["eval_reward"]
+    parts = [learning_curves(run_dir / name)["eval_reward"] for name in stage_dirs]
+    np.testing.assert_array_equal(whole[0], np.concatenate([parts[0][0], parts[1][0] + 2048]))
+    np.testing.assert_array_equal(whole[1], np.concatenate([parts[0][1], parts[1][1]]))
 
 
 def test_a_spent_budget_skips_the_later_stages(tmp_path):
