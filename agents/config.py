@@ -280,11 +280,16 @@ class TrainConfig(Config):
     def stage_configs(self) -> list[TrainConfig]:
         """The trainings this config runs, in order: itself without ``stages``, then each
         entry of ``stages`` merged over that (a stage's ``name`` defaults to
-        ``<name>_stage<k>``, k from 2)."""
+        ``<name>_stage<k>``, k from 2). A bad stage raises the ``ConfigError`` of its
+        key under ``stages[i]``."""
         first = {k: v for k, v in self.to_dict().items() if k != "stages"}
         out = [build(TrainConfig, first)]
-        for k, stage in enumerate(self.stages, start=2):
-            out.append(build(TrainConfig, merge(merge(first, {"name": f"{self.name}_stage{k}"}), stage)))
+        for i, stage in enumerate(self.stages):
+            named = merge(first, {"name": f"{self.name}_stage{i + 2}"})
+            try:
+                out.append(build(TrainConfig, merge(named, stage)))
+            except ConfigError as err:
+                raise err.under(f"stages[{i}]") from None
         return out
 
     @property
@@ -343,16 +348,17 @@ class TrainConfig(Config):
         cfg = build(cls, raw, name)
         if check_envs:
             cfg._check_envs(name)
-        first = {k: v for k, v in raw.items() if k != "stages"}
-        for k, stage in enumerate(cfg.stages):
-            if cfg.backend != "sb3":
-                raise ConfigError("stages", "follow-on stages are for backend: sb3", name)
+        if cfg.stages and cfg.backend != "sb3":
+            raise ConfigError("stages", "follow-on stages are for backend: sb3", name)
+        try:
+            stages = cfg.stage_configs()[1:] if cfg.stages else []
+        except ConfigError as err:
+            raise err.in_source(name) from None
+        for i, stage in enumerate(stages if check_envs else ()):
             try:
-                cls.load(merge(first, stage), check_envs=check_envs)
+                stage._check_envs(name)
             except ConfigError as err:
-                raise ConfigError(f"stages[{k}].{err.path}" if err.path else f"stages[{k}]",
-                                  err.detail, name, type_error=err.type_error,
-                                  value_first=err.value_first) from None
+                raise err.under(f"stages[{i}]") from None
         return cfg
 
     @classmethod

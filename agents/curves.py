@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import re
 from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
@@ -62,8 +63,8 @@ def _npz_eval(path: Path) -> dict[str, tuple[np.ndarray, np.ndarray]]:
 
 def _stage_dirs(run_dir: Path) -> list[Path]:
     """The ``stage<k>-<name>/`` run folders of a staged run, in stage order (none otherwise)."""
-    found = [(int(p.name[5:].split("-", 1)[0]), p) for p in run_dir.glob("stage*-*")
-             if p.is_dir() and p.name[5:].split("-", 1)[0].isdigit()]
+    found = [(int(match[1]), p) for p in run_dir.glob("stage*-*")
+             if p.is_dir() and (match := re.fullmatch(r"stage(\d+)-.+", p.name))]
     return [p for _, p in sorted(found)]
 
 

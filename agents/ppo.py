@@ -368,7 +368,8 @@ def train_run(config: str | Path | Mapping[str, Any], overrides: Mapping[str, An
     stage's."""
     import time
 
-    cfg = resolved_config(config, overrides)
+    loaded = TrainConfig.load(config, overrides)
+    cfg = loaded.to_dict()
     if init_from is not None:  # refused before anything is built or written
         if cfg["backend"] == "rllib":
             raise ValueError("init_from: continuing a model is for the SB3 backend")
@@ -388,12 +389,13 @@ def train_run(config: str | Path | Mapping[str, Any], overrides: Mapping[str, An
     if not cfg["stages"]:
         model, env = _train_sb3(cfg, run_dir, report, init_from, deadline)
         return run_dir, model, env
-    return _train_stages(cfg, run_dir, report, init_from, deadline)
+    return _train_stages(loaded.stage_configs(), run_dir, report, init_from, deadline)
 
 
-def _train_stages(cfg: Mapping[str, Any], run_dir: Path, report: Callable[[Mapping[str, Any]], None] | None,
+def _train_stages(stage_configs: Sequence[TrainConfig], run_dir: Path,
+                  report: Callable[[Mapping[str, Any]], None] | None,
                   init_from: str | Path | None, deadline: float | None) -> tuple[Path, Any, Any]:
-    """The trainings of ``stage_configs`` one after another, each a run folder
+    """The trainings ``stage_configs`` one after another, each a run folder
     ``<run_dir>/stage<k>-<name>/`` going on from the previous stage's model (its
     VecNormalize statistics with it), all within one wall-clock budget; the last model
     (and statistics) is copied to ``<run_dir>/model.zip`` and ``training.json`` sums the
@@ -406,7 +408,7 @@ def _train_stages(cfg: Mapping[str, Any], run_dir: Path, report: Callable[[Mappi
     stages: list[dict[str, Any]] = []
     model = env = None
     stop = None
-    for k, stage in enumerate(TrainConfig.load(cfg).stage_configs(), start=1):
+    for k, stage in enumerate(stage_configs, start=1):
         if stop is None and deadline is not None and time.monotonic() >= deadline:
             stop = "the wall-clock budget was spent"
         if stop is not None:
