@@ -27,13 +27,18 @@ fresh episodes are the draws they would have been). The learner meets again the 
 and pushes where it fell and the CPG walked, which the mixture draws rarely.
 
 The shadow is privileged training information (the policy never observes it) and costs
-one more kernel call of N bipeds per step. Evaluation and ``bench`` never use it.
+one more kernel call of N bipeds per step. That call runs on a second thread while the
+learners step (the kernel releases the GIL; the two batches share nothing), so on a machine
+with a free core the shadow costs little more than its Python side; the results are those
+of the two calls one after the other, bit for bit. Evaluation and ``bench`` never use it.
 """
 
 from __future__ import annotations
 
 import logging
+import os
 from collections import deque
+from concurrent.futures import ThreadPoolExecutor
 from typing import Any
 
 import numpy as np
@@ -54,8 +59,21 @@ REPLAY_SEED = 12345
 REPLAY_LOG_RATE = 0.01
 """Share of the steps with an episode end that log the buffer's figures (``logging``, INFO).
 The draw that decides it comes from the replay's generator, so it is part of the replay's
-stream: the headline's training (``configs/train/biped_replay.yaml``) was made with it."""
+stream: the headlines' trainings (``biped_replay.yaml``, stop 31; ``biped_shadowrun.yaml``,
+now) were made with it."""
 _log = logging.getLogger(__name__)
+
+_pool: ThreadPoolExecutor | None = None
+_pool_pid = -1
+
+
+def _shadow_executor() -> ThreadPoolExecutor:
+    """One worker thread for the shadows' steps (a forked child builds its own)."""
+    global _pool, _pool_pid
+    if _pool is None or _pool_pid != os.getpid():
+        _pool = ThreadPoolExecutor(max_workers=1, thread_name_prefix="taga-shadow")
+        _pool_pid = os.getpid()
+    return _pool
 
 
 class CPGShadowVecEnv(TagaSB3VecEnv):
@@ -72,11 +90,16 @@ class CPGShadowVecEnv(TagaSB3VecEnv):
             (0: none).
         seeds, **env_kwargs: as ``TagaSB3VecEnv``.
 
+    ``concurrent`` (class or instance attribute, default True) steps the shadows on a second
+    thread while the learners step; False steps them first on the calling thread (the same
+    numbers; ``benchmarks/bench_training.py --shadow`` times both).
     ``infos[i]["shadow_up"]`` tells, every step, whether learner i's shadow was up after
     it; ``infos[i]["avoidable_fall"]`` is set on every episode end: True where the learner
     fell with its shadow up. ``replay_figures`` counts the buffer, the starts added and
     the episodes replayed.
     """
+
+    concurrent: bool = True
 
     def __init__(self, num_envs: int = 1, *, penalty: float, speed_term: str = "always",
                  action_price: float = 0.0, replay: float = 0.0, seeds: Any = None,
@@ -132,9 +155,16 @@ class CPGShadowVecEnv(TagaSB3VecEnv):
 
     def step_wait(self) -> VecEnvStepReturn:
         """Step learners and shadows; a learner's fall with its shadow up costs ``penalty``."""
-        _, _, shadow_terminated, _, _ = self.shadow.step(self._shadow_actions)
+        if self.concurrent:
+            shadow_step = _shadow_executor().submit(self.shadow.step, self._shadow_actions)
+            try:
+                obs, reward, dones, infos = super().step_wait()
+            finally:  # never leave the shadows stepping into the next call
+                shadow_terminated = shadow_step.result()[2]
+        else:
+            shadow_terminated = self.shadow.step(self._shadow_actions)[2]
+            obs, reward, dones, infos = super().step_wait()
         self.shadow_up &= ~shadow_terminated
-        obs, reward, dones, infos = super().step_wait()
         if self.speed_term == "after_shadow_fall":
             reward = reward - self._speed_term(infos) * self.shadow_up
         if self.action_price > 0.0:

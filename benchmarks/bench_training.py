@@ -6,7 +6,11 @@ the other, with evaluation and checkpoints pushed past the end (they would cost 
 wall time in both), and reports SB3 env steps per second of ``learn`` from each run's
 ``training.json`` (pair: agent steps, 2 per pair step). The runs go to a temporary folder.
 
-    python benchmarks/bench_training.py [--minutes 1.5] [--pair-first] [--json out.json]
+``--shadow`` also trains ``configs/train/biped_replay.yaml`` (the fixed-CPG shadow and the
+replay, from scratch) twice, the shadows stepped on a second thread while the learners step
+(``CPGShadowVecEnv.concurrent``, the default) and one after the other, and reports the ratio.
+
+    python benchmarks/bench_training.py [--minutes 1.5] [--pair-first] [--shadow] [--json out.json]
 """
 
 from __future__ import annotations
@@ -21,16 +25,23 @@ from pathlib import Path
 sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))  # agents/
 
 from agents import ppo  # noqa: E402
+from agents.cpg_shadow import CPGShadowVecEnv  # noqa: E402
 
 TRAIN = Path(__file__).resolve().parents[1] / "configs" / "train"
 CONFIGS = ("biped_terrain", "pair_sync")
+SHADOW_RUNS = {"biped_replay": True, "biped_replay_sequential": False}
+"""``--shadow``'s runs of ``biped_replay.yaml``: label -> ``CPGShadowVecEnv.concurrent``."""
 
 
-def measure(name: str, minutes: float, out_dir: Path) -> dict[str, float]:
+def measure(name: str, minutes: float, out_dir: Path, *, concurrent_shadow: bool = True) -> dict[str, float]:
     """Train ``name`` for ``minutes``; its ``training.json`` (steps, wall s, steps/s)."""
-    run_dir = ppo.train(TRAIN / f"{name}.yaml", overrides={
-        "time_limit_minutes": minutes, "out_dir": str(out_dir), "total_timesteps": 10**9,
-        "checkpoint_freq": 10**9, "eval": {"eval_freq": 10**9}})
+    CPGShadowVecEnv.concurrent = concurrent_shadow
+    try:
+        run_dir = ppo.train(TRAIN / f"{name}.yaml", overrides={
+            "time_limit_minutes": minutes, "out_dir": str(out_dir), "total_timesteps": 10**9,
+            "checkpoint_freq": 10**9, "eval": {"eval_freq": 10**9}})
+    finally:
+        CPGShadowVecEnv.concurrent = True
     return json.loads((run_dir / "training.json").read_text())
 
 
@@ -39,16 +50,27 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--minutes", type=float, default=1.5, help="wall-clock per training (default 1.5)")
     ap.add_argument("--json", default=None, help="also write the figures to this JSON file")
     ap.add_argument("--pair-first", action="store_true", help="train the pair config first")
+    ap.add_argument("--shadow", action="store_true",
+                    help="also biped_replay.yaml with the shadows concurrent and sequential")
     args = ap.parse_args(argv)
     order = CONFIGS[::-1] if args.pair_first else CONFIGS
     with tempfile.TemporaryDirectory() as tmp:
         res: dict = {name: measure(name, args.minutes, Path(tmp)) for name in order}
+        if args.shadow:
+            for label, concurrent in SHADOW_RUNS.items():
+                res[label] = measure("biped_replay", args.minutes, Path(tmp), concurrent_shadow=concurrent)
     res["pair_over_biped"] = res["pair_sync"]["steps_per_s"] / res["biped_terrain"]["steps_per_s"]
-    for name in CONFIGS:
+    if args.shadow:
+        res["shadow_concurrent_over_sequential"] = (res["biped_replay"]["steps_per_s"]
+                                                    / res["biped_replay_sequential"]["steps_per_s"])
+    for name in (*CONFIGS, *(SHADOW_RUNS if args.shadow else ())):
         r = res[name]
-        print(f"{name:<14} {r['steps']:>9d} steps in {r['wall_clock_s']:6.1f} s "
+        print(f"{name:<24} {r['steps']:>9d} steps in {r['wall_clock_s']:6.1f} s "
               f"= {r['steps_per_s']:8.1f} steps/s")
     print(f"pair / biped training steps/s: {res['pair_over_biped']:.2f}")
+    if args.shadow:
+        ratio = res["shadow_concurrent_over_sequential"]
+        print(f"shadow concurrent / sequential training steps/s: {ratio:.2f}")
     if args.json:
         Path(args.json).write_text(json.dumps(res, indent=2))
     return 0

@@ -126,7 +126,9 @@ def test_wall_clock_limit_stops_training_and_reports_it(tmp_path: Path) -> None:
         "env": {"reward_weights": {"energy": 0.0005}}})
     report = yaml.safe_load((run_dir / "training.json").read_text())
     assert 0 < report["steps"] < 10**7
-    assert 3.0 <= report["wall_clock_s"] < 60.0  # 3 s budget, plus the last rollout and eval
+    # The 3-s budget runs from the start of the run (building the envs included) and
+    # ``wall_clock_s`` is the time in ``learn``: at most the budget, plus the last rollout and eval.
+    assert 0.0 < report["wall_clock_s"] < 60.0
     assert (run_dir / "model.zip").is_file()
 
 

@@ -169,3 +169,46 @@ def test_replay_restarts_avoidable_falls_and_leaves_the_fresh_episodes_as_they_w
                 assert any(np.array_equal(start, s) for s in falls)  # a replayed start
                 again += 1
     assert again == figures["replayed"] > 0
+
+
+def test_concurrent_shadow_step_gives_the_sequential_numbers() -> None:
+    """The shadows stepped on a second thread while the learners step (the default) give
+    the observations, rewards, ends and infos of the shadows stepped first, bit for bit,
+    over episode ends, avoidable falls and replayed starts; 16 rows (two kernel blocks per
+    batch), random actions, rows 0-3 with every sensory gain halved (they fall where the
+    CPG walks)."""
+    envs = [CPGShadowVecEnv(16, penalty=PENALTY, replay=0.5, action_price=0.3, **KWARGS) for _ in range(2)]
+    envs[1].concurrent = False
+    rng = np.random.default_rng(7)
+    for env in envs:
+        env.seed(5)
+    np.testing.assert_array_equal(envs[0].reset(), envs[1].reset())
+    ends = 0
+    for _ in range(400):
+        actions = rng.uniform(-1.0, 1.0, (16, 9)).astype(np.float32)
+        actions[:4, 1:] = -1.0
+        (obs, reward, dones, infos), (obs_s, reward_s, dones_s, infos_s) = (env.step(actions) for env in envs)
+        np.testing.assert_array_equal(obs, obs_s)
+        np.testing.assert_array_equal(reward, reward_s)
+        np.testing.assert_array_equal(dones, dones_s)
+        np.testing.assert_array_equal(envs[0].shadow_up, envs[1].shadow_up)
+        for item, item_s in zip(infos, infos_s, strict=True):
+            np.testing.assert_equal(item, item_s)
+        ends += int(dones.sum())
+    assert ends > 16 and envs[0].replay_figures == envs[1].replay_figures
+    assert envs[0].replay_figures["replayed"] > 0
+
+
+def test_a_failed_learner_step_waits_for_its_shadow_step() -> None:
+    """A learner step that raises (a NaN action) leaves no shadow step running behind it:
+    the shadows end the call where the sequential order leaves them (stepped once)."""
+    envs = [CPGShadowVecEnv(2, penalty=PENALTY, **KWARGS) for _ in range(2)]
+    envs[1].concurrent = False
+    for env in envs:
+        env.seed(1)
+        env.reset()
+        with pytest.raises(ValueError, match="action"):
+            env.step(np.full((2, 9), np.nan, np.float32))
+    states = [env.shadow.get_state(index=0)["core"] for env in envs]
+    np.testing.assert_equal(states[0], states[1])
+    assert int(np.max(states[0]["steps"])) == 1
