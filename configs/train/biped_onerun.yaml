@@ -1,6 +1,6 @@
 # The biped higher center in one training of two stages: 5.5 M agent steps of
 # biped_terrain.yaml, then 2.0 M more with the fixed-CPG shadow and hard-example replay.
-# The headline (models/biped_terrain.zip) is two trainings, 30 minutes of biped_terrain.yaml
+# The stop-31 headline (models/biped_replay.zip) is two trainings, 30 minutes of biped_terrain.yaml
 # and 2.0 M steps of biped_replay.yaml (42 minutes); this is the same recipe cut to about 30
 # minutes. Measured alone here (one torch thread): 21.3 min + 10.1 min (3310 steps/s with
 # the shadow), 31.4 min; with a 30-minute budget the second stage stops at 1.73 M steps.

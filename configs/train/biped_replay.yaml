@@ -1,6 +1,7 @@
-# The biped headline's second training: the 30-minute biped_terrain.yaml model (kept as
-# models/biped_terrain_base.zip) trained on for 2.0 M agent steps with the fixed-CPG shadow
-# (agents/cpg_shadow.py) and hard-example replay:
+# The stop-31 biped headline's second training (its model: models/biped_replay.zip): the
+# 30-minute biped_terrain.yaml model (kept as models/biped_terrain_base.zip) trained on
+# for 2.0 M agent steps with the fixed-CPG shadow (agents/cpg_shadow.py) and hard-example
+# replay:
 #   taga-envs train --config configs/train/biped_replay.yaml --init-from models/biped_terrain_base.zip
 # Every training biped has a shadow (the fixed CPG from the same reset); a fall while the
 # shadow still walks costs shadow_fall more, and the start of that episode (terrain, pending

@@ -119,3 +119,10 @@ def test_train_config_checks_every_entry_of_a_pair_env_list(tmp_path, caplog):
     path.write_text(yaml.safe_dump({"base": str(tiny_pair), "env": {"phase_offset": [0.1, 0.2, 0.3]}}))
     TrainConfig.from_yaml(path)
     assert "env.phase_offset has 3 entries for n_envs = 2 pairs" in caplog.text
+
+
+@pytest.mark.parametrize("path", sorted((ROOT / "configs" / "train").glob("*.yaml")), ids=lambda p: p.name)
+def test_every_committed_train_config_loads(path: Path) -> None:
+    """Every config in ``configs/train`` passes the checks training runs (its stages too)."""
+    cfg = TrainConfig.load(path)
+    assert cfg.to_dict()["name"] == yaml.safe_load(path.read_text())["name"]
