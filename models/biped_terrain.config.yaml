@@ -1,9 +1,9 @@
-# Trained with --init-from models/biped_terrain_base.zip (seed 0 of configs/train/biped_terrain.yaml).
-name: biped_replay
+# Seed 0 of configs/train/biped_shadowrun.yaml, trained alone here within its 30-minute budget (training.json: the steps of each stage).
+name: biped_shadowrun
 kind: biped
 seed: 0
 n_envs: 16
-total_timesteps: 2000000
+total_timesteps: 4500000
 env:
   action_mode: u0+gains
   action_deadzone: 0.1
@@ -21,7 +21,7 @@ curriculum: configs/terrain/randomized.yaml
 ppo:
   n_steps: 256
   batch_size: 512
-  learning_rate: 3.0e-05
+  learning_rate: 0.0003
   gamma: 0.995
   gae_lambda: 0.95
   ent_coef: 0.0
@@ -50,7 +50,7 @@ eval:
   n_eval_episodes: 4
 checkpoint_freq: 500000
 progress_bar: false
-out_dir: /work/runs_rp/s0
+out_dir: /work/scratch/alone
 device: cpu
 time_limit_minutes: 30.0
 backend: sb3
@@ -64,3 +64,8 @@ shadow_fall: 200.0
 shadow_speed_term: always
 shadow_action_price: 0.0
 shadow_replay: 0.5
+stages:
+- name: biped_shadowrun_fine
+  total_timesteps: 2000000
+  ppo:
+    learning_rate: 0.0001
