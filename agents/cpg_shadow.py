@@ -36,9 +36,7 @@ of the two calls one after the other, bit for bit. Evaluation and ``bench`` neve
 from __future__ import annotations
 
 import logging
-import os
 from collections import deque
-from concurrent.futures import ThreadPoolExecutor
 from typing import Any
 
 import numpy as np
@@ -48,6 +46,7 @@ from agents.config import MAX_SHADOW_ACTION_PRICE, MAX_SHADOW_FALL, SHADOW_SPEED
 from agents.sb3_vec import TagaSB3VecEnv
 from taga_envs.envs.core import acted_action
 from taga_envs.envs.vector import TagaBipedVectorEnv
+from taga_envs.model.dispatch import ProcessLocalPool
 from taga_envs.validation import choice, real
 
 __all__ = ["REPLAY_BUFFER", "REPLAY_SEED", "CPGShadowVecEnv"]
@@ -63,17 +62,10 @@ stream: the headlines' trainings (``biped_replay.yaml``, stop 31; ``biped_shadow
 now) were made with it."""
 _log = logging.getLogger(__name__)
 
-_pool: ThreadPoolExecutor | None = None
-_pool_pid = -1
-
-
-def _shadow_executor() -> ThreadPoolExecutor:
-    """One worker thread for the shadows' steps (a forked child builds its own)."""
-    global _pool, _pool_pid
-    if _pool is None or _pool_pid != os.getpid():
-        _pool = ThreadPoolExecutor(max_workers=1, thread_name_prefix="taga-shadow")
-        _pool_pid = os.getpid()
-    return _pool
+_shadow_pool = ProcessLocalPool("taga-shadow", lambda: 1)
+"""The shadows' worker thread; not the kernel's pool, whose threads may all be busy with
+the learners' call that the shadows' step runs beside (with ``NUMBA_NUM_THREADS=1`` the
+kernel pool has one thread, and a shadow step queued behind that call would wait for it)."""
 
 
 class CPGShadowVecEnv(TagaSB3VecEnv):
@@ -156,7 +148,7 @@ class CPGShadowVecEnv(TagaSB3VecEnv):
     def step_wait(self) -> VecEnvStepReturn:
         """Step learners and shadows; a learner's fall with its shadow up costs ``penalty``."""
         if self.concurrent:
-            shadow_step = _shadow_executor().submit(self.shadow.step, self._shadow_actions)
+            shadow_step = _shadow_pool.get().submit(self.shadow.step, self._shadow_actions)
             try:
                 obs, reward, dones, infos = super().step_wait()
             finally:  # never leave the shadows stepping into the next call

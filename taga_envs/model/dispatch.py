@@ -10,14 +10,12 @@ integrates it, so the threaded and the serial call give identical bits.
 from __future__ import annotations
 
 import os
+from collections.abc import Callable
 from concurrent.futures import ThreadPoolExecutor
 
 from numba import config
 
 from . import kernel
-
-_pool: ThreadPoolExecutor | None = None
-_pool_pid = -1
 
 
 def n_threads() -> int:
@@ -25,14 +23,29 @@ def n_threads() -> int:
     return max(1, int(config.NUMBA_NUM_THREADS))
 
 
-def _executor() -> ThreadPoolExecutor:
-    # A forked child (multiprocessing, AsyncVectorEnv) inherits the pool object but not
-    # its threads: it builds its own.
-    global _pool, _pool_pid
-    if _pool is None or _pool_pid != os.getpid():
-        _pool = ThreadPoolExecutor(max_workers=n_threads(), thread_name_prefix="taga-kernel")
-        _pool_pid = os.getpid()
-    return _pool
+class ProcessLocalPool:
+    """A ``ThreadPoolExecutor`` of ``max_workers()`` threads, built on first use in each process.
+
+    A forked child (multiprocessing, AsyncVectorEnv) inherits the pool object but not
+    its threads: ``get`` builds it a pool of its own.
+    """
+
+    def __init__(self, thread_name_prefix: str, max_workers: Callable[[], int]) -> None:
+        self.thread_name_prefix = thread_name_prefix
+        self.max_workers = max_workers
+        self._pool: ThreadPoolExecutor | None = None
+        self._pid = -1
+
+    def get(self) -> ThreadPoolExecutor:
+        """This process's pool."""
+        if self._pool is None or self._pid != os.getpid():
+            self._pool = ThreadPoolExecutor(max_workers=self.max_workers(),
+                                            thread_name_prefix=self.thread_name_prefix)
+            self._pid = os.getpid()
+        return self._pool
+
+
+_kernel_pool = ProcessLocalPool("taga-kernel", n_threads)
 
 
 def block_ranges(n_blocks: int, n_parts: int) -> list[tuple[int, int]]:
@@ -53,6 +66,6 @@ def run_blocks(op: int, n_blocks: int, args: tuple, *, threaded: bool) -> None:
     if len(ranges) == 1:  # the common small call: no thread pool
         kernel.run_blocks(op, 0, n_blocks, *args)
         return
-    futures = [_executor().submit(kernel.run_blocks, op, first, end, *args) for first, end in ranges]
+    futures = [_kernel_pool.get().submit(kernel.run_blocks, op, first, end, *args) for first, end in ranges]
     for future in futures:
         future.result()
