@@ -35,13 +35,13 @@ SHADOW_RUNS = {"biped_replay": True, "biped_replay_sequential": False}
 
 def measure(name: str, minutes: float, out_dir: Path, *, concurrent_shadow: bool = True) -> dict[str, float]:
     """Train ``name`` for ``minutes``; its ``training.json`` (steps, wall s, steps/s)."""
-    CPGShadowVecEnv.concurrent = concurrent_shadow
+    previous, CPGShadowVecEnv.concurrent = CPGShadowVecEnv.concurrent, concurrent_shadow
     try:
         run_dir = ppo.train(TRAIN / f"{name}.yaml", overrides={
             "time_limit_minutes": minutes, "out_dir": str(out_dir), "total_timesteps": 10**9,
             "checkpoint_freq": 10**9, "eval": {"eval_freq": 10**9}})
     finally:
-        CPGShadowVecEnv.concurrent = True
+        CPGShadowVecEnv.concurrent = previous
     return json.loads((run_dir / "training.json").read_text())
 
 

@@ -66,6 +66,7 @@ def run_blocks(op: int, n_blocks: int, args: tuple, *, threaded: bool) -> None:
     if len(ranges) == 1:  # the common small call: no thread pool
         kernel.run_blocks(op, 0, n_blocks, *args)
         return
-    futures = [_kernel_pool.get().submit(kernel.run_blocks, op, first, end, *args) for first, end in ranges]
+    pool = _kernel_pool.get()
+    futures = [pool.submit(kernel.run_blocks, op, first, end, *args) for first, end in ranges]
     for future in futures:
         future.result()
