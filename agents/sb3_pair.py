@@ -48,7 +48,7 @@ from taga_envs.model.group import PairBatch, initial_state
 __all__ = ["PairBatchSB3VecEnv"]
 
 SHARED_SETTINGS = ("pulse", "pulse_amplitude", "pulse_duration", "higher_center", "action_mode",
-                   "residual_deadzone", "residual_delay", "residual_gate", "u0_hip_limit",
+                   "residual_deadzone", "residual_delay", "residual_gate", "gate_slowing", "u0_hip_limit",
                    "interaction_start", "max_cycles", "chunks_per_step", "control_dt", "reward_mode",
                    "reward_weights", "init_noise")
 """``TagaPairEnv`` settings that must be the same for all pairs of one batch."""
@@ -180,6 +180,8 @@ class PairBatchSB3VecEnv(VecEnv):
                                      np.repeat(self.interaction_time, 2))
         a = residual_action(s.action_mode, np.clip(a, -1.0, 1.0), s.residual_deadzone, acting)
         self._last_action = a
+        if s.gate_slowing > 0.0:
+            a = a + np.repeat(self.gate.slowing(s.gate_slowing), 2)
         if s.higher_center:
             on = np.repeat(self._interaction_on(), 2)
             target = hip_drive_target(s.action_mode, sim.u0_hip, a, self._last_dx, self._last_dv,

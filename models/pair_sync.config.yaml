@@ -90,6 +90,9 @@ eval:
     # interaction on, stalls below 0.4 (docs/pair-env-notes.md, "residual_gate").
     residual_gate: phase
     residual_delay: 4.0
+    # Added in stop 35: behind the open gate both drives are lowered together while the pair
+    # is outside 0.03 cycles, at up to 0.3 (docs/pair-env-notes.md, "gate_slowing").
+    gate_slowing: 0.3
   eval_freq: 250000
   n_eval_episodes: 4
 checkpoint_freq: 500000

@@ -91,8 +91,11 @@ eval:
   # (envs/gate.py). Training with the phase gate (three seeds, 8 M and 4 M steps)
   # learned much less; the time-gated headline run behind it is no
   # later than equation (5) on every run both lock, in both suites (not every seed is:
-  # docs/pair-env-notes.md).
-  env: {phase_offset: -0.3, character: {u0_offset: -0.2}, residual_gate: phase, residual_delay: 4.0}
+  # docs/pair-env-notes.md). gate_slowing: behind the open gate, both drives are lowered
+  # together while the pair is outside 0.03 cycles (envs/gate.py), which locks the steady
+  # errors equation (5) leaves on shorter legs (docs/pair-env-notes.md, "gate_slowing").
+  env: {phase_offset: -0.3, character: {u0_offset: -0.2}, residual_gate: phase, residual_delay: 4.0,
+        gate_slowing: 0.3}
   eval_freq: 250000
   n_eval_episodes: 4
 checkpoint_freq: 500000

@@ -17,7 +17,14 @@ difference says that equation (5) has done what it can:
   over several strides, still shrinking by more than ``GATE_PROGRESS``; the pair is
   locked meanwhile, and what is left is its step lengths, which the residual settles.
 
-The gate latches: once open, the residual acts until the episode ends. Every row is a
+The gate latches: once open, the residual acts until the episode ends.
+
+``PhaseGate.slowing``: with the env's ``gate_slowing`` rate, an open gate also lowers both
+hip drives together while the last stride's mean |dphi| is above ``GATE_BAND``, at up to
+that rate (rate-action units, full from ``GATE_BAND + GATE_SETTLED`` on). A pair that
+equation (5) leaves at a steady error (shorter legs past about x 0.965: 0.06-0.12 cycles)
+locks when both bipeds walk slower, which a memoryless residual trained on fixed pairs does
+not keep doing until the error is gone (docs/pair-env-notes.md, "gate_slowing"). Every row is a
 pair; the arithmetic of one row does not depend on the others, so one env (one row) and
 the batched adapter (K rows) give the same bits.
 """
@@ -92,6 +99,14 @@ class PhaseGate:
         settled = two & (now <= GATE_SETTLED) & (before <= GATE_SETTLED)
         self.open |= in_band | stalled | settled
         return self.open
+
+    def slowing(self, rate: float) -> np.ndarray:
+        """``(K,)`` the common rate action (<= 0) each pair's drives get on top of the residual
+        at the next step: ``-rate * clip((now - GATE_BAND) / GATE_SETTLED, 0, 1)`` where the
+        gate is open, ``now`` the mean |dphi| of the last stride (cycles); 0 elsewhere."""
+        now = self.history[:, self.window:].sum(axis=1) / self.window
+        ramp = np.clip((now - GATE_BAND) / GATE_SETTLED, 0.0, 1.0)
+        return np.where(self.open, -float(rate) * ramp, 0.0)
 
     def get_state(self) -> dict[str, np.ndarray]:
         """Copies of the history, sample counts and gates."""

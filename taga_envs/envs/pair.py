@@ -161,6 +161,16 @@ def hip_drive_target(mode: str, u0_hip: np.ndarray, action: np.ndarray, obs_dx: 
     return u0_hip + RATE_SCALE * control_dt * action
 
 
+def check_gate_slowing(value: Any, gate: str, mode: str) -> float:
+    """``gate_slowing`` as a float in [0, 1], or a ``ValueError`` naming it: above 0 it needs
+    the phase gate (``residual_gate="phase"``) and a residual ``action_mode``."""
+    rate = _number("gate_slowing", value, 0.0, 1.0)
+    if rate > 0.0 and (gate != "phase" or mode not in RESIDUAL_MODES):
+        raise ValueError(f"gate_slowing = {rate:g} needs residual_gate='phase' and action_mode in "
+                         f"{RESIDUAL_MODES}, got residual_gate={gate!r}, action_mode={mode!r}")
+    return rate
+
+
 def phase_offset_hold(phase_offset: float) -> np.ndarray:
     """``(2,)`` chunks biped_0, biped_1 are held frozen at the start so that biped_1 starts
     ``phase_offset`` strides of ``NOMINAL_STRIDE_PERIOD`` later (negative: biped_0 later)."""
@@ -378,7 +388,11 @@ class TagaPairEnv(ParallelEnv):
     ``"time"`` (that), or ``"phase"``: equation (5) alone until the pair's stride-mean
     phase difference is within 0.03 cycles, or two strides in a row within 0.05, or (from
     ``residual_delay`` on) equation (5) stalls below 0.4; from then on the residual acts
-    (``envs.gate.PhaseGate``). ``u0_hip_limit`` (in [0,
+    (``envs.gate.PhaseGate``). ``gate_slowing`` (in [0, 1], with the phase gate in
+    ``residual`` or ``differential`` mode): behind an open gate, both hip drives also get a
+    common rate action of up to minus this while the pair's stride-mean phase difference is
+    above 0.03 cycles (``PhaseGate.slowing``): a slower pair locks the steady errors that
+    equation (5) leaves on shorter legs. ``u0_hip_limit`` (in [0,
     3]): the bound of every hip drive; equation (5) alone stays well inside 1, and a
     slower pair (mean drive down to about -1.6) locks mismatches that it cannot
     (``docs/pair-env-notes.md``). ``character_ranges`` (instead of ``character``): a
@@ -405,8 +419,9 @@ class TagaPairEnv(ParallelEnv):
                  reward_weights: PairRewardWeights | Mapping[str, float] | None = None,
                  terrain: TerrainSource = None, init_noise: float = 0.0,
                  residual_deadzone: float = 0.0, residual_delay: float = 0.0,
-                 residual_gate: str = "time", u0_hip_limit: float = U0_HIP_LIMIT,
-                 character_ranges: Any = None, phase_offset_range: Any = None,
+                 residual_gate: str = "time", gate_slowing: float = 0.0,
+                 u0_hip_limit: float = U0_HIP_LIMIT, character_ranges: Any = None,
+                 phase_offset_range: Any = None,
                  render_mode: str | None = None) -> None:
         if not isinstance(params, BipedParams):
             raise InputTypeError(f"params must be a BipedParams, got {show(params)}")
@@ -425,6 +440,7 @@ class TagaPairEnv(ParallelEnv):
         self.residual_deadzone = check_deadzone("residual_deadzone", residual_deadzone)
         self.residual_delay = _number("residual_delay", residual_delay, 0.0, 600.0)
         self.residual_gate = choice("residual_gate", residual_gate, RESIDUAL_GATES)
+        self.gate_slowing = check_gate_slowing(gate_slowing, self.residual_gate, self.action_mode)
         self.u0_hip_limit = _number("u0_hip_limit", u0_hip_limit, 0.0, U0_HIP_LIMIT_MAX)
         self.phase_offset = _number("phase_offset", phase_offset, *PHASE_OFFSET_LIMITS)
         self.interaction_start = _number("interaction_start", interaction_start, 0.0, 600.0)
@@ -578,7 +594,9 @@ class TagaPairEnv(ParallelEnv):
         else:
             acting = residual_acting(self.residual_delay, sim.time, self._interaction_time)
         a = residual_action(self.action_mode, self._actions(actions), self.residual_deadzone, acting)
-        self._last_action = a
+        self._last_action = a  # what the reward prices: the policy's own, not the slowing
+        if self.gate_slowing > 0.0:
+            a = a + np.repeat(self._gate.slowing(self.gate_slowing), 2)
         if self.higher_center and self._interaction_on():
             sim.set_u0_hip(hip_drive_target(self.action_mode, sim.u0_hip, a, self._last_dx,
                                             self._last_dv, self.control_dt, self.u0_hip_limit))
@@ -694,7 +712,7 @@ class TagaPairEnv(ParallelEnv):
                 "pulse_duration": self.pulse_duration, "higher_center": self.higher_center,
                 "action_mode": self.action_mode, "residual_deadzone": self.residual_deadzone,
                 "residual_delay": self.residual_delay, "residual_gate": self.residual_gate,
-                "u0_hip_limit": self.u0_hip_limit,
+                "gate_slowing": self.gate_slowing, "u0_hip_limit": self.u0_hip_limit,
                 "dt": self.sim.batch.dt, "control_dt": self.control_dt}
 
     def get_state(self) -> dict[str, Any]:

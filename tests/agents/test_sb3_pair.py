@@ -89,22 +89,27 @@ def test_batched_adapter_equals_separate_pair_envs_bit_for_bit(n_pairs, action_m
     _same(got, want, "run")
 
 
-def test_batched_adapter_equals_separate_pair_envs_with_the_phase_gate():
+@pytest.mark.parametrize("gate_slowing", [0.0, 0.5])
+def test_batched_adapter_equals_separate_pair_envs_with_the_phase_gate(gate_slowing):
     """``residual_gate="phase"``: each pair's gate opens at its own step (in band or
     stalled) and closes again at its restart (an end: the random residuals make bipeds
-    fall); 3 pairs, 2 or more episodes each, equal bit for bit."""
+    fall); 3 pairs, 2 or more episodes each, equal bit for bit, with ``gate_slowing`` too."""
     kwargs = {**PAIR_KWARGS, "action_mode": "residual", "residual_deadzone": 0.1, "residual_delay": 1.5,
-              "residual_gate": "phase", "max_cycles": 240, "init_noise": 0.0,
+              "residual_gate": "phase", "gate_slowing": gate_slowing, "max_cycles": 240, "init_noise": 0.0,
               "character": [{"u0_offset": 0.1}, {"leg_scale": 1.04}, {}], "phase_offset": [0.05, 0.3, 0.0]}
     actions = np.random.default_rng(5).uniform(-1.0, 1.0, (480, 6, 1)).astype(np.float32)
     opened = []
 
+    slowing = []
+
     def record(venv, step) -> None:
         if step is not None:
             opened.append(venv.gate.open.copy())
+            slowing.append(venv.gate.slowing(1.0).copy())
 
     _, got, want = _lockstep(3, kwargs, 7, actions, record)
     _same(got, want, "run")
+    assert (np.array(slowing) < 0).any(), "open gates saw errors past the band (the slowing acted)"
     first_open = [int(np.argmax(col)) if col.any() else None for col in np.array(opened).T]
     opened_at = [step for step in first_open if step is not None]
     assert len(set(opened_at)) >= 2, f"gates open, at different steps: {first_open}"

@@ -8,6 +8,7 @@ import pytest
 
 from agents.analytic_coupler import make_contender
 from taga_envs import pair_v0
+from taga_envs.analysis.sync import summary
 from taga_envs.envs.gate import (
     GATE_BAND,
     GATE_PROGRESS,
@@ -16,6 +17,7 @@ from taga_envs.envs.gate import (
     PhaseGate,
     stride_window,
 )
+from taga_envs.envs.rollout import rollout
 
 WINDOW = stride_window(0.02)
 
@@ -110,3 +112,49 @@ def test_the_phase_gate_is_equation5_until_it_opens_then_the_residual_acts(chara
 def test_a_residual_gate_outside_its_choices_is_refused():
     with pytest.raises(ValueError, match="residual_gate"):
         pair_v0.parallel_env(residual_gate="lock")
+
+
+def test_slowing_ramps_from_the_band_behind_an_open_gate_only():
+    """``PhaseGate.slowing``: 0 while the gate is shut; open, minus the rate times the last
+    stride's mean |dphi| past ``GATE_BAND`` over ``GATE_SETTLED``, full from their sum on."""
+    gate = PhaseGate(4, WINDOW, 0.0)
+    levels = np.array([GATE_BAND, GATE_BAND + 0.5 * GATE_SETTLED, GATE_BAND + 2.0 * GATE_SETTLED, 0.2])
+    for _ in range(WINDOW):
+        gate.update(levels, np.zeros(4))
+    assert gate.open.tolist() == [True, False, False, False], "only the first in band"
+    gate.open[:] = [True, True, True, False]
+    got = gate.slowing(0.4)
+    assert got[0] == 0.0 and got[1] == pytest.approx(-0.2) and got[2] == -0.4 and got[3] == 0.0
+
+
+def _drives_and_lock(gate_slowing: float, steps: int) -> tuple[np.ndarray, dict]:
+    kwargs, _ = make_contender("pulse+eq5")
+    env = pair_v0.parallel_env(**{**kwargs, "action_mode": "residual", "residual_gate": "phase",
+                                  "residual_delay": 4.0, "u0_hip_limit": 1.6, "gate_slowing": gate_slowing},
+                               character={"leg_scale": 0.96}, phase_offset=0.2, max_cycles=steps)
+    rec = rollout(env, None, seed=0)  # a zero residual: equation (5) and the slowing alone
+    return rec.u0_hip, summary(rec, tol=0.05)
+
+
+def test_gate_slowing_locks_the_steady_error_equation5_leaves_on_a_shorter_leg():
+    """Leg x 0.96 from 0.2 cycles: equation (5) walks the pair at a steady 0.11-cycle error
+    with the drives at +-0.2; the slowing (0.3) lowers both drives together once a stall
+    opens the gate, and the pair locks. Before the gate opens the two runs are the same."""
+    plain_u0, plain = _drives_and_lock(0.0, 2000)
+    slowed_u0, slowed = _drives_and_lock(0.3, 2000)
+    assert plain["time_to_lock"] is None and abs(plain["steady_phase_error"]) > 0.1
+    assert slowed["time_to_lock"] is not None and abs(slowed["steady_phase_error"]) < 0.05
+    assert not plain["fell"] and not slowed["fell"]
+    differ = np.nonzero((plain_u0 != slowed_u0).any(axis=1))[0]
+    assert differ[0] > 200, "equation (5) alone until the gate opens"
+    assert slowed_u0[-1].max() < -1.0 < plain_u0[-1].min(), "both drives lower together"
+
+
+def test_gate_slowing_needs_the_phase_gate_and_a_residual_mode():
+    with pytest.raises(ValueError, match=r"gate_slowing.*\[0.0, 1.0\]"):
+        pair_v0.parallel_env(action_mode="residual", residual_gate="phase", gate_slowing=1.5)
+    with pytest.raises(ValueError, match="gate_slowing = 0.3 needs residual_gate='phase'"):
+        pair_v0.parallel_env(action_mode="residual", gate_slowing=0.3)
+    with pytest.raises(ValueError, match="gate_slowing"):
+        pair_v0.parallel_env(action_mode="rate", residual_gate="phase", gate_slowing=0.3)
+    assert pair_v0.parallel_env(action_mode="rate", gate_slowing=0.0).gate_slowing == 0.0
