@@ -1,6 +1,8 @@
 # Pair-only suite made in stop 35 after gate_slowing was committed, before any model was
 # read on it, to judge that rule on mismatches that did not inform it: 14 mismatches in
 # none of the other suites or the training set, from four starts, anti-phase included.
+# u0 + 0.38 falls at 2.9-3.5 s for every contender, with no coupling too (biped_1 does not
+# walk with it, before the interaction starts): those 4 runs count for no one.
 # Run: taga-envs bench --config configs/bench/pair_fresh4.yaml --pair-model models/pair_sync.zip
 biped: null
 name: pair_fresh4
