@@ -179,9 +179,8 @@ class PairBatchSB3VecEnv(VecEnv):
             acting = residual_acting(s.residual_delay, sim.episode_time(),
                                      np.repeat(self.interaction_time, 2))
         a = residual_action(s.action_mode, np.clip(a, -1.0, 1.0), s.residual_deadzone, acting)
-        self._last_action = a
-        if s.gate_slowing > 0.0:
-            a = a + np.repeat(self.gate.slowing(s.gate_slowing), 2)
+        self._last_action = a  # what the reward prices: the policy's own, not the slowing
+        a = self.gate.slowed(a, s.gate_slowing)
         if s.higher_center:
             on = np.repeat(self._interaction_on(), 2)
             target = hip_drive_target(s.action_mode, sim.u0_hip, a, self._last_dx, self._last_dv,

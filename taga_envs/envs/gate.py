@@ -90,7 +90,7 @@ class PhaseGate:
         history[:, -1] = abs_dphi
         self.samples = np.where(on, self.samples + 1, 0)
         w = self.window
-        now = history[:, w:].sum(axis=1) / w
+        now = self.last_stride_mean()
         before = history[:, :w].sum(axis=1) / w
         in_band = (self.samples >= w) & (now <= GATE_BAND)
         two = self.samples >= 2 * w
@@ -100,13 +100,21 @@ class PhaseGate:
         self.open |= in_band | stalled | settled
         return self.open
 
+    def last_stride_mean(self) -> np.ndarray:
+        """``(K,)`` each pair's mean |dphi| over the last stride of samples (cycles)."""
+        return self.history[:, self.window:].sum(axis=1) / self.window
+
     def slowing(self, rate: float) -> np.ndarray:
         """``(K,)`` the common rate action (<= 0) each pair's drives get on top of the residual
         at the next step: ``-rate * clip((now - GATE_BAND) / GATE_SETTLED, 0, 1)`` where the
-        gate is open, ``now`` the mean |dphi| of the last stride (cycles); 0 elsewhere."""
-        now = self.history[:, self.window:].sum(axis=1) / self.window
-        ramp = np.clip((now - GATE_BAND) / GATE_SETTLED, 0.0, 1.0)
+        gate is open, ``now`` the ``last_stride_mean``; 0 elsewhere."""
+        ramp = np.clip((self.last_stride_mean() - GATE_BAND) / GATE_SETTLED, 0.0, 1.0)
         return np.where(self.open, -float(rate) * ramp, 0.0)
+
+    def slowed(self, action: np.ndarray, rate: float) -> np.ndarray:
+        """The ``(2K,)`` ``action`` (partners in rows 2k, 2k + 1) with each pair's ``slowing``
+        added to both partners; ``action`` itself for a ``rate`` of 0."""
+        return action + np.repeat(self.slowing(rate), 2) if rate > 0.0 else action
 
     def get_state(self) -> dict[str, np.ndarray]:
         """Copies of the history, sample counts and gates."""

@@ -595,8 +595,7 @@ class TagaPairEnv(ParallelEnv):
             acting = residual_acting(self.residual_delay, sim.time, self._interaction_time)
         a = residual_action(self.action_mode, self._actions(actions), self.residual_deadzone, acting)
         self._last_action = a  # what the reward prices: the policy's own, not the slowing
-        if self.gate_slowing > 0.0:
-            a = a + np.repeat(self._gate.slowing(self.gate_slowing), 2)
+        a = self._gate.slowed(a, self.gate_slowing)
         if self.higher_center and self._interaction_on():
             sim.set_u0_hip(hip_drive_target(self.action_mode, sim.u0_hip, a, self._last_dx,
                                             self._last_dv, self.control_dt, self.u0_hip_limit))

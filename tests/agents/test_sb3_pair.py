@@ -98,9 +98,7 @@ def test_batched_adapter_equals_separate_pair_envs_with_the_phase_gate(gate_slow
               "residual_gate": "phase", "gate_slowing": gate_slowing, "max_cycles": 240, "init_noise": 0.0,
               "character": [{"u0_offset": 0.1}, {"leg_scale": 1.04}, {}], "phase_offset": [0.05, 0.3, 0.0]}
     actions = np.random.default_rng(5).uniform(-1.0, 1.0, (480, 6, 1)).astype(np.float32)
-    opened = []
-
-    slowing = []
+    opened, slowing = [], []
 
     def record(venv, step) -> None:
         if step is not None:
