@@ -1,4 +1,4 @@
-"""Speed benchmark of the ``taga_pair_v0`` PettingZoo env against PettingZoo's ``multiwalker_v9``.
+"""Speed benchmark of the ``taga_pair_v0`` PettingZoo env against PettingZoo's multiwalker.
 
 What is measured, in one run (wall-clock, ``time.perf_counter``, best of ``--repeats``
 runs of about ``--seconds`` each, because shared machines are noisy):
@@ -15,7 +15,8 @@ runs of about ``--seconds`` each, because shared machines are noisy):
    actions, and for comparison ``agents.sb3_vec.PairSB3VecEnv`` (64 separate pair envs).
    Their *steps/s* row counts pair steps (vector steps x K), so *x MW* compares simulated
    pair-seconds with multiwalker's simulated seconds.
-3. **Peer.** ``multiwalker_v9.parallel_env()`` (``pettingzoo.sisl``, Box2D, 3 walkers),
+3. **Peer.** ``multiwalker_v10.parallel_env()`` (``multiwalker_v9`` before PettingZoo 1.28;
+   ``pettingzoo.sisl``, Box2D, 3 walkers),
    random actions, seeded reset, reset when all agents are done.
 
 How to read the figures:
@@ -200,11 +201,25 @@ def print_report(res: dict[str, Any]) -> None:
     print("K = 64 rows: steps/s = pair steps/s (vector steps/s x 64), agents = 128, agent-steps/s x 2.")
 
 
+def multiwalker() -> tuple[str, Any]:
+    """``(name, module)`` of the newest multiwalker the installed PettingZoo has: 1.28 made
+    ``multiwalker_v9`` a stub that raises ``DeprecatedEnv`` and added ``multiwalker_v10``."""
+    import importlib
+
+    for version in (10, 9):
+        name = f"multiwalker_v{version}"
+        try:
+            return name, importlib.import_module(f"pettingzoo.sisl.{name}")
+        except ImportError:
+            continue
+    raise ImportError("pettingzoo.sisl has neither multiwalker_v10 nor multiwalker_v9")
+
+
 def main(argv: list[str] | None = None) -> int:
     args = env_bench_parser(__doc__.splitlines()[0]).parse_args(argv)
 
     import pettingzoo
-    from pettingzoo.sisl import multiwalker_v9
+    mw_name, mw_module = multiwalker()
 
     t_start = time.perf_counter()
     res, seconds, warmup = env_bench_header(args, pettingzoo=pettingzoo.__version__)
@@ -226,7 +241,7 @@ def main(argv: list[str] | None = None) -> int:
         row = fn(name, make, seconds, args.repeats, warmup)
         res["taga_pair"].append(row)
         print(f"  {name}: {row['steps_per_s']:.0f} steps/s", file=sys.stderr, flush=True)
-    res["multiwalker"] = bench_parallel("multiwalker_v9.parallel_env()", multiwalker_v9.parallel_env,
+    res["multiwalker"] = bench_parallel(f"{mw_name}.parallel_env()", mw_module.parallel_env,
                                         seconds, args.repeats, warmup)
     mw = res["multiwalker"]["steps_per_s"]
     res["ratios"] = {row["case"]: row["steps_per_s"] / mw for row in res["taga_pair"]}
