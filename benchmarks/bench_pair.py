@@ -54,6 +54,7 @@ from bench_envs import timed_loop  # noqa: E402
 from agents.sb3_pair import PairBatchSB3VecEnv  # noqa: E402
 from agents.sb3_vec import PairSB3VecEnv  # noqa: E402
 from taga_envs import pair_v0  # noqa: E402
+from taga_envs.model.dispatch import thread_limit  # noqa: E402
 
 CONTROL_FPS = 50  # pair control step 20 ms; multiwalker FPS = 50
 K_PAIRS = 64
@@ -160,18 +161,13 @@ def bench_vector(name: str, make: Callable[[], Any], seconds: float, repeats: in
 
 
 def one_thread(bench: Callable[..., dict[str, Any]]) -> Callable[..., dict[str, Any]]:
-    """``bench`` with numba's parallel kernel on one thread (128 bipeds use the parallel
-    kernel; its threads wait for each other at every call, so a core taken by another
+    """``bench`` with the kernel on the calling thread only (128 bipeds go to the kernel's
+    threads otherwise; they wait for each other at every call, so a core taken by another
     process slows all of them: this row shows the batch without that)."""
-    import numba
 
     def run(*args: Any, **kwargs: Any) -> dict[str, Any]:
-        threads = numba.get_num_threads()
-        numba.set_num_threads(1)
-        try:
+        with thread_limit(1):
             return bench(*args, **kwargs)
-        finally:
-            numba.set_num_threads(threads)
 
     return run
 

@@ -108,10 +108,11 @@ from .terrain import Flat, Terrain
 
 PARALLEL_MIN_BIPEDS = 4 * LANES
 """Batches at least this large are spread over threads (``NUMBA_NUM_THREADS``) ..."""
-PARALLEL_MIN_WORK = 2048
-"""... when a call integrates at least this many biped-steps: a short call (a 2 ms pulse
-chunk of 64 pairs is 128 x 10) spends more on handing the blocks to the threads than it
-saves (measured: K = 64 pairs stepped faster on one thread than on two)."""
+PARALLEL_MIN_WORK = 1024
+"""... when a call integrates at least this many biped-steps (a 2 ms pulse chunk of 64
+pairs is 128 x 10 and goes to the threads: measured 1.47x the pair steps/s of one thread
+on a quiet two-core machine since the calling thread takes ranges too; a shorter call
+spends more on the hand-off than it saves)."""
 MAX_BIPEDS = 1 << 24
 """Most bipeds in one batch (16.7 million: about 19 GB of kernel arrays)."""
 INTERRUPT_WORK = 200_000

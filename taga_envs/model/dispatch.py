@@ -9,18 +9,44 @@ integrates it, so the threaded and the serial call give identical bits.
 
 from __future__ import annotations
 
+import itertools
 import os
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
 from concurrent.futures import ThreadPoolExecutor
+from contextlib import contextmanager
 
 from numba import config
 
 from . import kernel
 
+_thread_limit: int | None = None
+
+
+def max_threads() -> int:
+    """``NUMBA_NUM_THREADS`` (default: the CPU count): the size of the kernel's pool."""
+    return max(1, int(config.NUMBA_NUM_THREADS))
+
 
 def n_threads() -> int:
-    """Threads for large batches: ``NUMBA_NUM_THREADS`` (default: the CPU count)."""
-    return max(1, int(config.NUMBA_NUM_THREADS))
+    """Threads for large batches now: ``max_threads()``, at most the limit of an enclosing
+    ``thread_limit``."""
+    n = max_threads()
+    return n if _thread_limit is None else min(n, _thread_limit)
+
+
+@contextmanager
+def thread_limit(n: int) -> Iterator[None]:
+    """Run the kernel on at most ``n`` threads inside the block, for every thread of the
+    process (1: every call on the calling thread, e.g. beside another busy process on a
+    small machine); the bits are the same either way."""
+    global _thread_limit
+    if isinstance(n, bool) or not isinstance(n, int) or n < 1:
+        raise ValueError(f"thread_limit n must be an integer >= 1, got {n!r}")
+    before, _thread_limit = _thread_limit, n
+    try:
+        yield
+    finally:
+        _thread_limit = before
 
 
 class ProcessLocalPool:
@@ -45,7 +71,7 @@ class ProcessLocalPool:
         return self._pool
 
 
-_kernel_pool = ProcessLocalPool("taga-kernel", n_threads)
+_kernel_pool = ProcessLocalPool("taga-kernel", max_threads)
 
 
 def block_ranges(n_blocks: int, n_parts: int) -> list[tuple[int, int]]:
@@ -61,12 +87,27 @@ one core the free thread takes over the ranges that would have waited for it."""
 
 
 def run_blocks(op: int, n_blocks: int, args: tuple, *, threaded: bool) -> None:
-    """``kernel.run_blocks(op, first, end, *args)`` over all ``n_blocks`` blocks."""
-    ranges = block_ranges(n_blocks, CHUNKS_PER_THREAD * n_threads()) if threaded else [(0, n_blocks)]
+    """``kernel.run_blocks(op, first, end, *args)`` over all ``n_blocks`` blocks.
+
+    Threaded, the calling thread and ``n_threads() - 1`` pool threads take block ranges
+    from one shared counter until none is left: a call costs one hand-off per helper
+    thread (not one per range), and a thread that another process keeps off its core
+    holds up only the range it is in."""
+    threads = n_threads()
+    threaded = threaded and threads > 1
+    ranges = block_ranges(n_blocks, CHUNKS_PER_THREAD * threads) if threaded else [(0, n_blocks)]
     if len(ranges) == 1:  # the common small call: no thread pool
         kernel.run_blocks(op, 0, n_blocks, *args)
         return
+    taken = itertools.count()  # next() on a count is atomic under the GIL
+
+    def work() -> None:
+        while (i := next(taken)) < len(ranges):
+            first, end = ranges[i]
+            kernel.run_blocks(op, first, end, *args)
+
     pool = _kernel_pool.get()
-    futures = [pool.submit(kernel.run_blocks, op, first, end, *args) for first, end in ranges]
-    for future in futures:
-        future.result()
+    helpers = [pool.submit(work) for _ in range(min(threads, len(ranges)) - 1)]
+    work()
+    for helper in helpers:
+        helper.result()

@@ -43,3 +43,35 @@ def test_block_ranges_cover_every_block_once(n_blocks: int, n_parts: int) -> Non
     assert len(ranges) == min(n_parts, n_blocks)
     covered = [block for first, end in ranges for block in range(first, end)]
     assert covered == list(range(n_blocks))
+
+
+def test_thread_limit_keeps_calls_on_the_calling_thread_with_the_same_bits(monkeypatch) -> None:
+    """Inside ``thread_limit(1)`` a call that would go to the pool runs on the caller alone;
+    the threaded call (the caller and the pool taking ranges from one counter) gives the
+    same bits."""
+    import numpy as np
+
+    from taga_envs.model import NOMINAL, BipedBatch, Flat, dispatch
+
+    monkeypatch.setattr(dispatch.config, "NUMBA_NUM_THREADS", 2)
+    calls = []
+    real = dispatch.kernel.run_blocks
+
+    def recording(op, first, end, *args):
+        calls.append((threading.current_thread().name, first, end))
+        real(op, first, end, *args)
+
+    monkeypatch.setattr(dispatch.kernel, "run_blocks", recording)
+    n = 8 * dispatch.kernel.L  # 8 blocks, threaded for a call of 50 steps
+    pooled, alone = BipedBatch(NOMINAL, Flat(), n=n), BipedBatch(NOMINAL, Flat(), n=n)
+    pooled.step(50)
+    assert sorted((first, end) for _, first, end in calls) == block_ranges(8, 2 * dispatch.CHUNKS_PER_THREAD)
+    calls.clear()
+    with dispatch.thread_limit(1):
+        assert dispatch.n_threads() == 1
+        alone.step(50)
+    assert calls == [(threading.current_thread().name, 0, 8)]
+    assert dispatch.n_threads() == 2
+    assert np.array_equal(pooled.state, alone.state) and np.array_equal(pooled.aux, alone.aux)
+    with pytest.raises(ValueError, match="thread_limit n"), dispatch.thread_limit(0):
+        pass
