@@ -1,0 +1,33 @@
+"""``scripts/free_walk_curves.py``: an uncoupled biped's period, stride and speed against its hip drive."""
+
+from __future__ import annotations
+
+import json
+
+import pytest
+
+
+def test_nominal_curve_matches_the_spec_gait_and_a_longer_leg_needs_a_slower_period(tmp_path, load_script):
+    """At u0_hip = 0 the nominal biped walks the spec's gait (period 1.098 s, stride
+    1.697 m, section 6); a lower drive walks slower with longer periods and shorter
+    strides (claim 8's direction); leg x 1.05 strides longer at the same drive, and at the
+    nominal speed its period is longer (a positive gap), which the JSON holds too."""
+    out = tmp_path / "curves.json"
+    args = ["--character", "leg_scale=1.05", "--drives=-0.4,-0.2,0", "--ramp", "6", "--hold", "8",
+            "--strides", "3", "--json", str(out)]
+    assert load_script("free_walk_curves").main(args) == 0
+    rows = json.loads(out.read_text())
+    nominal = {r["u0_hip"]: r for r in rows if not r["character"]}
+    longer = {r["u0_hip"]: r for r in rows if r["character"] == {"leg_scale": 1.05}}
+    assert nominal[0.0]["period"] == pytest.approx(1.098, rel=5e-3)
+    assert nominal[0.0]["stride_length"] == pytest.approx(1.697, rel=5e-3)
+    assert nominal[-0.4]["period"] > nominal[-0.2]["period"] > nominal[0.0]["period"]
+    assert nominal[-0.4]["speed"] < nominal[-0.2]["speed"] < nominal[0.0]["speed"]
+    assert all(longer[u]["stride_length"] > nominal[u]["stride_length"] for u in nominal)
+    gaps = [r["period_gap"] for r in longer.values() if r.get("period_gap") is not None]
+    assert gaps and all(g > 0.005 for g in gaps)
+
+
+def test_a_character_that_cannot_be_read_is_refused(load_script):
+    with pytest.raises(SystemExit):
+        load_script("free_walk_curves").main(["--character", "leg_scale=long", "--drives=0"])
