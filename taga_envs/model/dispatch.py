@@ -12,7 +12,7 @@ from __future__ import annotations
 import itertools
 import os
 from collections.abc import Callable, Iterator
-from concurrent.futures import ThreadPoolExecutor
+from concurrent.futures import ThreadPoolExecutor, wait
 from contextlib import contextmanager
 
 from numba import config
@@ -108,6 +108,9 @@ def run_blocks(op: int, n_blocks: int, args: tuple, *, threaded: bool) -> None:
 
     pool = _kernel_pool.get()
     helpers = [pool.submit(work) for _ in range(min(threads, len(ranges)) - 1)]
-    work()
+    try:
+        work()
+    finally:  # never return while a helper may still write into the arrays
+        wait(helpers)
     for helper in helpers:
         helper.result()
