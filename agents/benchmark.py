@@ -35,6 +35,7 @@ import yaml
 from agents.config import BenchConfig, eval_env_kwargs, read_yaml
 from taga_envs.console import OneLineParser
 from taga_envs.envs.core import CONTROL_DT, episode_succeeded
+from taga_envs.envs.mismatch import character_text
 from taga_envs.model import NOMINAL, Push
 from taga_envs.model.params import NOMINAL_STRIDE_PERIOD
 
@@ -333,7 +334,7 @@ def bench_pair(cfg: Mapping[str, Any], traces: dict[str, Any] | None = None) -> 
                         {
                             "suite": "pair",
                             "contender": name,
-                            "mismatch": ",".join(f"{k}={v:g}" for k, v in mismatch.items()) or "identical",
+                            "mismatch": character_text(mismatch) or "identical",
                             "phase_offset": float(offset),
                             "seed": int(seed),
                             "locked": s["time_to_lock"] is not None and not s["fell"],

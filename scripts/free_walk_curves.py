@@ -29,9 +29,9 @@ from typing import Any
 import numpy as np
 
 from agents.analytic_coupler import make_contender
-from taga_envs.envs.pair import TagaPairEnv
+from taga_envs.envs.mismatch import character_text, parse_character
 from taga_envs.model import Flat
-from taga_envs.model.group import CHUNK_DT, PairBatch
+from taga_envs.model.group import CHUNK_DT, PairBatch, character_params
 
 IRREGULAR_S = 0.01
 """Spread (std, s) of the last periods above which a gait is not regular."""
@@ -45,14 +45,10 @@ def _character(text: str) -> dict[str, float]:
     """``"leg_scale=0.95,mass_scale=1.05"`` -> a character dict (``"nominal"``: {})."""
     if text == "nominal":
         return {}
-    out = {}
-    for item in text.split(","):
-        key, _, value = item.partition("=")
-        try:
-            out[key.strip()] = float(value)
-        except ValueError:
-            raise SystemExit(f"--character: expected key=number[,key=number], got {text!r}") from None
-    return out
+    try:
+        return parse_character(text)
+    except ValueError as err:
+        raise SystemExit(f"--character: {err}") from None
 
 
 def free_walk(characters: Sequence[dict[str, float]], drives: Sequence[float], *, ramp: float = 12.0,
@@ -62,7 +58,7 @@ def free_walk(characters: Sequence[dict[str, float]], drives: Sequence[float], *
     kwargs, _ = make_contender("pulse+eq5")
     params, keys = [], []
     for character in characters:
-        biped = TagaPairEnv(params=kwargs["params"], character=character).params[1]
+        biped = character_params(kwargs["params"], character)
         for u in drives:
             params.append(biped)
             keys.append((character, float(u)))
@@ -92,9 +88,9 @@ def free_walk(characters: Sequence[dict[str, float]], drives: Sequence[float], *
 
 
 def period_gaps(rows: list[dict[str, Any]]) -> list[dict[str, Any]]:
-    """For each non-nominal character's regular point: the nominal drive of the same speed
-    (interpolated; None outside the nominal curve) and ``period_gap`` = its period over
-    the nominal one there, minus 1."""
+    """``rows`` with ``nominal_u0_hip``, the nominal drive of the same speed (interpolated),
+    and ``period_gap``, the row's period over the nominal one there, minus 1: both None for
+    the nominal rows, for points without a regular gait and outside the nominal curve."""
     nominal = [r for r in rows if not r["character"] and r["period"] is not None]
     if len(nominal) < 2:
         raise SystemExit("the nominal biped walks at fewer than two of the drives: nothing to compare with")
@@ -105,9 +101,7 @@ def period_gaps(rows: list[dict[str, Any]]) -> list[dict[str, Any]]:
     period = np.array([r["period"] for r in nominal])[order]
     out = []
     for r in rows:
-        if not r["character"] or r["period"] is None:
-            continue
-        if not speed[0] <= r["speed"] <= speed[-1]:
+        if not r["character"] or r["period"] is None or not speed[0] <= r["speed"] <= speed[-1]:
             out.append({**r, "nominal_u0_hip": None, "period_gap": None})
             continue
         gap = r["period"] / np.interp(r["speed"], speed, period) - 1.0
@@ -132,21 +126,18 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser.add_argument("--json", type=Path, default=None, help="also write the rows here")
     args = parser.parse_args(argv)
     characters = [{}, *[c for c in map(_character, args.character) if c]]
-    rows = free_walk(characters, args.drives, ramp=args.ramp, hold=args.hold, strides=args.strides)
-    gaps = {(json.dumps(g["character"]), g["u0_hip"]): g for g in period_gaps(rows)}
+    walked = free_walk(characters, args.drives, ramp=args.ramp, hold=args.hold, strides=args.strides)
+    rows = period_gaps(walked)
     print("| character | u0_hip | period (s) | stride (m) | speed (m/s) | nominal u0_hip, same speed "
           "| period gap (%) |")
     print("|---|---|---|---|---|---|---|")
     for r in rows:
-        g = gaps.get((json.dumps(r["character"]), r["u0_hip"]), {})
-        name = ",".join(f"{k}={v:g}" for k, v in r["character"].items()) or "nominal"
+        name = character_text(r["character"]) or "nominal"
         print(f"| {name} | {r['u0_hip']:+.2f} | {_cell(r['period'], '.4f')} | "
               f"{_cell(r['stride_length'], '.4f')} | {_cell(r['speed'], '.4f')} | "
-              f"{_cell(g.get('nominal_u0_hip'), '+.2f')} | "
-              f"{_cell(g.get('period_gap'), '+.2f', 100.0)} |")
+              f"{_cell(r['nominal_u0_hip'], '+.2f')} | {_cell(r['period_gap'], '+.2f', 100.0)} |")
     if args.json is not None:
-        args.json.write_text(json.dumps([{**r, **gaps.get((json.dumps(r["character"]), r["u0_hip"]), {})}
-                                         for r in rows], indent=1))
+        args.json.write_text(json.dumps(rows, indent=1))
     return 0
 
 

@@ -35,6 +35,7 @@ from agents.analytic_coupler import make_contender
 from taga_envs import pair_v0
 from taga_envs.analysis.sync import summary
 from taga_envs.envs.core import CONTROL_DT
+from taga_envs.envs.mismatch import parse_character
 from taga_envs.envs.pair import U0_HIP_INDEX, U0_HIP_LIMIT
 from taga_envs.envs.rollout import rollout
 
@@ -44,14 +45,10 @@ def _levels(text: str) -> list[float]:
 
 
 def _character(items: Sequence[str]) -> dict[str, float]:
-    out = {}
-    for item in items:
-        key, _, value = item.partition("=")
-        try:
-            out[key.strip()] = float(value)
-        except ValueError:
-            raise SystemExit(f"--character: expected key=number, e.g. leg_scale=1.05, got {item!r}") from None
-    return out
+    try:
+        return parse_character(",".join(items))
+    except ValueError as err:
+        raise SystemExit(f"--character: {err}") from None
 
 
 def _row(env: Any, policy: Any, steps: int, seed: int, **fields: Any) -> dict[str, Any]:

@@ -7,6 +7,9 @@ box uniformly, then draws each of its keys uniformly in its range (keys it lacks
 neutral). So ``[{"u0_offset": (-0.4, 0.4)}, {"leg_scale": (0.94, 1.06)}]`` gives pairs
 that differ in one thing at a time, and a box of two keys gives combinations.
 ``phase_offset_range`` ``(low, high)`` (cycles) draws the start phase uniformly.
+
+``character_text`` and ``parse_character`` write a character as ``key=value,...`` and
+read it back (benchmark rows, script arguments).
 """
 
 from __future__ import annotations
@@ -19,8 +22,8 @@ import numpy as np
 from ..model.group import CHARACTER_RANGES
 from ..validation import InputTypeError, real, show
 
-__all__ = ["PHASE_OFFSET_LIMITS", "CharacterBoxes", "character_boxes", "draw_character", "draw_phase_offset",
-           "phase_range"]
+__all__ = ["PHASE_OFFSET_LIMITS", "CharacterBoxes", "character_boxes", "character_text", "draw_character",
+           "draw_phase_offset", "parse_character", "phase_range"]
 
 CharacterBoxes = tuple[tuple[tuple[str, float, float], ...], ...]
 """Validated boxes: per box, ``(key, low, high)`` in ``CHARACTER_RANGES`` order."""
@@ -77,3 +80,27 @@ def draw_character(rng: np.random.Generator, boxes: CharacterBoxes) -> dict[str,
 def draw_phase_offset(rng: np.random.Generator, interval: tuple[float, float]) -> float:
     """One start phase (cycles) uniform in ``interval``."""
     return float(rng.uniform(*interval))
+
+
+def character_text(character: Mapping[str, float]) -> str:
+    """``{"leg_scale": 0.975, "mass_scale": 1.05}`` -> ``"leg_scale=0.975,mass_scale=1.05"``
+    (``""`` for no mismatch); ``parse_character`` reads it back."""
+    return ",".join(f"{k}={v:g}" for k, v in character.items())
+
+
+def parse_character(text: str) -> dict[str, float]:
+    """A character from ``character_text``'s form (``""``: none), or a ``ValueError`` naming
+    the item that is not ``key=number``. The keys are checked where the character is used
+    (``character_params``)."""
+    out = {}
+    for item in text.split(","):
+        if not item.strip():
+            continue
+        key, sep, value = item.partition("=")
+        try:
+            if not sep or not key.strip():
+                raise ValueError
+            out[key.strip()] = float(value)
+        except ValueError:
+            raise ValueError(f"character item {item!r}: expected key=number, e.g. leg_scale=1.05") from None
+    return out

@@ -25,6 +25,7 @@ from taga_envs.analysis.sync import (
     stride_mean_hip_distance,
     time_to_lock,
 )
+from taga_envs.envs.mismatch import character_text, parse_character
 from taga_envs.envs.pair import (
     AGENTS,
     INTERACTION_START,
@@ -566,3 +567,15 @@ def test_pair_reset_refuses_options_that_are_no_dict(options):
     with pytest.raises(ValueError, match="options must be None or a dict"):
         env.reset(seed=0, options=options)
     env.reset(seed=0, options={"options": 1})  # what PettingZoo's API tests pass
+
+
+def test_a_character_written_as_text_reads_back_and_bad_items_are_named():
+    """``character_text`` / ``parse_character``: the benchmark's ``mismatch`` column form
+    round-trips (empty for no mismatch); an item that is not key=number is named."""
+    character = {"leg_scale": 0.975, "mass_scale": 1.05}
+    assert character_text(character) == "leg_scale=0.975,mass_scale=1.05"
+    assert parse_character(character_text(character)) == character
+    assert character_text({}) == "" and parse_character("") == {}
+    for bad in ("leg_scale", "leg_scale=long", "=1.05", "u0_offset=0.1,mass_scale"):
+        with pytest.raises(ValueError, match="expected key=number"):
+            parse_character(bad)
