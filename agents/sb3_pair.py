@@ -25,7 +25,7 @@ from stable_baselines3.common.vec_env.base_vec_env import VecEnvIndices, VecEnvO
 
 from agents.sb3_vec import env_indices, float32_actions, pair_kwargs
 from taga_envs.envs.core import BipedEnvCore, resolve_terrain, terrain_spec
-from taga_envs.envs.gate import PhaseGate, stride_window
+from taga_envs.envs.gate import GATE_GAIN, PhaseGate, stride_window
 from taga_envs.envs.pair import (
     AGENTS,
     CHUNK_DT,
@@ -48,7 +48,8 @@ from taga_envs.model.group import PairBatch, initial_state
 __all__ = ["PairBatchSB3VecEnv"]
 
 SHARED_SETTINGS = ("pulse", "pulse_amplitude", "pulse_duration", "higher_center", "action_mode",
-                   "residual_deadzone", "residual_delay", "residual_gate", "gate_slowing", "u0_hip_limit",
+                   "residual_deadzone", "residual_delay", "residual_gate", "gate_slowing", "gate_gain_rate",
+                   "u0_hip_limit",
                    "interaction_start", "max_cycles", "chunks_per_step", "control_dt", "reward_mode",
                    "reward_weights", "init_noise")
 """``TagaPairEnv`` settings that must be the same for all pairs of one batch."""
@@ -152,6 +153,8 @@ class PairBatchSB3VecEnv(VecEnv):
             states.append(s)
         self.sim.reset_pairs(pairs, np.concatenate(states), np.concatenate(holds))
         self.gate.restart(pairs)
+        if self.settings.gate_gain_rate > 0.0:  # the restarted pairs' factors are 1 again
+            self.sim.set_gain_factor(GATE_GAIN, self.gate.gain.reshape(-1))
         bipeds = (2 * pairs[:, None] + np.arange(2)[None, :]).reshape(-1)
         self.core.hip_drive[bipeds] = 0.0
         self.steps[pairs] = 0
@@ -187,6 +190,9 @@ class PairBatchSB3VecEnv(VecEnv):
                                       s.control_dt, s.u0_hip_limit)
             sim.set_u0_hip(np.where(on, target, sim.u0_hip))
         self.core.hip_drive = np.repeat(sim.u0_hip[:, None], 2, axis=1)
+        if s.gate_gain_rate > 0.0:
+            sim.set_gain_factor(GATE_GAIN, self.gate.adapt_gain(s.gate_gain_rate, pair_phase_difference(sim),
+                                                                 s.control_dt))
         sim.advance(s.chunks_per_step)
         self.steps += 1
         fell, diverged = sim.ended()

@@ -24,9 +24,19 @@ hip drives together while the last stride's mean |dphi| is above ``GATE_BAND``, 
 that rate (rate-action units, full from ``GATE_BAND + GATE_SETTLED`` on). A pair that
 equation (5) leaves at a steady error (shorter legs past about x 0.965: 0.06-0.12 cycles)
 locks when both bipeds walk slower, which a memoryless residual trained on fixed pairs does
-not keep doing until the error is gone (docs/pair-env-notes.md, "gate_slowing"). Every row is a
-pair; the arithmetic of one row does not depend on the others, so one env (one row) and
-the batched adapter (K rows) give the same bits.
+not keep doing until the error is gone (docs/pair-env-notes.md, "gate_slowing").
+
+``PhaseGate.adapt_gain``: with the env's ``gate_gain_rate``, an open gate also moves each
+biped's sensory gain a2 (``GATE_GAIN``, the contralateral thigh's feedback onto the hip
+oscillators) by a factor, against its phase lead: d(factor)/dt = -rate * dphi, dphi the
+partner's lag behind the biped (cycles), the factor kept within 1 +- ``GATE_GAIN_LIMIT``.
+A lower a2 lengthens a biped's free stride period and a higher one shortens it, at every
+hip drive, so the leader slows its rhythm and the follower quickens its own until the
+steady phase error is gone. The hip drives alone cannot do that: at equal speed, the free
+periods of shorter legs than about x 0.958 stay further apart than the pulses pull
+together (docs/pair-env-notes.md, "gate_gain_rate"). Every row is a pair; the arithmetic of
+one row does not depend on the others, so one env (one row) and the batched adapter (K
+rows) give the same bits.
 """
 
 from __future__ import annotations
@@ -54,6 +64,11 @@ is still near anti-phase (0.5), which it leaves slowly."""
 GATE_SETTLED = 0.05
 """Stride-mean |dphi| (cycles) that two strides in a row at or below open the gate: the
 benchmark's lock tolerance."""
+GATE_GAIN = 1
+"""The sensory gain ``PhaseGate.adapt_gain`` scales: a2 (index into a1..a8)."""
+GATE_GAIN_LIMIT = 0.2
+"""Largest departure of that gain's factor from 1: within +-0.2 every character of the
+benchmarks walks (a2 x 0.85 already closes leg x 0.955's period gap)."""
 
 
 class PhaseGate:
@@ -73,12 +88,15 @@ class PhaseGate:
         self.history = np.zeros((pairs, 2 * self.window))
         self.samples = np.zeros(pairs, np.int64)
         self.open = np.zeros(pairs, bool)
+        self.gain = np.ones((pairs, 2))  # each biped's factor on a2 (partners in columns)
 
     def restart(self, pairs: np.ndarray | slice = slice(None)) -> None:
-        """Close the gate of ``pairs`` (indices or a slice) and forget their history."""
+        """Close the gate of ``pairs`` (indices or a slice), forget their history and set
+        their gain factors back to 1."""
         self.history[pairs] = 0.0
         self.samples[pairs] = 0
         self.open[pairs] = False
+        self.gain[pairs] = 1.0
 
     def update(self, abs_dphi: np.ndarray, since_interaction: np.ndarray) -> np.ndarray:
         """Record each pair's ``abs_dphi`` (``(K,)`` cycles, after a control step) at
@@ -116,33 +134,49 @@ class PhaseGate:
         added to both partners; ``action`` itself for a ``rate`` of 0."""
         return action + np.repeat(self.slowing(rate), 2) if rate > 0.0 else action
 
+    def adapt_gain(self, rate: float, dphi: np.ndarray, control_dt: float) -> np.ndarray:
+        """Move the gain factors of the pairs whose gate is open by one control step of
+        ``control_dt`` s: ``factor - rate * dphi * control_dt``, clipped to 1 +-
+        ``GATE_GAIN_LIMIT``; ``dphi`` ``(2K,)`` each partner's lag behind its biped (cycles,
+        ``pair_phase_difference``). Returns the ``(2K,)`` factors."""
+        step = self.gain - float(rate) * np.asarray(dphi, np.float64).reshape(-1, 2) * control_dt
+        moved = np.clip(step, 1.0 - GATE_GAIN_LIMIT, 1.0 + GATE_GAIN_LIMIT)
+        self.gain = np.where(self.open[:, None], moved, self.gain)
+        return self.gain.reshape(-1)
+
     def get_state(self) -> dict[str, np.ndarray]:
-        """Copies of the history, sample counts and gates."""
-        return {"history": self.history.copy(), "samples": self.samples.copy(), "open": self.open.copy()}
+        """Copies of the history, sample counts, gates and gain factors."""
+        return {"history": self.history.copy(), "samples": self.samples.copy(), "open": self.open.copy(),
+                "gain": self.gain.copy()}
 
     def set_state(self, state: dict[str, np.ndarray]) -> None:
         """Restore ``get_state``'s copies (checked first: a refused state changes nothing)."""
-        self.history, self.samples, self.open = self.check_state(state)
+        self.history, self.samples, self.open, self.gain = self.check_state(state)
 
-    def check_state(self, state: Any) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """``get_state``'s history, samples and gates as fresh arrays, or a ``ValueError``
-        naming the bad entry (a finite float history, non-negative int samples, bool gates,
-        each of this gate's shape)."""
-        if not isinstance(state, Mapping) or set(state) != {"history", "samples", "open"}:
-            raise ValueError(f"gate state must be a dict of history, samples and open, got {show(state)}")
+    def check_state(self, state: Any) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """``get_state``'s history, samples, gates and gain factors as fresh arrays, or a
+        ``ValueError`` naming the bad entry (a finite float history, non-negative int
+        samples, bool gates, factors within 1 +- ``GATE_GAIN_LIMIT``, each of this gate's
+        shape)."""
+        keys = {"history", "samples", "open", "gain"}
+        if not isinstance(state, Mapping) or set(state) != keys:
+            raise ValueError(f"gate state must be a dict of history, samples, open and gain, "
+                             f"got {show(state)}")
         out = []
         for key, mine, kinds in (("history", self.history, "f"), ("samples", self.samples, "iu"),
-                                 ("open", self.open, "b")):
+                                 ("open", self.open, "b"), ("gain", self.gain, "f")):
             value = state[key]
             ok = isinstance(value, np.ndarray) and value.dtype.kind in kinds and value.shape == mine.shape
             if not ok:
                 raise ValueError(f"gate {key} must be a {mine.dtype} array of shape {mine.shape}, "
                                  f"got {show(value)}")
             out.append(value.astype(mine.dtype))  # a copy: the snapshot stays the caller's
-        history, samples, gates = out
+        history, samples, gates, gain = out
         if not np.isfinite(history).all() or (samples < 0).any():
             raise ValueError("gate history must be finite and gate samples >= 0")
-        return history, samples, gates
+        if not (np.abs(gain - 1.0) <= GATE_GAIN_LIMIT + 1e-12).all():
+            raise ValueError(f"gate gain must lie within 1 +- {GATE_GAIN_LIMIT}, got {show(gain)}")
+        return history, samples, gates, gain
 
 
 def stride_window(control_dt: float) -> int:
@@ -150,5 +184,5 @@ def stride_window(control_dt: float) -> int:
     return max(1, int(round(NOMINAL_STRIDE_PERIOD / control_dt)))
 
 
-__all__ = ["GATE_BAND", "GATE_PROGRESS", "GATE_SETTLED", "GATE_STALL_MAX", "RESIDUAL_GATES", "PhaseGate",
-           "stride_window"]
+__all__ = ["GATE_BAND", "GATE_GAIN", "GATE_GAIN_LIMIT", "GATE_PROGRESS", "GATE_SETTLED", "GATE_STALL_MAX",
+           "RESIDUAL_GATES", "PhaseGate", "stride_window"]

@@ -65,7 +65,7 @@ from .core import (
     set_rng_state,
     terrain_spec,
 )
-from .gate import RESIDUAL_GATES, PhaseGate, stride_window
+from .gate import GATE_GAIN, RESIDUAL_GATES, PhaseGate, stride_window
 from .mismatch import PHASE_OFFSET_LIMITS, character_boxes, draw_character, draw_phase_offset, phase_range
 from .observation import PAIR_EXTRA, PAIR_OBS_SIZE, PAIR_OWN_ROW
 
@@ -161,12 +161,13 @@ def hip_drive_target(mode: str, u0_hip: np.ndarray, action: np.ndarray, obs_dx: 
     return u0_hip + RATE_SCALE * control_dt * action
 
 
-def check_gate_slowing(value: Any, gate: str, mode: str) -> float:
-    """``gate_slowing`` as a float in [0, 1], or a ``ValueError`` naming it: above 0 it needs
-    the phase gate (``residual_gate="phase"``) and a residual ``action_mode``."""
-    rate = _number("gate_slowing", value, 0.0, 1.0)
+def check_gate_rate(name: str, value: Any, gate: str, mode: str) -> float:
+    """A rule of the open gate (``gate_slowing``, ``gate_gain_rate``) as a float in [0, 1],
+    or a ``ValueError`` naming it: above 0 it needs the phase gate (``residual_gate="phase"``)
+    and a residual ``action_mode``."""
+    rate = _number(name, value, 0.0, 1.0)
     if rate > 0.0 and (gate != "phase" or mode not in RESIDUAL_MODES):
-        raise ValueError(f"gate_slowing = {rate:g} needs residual_gate='phase' and action_mode in "
+        raise ValueError(f"{name} = {rate:g} needs residual_gate='phase' and action_mode in "
                          f"{RESIDUAL_MODES}, got residual_gate={gate!r}, action_mode={mode!r}")
     return rate
 
@@ -392,7 +393,13 @@ class TagaPairEnv(ParallelEnv):
     ``residual`` or ``differential`` mode): behind an open gate, both hip drives also get a
     common rate action of up to minus this while the pair's stride-mean phase difference is
     above 0.03 cycles (``PhaseGate.slowing``): a slower pair locks the steady errors that
-    equation (5) leaves on shorter legs. ``u0_hip_limit`` (in [0,
+    equation (5) leaves on shorter legs. ``gate_gain_rate`` (in [0, 1], 1/s per cycle, with
+    the phase gate in those modes): behind an open gate, each biped's sensory gain a2 is
+    scaled by a factor that moves against its phase lead, ``d(factor)/dt = -rate * dphi``,
+    within 1 +- 0.2 (``PhaseGate.adapt_gain``): the leader's rhythm slows and the
+    follower's quickens, which the hip drives cannot do for shorter legs than about x 0.958
+    (the observation's gain factors are the higher center's and stay 1; this scales the
+    biped's own a2). ``u0_hip_limit`` (in [0,
     3]): the bound of every hip drive; equation (5) alone stays well inside 1, and a
     slower pair (mean drive down to about -1.6) locks mismatches that it cannot
     (``docs/pair-env-notes.md``). ``character_ranges`` (instead of ``character``): a
@@ -419,7 +426,7 @@ class TagaPairEnv(ParallelEnv):
                  reward_weights: PairRewardWeights | Mapping[str, float] | None = None,
                  terrain: TerrainSource = None, init_noise: float = 0.0,
                  residual_deadzone: float = 0.0, residual_delay: float = 0.0,
-                 residual_gate: str = "time", gate_slowing: float = 0.0,
+                 residual_gate: str = "time", gate_slowing: float = 0.0, gate_gain_rate: float = 0.0,
                  u0_hip_limit: float = U0_HIP_LIMIT, character_ranges: Any = None,
                  phase_offset_range: Any = None,
                  render_mode: str | None = None) -> None:
@@ -440,7 +447,9 @@ class TagaPairEnv(ParallelEnv):
         self.residual_deadzone = check_deadzone("residual_deadzone", residual_deadzone)
         self.residual_delay = _number("residual_delay", residual_delay, 0.0, 600.0)
         self.residual_gate = choice("residual_gate", residual_gate, RESIDUAL_GATES)
-        self.gate_slowing = check_gate_slowing(gate_slowing, self.residual_gate, self.action_mode)
+        gate, mode = self.residual_gate, self.action_mode
+        self.gate_slowing = check_gate_rate("gate_slowing", gate_slowing, gate, mode)
+        self.gate_gain_rate = check_gate_rate("gate_gain_rate", gate_gain_rate, gate, mode)
         self.u0_hip_limit = _number("u0_hip_limit", u0_hip_limit, 0.0, U0_HIP_LIMIT_MAX)
         self.phase_offset = _number("phase_offset", phase_offset, *PHASE_OFFSET_LIMITS)
         self.interaction_start = _number("interaction_start", interaction_start, 0.0, 600.0)
@@ -531,6 +540,8 @@ class TagaPairEnv(ParallelEnv):
         self.sim.pulse_start[:] = self._interaction_time
         self.sim.reset(states, hold)
         self._gate.restart()
+        if self.gate_gain_rate > 0.0:  # the last episode's factors go
+            self.sim.set_gain_factor(GATE_GAIN, self._gate.gain.reshape(-1))
         self._core.hip_drive = np.zeros((2, 2))
         self.agents = list(AGENTS)
         self.steps = 0
@@ -600,6 +611,9 @@ class TagaPairEnv(ParallelEnv):
             sim.set_u0_hip(hip_drive_target(self.action_mode, sim.u0_hip, a, self._last_dx,
                                             self._last_dv, self.control_dt, self.u0_hip_limit))
         self._core.hip_drive[:] = sim.u0_hip[:, None]  # both hips (the core's own array: get_state copies)
+        if self.gate_gain_rate > 0.0:
+            factor = self._gate.adapt_gain(self.gate_gain_rate, pair_phase_difference(sim), self.control_dt)
+            sim.set_gain_factor(GATE_GAIN, factor)
         sim.advance(self.chunks_per_step)
         self.steps += 1
         fell, diverged = sim.ended()
@@ -711,8 +725,8 @@ class TagaPairEnv(ParallelEnv):
                 "pulse_duration": self.pulse_duration, "higher_center": self.higher_center,
                 "action_mode": self.action_mode, "residual_deadzone": self.residual_deadzone,
                 "residual_delay": self.residual_delay, "residual_gate": self.residual_gate,
-                "gate_slowing": self.gate_slowing, "u0_hip_limit": self.u0_hip_limit,
-                "dt": self.sim.batch.dt, "control_dt": self.control_dt}
+                "gate_slowing": self.gate_slowing, "gate_gain_rate": self.gate_gain_rate,
+                "u0_hip_limit": self.u0_hip_limit, "dt": self.sim.batch.dt, "control_dt": self.control_dt}
 
     def get_state(self) -> dict[str, Any]:
         """A small picklable snapshot of the env (see "State save and restore" above)."""

@@ -294,6 +294,13 @@ class GroupBatch:
         self.u0_hip = np.clip(np.asarray(u0_hip, np.float64), -self.u0_hip_limit, self.u0_hip_limit)
         self.batch.params.reshape(-1)[self._hip_drive_index] = self.u0_hip[:, None]  # both hips
 
+    def set_gain_factor(self, gain: int, factor: np.ndarray) -> None:
+        """Sensory gain ``gain`` (index into a1..a8) of every biped: its own params' value
+        times ``factor`` ``(MK,)``."""
+        base = np.array([p.feedback.as_tuple()[gain] for p in self.batch.params_list])
+        index = self.batch.flat_index("params", (f"gain_{gain + 1}",))[:, 0]
+        self.batch.params.reshape(-1)[index] = base * np.asarray(factor, np.float64)
+
     def _write_pulses(self) -> None:
         self.batch.params.reshape(-1)[self._pulse_index] = self.pulse_input()
 

@@ -31,3 +31,20 @@ def test_nominal_curve_matches_the_spec_gait_and_a_longer_leg_needs_a_slower_per
 def test_a_character_that_cannot_be_read_is_refused(load_script):
     with pytest.raises(SystemExit):
         load_script("free_walk_curves").main(["--character", "leg_scale=long", "--drives=0"])
+
+
+def test_a_lower_a2_lengthens_the_period_at_every_drive(tmp_path, load_script):
+    """``--a2``: biped_1 walks with its sensory gain a2 scaled; at each drive a factor of 0.9
+    gives it a longer period than 1.0 and 1.1 a shorter one (what ``gate_gain_rate``
+    relies on), and the nominal biped walks once, unscaled."""
+    out = tmp_path / "curves.json"
+    args = ["--character", "leg_scale=0.96", "--a2", "0.9,1,1.1", "--drives=-0.4,0", "--ramp", "6",
+            "--hold", "8", "--strides", "3", "--json", str(out)]
+    assert load_script("free_walk_curves").main(args) == 0
+    rows = json.loads(out.read_text())
+    assert sorted(r["a2_factor"] for r in rows if not r["character"]) == [1.0, 1.0]
+    period = {(r["a2_factor"], r["u0_hip"]): r["period"] for r in rows if r["character"]}
+    for u in (-0.4, 0.0):
+        assert period[(0.9, u)] > period[(1.0, u)] > period[(1.1, u)]
+    with pytest.raises(SystemExit):
+        load_script("free_walk_curves").main(["--a2", "3", "--drives=0"])

@@ -8,8 +8,10 @@ import pytest
 
 from agents.sb3_pair import PairBatchSB3VecEnv
 from agents.sb3_vec import PairSB3VecEnv
+from taga_envs.envs.gate import GATE_GAIN
 from taga_envs.envs.pair import PairBatch
 from taga_envs.model import CORRECTED_1991, Flat
+from taga_envs.model.layout import P_A
 
 # Short episodes with an early interaction, so that pulses, actions and several episode
 # ends (truncations) all happen within a few hundred steps.
@@ -89,25 +91,30 @@ def test_batched_adapter_equals_separate_pair_envs_bit_for_bit(n_pairs, action_m
     _same(got, want, "run")
 
 
-@pytest.mark.parametrize("gate_slowing", [0.0, 0.5])
-def test_batched_adapter_equals_separate_pair_envs_with_the_phase_gate(gate_slowing):
+@pytest.mark.parametrize(("gate_slowing", "gate_gain_rate"), [(0.0, 0.0), (0.5, 0.0), (0.3, 1.0)])
+def test_batched_adapter_equals_separate_pair_envs_with_the_phase_gate(gate_slowing, gate_gain_rate):
     """``residual_gate="phase"``: each pair's gate opens at its own step (in band or
     stalled) and closes again at its restart (an end: the random residuals make bipeds
-    fall); 3 pairs, 2 or more episodes each, equal bit for bit, with ``gate_slowing`` too."""
+    fall); 3 pairs, 2 or more episodes each, equal bit for bit, with ``gate_slowing`` and
+    ``gate_gain_rate`` too (the factors go back to 1 at each pair's restart)."""
     kwargs = {**PAIR_KWARGS, "action_mode": "residual", "residual_deadzone": 0.1, "residual_delay": 1.5,
-              "residual_gate": "phase", "gate_slowing": gate_slowing, "max_cycles": 240, "init_noise": 0.0,
+              "residual_gate": "phase", "gate_slowing": gate_slowing, "gate_gain_rate": gate_gain_rate,
+              "max_cycles": 240, "init_noise": 0.0,
               "character": [{"u0_offset": 0.1}, {"leg_scale": 1.04}, {}], "phase_offset": [0.05, 0.3, 0.0]}
     actions = np.random.default_rng(5).uniform(-1.0, 1.0, (480, 6, 1)).astype(np.float32)
-    opened, slowing = [], []
+    opened, slowing, gains = [], [], []
 
     def record(venv, step) -> None:
         if step is not None:
             opened.append(venv.gate.open.copy())
             slowing.append(venv.gate.slowing(1.0).copy())
+            gains.append(venv.sim.batch.param_row(P_A + GATE_GAIN).copy())
 
     _, got, want = _lockstep(3, kwargs, 7, actions, record)
     _same(got, want, "run")
     assert (np.array(slowing) < 0).any(), "open gates saw errors past the band (the slowing acted)"
+    moved = np.abs(np.array(gains) - 1.0).max()
+    assert (moved > 1e-3) if gate_gain_rate > 0 else (moved == 0.0), f"a2 moved by up to {moved}"
     first_open = [int(np.argmax(col)) if col.any() else None for col in np.array(opened).T]
     opened_at = [step for step in first_open if step is not None]
     assert len(set(opened_at)) >= 2, f"gates open, at different steps: {first_open}"

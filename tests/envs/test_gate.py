@@ -11,6 +11,8 @@ from taga_envs import pair_v0
 from taga_envs.analysis.sync import summary
 from taga_envs.envs.gate import (
     GATE_BAND,
+    GATE_GAIN,
+    GATE_GAIN_LIMIT,
     GATE_PROGRESS,
     GATE_SETTLED,
     GATE_STALL_MAX,
@@ -18,6 +20,7 @@ from taga_envs.envs.gate import (
     stride_window,
 )
 from taga_envs.envs.rollout import rollout
+from taga_envs.model.layout import P_A
 
 WINDOW = stride_window(0.02)
 
@@ -158,3 +161,70 @@ def test_gate_slowing_needs_the_phase_gate_and_a_residual_mode():
     with pytest.raises(ValueError, match="gate_slowing"):
         pair_v0.parallel_env(action_mode="rate", residual_gate="phase", gate_slowing=0.3)
     assert pair_v0.parallel_env(action_mode="rate", gate_slowing=0.0).gate_slowing == 0.0
+
+
+def test_adapt_gain_moves_only_open_gates_against_the_lead_within_the_limit():
+    gate = PhaseGate(3, WINDOW, 0.0)
+    gate.open[:] = [True, False, True]
+    dphi = np.array([0.1, -0.1, 0.2, -0.2, -0.05, 0.05])  # partner's lag behind each biped
+    got = gate.adapt_gain(0.5, dphi, 0.02)
+    assert got[0] == pytest.approx(1.0 - 0.5 * 0.1 * 0.02) and got[1] == pytest.approx(1.0 + 0.5 * 0.1 * 0.02)
+    assert got[2:4].tolist() == [1.0, 1.0], "a shut gate keeps its factors"
+    assert got[4] > 1.0 > got[5], "the follower (biped 4 lags) quickens, the leader slows"
+    for _ in range(10_000):
+        got = gate.adapt_gain(1.0, dphi, 0.02)
+    assert got.max() == 1.0 + GATE_GAIN_LIMIT and got.min() == 1.0 - GATE_GAIN_LIMIT
+    gate.restart(np.array([0]))
+    assert gate.gain[0].tolist() == [1.0, 1.0] and gate.gain[2].tolist() != [1.0, 1.0]
+    state = gate.get_state()
+    other = PhaseGate(3, WINDOW, 0.0)
+    other.set_state(state)
+    assert np.array_equal(other.gain, gate.gain)
+    bad = {**state, "gain": np.full((3, 2), 1.0 + 2 * GATE_GAIN_LIMIT)}
+    with pytest.raises(ValueError, match="gate gain must lie within"):
+        other.set_state(bad)
+    assert np.array_equal(other.gain, gate.gain), "a refused state changes nothing"
+
+
+def _gain_run(rate: float, steps: int = 2000) -> tuple[object, dict, np.ndarray]:
+    kwargs, _ = make_contender("pulse+eq5")
+    env = pair_v0.parallel_env(**{**kwargs, "action_mode": "residual", "residual_gate": "phase",
+                                  "residual_delay": 4.0, "u0_hip_limit": 1.6, "gate_slowing": 0.3,
+                                  "gate_gain_rate": rate},
+                               character={"leg_scale": 0.952}, phase_offset=0.2, max_cycles=steps)
+    rec = rollout(env, None, seed=0)  # a zero residual: equation (5), the slowing and the gain rule
+    return env, summary(rec, tol=0.05), rec.u0_hip
+
+
+def test_gate_gain_rate_locks_a_leg_whose_period_gap_the_hip_drives_leave():
+    """Leg x 0.952 from 0.2 cycles: at equal speed its free period is 1.76 % shorter than the
+    nominal one (scripts/free_walk_curves.py), wider than the pulses hold, so equation (5)
+    with the slowing stays about 0.06 cycles apart; with the gain rule (0.1) the leader's a2
+    goes down, the follower's up, and the pair locks (with a zero residual its step lengths
+    end 0.11 % apart, against 0.35 % without the rule)."""
+    plain_env, plain, plain_u0 = _gain_run(0.0)
+    env, ruled, ruled_u0 = _gain_run(0.1)
+    assert plain["time_to_lock"] is None and abs(plain["steady_phase_error"]) > 0.05
+    assert ruled["time_to_lock"] is not None and abs(ruled["steady_phase_error"]) < 0.02
+    assert abs(ruled["step_length_difference"]) < 0.5 * abs(plain["step_length_difference"])
+    assert not plain["fell"] and not ruled["fell"]
+    factor = env.unwrapped._gate.gain.reshape(-1)
+    assert factor[1] < 1.0 < factor[0], "the shorter (faster) leg's a2 lowered, the nominal one's raised"
+    base = np.array([p.feedback.as_tuple()[GATE_GAIN] for p in env.unwrapped.params])
+    kernel_a2 = env.unwrapped.sim.batch.param_row(P_A + GATE_GAIN)
+    assert np.array_equal(kernel_a2, base * factor), "the kernel walks with the scaled a2"
+    assert np.array_equal(plain_env.unwrapped.sim.batch.param_row(P_A + GATE_GAIN), base)
+    differ = np.nonzero((plain_u0 != ruled_u0).any(axis=1))[0]
+    assert differ[0] > 200, "equation (5) alone until the gate opens"
+    env.reset(seed=0)
+    assert env.unwrapped._gate.gain.tolist() == [[1.0, 1.0]], "a reset sets the factors back to 1"
+    assert np.array_equal(env.unwrapped.sim.batch.param_row(P_A + GATE_GAIN), base)
+
+
+def test_gate_gain_rate_needs_the_phase_gate_and_a_residual_mode():
+    with pytest.raises(ValueError, match=r"gate_gain_rate.*\[0.0, 1.0\]"):
+        pair_v0.parallel_env(action_mode="residual", residual_gate="phase", gate_gain_rate=-0.1)
+    with pytest.raises(ValueError, match="gate_gain_rate = 0.1 needs residual_gate='phase'"):
+        pair_v0.parallel_env(action_mode="residual", gate_gain_rate=0.1)
+    with pytest.raises(ValueError, match="gate_gain_rate"):
+        pair_v0.parallel_env(action_mode="rate", residual_gate="phase", gate_gain_rate=0.1)

@@ -248,6 +248,7 @@ PAIR_VALUES: dict[str, st.SearchStrategy] = {
     "residual_delay": st.one_of(st.floats(-1, 700), numbers, junk),
     "residual_gate": st.one_of(st.sampled_from(["time", "phase", "lock"]), junk),
     "gate_slowing": st.one_of(st.floats(-0.5, 1.5), numbers, junk),
+    "gate_gain_rate": st.one_of(st.floats(-0.5, 1.5), numbers, junk),
     "u0_hip_limit": st.one_of(st.floats(-0.5, 3.5), numbers, junk),
     "render_mode": st.one_of(st.just("rgb_array"), junk),
 }
