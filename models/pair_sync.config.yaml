@@ -93,6 +93,10 @@ eval:
     # Added in stop 35: behind the open gate both drives are lowered together while the pair
     # is outside 0.03 cycles, at up to 0.3 (docs/pair-env-notes.md, "gate_slowing").
     gate_slowing: 0.3
+    # Added in stop 37: behind the open gate each biped's sensory gain a2 moves against its
+    # phase lead at 0.1 per s per cycle, within x 0.8-1.2, which locks the shorter legs the
+    # hip drives cannot (docs/pair-env-notes.md, "gate_gain_rate").
+    gate_gain_rate: 0.1
   eval_freq: 250000
   n_eval_episodes: 4
 checkpoint_freq: 500000
