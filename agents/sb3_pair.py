@@ -247,9 +247,10 @@ class PairBatchSB3VecEnv(VecEnv):
         x, v = sim.batch.hip_x, sim.batch.hip_vx
         time = sim.episode_time()
         other = sim.partner
+        a2 = self.gate.gain.reshape(-1)
         return [{"time": float(time[i]), "hip_x": float(x[i]), "hip_speed": float(v[i]),
                  "hip_distance": float(x[other[i]] - x[i]), "phase_difference": float(dphi[i]),
-                 "u0_hip": float(sim.u0_hip[i]), "touchdowns": new_td[i].copy(),
+                 "u0_hip": float(sim.u0_hip[i]), "a2_factor": float(a2[i]), "touchdowns": new_td[i].copy(),
                  "pulses_received": sim.pulses_received[i].astype(np.float64),
                  "fell": bool(fell[i]), "diverged": bool(diverged[i]),
                  "terrain": self._terrain_specs[i // 2]} for i in range(self.num_envs)]

@@ -349,7 +349,8 @@ class TagaPairEnv(ParallelEnv):
     ## Info (per agent)
 
     ``time`` (s), ``hip_x`` (m), ``hip_speed`` (m/s), ``hip_distance`` (other - own, m),
-    ``phase_difference`` (other's lag, cycles in [-0.5, 0.5)), ``u0_hip``,
+    ``phase_difference`` (other's lag, cycles in [-0.5, 0.5)), ``u0_hip``, ``a2_factor``
+    (the factor ``gate_gain_rate`` has put on the biped's a2; 1 without it),
     ``touchdowns`` (right, left in the step), ``pulses_received`` (right, left so far),
     ``fell``, ``diverged``, ``terrain`` (the episode's terrain as its spec string). The
     same keys after ``reset`` and ``step``; numbers, bools, arrays and strings only.
@@ -665,10 +666,11 @@ class TagaPairEnv(ParallelEnv):
         # Python floats and bools by ``tolist`` (one call per array, not one per value).
         (x0, v0), (x1, v1) = sim.hip_motion().tolist()
         x, v = (x0, x1), (v0, v1)
-        u0_hip, lag = sim.u0_hip.tolist(), dphi.tolist()
+        u0_hip, lag, a2 = sim.u0_hip.tolist(), dphi.tolist(), self._gate.gain.reshape(-1).tolist()
         fell, diverged = fell.tolist(), diverged.tolist()
         return {agent: {"time": sim.time, "hip_x": x[i], "hip_speed": v[i], "hip_distance": x[1 - i] - x[i],
-                        "phase_difference": lag[i], "u0_hip": u0_hip[i], "touchdowns": new_td[i].copy(),
+                        "phase_difference": lag[i], "u0_hip": u0_hip[i], "a2_factor": a2[i],
+                        "touchdowns": new_td[i].copy(),
                         "pulses_received": sim.pulses_received[i].astype(np.float64),
                         "fell": fell[i], "diverged": diverged[i], "terrain": self._terrain_spec}
                 for i, agent in enumerate(AGENTS)}

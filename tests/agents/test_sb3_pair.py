@@ -115,6 +115,9 @@ def test_batched_adapter_equals_separate_pair_envs_with_the_phase_gate(gate_slow
     assert (np.array(slowing) < 0).any(), "open gates saw errors past the band (the slowing acted)"
     moved = np.abs(np.array(gains) - 1.0).max()
     assert (moved > 1e-3) if gate_gain_rate > 0 else (moved == 0.0), f"a2 moved by up to {moved}"
+    reported = max(abs(info["a2_factor"] - 1.0) for step in want[1:] for info in step[3])
+    # The infos of an episode's last step report its factor, which the restart then resets.
+    assert reported >= moved and (reported > 0.0) == (gate_gain_rate > 0.0), "the infos report the factor"
     first_open = [int(np.argmax(col)) if col.any() else None for col in np.array(opened).T]
     opened_at = [step for step in first_open if step is not None]
     assert len(set(opened_at)) >= 2, f"gates open, at different steps: {first_open}"

@@ -216,8 +216,9 @@ def test_gate_gain_rate_locks_a_leg_whose_period_gap_the_hip_drives_leave():
     assert np.array_equal(plain_env.unwrapped.sim.batch.param_row(P_A + GATE_GAIN), base)
     differ = np.nonzero((plain_u0 != ruled_u0).any(axis=1))[0]
     assert differ[0] > 200, "equation (5) alone until the gate opens"
-    env.reset(seed=0)
+    _, infos = env.reset(seed=0)
     assert env.unwrapped._gate.gain.tolist() == [[1.0, 1.0]], "a reset sets the factors back to 1"
+    assert [infos[a]["a2_factor"] for a in infos] == [1.0, 1.0]
     assert np.array_equal(env.unwrapped.sim.batch.param_row(P_A + GATE_GAIN), base)
 
 
