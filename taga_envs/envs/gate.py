@@ -67,8 +67,11 @@ benchmark's lock tolerance."""
 GATE_GAIN = 1
 """The sensory gain ``PhaseGate.adapt_gain`` scales: a2 (index into a1..a8)."""
 GATE_GAIN_LIMIT = 0.2
-"""Largest departure of that gain's factor from 1: within +-0.2 every character of the
-benchmarks walks (a2 x 0.85 already closes leg x 0.955's period gap)."""
+"""Largest departure of that gain's factor from 1. a2 x 0.85 already closes the period gap
+of leg x 0.952 (``scripts/free_walk_curves.py --a2``); the bound keeps a pair that never
+locks from walking on with an a2 far from its own (with a2 x 0.8 from the start, mass
+x 1.12 and u0 + 0.35 walk no regular gait at any drive from -1.6 to 0, and mass x 1.12
+none with x 1.2 either; it walks at every one of them with a2 as it is)."""
 
 
 class PhaseGate:
