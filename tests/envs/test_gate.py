@@ -229,3 +229,33 @@ def test_gate_gain_rate_needs_the_phase_gate_and_a_residual_mode():
         pair_v0.parallel_env(action_mode="residual", gate_gain_rate=0.1)
     with pytest.raises(ValueError, match="gate_gain_rate"):
         pair_v0.parallel_env(action_mode="rate", residual_gate="phase", gate_gain_rate=0.1)
+
+
+def test_a_snapshot_with_moved_gain_factors_continues_bit_for_bit_in_another_env():
+    """Past the gate's opening (factors and the kernel's a2 moved), a snapshot restored into
+    a fresh env with the same settings walks on with the same observations and factors."""
+    kwargs, _ = make_contender("pulse+eq5")
+    settings = {**kwargs, "action_mode": "residual", "residual_gate": "phase", "residual_delay": 4.0,
+                "u0_hip_limit": 1.6, "gate_slowing": 0.3, "gate_gain_rate": 1.0,
+                "character": {"leg_scale": 0.952}, "phase_offset": 0.2, "max_cycles": 2000}
+    env = pair_v0.parallel_env(**settings)
+    env.reset(seed=0)
+    zero = {a: np.zeros(1, np.float32) for a in env.possible_agents}
+    for _ in range(700):
+        env.step(zero)
+    assert env.unwrapped._gate.open[0] and abs(env.unwrapped._gate.gain - 1.0).max() > 1e-3
+    snapshot = env.unwrapped.get_state()
+
+    def walk(e) -> list:
+        out = []
+        for _ in range(100):
+            obs, _, _, _, infos = e.step(zero)
+            out.append((obs["biped_0"].tobytes(), obs["biped_1"].tobytes(), infos["biped_1"]["a2_factor"]))
+        return out
+
+    first = walk(env)
+    other = pair_v0.parallel_env(**settings)
+    other.reset(seed=5)
+    other.unwrapped.set_state(snapshot)
+    assert walk(other) == first
+    assert first[-1][2] != first[0][2], "the factor kept moving in the window"
