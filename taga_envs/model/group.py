@@ -19,6 +19,7 @@ import numpy as np
 
 from ..validation import InputTypeError, integer, real, show
 from .batch import INITIAL_HIP_HEIGHT, INITIAL_LEFT_ANGLE, INITIAL_RIGHT_ANGLE, BipedBatch, check_snapshot
+from .fields import N_FEEDBACK_GAINS
 from .layout import (
     N_STATE,
     STATE_HIP_X,
@@ -67,6 +68,7 @@ _ENDED_FIELDS = ("fell", "diverged")
 _HIP_MOTION_FIELDS = ("hip_x", "hip_vx")
 _HIP_DRIVE_FIELDS = ("u0_hip_right", "u0_hip_left")
 _PULSE_FIELDS = tuple(f"extra_{neuron + 1}" for neuron in HIP_FLEXOR_NEURONS)
+_GAIN_FIELDS = tuple(f"gain_{k + 1}" for k in range(N_FEEDBACK_GAINS))
 
 
 @dataclass(frozen=True)
@@ -217,6 +219,7 @@ class GroupBatch:
         self._hip_motion_index = batch.flat_index("state", _HIP_MOTION_FIELDS)
         self._hip_drive_index = batch.flat_index("params", _HIP_DRIVE_FIELDS)
         self._pulse_index = batch.flat_index("params", _PULSE_FIELDS)
+        self._gain_index = batch.flat_index("params", _GAIN_FIELDS)
         amplitude = np.asarray(pulse_amplitude, np.float64)
         if amplitude.ndim == 1:
             amplitude = amplitude[:, None]
@@ -298,8 +301,7 @@ class GroupBatch:
         """Sensory gain ``gain`` (index into a1..a8) of every biped: its own params' value
         times ``factor`` ``(MK,)``."""
         base = np.array([p.feedback.as_tuple()[gain] for p in self.batch.params_list])
-        index = self.batch.flat_index("params", (f"gain_{gain + 1}",))[:, 0]
-        self.batch.params.reshape(-1)[index] = base * np.asarray(factor, np.float64)
+        self.batch.params.reshape(-1)[self._gain_index[:, gain]] = base * np.asarray(factor, np.float64)
 
     def _write_pulses(self) -> None:
         self.batch.params.reshape(-1)[self._pulse_index] = self.pulse_input()
