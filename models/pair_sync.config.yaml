@@ -94,9 +94,12 @@ eval:
     # is outside 0.03 cycles, at up to 0.3 (docs/pair-env-notes.md, "gate_slowing").
     gate_slowing: 0.3
     # Added in stop 37: behind the open gate each biped's sensory gain a2 moves against its
-    # phase lead at 0.1 per s per cycle, within x 0.8-1.2, which locks the shorter legs the
-    # hip drives cannot (docs/pair-env-notes.md, "gate_gain_rate").
-    gate_gain_rate: 0.1
+    # phase lead at 0.3 per s per cycle (0.1 in stop 37), within x 0.8-1.2, which locks the
+    # shorter legs the hip drives cannot (docs/pair-env-notes.md, "gate_gain_rate").
+    # In stop 38 the rate went from 0.1 to 0.3 and the gate's GATE_PROGRESS from 0.03 to 0.06:
+    # equation (5)'s creep from anti-phase counts as a stall, which the rules close sooner
+    # (docs/pair-env-notes.md, "GATE_PROGRESS").
+    gate_gain_rate: 0.3
   eval_freq: 250000
   n_eval_episodes: 4
 checkpoint_freq: 500000

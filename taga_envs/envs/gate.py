@@ -8,8 +8,8 @@ difference says that equation (5) has done what it can:
 * *in band*: the mean |dphi| over the last stride is at most ``GATE_BAND`` (the pair is
   locked, or passing through 0 on its way to a steady error), or
 * *stalled*: from ``delay`` s after the interaction starts, one stride of equation (5)
-  shrank that mean by less than ``GATE_PROGRESS`` of itself (it settles at an error, or
-  drifts away), and the mean is at most ``GATE_STALL_MAX``. The delay and that bound
+  shrank that mean by less than ``GATE_PROGRESS`` of itself (it settles at an error,
+  creeps towards 0, or drifts away), and the mean is at most ``GATE_STALL_MAX``. The delay and that bound
   let the slow start from anti-phase pass, where the pair leaves the unstable 0.5
   slowly: no progress there is not equation (5) settling at an error.
 * *settled*: the means of the last two strides are both within ``GATE_SETTLED`` (the
@@ -55,9 +55,12 @@ interaction starts) and ``phase`` (``PhaseGate``)."""
 GATE_BAND = 0.03
 """Stride-mean |dphi| (cycles) at or below which the gate opens: inside the benchmark's
 lock tolerance (0.05), with margin."""
-GATE_PROGRESS = 0.03
+GATE_PROGRESS = 0.06
 """Smallest shrink of the stride-mean |dphi| per stride (a fraction of it) that still
-counts as equation (5) converging."""
+counts as equation (5) converging. From anti-phase, equation (5) often creeps from about
+0.2 to 0.05 cycles at 5-8 % a stride for 10 s or more (a lock at 18-29 s, the step lengths
+still settling at 40 s); at 0.06 that creep is a stall, and the rules behind the open gate
+close it (0.03 until stop 38: docs/pair-env-notes.md, "GATE_PROGRESS")."""
 GATE_STALL_MAX = 0.4
 """Stride-mean |dphi| (cycles) above which no progress does not count as a stall: the pair
 is still near anti-phase (0.5), which it leaves slowly."""

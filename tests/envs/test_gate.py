@@ -52,9 +52,10 @@ def test_the_gate_opens_in_band_on_a_stall_after_the_delay_and_latches():
     settled = np.where(np.arange(steps) < 4 * WINDOW, converging, 0.1)
     # Through 0 on the way to a steady error: in band, then out of it again.
     crossing = np.abs(0.2 - np.arange(steps) / (2.0 * WINDOW) * 0.1)
-    # Creeping from 0.065 towards 0.03 by 5 % a stride: converging, never in band in these
+    # Creeping from 0.065 towards 0.03 by 8 % a stride: converging, never in band in these
     # strides, but two strides inside the lock tolerance open it.
-    creeping = 0.065 * 0.95 ** (np.arange(steps) / WINDOW)
+    creeping = 0.065 * 0.92 ** (np.arange(steps) / WINDOW)
+    assert 1.0 - GATE_PROGRESS > 0.92, "the creep shrinks faster than a stall"
     assert creeping[-1] > GATE_BAND and creeping[-2 * WINDOW] < GATE_SETTLED
     # Held near anti-phase: no progress, but not a stall; then leaving it, stalled at 0.3.
     anti = np.where(np.arange(steps) < 5 * WINDOW, 0.45, 0.3)
