@@ -260,3 +260,20 @@ def test_a_snapshot_with_moved_gain_factors_continues_bit_for_bit_in_another_env
     other.unwrapped.set_state(snapshot)
     assert walk(other) == first
     assert first[-1][2] != first[0][2], "the factor kept moving in the window"
+
+
+def test_the_rules_behind_a_stalled_gate_lock_equation5s_creep_from_anti_phase_sooner():
+    """Mass x 0.96 from anti-phase: equation (5) leaves 0.5 within a few strides, then creeps
+    from about 0.15 to 0.05 cycles at 5-8 % a stride and locks only at 20.6 s. At
+    ``GATE_PROGRESS`` that creep is a stall: the gate opens while the pair is still outside
+    the band, and with a zero residual the slowing and the gain rule (the deployment's 0.3)
+    lock it seconds sooner."""
+    kwargs, coupler = make_contender("pulse+eq5")
+    setting = {"character": {"mass_scale": 0.96}, "phase_offset": 0.5, "max_cycles": 2000}
+    alone = summary(rollout(pair_v0.parallel_env(**kwargs, **setting), coupler, seed=11))
+    env = pair_v0.parallel_env(**{**kwargs, **setting, "action_mode": "residual", "residual_gate": "phase",
+                                  "residual_delay": 4.0, "u0_hip_limit": 1.6, "gate_slowing": 0.3,
+                                  "gate_gain_rate": 0.3})
+    ruled = summary(rollout(env, None, seed=11))
+    assert alone["time_to_lock"] > 20.0 and not alone["fell"] and not ruled["fell"]
+    assert ruled["time_to_lock"] < alone["time_to_lock"] - 3.0, (ruled["time_to_lock"], alone["time_to_lock"])
