@@ -49,7 +49,7 @@ __all__ = ["PairBatchSB3VecEnv"]
 
 SHARED_SETTINGS = ("pulse", "pulse_amplitude", "pulse_duration", "higher_center", "action_mode",
                    "residual_deadzone", "residual_delay", "residual_gate", "gate_slowing", "gate_gain_rate",
-                   "u0_hip_limit",
+                   "gate_gain_proportional", "u0_hip_limit",
                    "interaction_start", "max_cycles", "chunks_per_step", "control_dt", "reward_mode",
                    "reward_weights", "init_noise")
 """``TagaPairEnv`` settings that must be the same for all pairs of one batch."""
@@ -100,6 +100,7 @@ class PairBatchSB3VecEnv(VecEnv):
         self._last_action = np.zeros(2 * self.n_pairs)
         self._terrain_specs = ["flat"] * self.n_pairs  # each pair's terrain, for the infos
         self.gate = PhaseGate(self.n_pairs, stride_window(first.control_dt), first.residual_delay)
+        self._gain_rule = first.gate_gain_rate > 0.0 or first.gate_gain_proportional > 0.0
         super().__init__(2 * self.n_pairs, first.observation_space(AGENTS[0]), first.action_space(AGENTS[0]))
         self._actions = np.zeros((self.num_envs, 1), np.float32)
 
@@ -153,8 +154,8 @@ class PairBatchSB3VecEnv(VecEnv):
             states.append(s)
         self.sim.reset_pairs(pairs, np.concatenate(states), np.concatenate(holds))
         self.gate.restart(pairs)
-        if self.settings.gate_gain_rate > 0.0:  # the restarted pairs' factors are 1 again
-            self.sim.set_gain_factor(GATE_GAIN, self.gate.gain.reshape(-1))
+        if self._gain_rule:  # the restarted pairs' factors are 1 again
+            self.sim.set_gain_factor(GATE_GAIN, self.gate.factor.reshape(-1))
         bipeds = (2 * pairs[:, None] + np.arange(2)[None, :]).reshape(-1)
         self.core.hip_drive[bipeds] = 0.0
         self.steps[pairs] = 0
@@ -190,9 +191,9 @@ class PairBatchSB3VecEnv(VecEnv):
                                       s.control_dt, s.u0_hip_limit)
             sim.set_u0_hip(np.where(on, target, sim.u0_hip))
         self.core.hip_drive = np.repeat(sim.u0_hip[:, None], 2, axis=1)
-        if s.gate_gain_rate > 0.0:
+        if self._gain_rule:
             sim.set_gain_factor(GATE_GAIN, self.gate.adapt_gain(s.gate_gain_rate, pair_phase_difference(sim),
-                                                                 s.control_dt))
+                                                                 s.control_dt, s.gate_gain_proportional))
         sim.advance(s.chunks_per_step)
         self.steps += 1
         fell, diverged = sim.ended()
@@ -247,7 +248,7 @@ class PairBatchSB3VecEnv(VecEnv):
         x, v = sim.batch.hip_x, sim.batch.hip_vx
         time = sim.episode_time()
         other = sim.partner
-        a2 = self.gate.gain.reshape(-1)
+        a2 = self.gate.factor.reshape(-1)
         return [{"time": float(time[i]), "hip_x": float(x[i]), "hip_speed": float(v[i]),
                  "hip_distance": float(x[other[i]] - x[i]), "phase_difference": float(dphi[i]),
                  "u0_hip": float(sim.u0_hip[i]), "a2_factor": float(a2[i]), "touchdowns": new_td[i].copy(),

@@ -36,7 +36,11 @@ steady phase error is gone. The hip drives alone cannot do that: at equal speed,
 periods of shorter legs than about x 0.958 stay further apart than the pulses pull
 together (docs/pair-env-notes.md, "gate_gain_rate"). Every row is a pair; the arithmetic of
 one row does not depend on the others, so one env (one row) and the batched adapter (K
-rows) give the same bits.
+rows) give the same bits. With the env's ``gate_gain_proportional`` the factor each biped
+walks with is that integral minus the proportional part times dphi (within the same
+bound): without it the integral winds up while the pulses close a large error behind an
+early gate, and the phase overshoots to the other side (docs/pair-env-notes.md,
+"gate_gain_proportional").
 """
 
 from __future__ import annotations
@@ -67,6 +71,9 @@ is still near anti-phase (0.5), which it leaves slowly."""
 GATE_SETTLED = 0.05
 """Stride-mean |dphi| (cycles) that two strides in a row at or below open the gate: the
 benchmark's lock tolerance."""
+GATE_GAIN_PROPORTIONAL_MAX = 5.0
+"""Largest ``gate_gain_proportional`` (per cycle): at 0.04 cycles it moves the factor by its
+whole bound."""
 GATE_GAIN = 1
 """The sensory gain ``PhaseGate.adapt_gain`` scales: a2 (index into a1..a8)."""
 GATE_GAIN_LIMIT = 0.2
@@ -94,7 +101,8 @@ class PhaseGate:
         self.history = np.zeros((pairs, 2 * self.window))
         self.samples = np.zeros(pairs, np.int64)
         self.open = np.zeros(pairs, bool)
-        self.gain = np.ones((pairs, 2))  # each biped's factor on a2 (partners in columns)
+        self.gain = np.ones((pairs, 2))  # each biped's integral factor on a2 (partners in columns)
+        self.factor = self.gain.copy()  # the factor each biped walks with: integral and proportional part
 
     def restart(self, pairs: np.ndarray | slice = slice(None)) -> None:
         """Close the gate of ``pairs`` (indices or a slice), forget their history and set
@@ -103,6 +111,7 @@ class PhaseGate:
         self.samples[pairs] = 0
         self.open[pairs] = False
         self.gain[pairs] = 1.0
+        self.factor[pairs] = 1.0
 
     def update(self, abs_dphi: np.ndarray, since_interaction: np.ndarray) -> np.ndarray:
         """Record each pair's ``abs_dphi`` (``(K,)`` cycles, after a control step) at
@@ -140,49 +149,60 @@ class PhaseGate:
         added to both partners; ``action`` itself for a ``rate`` of 0."""
         return action + np.repeat(self.slowing(rate), 2) if rate > 0.0 else action
 
-    def adapt_gain(self, rate: float, dphi: np.ndarray, control_dt: float) -> np.ndarray:
-        """Move the gain factors of the pairs whose gate is open by one control step of
-        ``control_dt`` s: ``factor - rate * dphi * control_dt``, clipped to 1 +-
+    def adapt_gain(self, rate: float, dphi: np.ndarray, control_dt: float,
+                   proportional: float = 0.0) -> np.ndarray:
+        """Move the integral gain factors of the pairs whose gate is open by one control
+        step of ``control_dt`` s: ``gain - rate * dphi * control_dt``, clipped to 1 +-
         ``GATE_GAIN_LIMIT``; ``dphi`` ``(2K,)`` each partner's lag behind its biped (cycles,
-        ``pair_phase_difference``). Returns the ``(2K,)`` factors."""
-        step = self.gain - float(rate) * np.asarray(dphi, np.float64).reshape(-1, 2) * control_dt
-        moved = np.clip(step, 1.0 - GATE_GAIN_LIMIT, 1.0 + GATE_GAIN_LIMIT)
+        ``pair_phase_difference``). Returns the ``(2K,)`` factors to walk with: the
+        integral, minus ``proportional * dphi`` where the gate is open (clipped the same
+        way) if ``proportional`` is above 0."""
+        lag = np.asarray(dphi, np.float64).reshape(-1, 2)
+        low, high = 1.0 - GATE_GAIN_LIMIT, 1.0 + GATE_GAIN_LIMIT
+        moved = np.clip(self.gain - float(rate) * lag * control_dt, low, high)
         self.gain = np.where(self.open[:, None], moved, self.gain)
-        return self.gain.reshape(-1)
+        if proportional > 0.0:
+            pushed = np.clip(self.gain - float(proportional) * lag, low, high)
+            self.factor = np.where(self.open[:, None], pushed, self.gain)
+        else:
+            self.factor = self.gain.copy()
+        return self.factor.reshape(-1)
 
     def get_state(self) -> dict[str, np.ndarray]:
-        """Copies of the history, sample counts, gates and gain factors."""
+        """Copies of the history, sample counts, gates, integral gain factors and walked factors."""
         return {"history": self.history.copy(), "samples": self.samples.copy(), "open": self.open.copy(),
-                "gain": self.gain.copy()}
+                "gain": self.gain.copy(), "factor": self.factor.copy()}
 
     def set_state(self, state: dict[str, np.ndarray]) -> None:
         """Restore ``get_state``'s copies (checked first: a refused state changes nothing)."""
-        self.history, self.samples, self.open, self.gain = self.check_state(state)
+        self.history, self.samples, self.open, self.gain, self.factor = self.check_state(state)
 
-    def check_state(self, state: Any) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-        """``get_state``'s history, samples, gates and gain factors as fresh arrays, or a
-        ``ValueError`` naming the bad entry (a finite float history, non-negative int
-        samples, bool gates, factors within 1 +- ``GATE_GAIN_LIMIT``, each of this gate's
-        shape)."""
-        keys = {"history", "samples", "open", "gain"}
+    def check_state(self, state: Any) -> tuple[np.ndarray, ...]:
+        """``get_state``'s history, samples, gates, gain factors and walked factors as fresh
+        arrays, or a ``ValueError`` naming the bad entry (a finite float history,
+        non-negative int samples, bool gates, factors within 1 +- ``GATE_GAIN_LIMIT``, each
+        of this gate's shape)."""
+        keys = {"history", "samples", "open", "gain", "factor"}
         if not isinstance(state, Mapping) or set(state) != keys:
-            raise ValueError(f"gate state must be a dict of history, samples, open and gain, "
+            raise ValueError(f"gate state must be a dict of history, samples, open, gain and factor, "
                              f"got {show(state)}")
         out = []
         for key, mine, kinds in (("history", self.history, "f"), ("samples", self.samples, "iu"),
-                                 ("open", self.open, "b"), ("gain", self.gain, "f")):
+                                 ("open", self.open, "b"), ("gain", self.gain, "f"),
+                                 ("factor", self.factor, "f")):
             value = state[key]
             ok = isinstance(value, np.ndarray) and value.dtype.kind in kinds and value.shape == mine.shape
             if not ok:
                 raise ValueError(f"gate {key} must be a {mine.dtype} array of shape {mine.shape}, "
                                  f"got {show(value)}")
             out.append(value.astype(mine.dtype))  # a copy: the snapshot stays the caller's
-        history, samples, gates, gain = out
+        history, samples, gates, gain, factor = out
         if not np.isfinite(history).all() or (samples < 0).any():
             raise ValueError("gate history must be finite and gate samples >= 0")
-        if not (np.abs(gain - 1.0) <= GATE_GAIN_LIMIT + 1e-12).all():
-            raise ValueError(f"gate gain must lie within 1 +- {GATE_GAIN_LIMIT}, got {show(gain)}")
-        return history, samples, gates, gain
+        for name, value in (("gain", gain), ("factor", factor)):
+            if not (np.abs(value - 1.0) <= GATE_GAIN_LIMIT + 1e-12).all():
+                raise ValueError(f"gate {name} must lie within 1 +- {GATE_GAIN_LIMIT}, got {show(value)}")
+        return history, samples, gates, gain, factor
 
 
 def stride_window(control_dt: float) -> int:
@@ -190,5 +210,5 @@ def stride_window(control_dt: float) -> int:
     return max(1, int(round(NOMINAL_STRIDE_PERIOD / control_dt)))
 
 
-__all__ = ["GATE_BAND", "GATE_GAIN", "GATE_GAIN_LIMIT", "GATE_PROGRESS", "GATE_SETTLED", "GATE_STALL_MAX",
-           "RESIDUAL_GATES", "PhaseGate", "stride_window"]
+__all__ = ["GATE_BAND", "GATE_GAIN", "GATE_GAIN_LIMIT", "GATE_GAIN_PROPORTIONAL_MAX", "GATE_PROGRESS",
+           "GATE_SETTLED", "GATE_STALL_MAX", "RESIDUAL_GATES", "PhaseGate", "stride_window"]

@@ -65,7 +65,7 @@ from .core import (
     set_rng_state,
     terrain_spec,
 )
-from .gate import GATE_GAIN, RESIDUAL_GATES, PhaseGate, stride_window
+from .gate import GATE_GAIN, GATE_GAIN_PROPORTIONAL_MAX, RESIDUAL_GATES, PhaseGate, stride_window
 from .mismatch import PHASE_OFFSET_LIMITS, character_boxes, draw_character, draw_phase_offset, phase_range
 from .observation import PAIR_EXTRA, PAIR_OBS_SIZE, PAIR_OWN_ROW
 
@@ -161,11 +161,12 @@ def hip_drive_target(mode: str, u0_hip: np.ndarray, action: np.ndarray, obs_dx: 
     return u0_hip + RATE_SCALE * control_dt * action
 
 
-def check_gate_rate(name: str, value: Any, gate: str, mode: str) -> float:
-    """A rule of the open gate (``gate_slowing``, ``gate_gain_rate``) as a float in [0, 1],
-    or a ``ValueError`` naming it: above 0 it needs the phase gate (``residual_gate="phase"``)
-    and a residual ``action_mode``."""
-    rate = _number(name, value, 0.0, 1.0)
+def check_gate_rate(name: str, value: Any, gate: str, mode: str, high: float = 1.0) -> float:
+    """A rule of the open gate (``gate_slowing``, ``gate_gain_rate``,
+    ``gate_gain_proportional``) as a float in [0, ``high``], or a ``ValueError`` naming it:
+    above 0 it needs the phase gate (``residual_gate="phase"``) and a residual
+    ``action_mode``."""
+    rate = _number(name, value, 0.0, high)
     if rate > 0.0 and (gate != "phase" or mode not in RESIDUAL_MODES):
         raise ValueError(f"{name} = {rate:g} needs residual_gate='phase' and action_mode in "
                          f"{RESIDUAL_MODES}, got residual_gate={gate!r}, action_mode={mode!r}")
@@ -400,7 +401,10 @@ class TagaPairEnv(ParallelEnv):
     within 1 +- 0.2 (``PhaseGate.adapt_gain``): the leader's rhythm slows and the
     follower's quickens, which the hip drives cannot do for shorter legs than about x 0.958
     (the observation's gain factors are the higher center's and stay 1; this scales the
-    biped's own a2). ``u0_hip_limit`` (in [0,
+    biped's own a2). ``gate_gain_proportional`` (in [0, 5], per cycle, with the phase gate in
+    those modes): the factor a biped walks with is that integral minus this times dphi,
+    within the same bound, which damps the overshoot of the integral behind an early gate.
+    ``u0_hip_limit`` (in [0,
     3]): the bound of every hip drive; equation (5) alone stays well inside 1, and a
     slower pair (mean drive down to about -1.6) locks mismatches that it cannot
     (``docs/pair-env-notes.md``). ``character_ranges`` (instead of ``character``): a
@@ -428,6 +432,7 @@ class TagaPairEnv(ParallelEnv):
                  terrain: TerrainSource = None, init_noise: float = 0.0,
                  residual_deadzone: float = 0.0, residual_delay: float = 0.0,
                  residual_gate: str = "time", gate_slowing: float = 0.0, gate_gain_rate: float = 0.0,
+                 gate_gain_proportional: float = 0.0,
                  u0_hip_limit: float = U0_HIP_LIMIT, character_ranges: Any = None,
                  phase_offset_range: Any = None,
                  render_mode: str | None = None) -> None:
@@ -451,6 +456,9 @@ class TagaPairEnv(ParallelEnv):
         gate, mode = self.residual_gate, self.action_mode
         self.gate_slowing = check_gate_rate("gate_slowing", gate_slowing, gate, mode)
         self.gate_gain_rate = check_gate_rate("gate_gain_rate", gate_gain_rate, gate, mode)
+        self.gate_gain_proportional = check_gate_rate("gate_gain_proportional", gate_gain_proportional, gate,
+                                                      mode, GATE_GAIN_PROPORTIONAL_MAX)
+        self._gain_rule = self.gate_gain_rate > 0.0 or self.gate_gain_proportional > 0.0
         self.u0_hip_limit = _number("u0_hip_limit", u0_hip_limit, 0.0, U0_HIP_LIMIT_MAX)
         self.phase_offset = _number("phase_offset", phase_offset, *PHASE_OFFSET_LIMITS)
         self.interaction_start = _number("interaction_start", interaction_start, 0.0, 600.0)
@@ -541,8 +549,8 @@ class TagaPairEnv(ParallelEnv):
         self.sim.pulse_start[:] = self._interaction_time
         self.sim.reset(states, hold)
         self._gate.restart()
-        if self.gate_gain_rate > 0.0:  # the last episode's factors go
-            self.sim.set_gain_factor(GATE_GAIN, self._gate.gain.reshape(-1))
+        if self._gain_rule:  # the last episode's factors go
+            self.sim.set_gain_factor(GATE_GAIN, self._gate.factor.reshape(-1))
         self._core.hip_drive = np.zeros((2, 2))
         self.agents = list(AGENTS)
         self.steps = 0
@@ -612,8 +620,9 @@ class TagaPairEnv(ParallelEnv):
             sim.set_u0_hip(hip_drive_target(self.action_mode, sim.u0_hip, a, self._last_dx,
                                             self._last_dv, self.control_dt, self.u0_hip_limit))
         self._core.hip_drive[:] = sim.u0_hip[:, None]  # both hips (the core's own array: get_state copies)
-        if self.gate_gain_rate > 0.0:
-            factor = self._gate.adapt_gain(self.gate_gain_rate, pair_phase_difference(sim), self.control_dt)
+        if self._gain_rule:
+            factor = self._gate.adapt_gain(self.gate_gain_rate, pair_phase_difference(sim), self.control_dt,
+                                           self.gate_gain_proportional)
             sim.set_gain_factor(GATE_GAIN, factor)
         sim.advance(self.chunks_per_step)
         self.steps += 1
@@ -666,7 +675,7 @@ class TagaPairEnv(ParallelEnv):
         # Python floats and bools by ``tolist`` (one call per array, not one per value).
         (x0, v0), (x1, v1) = sim.hip_motion().tolist()
         x, v = (x0, x1), (v0, v1)
-        u0_hip, lag, a2 = sim.u0_hip.tolist(), dphi.tolist(), self._gate.gain.reshape(-1).tolist()
+        u0_hip, lag, a2 = sim.u0_hip.tolist(), dphi.tolist(), self._gate.factor.reshape(-1).tolist()
         fell, diverged = fell.tolist(), diverged.tolist()
         return {agent: {"time": sim.time, "hip_x": x[i], "hip_speed": v[i], "hip_distance": x[1 - i] - x[i],
                         "phase_difference": lag[i], "u0_hip": u0_hip[i], "a2_factor": a2[i],
@@ -728,6 +737,7 @@ class TagaPairEnv(ParallelEnv):
                 "action_mode": self.action_mode, "residual_deadzone": self.residual_deadzone,
                 "residual_delay": self.residual_delay, "residual_gate": self.residual_gate,
                 "gate_slowing": self.gate_slowing, "gate_gain_rate": self.gate_gain_rate,
+                "gate_gain_proportional": self.gate_gain_proportional,
                 "u0_hip_limit": self.u0_hip_limit, "dt": self.sim.batch.dt, "control_dt": self.control_dt}
 
     def get_state(self) -> dict[str, Any]:

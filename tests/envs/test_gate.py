@@ -238,6 +238,7 @@ def test_a_snapshot_with_moved_gain_factors_continues_bit_for_bit_in_another_env
     kwargs, _ = make_contender("pulse+eq5")
     settings = {**kwargs, "action_mode": "residual", "residual_gate": "phase", "residual_delay": 4.0,
                 "u0_hip_limit": 1.6, "gate_slowing": 0.3, "gate_gain_rate": 1.0,
+                "gate_gain_proportional": 1.0,
                 "character": {"leg_scale": 0.952}, "phase_offset": 0.2, "max_cycles": 2000}
     env = pair_v0.parallel_env(**settings)
     env.reset(seed=0)
@@ -277,3 +278,36 @@ def test_the_rules_behind_a_stalled_gate_lock_equation5s_creep_from_anti_phase_s
     ruled = summary(rollout(env, None, seed=11))
     assert alone["time_to_lock"] > 20.0 and not alone["fell"] and not ruled["fell"]
     assert ruled["time_to_lock"] < alone["time_to_lock"] - 3.0, (ruled["time_to_lock"], alone["time_to_lock"])
+
+
+def test_the_proportional_part_moves_the_walked_factor_of_open_gates_only():
+    gate = PhaseGate(2, WINDOW, 0.0)
+    gate.open[:] = [True, False]
+    dphi = np.array([0.02, -0.02, 0.1, -0.1])
+    integral_only = gate.adapt_gain(0.5, dphi, 0.02).copy()
+    assert np.array_equal(integral_only, gate.gain.reshape(-1)), "no proportional part: the integral itself"
+    walked = gate.adapt_gain(0.5, dphi, 0.02, proportional=2.0)
+    assert walked[0] == pytest.approx(gate.gain[0, 0] - 2.0 * 0.02)
+    assert walked[1] == pytest.approx(gate.gain[0, 1] + 0.04)
+    assert walked[2:].tolist() == [1.0, 1.0], "a shut gate walks with its (unmoved) integral"
+    integral = 1.0 - 2 * 0.5 * 0.02 * 0.02
+    assert abs(gate.gain[0, 0] - integral) < 1e-12, "the integral ignores the proportional part"
+    big = gate.adapt_gain(0.0, np.array([0.5, -0.5, 0.0, 0.0]), 0.02, proportional=5.0)
+    assert big[:2].tolist() == [1.0 - GATE_GAIN_LIMIT, 1.0 + GATE_GAIN_LIMIT], "clipped to the bound"
+    state = gate.get_state()
+    other = PhaseGate(2, WINDOW, 0.0)
+    other.set_state(state)
+    assert np.array_equal(other.factor, gate.factor)
+    with pytest.raises(ValueError, match="gate factor must lie within"):
+        other.set_state({**state, "factor": np.full((2, 2), 2.0)})
+    gate.restart(np.array([0]))
+    assert gate.factor[0].tolist() == [1.0, 1.0]
+
+
+def test_gate_gain_proportional_needs_the_phase_gate_and_a_residual_mode():
+    with pytest.raises(ValueError, match=r"gate_gain_proportional.*\[0.0, 5.0\]"):
+        pair_v0.parallel_env(action_mode="residual", residual_gate="phase", gate_gain_proportional=6.0)
+    with pytest.raises(ValueError, match="gate_gain_proportional = 1 needs residual_gate='phase'"):
+        pair_v0.parallel_env(action_mode="residual", gate_gain_proportional=1.0)
+    env = pair_v0.parallel_env(action_mode="residual", residual_gate="phase", gate_gain_proportional=1.0)
+    assert env.gate_gain_proportional == 1.0
