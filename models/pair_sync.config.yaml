@@ -100,6 +100,10 @@ eval:
     # equation (5)'s creep from anti-phase counts as a stall, which the rules close sooner
     # (docs/pair-env-notes.md, "GATE_PROGRESS").
     gate_gain_rate: 0.3
+    # Added later in stop 38: the a2 factor a biped walks with is the integral above minus
+    # 1.0 x dphi, which damps the integral's overshoot behind an early gate
+    # (docs/pair-env-notes.md, "gate_gain_proportional").
+    gate_gain_proportional: 1.0
   eval_freq: 250000
   n_eval_episodes: 4
 checkpoint_freq: 500000
