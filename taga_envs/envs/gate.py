@@ -9,9 +9,9 @@ difference says that equation (5) has done what it can:
   locked, or passing through 0 on its way to a steady error), or
 * *stalled*: from ``delay`` s after the interaction starts, one stride of equation (5)
   shrank that mean by less than ``GATE_PROGRESS`` of itself (it settles at an error,
-  creeps towards 0, or drifts away), and the mean is at most ``GATE_STALL_MAX``. The delay and that bound
-  let the slow start from anti-phase pass, where the pair leaves the unstable 0.5
-  slowly: no progress there is not equation (5) settling at an error.
+  creeps towards 0, or drifts away), and the mean is at most ``GATE_STALL_MAX``. The
+  delay and that bound let the slow start from anti-phase pass, where the pair leaves the
+  unstable 0.5 slowly: no progress there is not equation (5) settling at an error.
 * *settled*: the means of the last two strides are both within ``GATE_SETTLED`` (the
   benchmark's lock tolerance). From anti-phase, equation (5) creeps from 0.05 to 0.03
   over several strides, still shrinking by more than ``GATE_PROGRESS``; the pair is
