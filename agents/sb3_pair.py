@@ -32,6 +32,7 @@ from taga_envs.envs.pair import (
     DV_INDEX,
     DX_INDEX,
     TagaPairEnv,
+    distance_action,
     hip_drive_target,
     pair_observation,
     pair_phase_difference,
@@ -49,7 +50,7 @@ __all__ = ["PairBatchSB3VecEnv"]
 
 SHARED_SETTINGS = ("pulse", "pulse_amplitude", "pulse_duration", "higher_center", "action_mode",
                    "residual_deadzone", "residual_delay", "residual_gate", "gate_slowing", "gate_gain_rate",
-                   "gate_gain_proportional", "u0_hip_limit",
+                   "gate_gain_proportional", "gate_distance_gain", "u0_hip_limit",
                    "interaction_start", "max_cycles", "chunks_per_step", "control_dt", "reward_mode",
                    "reward_weights", "init_noise")
 """``TagaPairEnv`` settings that must be the same for all pairs of one batch."""
@@ -185,6 +186,7 @@ class PairBatchSB3VecEnv(VecEnv):
         a = residual_action(s.action_mode, np.clip(a, -1.0, 1.0), s.residual_deadzone, acting)
         self._last_action = a  # what the reward prices: the policy's own, not the slowing
         a = self.gate.slowed(a, s.gate_slowing)
+        a = self.gate.stiffened(a, s.gate_distance_gain, distance_action(self._last_dx))
         if s.higher_center:
             on = np.repeat(self._interaction_on(), 2)
             target = hip_drive_target(s.action_mode, sim.u0_hip, a, self._last_dx, self._last_dv,

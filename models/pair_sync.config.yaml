@@ -104,6 +104,10 @@ eval:
     # 1.0 x dphi, which damps the integral's overshoot behind an early gate
     # (docs/pair-env-notes.md, "gate_gain_proportional").
     gate_gain_proportional: 1.0
+    # Added in stop 39: behind the open gate equation (5)'s hip-distance term counts 1 + 3
+    # times, which closes the distance an anti-phase start leaves before the step lengths
+    # are read (docs/pair-env-notes.md, "gate_distance_gain").
+    gate_distance_gain: 3.0
   eval_freq: 250000
   n_eval_episodes: 4
 checkpoint_freq: 500000

@@ -97,9 +97,10 @@ eval:
   # gate_gain_rate: behind the open gate each biped's sensory gain a2 moves against its
   # phase lead, which locks legs shorter than about x 0.958 (docs/pair-env-notes.md,
   # "gate_gain_rate"; 0.3 since stop 38, with the gate's GATE_PROGRESS at 0.06: "GATE_PROGRESS"),
-  # and walks with that integral minus 1.0 x dphi ("gate_gain_proportional").
+  # and walks with that integral minus 1.0 x dphi ("gate_gain_proportional"). Since stop 39
+  # equation (5)'s hip-distance term also counts 1 + 3 times there ("gate_distance_gain").
   env: {phase_offset: -0.3, character: {u0_offset: -0.2}, residual_gate: phase, residual_delay: 4.0,
-        gate_slowing: 0.3, gate_gain_rate: 0.3, gate_gain_proportional: 1.0}
+        gate_slowing: 0.3, gate_gain_rate: 0.3, gate_gain_proportional: 1.0, gate_distance_gain: 3.0}
   eval_freq: 250000
   n_eval_episodes: 4
 checkpoint_freq: 500000

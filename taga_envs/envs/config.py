@@ -87,6 +87,7 @@ class PairEnvConfig(Config):
     gate_slowing: float = anything(0.0, doc="rate-action units, with residual_gate phase")
     gate_gain_rate: float = anything(0.0, doc="1/s per cycle of phase lead, with residual_gate phase")
     gate_gain_proportional: float = anything(0.0, doc="per cycle of phase lead, with residual_gate phase")
+    gate_distance_gain: float = anything(0.0, doc="times equation (5)'s c1 term, with residual_gate phase")
     u0_hip_limit: float = anything(U0_HIP_LIMIT)
     character_ranges: Any = anything(None, doc="boxes key -> [low, high], one drawn per reset")
     phase_offset_range: Any = anything(None, doc="[low, high] cycles, drawn per reset")

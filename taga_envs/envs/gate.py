@@ -41,6 +41,13 @@ walks with is that integral minus the proportional part times dphi (within the s
 bound): without it the integral winds up while the pulses close a large error behind an
 early gate, and the phase overshoots to the other side (docs/pair-env-notes.md,
 "gate_gain_proportional").
+
+``PhaseGate.stiffened``: with the env's ``gate_distance_gain``, an open gate also adds that
+many times equation (5)'s hip-distance term (c1 dx / tau0) to each biped's rate action.
+Equation (5)'s own loop (c1 = 0.5) closes the hip distance an anti-phase start leaves
+(0.2-0.3 m at a lock at 15-19 s) over some 15 s, the last centimetres still moving when the
+benchmark reads the step lengths at 40 s; once the phase is the gate's, the stiffer loop
+closes it in time (docs/pair-env-notes.md, "gate_distance_gain").
 """
 
 from __future__ import annotations
@@ -74,6 +81,9 @@ benchmark's lock tolerance."""
 GATE_GAIN_PROPORTIONAL_MAX = 5.0
 """Largest ``gate_gain_proportional`` (per cycle): at 0.04 cycles it moves the factor by its
 whole bound."""
+GATE_DISTANCE_GAIN_MAX = 10.0
+"""Largest ``gate_distance_gain``: equation (5)'s hip-distance term counts at most 11 times
+behind the open gate."""
 GATE_GAIN = 1
 """The sensory gain ``PhaseGate.adapt_gain`` scales: a2 (index into a1..a8)."""
 GATE_GAIN_LIMIT = 0.2
@@ -149,6 +159,14 @@ class PhaseGate:
         added to both partners; ``action`` itself for a ``rate`` of 0."""
         return action + np.repeat(self.slowing(rate), 2) if rate > 0.0 else action
 
+    def stiffened(self, action: np.ndarray, gain: float, distance: np.ndarray) -> np.ndarray:
+        """The ``(2K,)`` ``action`` plus ``gain * distance`` on the rows of pairs whose gate is
+        open, ``distance`` ``(2K,)`` equation (5)'s hip-distance term as a rate action
+        (``envs.pair.distance_action``); ``action`` itself for a ``gain`` of 0."""
+        if gain <= 0.0:
+            return action
+        return action + np.where(np.repeat(self.open, 2), float(gain) * distance, 0.0)
+
     def adapt_gain(self, rate: float, dphi: np.ndarray, control_dt: float,
                    proportional: float = 0.0) -> np.ndarray:
         """Move the integral gain factors of the pairs whose gate is open by one control
@@ -210,5 +228,6 @@ def stride_window(control_dt: float) -> int:
     return max(1, int(round(NOMINAL_STRIDE_PERIOD / control_dt)))
 
 
-__all__ = ["GATE_BAND", "GATE_GAIN", "GATE_GAIN_LIMIT", "GATE_GAIN_PROPORTIONAL_MAX", "GATE_PROGRESS",
-           "GATE_SETTLED", "GATE_STALL_MAX", "RESIDUAL_GATES", "PhaseGate", "stride_window"]
+__all__ = ["GATE_BAND", "GATE_DISTANCE_GAIN_MAX", "GATE_GAIN", "GATE_GAIN_LIMIT",
+           "GATE_GAIN_PROPORTIONAL_MAX", "GATE_PROGRESS", "GATE_SETTLED", "GATE_STALL_MAX", "RESIDUAL_GATES",
+           "PhaseGate", "stride_window"]

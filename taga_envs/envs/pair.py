@@ -65,7 +65,14 @@ from .core import (
     set_rng_state,
     terrain_spec,
 )
-from .gate import GATE_GAIN, GATE_GAIN_PROPORTIONAL_MAX, RESIDUAL_GATES, PhaseGate, stride_window
+from .gate import (
+    GATE_DISTANCE_GAIN_MAX,
+    GATE_GAIN,
+    GATE_GAIN_PROPORTIONAL_MAX,
+    RESIDUAL_GATES,
+    PhaseGate,
+    stride_window,
+)
 from .mismatch import PHASE_OFFSET_LIMITS, character_boxes, draw_character, draw_phase_offset, phase_range
 from .observation import PAIR_EXTRA, PAIR_OBS_SIZE, PAIR_OWN_ROW
 
@@ -110,6 +117,12 @@ def equation5_action(dx: np.ndarray, dv: np.ndarray, tau0: float = EQ5_TAU0, c1:
     speed differences ``dv`` (m/s) read from float32 observations."""
     rate = (c1 * np.asarray(dx, dtype=np.float64) + c2 * np.asarray(dv, dtype=np.float64)) / tau0
     return np.clip(rate / rate_scale, -1.0, 1.0).astype(np.float32).astype(np.float64)
+
+
+def distance_action(dx: np.ndarray) -> np.ndarray:
+    """Equation (5)'s hip-distance term ``c1 dx / tau0`` as a rate action (unclipped), for
+    hip distances ``dx`` (m): what ``gate_distance_gain`` multiplies behind the open gate."""
+    return EQ5_C1 * np.asarray(dx, dtype=np.float64) / EQ5_TAU0 / RATE_SCALE
 
 
 def residual_action(mode: str, action: np.ndarray, deadzone: float,
@@ -163,8 +176,8 @@ def hip_drive_target(mode: str, u0_hip: np.ndarray, action: np.ndarray, obs_dx: 
 
 def check_gate_rate(name: str, value: Any, gate: str, mode: str, high: float = 1.0) -> float:
     """A rule of the open gate (``gate_slowing``, ``gate_gain_rate``,
-    ``gate_gain_proportional``) as a float in [0, ``high``], or a ``ValueError`` naming it:
-    above 0 it needs the phase gate (``residual_gate="phase"``) and a residual
+    ``gate_gain_proportional``, ``gate_distance_gain``) as a float in [0, ``high``], or a
+    ``ValueError`` naming it: above 0 it needs the phase gate (``residual_gate="phase"``) and a residual
     ``action_mode``."""
     rate = _number(name, value, 0.0, high)
     if rate > 0.0 and (gate != "phase" or mode not in RESIDUAL_MODES):
@@ -404,6 +417,10 @@ class TagaPairEnv(ParallelEnv):
     biped's own a2). ``gate_gain_proportional`` (in [0, 5], per cycle, with the phase gate in
     those modes): the factor a biped walks with is that integral minus this times dphi,
     within the same bound, which damps the overshoot of the integral behind an early gate.
+    ``gate_distance_gain`` (in [0, 10], with the phase gate in those modes): behind the open
+    gate each biped's rate action also gets this many times equation (5)'s hip-distance term
+    (``distance_action``), a stiffer distance loop that closes what an anti-phase start
+    leaves before the step lengths are read (``PhaseGate.stiffened``).
     ``u0_hip_limit`` (in [0,
     3]): the bound of every hip drive; equation (5) alone stays well inside 1, and a
     slower pair (mean drive down to about -1.6) locks mismatches that it cannot
@@ -432,7 +449,7 @@ class TagaPairEnv(ParallelEnv):
                  terrain: TerrainSource = None, init_noise: float = 0.0,
                  residual_deadzone: float = 0.0, residual_delay: float = 0.0,
                  residual_gate: str = "time", gate_slowing: float = 0.0, gate_gain_rate: float = 0.0,
-                 gate_gain_proportional: float = 0.0,
+                 gate_gain_proportional: float = 0.0, gate_distance_gain: float = 0.0,
                  u0_hip_limit: float = U0_HIP_LIMIT, character_ranges: Any = None,
                  phase_offset_range: Any = None,
                  render_mode: str | None = None) -> None:
@@ -459,6 +476,8 @@ class TagaPairEnv(ParallelEnv):
         self.gate_gain_proportional = check_gate_rate("gate_gain_proportional", gate_gain_proportional, gate,
                                                       mode, GATE_GAIN_PROPORTIONAL_MAX)
         self._gain_rule = self.gate_gain_rate > 0.0 or self.gate_gain_proportional > 0.0
+        self.gate_distance_gain = check_gate_rate("gate_distance_gain", gate_distance_gain, gate, mode,
+                                                  GATE_DISTANCE_GAIN_MAX)
         self.u0_hip_limit = _number("u0_hip_limit", u0_hip_limit, 0.0, U0_HIP_LIMIT_MAX)
         self.phase_offset = _number("phase_offset", phase_offset, *PHASE_OFFSET_LIMITS)
         self.interaction_start = _number("interaction_start", interaction_start, 0.0, 600.0)
@@ -616,6 +635,7 @@ class TagaPairEnv(ParallelEnv):
         a = residual_action(self.action_mode, self._actions(actions), self.residual_deadzone, acting)
         self._last_action = a  # what the reward prices: the policy's own, not the slowing
         a = self._gate.slowed(a, self.gate_slowing)
+        a = self._gate.stiffened(a, self.gate_distance_gain, distance_action(self._last_dx))
         if self.higher_center and self._interaction_on():
             sim.set_u0_hip(hip_drive_target(self.action_mode, sim.u0_hip, a, self._last_dx,
                                             self._last_dv, self.control_dt, self.u0_hip_limit))
@@ -738,6 +758,7 @@ class TagaPairEnv(ParallelEnv):
                 "residual_delay": self.residual_delay, "residual_gate": self.residual_gate,
                 "gate_slowing": self.gate_slowing, "gate_gain_rate": self.gate_gain_rate,
                 "gate_gain_proportional": self.gate_gain_proportional,
+                "gate_distance_gain": self.gate_distance_gain,
                 "u0_hip_limit": self.u0_hip_limit, "dt": self.sim.batch.dt, "control_dt": self.control_dt}
 
     def get_state(self) -> dict[str, Any]:

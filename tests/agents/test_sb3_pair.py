@@ -91,18 +91,20 @@ def test_batched_adapter_equals_separate_pair_envs_bit_for_bit(n_pairs, action_m
     _same(got, want, "run")
 
 
-@pytest.mark.parametrize(("gate_slowing", "gate_gain_rate", "gate_gain_proportional"),
-                         [(0.0, 0.0, 0.0), (0.5, 0.0, 0.0), (0.3, 1.0, 0.0), (0.3, 1.0, 2.0)])
+@pytest.mark.parametrize(("gate_slowing", "gate_gain_rate", "gate_gain_proportional", "gate_distance_gain"),
+                         [(0.0, 0.0, 0.0, 0.0), (0.5, 0.0, 0.0, 0.0), (0.3, 1.0, 0.0, 0.0),
+                          (0.3, 1.0, 2.0, 3.0)])
 def test_batched_adapter_equals_separate_pair_envs_with_the_phase_gate(gate_slowing, gate_gain_rate,
-                                                                      gate_gain_proportional):
+                                                                      gate_gain_proportional,
+                                                                      gate_distance_gain):
     """``residual_gate="phase"``: each pair's gate opens at its own step (in band or
     stalled) and closes again at its restart (an end: the random residuals make bipeds
     fall); 3 pairs, 2 or more episodes each, equal bit for bit, with ``gate_slowing`` and
     ``gate_gain_rate`` too (the factors go back to 1 at each pair's restart), and with its
-    proportional part."""
+    proportional part and ``gate_distance_gain``."""
     kwargs = {**PAIR_KWARGS, "action_mode": "residual", "residual_deadzone": 0.1, "residual_delay": 1.5,
               "residual_gate": "phase", "gate_slowing": gate_slowing, "gate_gain_rate": gate_gain_rate,
-              "gate_gain_proportional": gate_gain_proportional,
+              "gate_gain_proportional": gate_gain_proportional, "gate_distance_gain": gate_distance_gain,
               "max_cycles": 240, "init_noise": 0.0,
               "character": [{"u0_offset": 0.1}, {"leg_scale": 1.04}, {}], "phase_offset": [0.05, 0.3, 0.0]}
     actions = np.random.default_rng(5).uniform(-1.0, 1.0, (480, 6, 1)).astype(np.float32)

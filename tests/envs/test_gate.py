@@ -19,6 +19,7 @@ from taga_envs.envs.gate import (
     PhaseGate,
     stride_window,
 )
+from taga_envs.envs.pair import distance_action
 from taga_envs.envs.rollout import rollout
 from taga_envs.model.layout import P_A
 
@@ -238,7 +239,7 @@ def test_a_snapshot_with_moved_gain_factors_continues_bit_for_bit_in_another_env
     kwargs, _ = make_contender("pulse+eq5")
     settings = {**kwargs, "action_mode": "residual", "residual_gate": "phase", "residual_delay": 4.0,
                 "u0_hip_limit": 1.6, "gate_slowing": 0.3, "gate_gain_rate": 1.0,
-                "gate_gain_proportional": 1.0,
+                "gate_gain_proportional": 1.0, "gate_distance_gain": 3.0,
                 "character": {"leg_scale": 0.952}, "phase_offset": 0.2, "max_cycles": 2000}
     env = pair_v0.parallel_env(**settings)
     env.reset(seed=0)
@@ -311,3 +312,45 @@ def test_gate_gain_proportional_needs_the_phase_gate_and_a_residual_mode():
         pair_v0.parallel_env(action_mode="residual", gate_gain_proportional=1.0)
     env = pair_v0.parallel_env(action_mode="residual", residual_gate="phase", gate_gain_proportional=1.0)
     assert env.gate_gain_proportional == 1.0
+
+
+def test_the_distance_gain_adds_to_the_rows_of_open_gates_only():
+    gate = PhaseGate(2, WINDOW, 0.0)
+    gate.open[:] = [False, True]
+    action = np.array([0.1, -0.1, 0.2, -0.2])
+    distance = distance_action(np.array([0.04, -0.04, 0.02, -0.02]))
+    assert distance.tolist() == pytest.approx([0.04, -0.04, 0.02, -0.02]), "c1 / tau0 / rate scale = 1"
+    assert gate.stiffened(action, 0.0, distance) is action, "no gain: the action itself"
+    stiff = gate.stiffened(action, 3.0, distance)
+    assert stiff[:2].tolist() == action[:2].tolist(), "a shut gate: equation (5) as it is"
+    assert stiff[2:].tolist() == pytest.approx([0.2 + 0.06, -0.2 - 0.06])
+
+
+@pytest.mark.parametrize(("character", "phase_offset"),
+                         [({"leg_scale": 0.975}, 0.5), ({"u0_offset": 0.3}, 0.5)])
+def test_the_distance_gain_settles_the_step_lengths_an_anti_phase_start_leaves(character, phase_offset):
+    """From anti-phase the pair locks at 15-17 s, 0.2-0.3 m apart; with a zero residual and
+    the deployment's other rules, equation (5)'s distance loop leaves the step lengths 0.1-0.2 %
+    apart at 40 s. Three times its distance term behind the open gate leaves them within
+    0.03 %, locking no later."""
+    kwargs, _ = make_contender("pulse+eq5")
+    setting = {**kwargs, "character": character, "phase_offset": phase_offset, "max_cycles": 2000,
+               "action_mode": "residual", "residual_gate": "phase", "residual_delay": 4.0,
+               "u0_hip_limit": 1.6, "gate_slowing": 0.3, "gate_gain_rate": 0.3, "gate_gain_proportional": 1.0}
+    loose = summary(rollout(pair_v0.parallel_env(**setting), None, seed=11))
+    stiff = summary(rollout(pair_v0.parallel_env(**setting, gate_distance_gain=3.0), None, seed=11))
+    assert not loose["fell"] and not stiff["fell"]
+    assert abs(loose["step_length_difference"]) > 0.001, loose
+    assert abs(stiff["step_length_difference"]) < 0.0003, stiff
+    assert stiff["time_to_lock"] <= loose["time_to_lock"] + 1e-9
+
+
+def test_gate_distance_gain_needs_the_phase_gate_and_a_residual_mode():
+    with pytest.raises(ValueError, match=r"gate_distance_gain.*\[0.0, 10.0\]"):
+        pair_v0.parallel_env(action_mode="residual", residual_gate="phase", gate_distance_gain=11.0)
+    with pytest.raises(ValueError, match="gate_distance_gain = 3 needs residual_gate='phase'"):
+        pair_v0.parallel_env(action_mode="residual", gate_distance_gain=3.0)
+    with pytest.raises(ValueError, match="gate_distance_gain"):
+        pair_v0.parallel_env(action_mode="rate", residual_gate="phase", gate_distance_gain=3.0)
+    env = pair_v0.parallel_env(action_mode="residual", residual_gate="phase", gate_distance_gain=3.0)
+    assert env.gate_distance_gain == 3.0

@@ -250,6 +250,7 @@ PAIR_VALUES: dict[str, st.SearchStrategy] = {
     "gate_slowing": st.one_of(st.floats(-0.5, 1.5), numbers, junk),
     "gate_gain_rate": st.one_of(st.floats(-0.5, 1.5), numbers, junk),
     "gate_gain_proportional": st.one_of(st.floats(-0.5, 6.0), numbers, junk),
+    "gate_distance_gain": st.one_of(st.floats(-0.5, 11.0), numbers, junk),
     "u0_hip_limit": st.one_of(st.floats(-0.5, 3.5), numbers, junk),
     "render_mode": st.one_of(st.just("rgb_array"), junk),
 }
