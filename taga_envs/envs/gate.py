@@ -84,6 +84,13 @@ whole bound."""
 GATE_DISTANCE_GAIN_MAX = 10.0
 """Largest ``gate_distance_gain``: equation (5)'s hip-distance term counts at most 11 times
 behind the open gate."""
+GATE_STIFF_FULL = 0.02
+"""Stride-mean |dphi| (cycles) at or below which ``gate_distance_gain`` acts in full; it fades
+to nothing at ``GATE_SETTLED``. A stiffer distance loop moves the drives apart, which a
+pair only just inside the lock tolerance (shorter legs held by the slowing and the gain
+rule) answers by leaving it again for a few strides. Measured on 107 runs (20 of them
+picked for it), a stride or more later than without the gain: 29 with no fade, 8 fading
+from 0.03 to 0.08 cycles, 3 from 0.02 to 0.05."""
 GATE_GAIN = 1
 """The sensory gain ``PhaseGate.adapt_gain`` scales: a2 (index into a1..a8)."""
 GATE_GAIN_LIMIT = 0.2
@@ -160,12 +167,17 @@ class PhaseGate:
         return action + np.repeat(self.slowing(rate), 2) if rate > 0.0 else action
 
     def stiffened(self, action: np.ndarray, gain: float, distance: np.ndarray) -> np.ndarray:
-        """The ``(2K,)`` ``action`` plus ``gain * distance`` on the rows of pairs whose gate is
-        open, ``distance`` ``(2K,)`` equation (5)'s hip-distance term as a rate action
-        (``envs.pair.distance_action``); ``action`` itself for a ``gain`` of 0."""
+        """The ``(2K,)`` ``action`` plus ``gain * ramp * distance`` on the rows of pairs whose
+        gate is open, ``distance`` ``(2K,)`` equation (5)'s hip-distance term as a rate action
+        (``envs.pair.distance_action``) and ``ramp = clip((GATE_SETTLED - now) / (GATE_SETTLED
+        - GATE_STIFF_FULL), 0, 1)``, ``now`` the ``last_stride_mean``: full at and below
+        ``GATE_STIFF_FULL``, none from the lock tolerance on, so that a pair still closing its
+        phase error keeps equation (5)'s own distance loop. ``action`` itself for a ``gain``
+        of 0."""
         if gain <= 0.0:
             return action
-        return action + np.where(np.repeat(self.open, 2), float(gain) * distance, 0.0)
+        ramp = np.clip((GATE_SETTLED - self.last_stride_mean()) / (GATE_SETTLED - GATE_STIFF_FULL), 0.0, 1.0)
+        return action + np.repeat(np.where(self.open, float(gain) * ramp, 0.0), 2) * distance
 
     def adapt_gain(self, rate: float, dphi: np.ndarray, control_dt: float,
                    proportional: float = 0.0) -> np.ndarray:
@@ -229,5 +241,5 @@ def stride_window(control_dt: float) -> int:
 
 
 __all__ = ["GATE_BAND", "GATE_DISTANCE_GAIN_MAX", "GATE_GAIN", "GATE_GAIN_LIMIT",
-           "GATE_GAIN_PROPORTIONAL_MAX", "GATE_PROGRESS", "GATE_SETTLED", "GATE_STALL_MAX", "RESIDUAL_GATES",
-           "PhaseGate", "stride_window"]
+           "GATE_GAIN_PROPORTIONAL_MAX", "GATE_PROGRESS", "GATE_SETTLED", "GATE_STALL_MAX", "GATE_STIFF_FULL",
+           "RESIDUAL_GATES", "PhaseGate", "stride_window"]

@@ -16,6 +16,7 @@ from taga_envs.envs.gate import (
     GATE_PROGRESS,
     GATE_SETTLED,
     GATE_STALL_MAX,
+    GATE_STIFF_FULL,
     PhaseGate,
     stride_window,
 )
@@ -324,6 +325,11 @@ def test_the_distance_gain_adds_to_the_rows_of_open_gates_only():
     stiff = gate.stiffened(action, 3.0, distance)
     assert stiff[:2].tolist() == action[:2].tolist(), "a shut gate: equation (5) as it is"
     assert stiff[2:].tolist() == pytest.approx([0.2 + 0.06, -0.2 - 0.06])
+    # It fades from GATE_STIFF_FULL (full) to the lock tolerance (none) of the last stride's mean.
+    gate.history[:, WINDOW:] = 0.5 * (GATE_STIFF_FULL + GATE_SETTLED)
+    assert gate.stiffened(action, 3.0, distance)[2:].tolist() == pytest.approx([0.23, -0.23])
+    gate.history[:, WINDOW:] = GATE_SETTLED + 0.01
+    assert gate.stiffened(action, 3.0, distance).tolist() == action.tolist()
 
 
 @pytest.mark.parametrize(("character", "phase_offset"),
@@ -331,8 +337,8 @@ def test_the_distance_gain_adds_to_the_rows_of_open_gates_only():
 def test_the_distance_gain_settles_the_step_lengths_an_anti_phase_start_leaves(character, phase_offset):
     """From anti-phase the pair locks at 15-17 s, 0.2-0.3 m apart; with a zero residual and
     the deployment's other rules, equation (5)'s distance loop leaves the step lengths 0.1-0.2 %
-    apart at 40 s. Three times its distance term behind the open gate leaves them within
-    0.03 %, locking no later."""
+    apart at 40 s. Three times its distance term behind the open gate, in phase, leaves them
+    within 0.06 % at the same lock time."""
     kwargs, _ = make_contender("pulse+eq5")
     setting = {**kwargs, "character": character, "phase_offset": phase_offset, "max_cycles": 2000,
                "action_mode": "residual", "residual_gate": "phase", "residual_delay": 4.0,
@@ -341,8 +347,8 @@ def test_the_distance_gain_settles_the_step_lengths_an_anti_phase_start_leaves(c
     stiff = summary(rollout(pair_v0.parallel_env(**setting, gate_distance_gain=3.0), None, seed=11))
     assert not loose["fell"] and not stiff["fell"]
     assert abs(loose["step_length_difference"]) > 0.001, loose
-    assert abs(stiff["step_length_difference"]) < 0.0003, stiff
-    assert stiff["time_to_lock"] <= loose["time_to_lock"] + 1e-9
+    assert abs(stiff["step_length_difference"]) < 0.0006, stiff
+    assert stiff["time_to_lock"] == loose["time_to_lock"]
 
 
 def test_gate_distance_gain_needs_the_phase_gate_and_a_residual_mode():
