@@ -156,16 +156,6 @@ def test_gate_slowing_locks_the_steady_error_equation5_leaves_on_a_shorter_leg()
     assert slowed_u0[-1].max() < -1.0 < plain_u0[-1].min(), "both drives lower together"
 
 
-def test_gate_slowing_needs_the_phase_gate_and_a_residual_mode():
-    with pytest.raises(ValueError, match=r"gate_slowing.*\[0.0, 1.0\]"):
-        pair_v0.parallel_env(action_mode="residual", residual_gate="phase", gate_slowing=1.5)
-    with pytest.raises(ValueError, match="gate_slowing = 0.3 needs residual_gate='phase'"):
-        pair_v0.parallel_env(action_mode="residual", gate_slowing=0.3)
-    with pytest.raises(ValueError, match="gate_slowing"):
-        pair_v0.parallel_env(action_mode="rate", residual_gate="phase", gate_slowing=0.3)
-    assert pair_v0.parallel_env(action_mode="rate", gate_slowing=0.0).gate_slowing == 0.0
-
-
 def test_adapt_gain_moves_only_open_gates_against_the_lead_within_the_limit():
     gate = PhaseGate(3, WINDOW, 0.0)
     gate.open[:] = [True, False, True]
@@ -223,15 +213,6 @@ def test_gate_gain_rate_locks_a_leg_whose_period_gap_the_hip_drives_leave():
     assert env.unwrapped._gate.gain.tolist() == [[1.0, 1.0]], "a reset sets the factors back to 1"
     assert [infos[a]["a2_factor"] for a in infos] == [1.0, 1.0]
     assert np.array_equal(env.unwrapped.sim.batch.param_row(P_A + GATE_GAIN), base)
-
-
-def test_gate_gain_rate_needs_the_phase_gate_and_a_residual_mode():
-    with pytest.raises(ValueError, match=r"gate_gain_rate.*\[0.0, 1.0\]"):
-        pair_v0.parallel_env(action_mode="residual", residual_gate="phase", gate_gain_rate=-0.1)
-    with pytest.raises(ValueError, match="gate_gain_rate = 0.1 needs residual_gate='phase'"):
-        pair_v0.parallel_env(action_mode="residual", gate_gain_rate=0.1)
-    with pytest.raises(ValueError, match="gate_gain_rate"):
-        pair_v0.parallel_env(action_mode="rate", residual_gate="phase", gate_gain_rate=0.1)
 
 
 def test_a_snapshot_with_moved_gain_factors_continues_bit_for_bit_in_another_env():
@@ -306,15 +287,6 @@ def test_the_proportional_part_moves_the_walked_factor_of_open_gates_only():
     assert gate.factor[0].tolist() == [1.0, 1.0]
 
 
-def test_gate_gain_proportional_needs_the_phase_gate_and_a_residual_mode():
-    with pytest.raises(ValueError, match=r"gate_gain_proportional.*\[0.0, 5.0\]"):
-        pair_v0.parallel_env(action_mode="residual", residual_gate="phase", gate_gain_proportional=6.0)
-    with pytest.raises(ValueError, match="gate_gain_proportional = 1 needs residual_gate='phase'"):
-        pair_v0.parallel_env(action_mode="residual", gate_gain_proportional=1.0)
-    env = pair_v0.parallel_env(action_mode="residual", residual_gate="phase", gate_gain_proportional=1.0)
-    assert env.gate_gain_proportional == 1.0
-
-
 def test_the_distance_gain_adds_to_the_rows_of_open_gates_only():
     gate = PhaseGate(2, WINDOW, 0.0)
     gate.open[:] = [False, True]
@@ -351,12 +323,19 @@ def test_the_distance_gain_settles_the_step_lengths_an_anti_phase_start_leaves(c
     assert stiff["time_to_lock"] == loose["time_to_lock"]
 
 
-def test_gate_distance_gain_needs_the_phase_gate_and_a_residual_mode():
-    with pytest.raises(ValueError, match=r"gate_distance_gain.*\[0.0, 10.0\]"):
-        pair_v0.parallel_env(action_mode="residual", residual_gate="phase", gate_distance_gain=11.0)
-    with pytest.raises(ValueError, match="gate_distance_gain = 3 needs residual_gate='phase'"):
-        pair_v0.parallel_env(action_mode="residual", gate_distance_gain=3.0)
-    with pytest.raises(ValueError, match="gate_distance_gain"):
-        pair_v0.parallel_env(action_mode="rate", residual_gate="phase", gate_distance_gain=3.0)
-    env = pair_v0.parallel_env(action_mode="residual", residual_gate="phase", gate_distance_gain=3.0)
-    assert env.gate_distance_gain == 3.0
+@pytest.mark.parametrize(("rule", "outside", "bound", "value"), [
+    ("gate_slowing", 1.5, r"\[0.0, 1.0\]", 0.3),
+    ("gate_gain_rate", -0.1, r"\[0.0, 1.0\]", 0.1),
+    ("gate_gain_proportional", 6.0, r"\[0.0, 5.0\]", 1.0),
+    ("gate_distance_gain", 11.0, r"\[0.0, 10.0\]", 3.0),
+])
+def test_a_rule_of_the_open_gate_needs_the_phase_gate_and_a_residual_mode(rule, outside, bound, value):
+    with pytest.raises(ValueError, match=rf"{rule}.*{bound}"):
+        pair_v0.parallel_env(action_mode="residual", residual_gate="phase", **{rule: outside})
+    with pytest.raises(ValueError, match=f"{rule} = {value:g} needs residual_gate='phase'"):
+        pair_v0.parallel_env(action_mode="residual", **{rule: value})
+    with pytest.raises(ValueError, match=rule):
+        pair_v0.parallel_env(action_mode="rate", residual_gate="phase", **{rule: value})
+    env = pair_v0.parallel_env(action_mode="residual", residual_gate="phase", **{rule: value})
+    assert getattr(env, rule) == value
+    assert getattr(pair_v0.parallel_env(action_mode="rate", **{rule: 0.0}), rule) == 0.0
