@@ -186,7 +186,8 @@ class PairBatchSB3VecEnv(VecEnv):
         a = residual_action(s.action_mode, np.clip(a, -1.0, 1.0), s.residual_deadzone, acting)
         self._last_action = a  # what the reward prices: the policy's own, not the slowing
         a = self.gate.slowed(a, s.gate_slowing)
-        a = self.gate.stiffened(a, s.gate_distance_gain, distance_action(self._last_dx))
+        if s.gate_distance_gain > 0.0:
+            a = self.gate.stiffened(a, s.gate_distance_gain, distance_action(self._last_dx))
         if s.higher_center:
             on = np.repeat(self._interaction_on(), 2)
             target = hip_drive_target(s.action_mode, sim.u0_hip, a, self._last_dx, self._last_dv,

@@ -635,7 +635,8 @@ class TagaPairEnv(ParallelEnv):
         a = residual_action(self.action_mode, self._actions(actions), self.residual_deadzone, acting)
         self._last_action = a  # what the reward prices: the policy's own, not the slowing
         a = self._gate.slowed(a, self.gate_slowing)
-        a = self._gate.stiffened(a, self.gate_distance_gain, distance_action(self._last_dx))
+        if self.gate_distance_gain > 0.0:
+            a = self._gate.stiffened(a, self.gate_distance_gain, distance_action(self._last_dx))
         if self.higher_center and self._interaction_on():
             sim.set_u0_hip(hip_drive_target(self.action_mode, sim.u0_hip, a, self._last_dx,
                                             self._last_dv, self.control_dt, self.u0_hip_limit))
