@@ -542,8 +542,64 @@ def bench(config: str | Path | Mapping[str, Any] | None = None) -> list[dict[str
         stamp = _dt.datetime.now().strftime("%Y%m%d-%H%M%S-%f")
         run_dir = Path(cfg["out_dir"]) / f"{cfg['name']}-{stamp}"
         write_report(rows, run_dir, traces)
+        write_results(rows, cfg, run_dir / RESULTS_FILE)
         bench.last_run_dir = run_dir  # type: ignore[attr-defined]
     return rows
+
+
+RESULTS_FILE = "results.json"
+"""The machine-readable record of a bench run, beside ``bench.md`` in its run folder;
+``results/bench_<suite>.json`` are committed copies that ``taga-envs report`` tabulates."""
+
+
+def results_record(rows: Sequence[Mapping[str, Any]], cfg: Mapping[str, Any]) -> dict[str, Any]:
+    """What a bench run found and what it ran: the resolved config (model paths as given,
+    with their content digests), the provenance, the summaries, the head-to-head rows and
+    every run's row. Floats are JSON numbers; NaN is written as ``None``."""
+    from taga_envs.provenance import file_digest, provenance
+
+    models = {}
+    for suite in ("biped", "pair"):
+        model = (cfg.get(suite) or {}).get("model")
+        if model:
+            path = Path(model)
+            zip_path = path if path.suffix == ".zip" or path.is_dir() else path.with_suffix(".zip")
+            models[suite] = {"name": path.stem, "sha256": file_digest(zip_path) if zip_path.is_file() else None}
+    config = {k: v for k, v in cfg.items() if k != "out_dir"}
+    for suite in ("biped", "pair"):
+        if config.get(suite) and config[suite].get("model"):
+            config[suite] = {**config[suite], "model": Path(config[suite]["model"]).name}
+    return _finite({
+        "kind": "bench",
+        "name": cfg["name"],
+        "config": config,
+        "models": models,
+        **provenance(),
+        "summary": summarize(rows),
+        "head_to_head": head_to_head(rows),
+        "rows": [dict(r) for r in rows],
+    })
+
+
+def _finite(value: Any) -> Any:
+    """``value`` with NaN and infinities replaced by ``None`` (strict JSON) and tuples as lists."""
+    if isinstance(value, float):
+        return value if math.isfinite(value) else None
+    if isinstance(value, Mapping):
+        return {str(k): _finite(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [_finite(v) for v in value]
+    if isinstance(value, np.generic):
+        return _finite(value.item())
+    return value
+
+
+def write_results(rows: Sequence[Mapping[str, Any]], cfg: Mapping[str, Any], path: Path) -> None:
+    """``results_record`` as indented JSON at ``path``."""
+    import json
+
+    path.parent.mkdir(parents=True, exist_ok=True)
+    path.write_text(json.dumps(results_record(rows, cfg), indent=1, allow_nan=False) + "\n")
 
 
 def main(argv: Sequence[str] | None = None) -> int:

@@ -54,6 +54,7 @@ import numpy as np
 import taga_envs.model.kernel as _kernel_module
 from taga_envs.model import NOMINAL, BipedBatch, simulate
 from taga_envs.model.batch import PARALLEL_MIN_BIPEDS
+from taga_envs.provenance import cpu_info, provenance
 
 DT = 1e-4
 BATCH_SIZES = (1, 16, 256, 1024)
@@ -62,36 +63,6 @@ WALKER_FPS = 50  # gymnasium.envs.box2d.bipedal_walker.FPS
 
 
 # --- machine ------------------------------------------------------------------------------
-def cpu_info() -> dict[str, Any]:
-    """CPU model and a few SIMD flags from /proc/cpuinfo (Linux), plus core counts."""
-    model, flags = "", set()
-    try:
-        with open("/proc/cpuinfo") as fh:
-            for line in fh:
-                key, _, value = line.partition(":")
-                key = key.strip()
-                if key == "model name" and not model:
-                    model = value.strip()
-                elif key == "flags" and not flags:
-                    flags = set(value.split())
-    except OSError:
-        pass
-    try:
-        import llvmlite.binding as llvm
-
-        llvm_cpu = llvm.get_host_cpu_name()
-    except Exception:  # noqa: BLE001 - informational only
-        llvm_cpu = "unknown"
-    return {
-        "model": model or platform.processor() or "unknown",
-        "llvm_host_cpu": llvm_cpu,
-        "avx2": "avx2" in flags,
-        "avx512f": "avx512f" in flags,
-        "logical_cpus": os.cpu_count(),
-        "usable_cpus": len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else None,
-    }
-
-
 def kernel_fingerprint() -> str:
     """First 12 hex digits of the sha256 of ``kernel.py``: the kernel is under active
     development, so results are only comparable between runs with the same fingerprint."""
@@ -272,7 +243,7 @@ def env_bench_header(args: argparse.Namespace, **extra: Any) -> tuple[dict[str, 
     seconds = args.seconds if args.seconds is not None else (0.3 if args.quick else 3.0)
     res: dict[str, Any] = {"quick": args.quick, "repeats": args.repeats, "seconds": seconds,
                            "python": platform.python_version(), "numpy": np.__version__, **extra,
-                           "machine": cpu_info(), "kernel_sha256": kernel_fingerprint(),
+                           "machine": cpu_info(), "provenance": provenance(), "kernel_sha256": kernel_fingerprint(),
                            "loadavg_1min_start": os.getloadavg()[0]}
     return res, seconds, 20 if args.quick else 100
 
@@ -293,7 +264,7 @@ def main(argv: list[str] | None = None) -> int:
     t_start = time.perf_counter()
     res: dict[str, Any] = {"quick": args.quick, "repeats": args.repeats, "dt": DT,
                            "python": platform.python_version(), "numpy": np.__version__,
-                           "machine": cpu_info(), "kernel_sha256": kernel_fingerprint(),
+                           "machine": cpu_info(), "provenance": provenance(), "kernel_sha256": kernel_fingerprint(),
                            "loadavg_1min_start": os.getloadavg()[0]}
     print("compiling / loading kernels ...", file=sys.stderr, flush=True)
     res["taga_batch"] = []
