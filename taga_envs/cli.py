@@ -6,6 +6,7 @@
     taga-envs train --config FILE | evaluate RUN_DIR | bench --config FILE | curves RUN_DIR
     taga-envs sweep --config FILE --out-dir DIR
     taga-envs compile
+    taga-envs report [--check] [--root DIR]
 
 Errors go to stderr as one line (no traceback) with exit status 2; Ctrl-C stops any
 command within about a second with exit status 130.
@@ -117,6 +118,22 @@ def _cmd_compile(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_report(args: argparse.Namespace) -> int:
+    from .experiments.report import RESULTS_DIR, report
+
+    changed = report(args.root, check=args.check)
+    names = ", ".join(str(p) for p in changed)
+    if args.check:
+        if changed:
+            print(f"taga-envs report: tables differ from {RESULTS_DIR}/ in {names} "
+                  "(run `taga-envs report` and commit)", file=sys.stderr)
+            return 1
+        print(f"taga-envs report: every table matches {RESULTS_DIR}/")
+        return 0
+    print(f"taga-envs report: updated {names}" if changed else "taga-envs report: nothing to update")
+    return 0
+
+
 AGENT_COMMANDS = ("train", "evaluate", "bench", "curves", "sweep")
 
 
@@ -171,6 +188,11 @@ def build_parser() -> argparse.ArgumentParser:
                                           "time (once per machine, image or cluster node)")
     comp.add_argument("--quiet", action="store_true", help="no progress bar")
     comp.set_defaults(func=_cmd_compile)
+    rpt = sub.add_parser("report", help="regenerate the result tables of README.md and docs/ from results/*.json")
+    rpt.add_argument("--check", action="store_true",
+                     help="change nothing; exit 1 if a committed table differs from the result files")
+    rpt.add_argument("--root", default=".", help="the repository root (default: the current folder)")
+    rpt.set_defaults(func=_cmd_report)
     for name, text in (("train", "train a PPO higher center: train --config configs/train/NAME.yaml"),
                        ("evaluate", "replay a run's checkpoint: evaluate RUN_DIR [--gif FILE]"),
                        ("bench", "fixed CPG / analytic coupler / learned: bench --config FILE"),

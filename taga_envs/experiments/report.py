@@ -1,0 +1,264 @@
+"""``taga-envs report``: the documents' result tables, generated from the committed result files.
+
+The result files under ``results/`` are what the benchmarks wrote (``taga-envs bench``'s
+``results.json``, copied as ``results/bench_<suite>.json``; ``benchmarks/bench_core.py``,
+``bench_envs.py`` and ``bench_pair.py`` with ``--json results/speed_<name>.json``), each with
+the config, models, machine and software versions it came from. A Markdown document asks
+for a table between two markers::
+
+    <!-- report:speed -->
+    (generated; replaced on every `taga-envs report`)
+    <!-- /report:speed -->
+
+``taga-envs report`` rewrites every marked block of ``README.md`` and ``docs/**/*.md`` from
+the files; ``taga-envs report --check`` changes nothing and exits with status 1, naming each
+document whose tables differ from what the files give (a test runs it). ``table_names``
+lists what can be asked for.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import re
+from collections.abc import Callable, Iterable, Mapping, Sequence
+from pathlib import Path
+from typing import Any
+
+RESULTS_DIR = "results"
+"""The folder of committed result files, relative to the repository root."""
+DOCUMENTS = ("README.md", "docs")
+"""Where marked blocks are looked for: files, or folders searched for ``*.md``."""
+MARKER = re.compile(r"<!-- report:(?P<name>[A-Za-z0-9_.:-]+) -->\n(?P<body>.*?)<!-- /report:(?P=name) -->",
+                    re.S)
+
+Results = Mapping[str, Mapping[str, Any]]
+
+
+# --- reading --------------------------------------------------------------------------------
+
+
+def load_results(folder: str | Path) -> dict[str, dict[str, Any]]:
+    """Every ``*.json`` of ``folder`` by file stem (``bench_default``, ``speed_envs``, ...)."""
+    folder = Path(folder)
+    if not folder.is_dir():
+        raise ValueError(f"results folder {str(folder)!r} does not exist")
+    out = {}
+    for path in sorted(folder.glob("*.json")):
+        try:
+            out[path.stem] = json.loads(path.read_text())
+        except json.JSONDecodeError as err:
+            raise ValueError(f"{path}: not valid JSON ({err.msg} at line {err.lineno})") from None
+    return out
+
+
+# --- formatting -----------------------------------------------------------------------------
+
+
+def _num(value: Any, digits: int = 3, scale: float = 1.0, suffix: str = "") -> str:
+    if value is None or (isinstance(value, float) and not math.isfinite(value)):
+        return "-"
+    return f"{float(value) * scale:,.{digits}f}{suffix}"
+
+
+def _table(header: Sequence[str], rows: Iterable[Sequence[str]], align: Sequence[str] | None = None) -> str:
+    align = align or ["---"] + ["---:"] * (len(header) - 1)
+    lines = ["| " + " | ".join(header) + " |", "|" + "|".join(align) + "|"]
+    lines += ["| " + " | ".join(row) + " |" for row in rows]
+    return "\n".join(lines) + "\n"
+
+
+def _versions(record: Mapping[str, Any], names: Sequence[str]) -> str:
+    versions = record.get("versions") or record.get("provenance", {}).get("versions", {})
+    return ", ".join(f"{n} {versions[n]}" for n in names if versions.get(n))
+
+
+def _machine(record: Mapping[str, Any]) -> str:
+    machine = record.get("machine") or record.get("provenance", {}).get("machine", {})
+    cpus = machine.get("usable_cpus") or machine.get("logical_cpus")
+    return f"{machine.get('model', 'unknown CPU')} ({machine.get('llvm_host_cpu', '?')}), {cpus} CPUs"
+
+
+def _source(stem: str, record: Mapping[str, Any], names: Sequence[str]) -> str:
+    return (f"\n<sub>From `{RESULTS_DIR}/{stem}.json`: {_machine(record)}; "
+            f"{_versions(record, names)}.</sub>\n")
+
+
+# --- bench tables ---------------------------------------------------------------------------
+
+CONTENDER_TEXT = {
+    "fixed_cpg": "fixed CPG (action 0)",
+    "learned": "learned",
+    "no_coupling": "no coupling",
+    "pulse_only": "pulses only",
+    "analytic": "pulses + equation (5)",
+}
+
+
+def _contenders(record: Mapping[str, Any], suite: str) -> list[str]:
+    return list(dict.fromkeys(r["contender"] for r in record["rows"] if r["suite"] == suite))
+
+
+def _rows(record: Mapping[str, Any], suite: str, contender: str) -> list[Mapping[str, Any]]:
+    return [r for r in record["rows"] if r["suite"] == suite and r["contender"] == contender]
+
+
+def _mean(values: Iterable[Any]) -> float | None:
+    vals = [float(v) for v in values if v is not None and math.isfinite(float(v))]
+    return sum(vals) / len(vals) if vals else None
+
+
+def _model_note(record: Mapping[str, Any], suite: str) -> str:
+    model = record.get("models", {}).get(suite)
+    return f"`{model['name']}` (sha256 {model['sha256']})" if model else "none"
+
+
+def biped_table(stem: str, record: Mapping[str, Any]) -> str:
+    """One row per biped contender: runs walked, distance, speed, cost of transport, and the
+    runs only it or only the fixed CPG walks."""
+    h2h = {h["contender"]: h for h in record.get("head_to_head", []) if h["suite"] == "biped"}
+    body = []
+    for name in _contenders(record, "biped"):
+        rows = _rows(record, "biped", name)
+        walked = sum(bool(r["success"]) for r in rows)
+        h = h2h.get(name)
+        body.append([
+            CONTENDER_TEXT.get(name, name),
+            f"{walked}/{len(rows)}",
+            _num(_mean(r["distance"] for r in rows), 1),
+            _num(_mean(r["speed"] for r in rows), 3),
+            _num(_mean(r["cost_of_transport"] for r in rows), 3),
+            f"{h['wins']} / {h['losses']}" if h else "-",
+        ])
+    header = ["contender", "walks", "distance (m)", "speed (m/s)", "cost of transport",
+              "only it / only the fixed CPG walks"]
+    note = f"\n<sub>Learned model: {_model_note(record, 'biped')}.</sub>\n" if record.get("models") else ""
+    return _table(header, body) + note + _source(stem, record, ("taga_envs", "numba", "stable-baselines3"))
+
+
+def pair_table(stem: str, record: Mapping[str, Any]) -> str:
+    """One row per pair contender: runs locked, mean time to lock, the step-length difference
+    (mean and largest), falls, and on the runs both lock, how often it is not later than
+    equation (5)."""
+    h2h = {h["contender"]: h for h in record.get("head_to_head", []) if h["suite"] == "pair"}
+    body = []
+    for name in _contenders(record, "pair"):
+        rows = _rows(record, "pair", name)
+        diffs = [abs(r["step_length_difference"]) for r in rows if r["step_length_difference"] is not None]
+        h = h2h.get(name)
+        body.append([
+            CONTENDER_TEXT.get(name, name),
+            f"{sum(bool(r['locked']) for r in rows)}/{len(rows)}",
+            _num(_mean(r["time_to_lock"] for r in rows if r["locked"]), 1),
+            _num(_mean(diffs), 3, 100, " %"),
+            _num(max(diffs) if diffs else None, 3, 100, " %"),
+            str(sum(int(r["falls"]) for r in rows)),
+            f"{h['not_later']}/{h['both_lock']}" if h else "-",
+        ])
+    header = ["contender", "locked", "time to lock (s)", "step-length difference", "largest",
+              "falls", "not later than eq. (5)"]
+    note = f"\n<sub>Learned model: {_model_note(record, 'pair')}.</sub>\n" if record.get("models") else ""
+    return _table(header, body) + note + _source(stem, record, ("taga_envs", "numba", "stable-baselines3"))
+
+
+# --- speed tables ---------------------------------------------------------------------------
+
+
+def _speed_rows(results: Results) -> list[tuple[str, float, float, str]]:
+    """(case, taga figure, peer figure, unit) from the speed result files that exist."""
+    out: list[tuple[str, float, float, str]] = []
+    envs = results.get("speed_envs")
+    if envs:
+        peer = envs["bipedal_walker"]["steps_per_s"]
+        for row in envs["taga"]:
+            out.append((f"`{row['case']}`", row["steps_per_s"], peer, "env steps/s vs BipedalWalker-v3"))
+    core = results.get("speed_core")
+    if core:
+        peer = core["bipedal_walker"]["rtf"]
+        for row in core["taga_batch"]:
+            threads = "" if not row.get("parallel") else ", threaded"
+            out.append((f"kernel, {row['n']} biped{'s' if row['n'] > 1 else ''}{threads}", row["rtf"], peer,
+                        "realtime factor vs BipedalWalker-v3"))
+    pair = results.get("speed_pair")
+    if pair:
+        peer = pair["multiwalker"]["steps_per_s"]
+        for row in pair["taga_pair"]:
+            out.append((f"`{row['case']}`", row["steps_per_s"], peer,
+                        f"env steps/s vs `{pair['multiwalker']['case']}`"))
+    return out
+
+
+def speed_table(results: Results) -> str:
+    """Every measured case with its peer from the same run and the ratio."""
+    rows = _speed_rows(results)
+    if not rows:
+        return "(no speed result files)\n"
+    body = [[case, _num(value, 0), _num(peer, 0), f"{value / peer:.2f}x", unit] for case, value, peer, unit in rows]
+    first = next(results[k] for k in ("speed_envs", "speed_core", "speed_pair") if k in results)
+    return (_table(["case", "taga_envs", "peer, same run", "ratio", "measure"], body,
+                   ["---", "---:", "---:", "---:", "---"])
+            + _source("speed_*", first, ("taga_envs", "numba", "gymnasium", "pettingzoo")))
+
+
+# --- the catalogue --------------------------------------------------------------------------
+
+
+def tables(results: Results) -> dict[str, Callable[[], str]]:
+    """Table name -> a function that renders it from ``results`` (names as markers use them)."""
+    out: dict[str, Callable[[], str]] = {"speed": lambda: speed_table(results)}
+    for stem, record in results.items():
+        if record.get("kind") != "bench":
+            continue
+        suites = {r["suite"] for r in record.get("rows", [])}
+        if "biped" in suites:
+            out[f"{stem}.biped"] = lambda s=stem, r=record: biped_table(s, r)
+        if "pair" in suites:
+            out[f"{stem}.pair"] = lambda s=stem, r=record: pair_table(s, r)
+    return out
+
+
+def table_names(results: Results) -> list[str]:
+    """The names a ``<!-- report:NAME -->`` marker may use with these results."""
+    return sorted(tables(results))
+
+
+def render(text: str, results: Results, where: str = "<text>") -> str:
+    """``text`` with every marked block replaced by its table; an unknown name raises
+    ``ValueError`` naming ``where`` and the names available."""
+    catalogue = tables(results)
+
+    def fill(match: re.Match[str]) -> str:
+        name = match["name"]
+        if name not in catalogue:
+            raise ValueError(f"{where}: report:{name} is not a table of the results "
+                             f"(available: {', '.join(sorted(catalogue))})")
+        return f"<!-- report:{name} -->\n{catalogue[name]()}<!-- /report:{name} -->"
+
+    return MARKER.sub(fill, text)
+
+
+def documents(root: str | Path) -> list[Path]:
+    """The Markdown files of ``DOCUMENTS`` under ``root`` that hold at least one marker."""
+    root = Path(root)
+    paths: list[Path] = []
+    for entry in DOCUMENTS:
+        path = root / entry
+        found = sorted(p for p in path.rglob("*.md") if "_build" not in p.parts) if path.is_dir() else [path]
+        paths += [p for p in found if p.is_file() and MARKER.search(p.read_text())]
+    return paths
+
+
+def report(root: str | Path = ".", check: bool = False) -> list[Path]:
+    """Regenerate the marked tables of every document under ``root`` from ``root/results``.
+    Returns the documents that changed (``check=True``: that would change; nothing written)."""
+    root = Path(root)
+    results = load_results(root / RESULTS_DIR)
+    changed = []
+    for path in documents(root):
+        text = path.read_text()
+        new = render(text, results, str(path.relative_to(root)))
+        if new != text:
+            changed.append(path)
+            if not check:
+                path.write_text(new)
+    return changed
