@@ -188,7 +188,8 @@ def build_parser() -> argparse.ArgumentParser:
                                           "time (once per machine, image or cluster node)")
     comp.add_argument("--quiet", action="store_true", help="no progress bar")
     comp.set_defaults(func=_cmd_compile)
-    rpt = sub.add_parser("report", help="regenerate the result tables of README.md and docs/ from results/*.json")
+    rpt = sub.add_parser("report", help="regenerate the result tables of README.md and docs/ from "
+                                          "results/*.json")
     rpt.add_argument("--check", action="store_true",
                      help="change nothing; exit 1 if a committed table differs from the result files")
     rpt.add_argument("--root", default=".", help="the repository root (default: the current folder)")

@@ -193,7 +193,8 @@ def speed_table(results: Results) -> str:
     rows = _speed_rows(results)
     if not rows:
         return "(no speed result files)\n"
-    body = [[case, _num(value, 0), _num(peer, 0), f"{value / peer:.2f}x", unit] for case, value, peer, unit in rows]
+    body = [[case, _num(value, 0), _num(peer, 0), f"{value / peer:.2f}x", unit]
+            for case, value, peer, unit in rows]
     first = next(results[k] for k in ("speed_envs", "speed_core", "speed_pair") if k in results)
     return (_table(["case", "taga_envs", "peer, same run", "ratio", "measure"], body,
                    ["---", "---:", "---:", "---:", "---"])
