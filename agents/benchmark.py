@@ -15,24 +15,42 @@ stride from some time on, at least 5 strides), time to lock (s), steady phase er
 
 ``bench(config)`` returns the rows (``BIPED_COLUMNS`` / ``PAIR_COLUMNS`` plus ``suite``)
 and, with ``out_dir``, writes ``<out_dir>/<name>-<timestamp>/``: ``bench.md`` (summary
-tables), ``biped.csv``, ``pair.csv``, ``success_vs_slope.png``, ``phase_difference.png``.
+tables), ``biped.csv``, ``pair.csv``, ``success_vs_slope.png``, ``phase_difference.png``,
+``results.json`` and ``suite.yaml`` (the conditions run, a bench YAML ``--config`` reads).
 
-    python -m agents.benchmark --config configs/bench/default.yaml
+Judging a model on a suite drawn after it was chosen. A model tuned while being read on
+a suite is partly fitted to that suite, so its score there flatters it. ``taga-envs bench
+--draw`` draws a fresh suite of the same family (``agents.bench_draw.DEFAULT_DRAW``: slopes,
+hills, sinusoids, composites, irregular ground, pushes of both signs at drawn phases; pair
+mismatches of u0, leg length and mass from anti-phase and drawn starts) from a seed nobody
+used, runs every contender on it and keeps ``suite.yaml`` beside the results. Choose the
+model first, then draw: the result is one anyone can repeat, on any machine, from the
+command and seed in ``suite.yaml``'s header (``--draw --dry-run`` writes only the suite).
+
+    taga-envs bench --suite heldout --biped-model biped_terrain --pair-model pair_sync
+    taga-envs bench --draw --seed 4711 --biped-model biped_terrain
+    taga-envs bench --draw configs/bench/drawn_anti.yaml --pair-model pair_sync
+    taga-envs bench --config runs/drawn_s4711-.../suite.yaml --biped-model biped_terrain
 """
 
 from __future__ import annotations
 
 import csv
+import dataclasses
 import datetime as _dt
 import math
-from collections.abc import Mapping, Sequence
+import shlex
+import sys
+from collections.abc import Callable, Mapping, Sequence
 from pathlib import Path
-from typing import Any
+from typing import Any, TextIO
 
 import numpy as np
 import yaml
 
-from agents.config import BenchConfig, eval_env_kwargs, read_yaml
+from agents.bench_draw import draw_suite, fresh_seed, suite_yaml
+from agents.config import REPO_ROOT, BenchConfig, eval_env_kwargs, read_yaml
+from taga_envs import data
 from taga_envs.console import OneLineParser
 from taga_envs.envs.core import CONTROL_DT, episode_succeeded
 from taga_envs.envs.mismatch import character_text
@@ -104,6 +122,22 @@ def _load_model(path: str | Path) -> Any:
         return rllib_backend.RLlibPolicy(path / rllib_backend.CHECKPOINT_DIR
                                          if rllib_backend.is_rllib_run(path) else path)
     return load_policy(path)
+
+
+def resolve_model(value: str | Path, field: str = "model") -> Path:
+    """A model given by name (a shipped one, ``taga_envs.data.names("models")``:
+    ``biped_terrain``, ``pair_sync``) or by path (a ``model.zip``, an RLlib run folder) as
+    its path; neither raises a ``ValueError`` naming ``field``."""
+    path = Path(value)
+    if path.exists():
+        return path
+    try:
+        return data.resolve("models", str(value), field)
+    except ValueError:
+        checkout = REPO_ROOT / "models" / f"{value}.zip"  # a checkout that keeps them at its root
+        if "/" not in str(value) and checkout.is_file():
+            return checkout
+        raise
 
 
 def _run_config(model_path: str | Path) -> dict[str, Any] | None:
@@ -249,8 +283,10 @@ def _run_biped_group(
     return rows
 
 
-def bench_biped(cfg: Mapping[str, Any]) -> list[dict[str, Any]]:
-    """Biped rows for ``fixed_cpg`` and (with ``model``) ``learned``, every condition x seed."""
+def bench_biped(cfg: Mapping[str, Any],
+                progress: Callable[[int], None] | None = None) -> list[dict[str, Any]]:
+    """Biped rows for ``fixed_cpg`` and (with ``model``) ``learned``, every condition x seed;
+    ``progress(n)`` is called after every ``n`` runs."""
     steps = int(round(cfg["duration"] / CONTROL_DT))
     conds = biped_conditions(cfg)
     contenders: list[tuple[str, Any, str, float]] = [("fixed_cpg", None, "u0+gains", 0.0)]
@@ -270,6 +306,8 @@ def bench_biped(cfg: Mapping[str, Any]) -> list[dict[str, Any]]:
                 for r in _run_biped_group(group, int(seed), steps, policy, mode, float(cfg["init_noise"]),
                                           deadzone):
                     rows.append({"suite": "biped", "contender": name, **r})
+                if progress is not None:
+                    progress(len(group))
     return [{k: r[k] for k in BIPED_COLUMNS} for r in rows]
 
 
@@ -313,9 +351,11 @@ def _pair_contenders(cfg: Mapping[str, Any]) -> list[tuple[str, dict[str, Any], 
     return out
 
 
-def bench_pair(cfg: Mapping[str, Any], traces: dict[str, Any] | None = None) -> list[dict[str, Any]]:
+def bench_pair(cfg: Mapping[str, Any], traces: dict[str, Any] | None = None,
+               progress: Callable[[int], None] | None = None) -> list[dict[str, Any]]:
     """Pair rows for every contender x mismatch x phase offset x seed. ``traces`` (a dict, filled
-    if given) gets ``contender -> (times, dphi)`` of the first condition, for the plot."""
+    if given) gets ``contender -> (times, dphi)`` of the first condition, for the plot;
+    ``progress(1)`` is called after every run."""
     from taga_envs import pair_v0
     from taga_envs.analysis.sync import phase_difference, summary
     from taga_envs.envs.rollout import rollout
@@ -350,6 +390,8 @@ def bench_pair(cfg: Mapping[str, Any], traces: dict[str, Any] | None = None) -> 
                         }
                     )
                     env.close()
+                    if progress is not None:
+                        progress(1)
     return rows
 
 
@@ -527,22 +569,176 @@ def write_report(
         plt.close(fig)
 
 
-def bench(config: str | Path | Mapping[str, Any] | None = None) -> list[dict[str, Any]]:
-    """Run the benchmark; returns every row (``BIPED_COLUMNS`` / ``PAIR_COLUMNS``). With
-    ``out_dir`` in the config, writes the report to ``<out_dir>/<name>-<timestamp>/`` (the
-    path is in ``bench.last_run_dir``)."""
-    cfg = load_bench_config(config)
-    rows: list[dict[str, Any]] = []
-    traces: dict[str, Any] = {}
-    if cfg["biped"] is not None:
-        rows += bench_biped(cfg["biped"])
-    if cfg["pair"] is not None:
-        rows += bench_pair(cfg["pair"], traces)
+SUITE_FILE = "suite.yaml"
+"""The conditions a bench run ran, as a bench YAML (``--config`` reads it), in its run folder."""
+PROGRESS_STEPS = 10
+"""Without a terminal, a progress line on stderr every 1/10 of the runs."""
+PREFIX = "taga-envs bench"
+
+
+class _Progress:
+    """Runs done of ``total``: a tqdm counter on a terminal, else a line every tenth; silent
+    without a stream."""
+
+    def __init__(self, total: int, stream: TextIO | None) -> None:
+        self.total, self.stream, self.done, self.reported = total, stream, 0, 0
+        self.bar = None
+        if stream is not None and total > 0 and getattr(stream, "isatty", lambda: False)():
+            from tqdm import tqdm
+
+            self.bar = tqdm(total=total, file=stream, unit="run", desc=PREFIX, leave=False)
+
+    def __call__(self, n: int) -> None:
+        self.done += n
+        if self.bar is not None:
+            self.bar.update(n)
+        elif self.stream is not None and self.total > 0:
+            tenth = self.done * PROGRESS_STEPS // self.total
+            if tenth > self.reported:
+                self.reported = tenth
+                print(f"{PREFIX}: {self.done}/{self.total} runs ({100 * self.done // self.total} %)",
+                      file=self.stream, flush=True)
+
+    def close(self) -> None:
+        if self.bar is not None:
+            self.bar.close()
+
+
+def suite_plan(cfg: Mapping[str, Any]) -> dict[str, tuple[int, list[str]]]:
+    """``suite -> (runs per contender, contenders)`` of a resolved bench config (a contender
+    ``learned = <model name>``)."""
+    plan = {}
+    for suite in ("biped", "pair"):
+        c = cfg.get(suite)
+        if c is None:
+            continue
+        if suite == "biped":
+            runs, names = len(biped_conditions(c)) * len(c["seeds"]), ["fixed_cpg"]
+        else:
+            runs = len(c["mismatches"]) * len(c["phase_offsets"]) * len(c["seeds"])
+            names = list(PAIR_CONTENDERS)
+        if c.get("model"):
+            names.append(f"learned = {Path(c['model']).stem}")
+        plan[suite] = (runs, names)
+    return plan
+
+
+def _runs_text(plan: Mapping[str, tuple[int, list[str]]]) -> str:
+    return " and ".join(f"{runs} {suite}" for suite, (runs, _) in plan.items()) + " runs per contender"
+
+
+def _rerun_line(cfg: Mapping[str, Any]) -> str:
+    """How to run a suite file again, with a model flag for each suite it holds."""
+    flags = "".join(f" [--{suite}-model NAME_OR_PATH]" for suite in ("biped", "pair") if cfg.get(suite))
+    return f"Run it: taga-envs bench --config THIS_FILE{flags}"
+
+
+def _conditions(cfg: Mapping[str, Any]) -> dict[str, Any]:
+    """The suite part of a config (``name``, ``biped``, ``pair``), models left out."""
+    out: dict[str, Any] = {"name": cfg["name"]}
+    for suite in ("biped", "pair"):
+        c = cfg.get(suite)
+        out[suite] = None if c is None else {k: v for k, v in c.items() if k != "model"}
+    return out
+
+
+def _all_defaults(config: str | Path | Mapping[str, Any] | None) -> bool:
+    """Whether ``config`` sets no condition: nothing, or only ``out_dir``, ``name`` and models."""
+    raw = read_yaml(Path(config)) if isinstance(config, (str, Path)) else (config or {})
+    return all(k in ("out_dir", "name") or (k in ("biped", "pair") and isinstance(v, Mapping)
+                                               and set(v) <= {"model"}) for k, v in raw.items())
+
+
+def drawn_suite(config: str | Path | Mapping[str, Any], seed: int | None = None,
+                origin: str | None = None) -> tuple[dict[str, Any], str]:
+    """The suite a config with a ``draw:`` block draws with ``seed`` (default: the block's,
+    else a fresh one): ``(config, yaml_text)``, the config with its models and ``out_dir``,
+    the text its conditions as bench YAML under a header naming the command (``origin``,
+    e.g. ``--draw``; default ``--config <path>``) and the seed."""
+    from agents.bench_draw import DEFAULT_DRAW
+
+    spec = BenchConfig.load(config)
+    if spec.draw is None:
+        raise ValueError(f"{config if isinstance(config, (str, Path)) else '<dict>'}: no draw: block "
+                         "(a plain suite runs with --config)")
+    seed = spec.draw.seed if seed is None else seed
+    seed = fresh_seed() if seed is None else seed
+    suite = draw_suite(spec.draw, seed, f"{spec.name}_s{seed}")
+    full = {**suite, "out_dir": spec.out_dir}
+    for name in ("biped", "pair"):
+        model = getattr(spec, name).model if getattr(spec, name) is not None else None
+        if model and suite[name] is None:
+            raise ValueError(f"{name}.model: the draw draws no {name} suite (draw.{name}: null)")
+        if model:
+            full[name] = {**suite[name], "model": model}
+    cfg = BenchConfig.load(full).to_dict()  # the drawn conditions checked as any suite's
+    if origin is None:
+        origin = f"--config {config}" if isinstance(config, (str, Path)) else None
+    command = (f"taga-envs bench {origin} --seed {seed}" if origin
+               else f"agents.benchmark.bench(<dict>, seed={seed})")
+    cfg["draw"] = {"seed": seed, "command": command}  # in results.json: how the suite was drawn
+    default = dataclasses.replace(spec.draw, seed=None) == DEFAULT_DRAW
+    given = origin.split(" ", 1)[1] if origin and " " in origin else "the <dict>"  # "--draw FILE"
+    family = ("the default draw, agents.bench_draw.DEFAULT_DRAW" if default
+              else f"the draw: block of {given}")
+    header = [f"Bench suite drawn by `{command}`:",
+              f"{family}, with numpy.random.default_rng([{seed}, stream]);",
+              f"{_runs_text(suite_plan(cfg))}.", _rerun_line(cfg)]
+    return cfg, suite_yaml(suite, header)
+
+
+def bench(config: str | Path | Mapping[str, Any] | None = None, *, seed: int | None = None,
+          log: TextIO | None = None, origin: str | None = None) -> list[dict[str, Any]]:
+    """Run the benchmark; returns every row (``BIPED_COLUMNS`` / ``PAIR_COLUMNS``).
+
+    A config with a ``draw:`` block runs the suite drawn with ``seed`` (``drawn_suite``).
+    Models (``biped.model``, ``pair.model``) are shipped names or paths (``resolve_model``).
+    With ``out_dir``, writes the report to ``<out_dir>/<name>-<timestamp>/`` (the path is in
+    ``bench.last_run_dir``), ``suite.yaml`` included. With ``log`` (a stream: the command
+    line's stderr), says what it runs (the suites, runs per contender, the models, where
+    results go; ``origin`` says where the config came from) and how far it is."""
+    if BenchConfig.load(config).draw is not None:
+        cfg, suite_text = drawn_suite(config, seed, origin)  # type: ignore[arg-type]
+    else:
+        if seed is not None:
+            raise ValueError("seed: only a config with a draw: block takes a seed")
+        cfg = load_bench_config(config)
+        suite_text = suite_yaml(_conditions(cfg), [
+            f"The conditions of a bench run ({origin or 'from Python'}); {_runs_text(suite_plan(cfg))}.",
+            _rerun_line(cfg)])
+    for suite in ("biped", "pair"):
+        if cfg[suite] is not None and cfg[suite].get("model"):
+            cfg[suite]["model"] = str(resolve_model(cfg[suite]["model"], f"{suite}.model"))
+    run_dir = None
     if cfg["out_dir"]:
         stamp = _dt.datetime.now().strftime("%Y%m%d-%H%M%S-%f")
         run_dir = Path(cfg["out_dir"]) / f"{cfg['name']}-{stamp}"
+    plan = suite_plan(cfg)
+    if log is not None:
+        where = origin or ("a config" if config is not None else "no config")
+        if "draw" in cfg:
+            where = f"`{cfg['draw']['command']}`"
+        elif config is None or _all_defaults(config):
+            where += " (all defaults)"
+        suites = "; ".join(f"{suite}: {runs} runs x {len(names)} contender{'s' * (len(names) > 1)} "
+                           f"({', '.join(names)})" for suite, (runs, names) in plan.items())
+        print(f"{PREFIX}: {cfg['name']} from {where}: {suites}", file=log)
+        print(f"{PREFIX}: results into {run_dir if run_dir else 'the returned rows only (no out_dir)'}",
+              file=log, flush=True)
+    progress = _Progress(sum(runs * len(names) for runs, names in plan.values()), log)
+    rows: list[dict[str, Any]] = []
+    traces: dict[str, Any] = {}
+    try:
+        if cfg["biped"] is not None:
+            rows += bench_biped(cfg["biped"], progress)
+        if cfg["pair"] is not None:
+            rows += bench_pair(cfg["pair"], traces, progress)
+    finally:
+        progress.close()
+    if run_dir is not None:
         write_report(rows, run_dir, traces)
         write_results(rows, cfg, run_dir / RESULTS_FILE)
+        (run_dir / SUITE_FILE).write_text(suite_text)
         bench.last_run_dir = run_dir  # type: ignore[attr-defined]
     return rows
 
@@ -564,7 +760,8 @@ def results_record(rows: Sequence[Mapping[str, Any]], cfg: Mapping[str, Any]) ->
         if model:
             path = Path(model)
             zip_path = path if path.suffix == ".zip" or path.is_dir() else path.with_suffix(".zip")
-            models[suite] = {"name": path.stem, "sha256": file_digest(zip_path) if zip_path.is_file() else None}
+            models[suite] = {"name": path.stem,
+                             "sha256": file_digest(zip_path) if zip_path.is_file() else None}
     config = {k: v for k, v in cfg.items() if k != "out_dir"}
     for suite in ("biped", "pair"):
         if config.get(suite) and config[suite].get("model"):
@@ -602,24 +799,77 @@ def write_results(rows: Sequence[Mapping[str, Any]], cfg: Mapping[str, Any], pat
     path.write_text(json.dumps(results_record(rows, cfg), indent=1, allow_nan=False) + "\n")
 
 
+def build_parser() -> OneLineParser:
+    """The ``taga-envs bench`` command line."""
+    parser = OneLineParser(prog=PREFIX, description=__doc__.split("\n\n")[0])
+    which = parser.add_mutually_exclusive_group()
+    which.add_argument("--suite", metavar="NAME", help="a shipped suite by name "
+                       f"({', '.join(data.names('suites')) or 'none'}) or a bench YAML's path")
+    which.add_argument("--config", metavar="FILE",
+                       help="a bench YAML; one with a draw: block draws its suite")
+    which.add_argument("--draw", nargs="?", const="", metavar="FILE",
+                       help="draw a fresh suite: of the default family, or of FILE's draw: block")
+    parser.add_argument("--seed", type=int, default=None,
+                        help="the draw's seed (default: the draw: block's, else a fresh one, reported)")
+    parser.add_argument("--dry-run", action="store_true",
+                        help="write the drawn suite's YAML into --out-dir, print its path, run nothing")
+    parser.add_argument("--out-dir", default="runs", help="the run folders' parent (default runs)")
+    parser.add_argument("--biped-model", metavar="NAME_OR_PATH",
+                        help="the learned biped contender: a shipped model's name or a model.zip")
+    parser.add_argument("--pair-model", metavar="NAME_OR_PATH",
+                        help="the learned pair coordinator: a shipped model's name or a model.zip")
+    return parser
+
+
+def _config_of(args: Any) -> tuple[dict[str, Any], str]:
+    """The raw config the flags name and where it came from (``--suite heldout``, ...)."""
+    if args.suite is not None:
+        path = data.resolve("suites", args.suite, "--suite")
+        return read_yaml(path), f"--suite {shlex.quote(args.suite)}"
+    if args.draw is not None:
+        if args.draw == "":
+            return {"name": "drawn", "draw": {}}, "--draw"
+        raw = read_yaml(Path(args.draw))
+        if raw.get("draw") is None:
+            raise ValueError(f"{args.draw}: --draw takes a config with a draw: block "
+                             "(a plain suite runs with --config)")
+        return raw, f"--draw {shlex.quote(args.draw)}"
+    if args.config is not None:
+        return read_yaml(Path(args.config)), f"--config {shlex.quote(args.config)}"  # duplicate keys refused
+    return {}, "no config"
+
+
 def main(argv: Sequence[str] | None = None) -> int:
-    """``--config FILE [--out-dir DIR] [--biped-model ZIP] [--pair-model ZIP]``."""
-    parser = OneLineParser(prog="agents.benchmark", description=__doc__.split("\n\n")[0])
-    parser.add_argument("--config", default=None)
-    parser.add_argument("--out-dir", default="runs")
-    parser.add_argument("--biped-model", default=None)
-    parser.add_argument("--pair-model", default=None)
+    """``taga-envs bench [--suite NAME | --config FILE | --draw [FILE]] [--seed S] [--dry-run]
+    [--out-dir DIR] [--biped-model NAME_OR_PATH] [--pair-model NAME_OR_PATH]``: the summary
+    tables and the run folder on stdout; what runs, and progress, on stderr."""
+    parser = build_parser()
     args = parser.parse_args(argv)
     try:
-        raw = read_yaml(Path(args.config)) if args.config else {}  # duplicate keys refused
-        raw = dict(raw or {})
+        raw, origin = _config_of(args)
+        drawing = raw.get("draw") is not None
+        if not drawing and (args.seed is not None or args.dry_run):
+            parser.error(f"{'--seed' if args.seed is not None else '--dry-run'} needs a draw "
+                         "(--draw, or a config with a draw: block)")
+        raw = dict(raw)
         raw.setdefault("out_dir", args.out_dir)
-        for suite, model in (("biped", args.biped_model), ("pair", args.pair_model)):
-            if model and raw.get(suite, {}) is not None:
-                raw[suite] = {**(raw.get(suite) or {}), "model": model}
-        rows = bench(raw)
+        for suite, model, flag in (("biped", args.biped_model, "--biped-model"),
+                                   ("pair", args.pair_model, "--pair-model")):
+            if not model:
+                continue
+            if suite in raw and raw[suite] is None:
+                raise ValueError(f"{flag}: the suite has no {suite} part ({suite}: null)")
+            raw[suite] = {**(raw.get(suite) or {}), "model": str(resolve_model(model, flag))}
+        if args.dry_run:
+            cfg, text = drawn_suite({**raw, "out_dir": None}, args.seed, origin)
+            path = Path(args.out_dir) / f"{cfg['name']}.yaml"
+            path.parent.mkdir(parents=True, exist_ok=True)
+            path.write_text(text)
+            print(path)
+            return 0
+        rows = bench(raw, seed=args.seed, log=sys.stderr, origin=origin)
     except ValueError as exc:
-        parser.exit(2, f"error: {exc}\n")
+        parser.exit(2, f"{parser.prog}: error: {exc}\n")
     summ = summarize(rows)
     for suite in ("biped", "pair"):
         print(_markdown([r for r in summ if r["suite"] == suite]))

@@ -23,6 +23,7 @@ from typing import Any
 
 import yaml
 
+from agents.bench_draw import DrawConfig
 from taga_envs.config import (
     Config,
     ConfigError,
@@ -438,7 +439,8 @@ class BipedSuite(Config):
     duration: float = number(0.1, 600.0, default=20.0, doc="s per run")
     seeds: tuple[int, ...] = listof(integer(0), default=(0,))
     init_noise: float = number(0.0, 0.2, default=0.0, doc="rad (the env's limit)")
-    model: str | None = optional(text(), doc="a model.zip or an RLlib run folder")
+    model: str | None = optional(text(), doc="a shipped model's name (biped_terrain), a model.zip or "
+                                 "an RLlib run folder")
     slopes: tuple[float, ...] = listof(number(-1.0, 1.0), default=(-0.20, -0.15, -0.10, -0.05, 0.0, 0.05,
                                                                   0.10, 0.15))
     slope_start: float = number(default=3.0, doc="m")
@@ -473,7 +475,7 @@ class PairSuite(Config):
 
     duration: float = number(0.1, 600.0, default=40.0, doc="s per run")
     seeds: tuple[int, ...] = listof(integer(0), default=(0,))
-    model: str | None = optional(text())
+    model: str | None = optional(text(), doc="a shipped model's name (pair_sync) or a model.zip")
     tol: float = number(0.0, 1.0, low_open=True, default=0.05, doc="cycles")
     mismatches: tuple[Mapping[str, Any], ...] = listof(
         _character, default=({"u0_offset": 0.15}, {"u0_offset": -0.3}, {"leg_scale": 1.03}),
@@ -486,14 +488,22 @@ def _suite(cls: type) -> Any:
                   text=f"a mapping of {cls.__name__} settings or null (skip)")
 
 
+DRAWN_SUITE_KEYS = ("model",)
+"""What ``biped:`` / ``pair:`` may set beside a ``draw:`` block (the draw gives the conditions)."""
+
+
 @dataclass(frozen=True)
 class BenchConfig(Config):
-    """A bench YAML: the defaults are the full benchmark; ``biped: null`` / ``pair: null`` skips a suite."""
+    """A bench YAML: the defaults are the full benchmark; ``biped: null`` / ``pair: null`` skips
+    a suite. With a ``draw:`` block (``agents.bench_draw.DrawConfig``) the conditions are drawn
+    from it and ``biped`` / ``pair`` may set only ``model``."""
 
     name: str = text("bench", nonempty=True, forbid="/")
     out_dir: str | None = optional(text())
     biped: BipedSuite | None = _suite(BipedSuite)
     pair: PairSuite | None = _suite(PairSuite)
+    draw: DrawConfig | None = optional(Nested(DrawConfig), omit_none=True,
+                                       doc="draw the suites from this family (agents.bench_draw)")
 
     @classmethod
     def load(cls, config: str | Path | Mapping[str, Any] | None) -> BenchConfig:
@@ -501,8 +511,20 @@ class BenchConfig(Config):
         if config is None:
             return cls()
         if isinstance(config, (str, Path)):
-            return build(cls, read_yaml(Path(config)), str(config))
-        return build(cls, config, "<dict>")
+            source, raw = str(config), read_yaml(Path(config))
+        else:
+            source, raw = "<dict>", config
+        if isinstance(raw, Mapping) and raw.get("draw") is not None:
+            for suite in ("biped", "pair"):
+                if suite in raw and raw[suite] is None:
+                    raise ConfigError(suite, f"null beside a draw: block: to draw no {suite} suite, "
+                                      f"write draw.{suite}: null", source)
+                extra = [k for k in (raw.get(suite) or {}) if k not in DRAWN_SUITE_KEYS] \
+                    if isinstance(raw.get(suite), Mapping) else []
+                if extra:
+                    raise ConfigError(f"{suite}.{extra[0]}", "is drawn: beside a draw: block "
+                                      f"{suite}: may set only {', '.join(DRAWN_SUITE_KEYS)}", source)
+        return build(cls, raw, source)
 
 
 # --- sweep ------------------------------------------------------------------------------------
