@@ -24,6 +24,7 @@ from typing import Any
 import yaml
 
 from agents.bench_draw import DrawConfig
+from taga_envs import data
 from taga_envs.config import (
     Config,
     ConfigError,
@@ -60,12 +61,11 @@ NORMALIZE_DEFAULTS: dict[str, Any] = {"norm_obs": True, "norm_reward": True, "cl
 """``VecNormalize`` settings of ``normalize: true`` (SB3's defaults)."""
 SAMPLERS = ("choice", "uniform", "loguniform", "randint", "grid")
 METRIC = "episode_return_mean"
-SHADOW_SPEED_TERMS = ("always", "after_shadow_fall")
-"""``shadow_speed_term``: the env's speed term paid always, or only once the shadow has fallen."""
 MAX_SHADOW_FALL = 1.0e6
 """Largest ``shadow_fall`` (reward units)."""
-MAX_SHADOW_ACTION_PRICE = 1.0e3
-"""Largest ``shadow_action_price`` (reward units per unit mean |a|)."""
+REMOVED_TRAIN_KEYS = ("shadow_speed_term", "shadow_action_price")
+"""Train config keys that are refused with a message of their own: the fixed-CPG shadow
+takes ``shadow_fall`` and ``shadow_replay`` only."""
 WHOLE_TRAINING_KEYS = ("kind", "backend", "normalize", "out_dir", "time_limit_minutes", "stages")
 """Train config keys a ``stages`` entry may not change: they belong to the whole training (a
 stage goes on with the previous stage's model and its VecNormalize statistics)."""
@@ -123,6 +123,34 @@ def _find_path(value: str) -> Path:
     if p.is_absolute() or p.exists():
         return p.resolve()
     return (REPO_ROOT / p).resolve()
+
+
+def _curriculum(value: str) -> str:
+    """A train config's ``curriculum``: a file (from the working folder, else the repository
+    root) as its absolute path, else a shipped curriculum's name as given (so a run's
+    ``config.yaml`` names it and reads on any install); neither raises a ``ConfigError``."""
+    path = _find_path(value)
+    if path.is_file():
+        return str(path)
+    try:
+        data.resolve("curricula", value, "curriculum")
+    except ValueError:
+        raise ConfigError("curriculum", f"{value!r} is neither a file nor a shipped curriculum "
+                          f"(shipped: {', '.join(data.names('curricula'))})") from None
+    return value
+
+
+def _refuse_removed(raw: Mapping[str, Any], source: str) -> None:
+    """A ``ConfigError`` for a key of ``REMOVED_TRAIN_KEYS`` at the top or in a stage."""
+    places: list[tuple[str, Mapping[str, Any]]] = [("", raw)]
+    stages = raw.get("stages")
+    if isinstance(stages, (list, tuple)):
+        places += [(f"stages[{k}].", stage) for k, stage in enumerate(stages) if isinstance(stage, Mapping)]
+    for prefix, mapping in places:
+        for key in REMOVED_TRAIN_KEYS:
+            if key in mapping:
+                raise ConfigError(f"{prefix}{key}", "this option was removed; the fixed-CPG shadow "
+                                  "takes shadow_fall and shadow_replay", source)
 
 
 # --- train ------------------------------------------------------------------------------------
@@ -256,7 +284,7 @@ class TrainConfig(Config):
     n_envs: int = integer(1, 4096, default=8, doc="bipeds (biped) or pairs (pair)")
     total_timesteps: int = integer(1, 10**10, default=100_000)
     env: Mapping[str, Any] = custom(check_mapping, default={}, text="env kwargs")
-    curriculum: str | None = optional(text(), doc="configs/terrain/*.yaml (biped only)")
+    curriculum: str | None = optional(text(), doc="a shipped curriculum's name or a YAML path (biped only)")
     ppo: PPOSettings = nested(PPOSettings)
     eval: EvalSettings = nested(EvalSettings)
     checkpoint_freq: int = integer(1, 10**10, default=50_000)
@@ -269,10 +297,6 @@ class TrainConfig(Config):
     normalize: NormalizeSettings | None = custom(_normalize, default=None, text="true, false or a mapping")
     shadow_fall: float = number(0.0, MAX_SHADOW_FALL, default=0.0,
                                 doc="extra fall penalty where the fixed CPG is still up (agents.cpg_shadow)")
-    shadow_speed_term: str = choice(*SHADOW_SPEED_TERMS, default="always",
-                                    doc="with shadow_fall: pay the speed term always or once the shadow fell")
-    shadow_action_price: float = number(0.0, MAX_SHADOW_ACTION_PRICE, default=0.0,
-                                        doc="extra price on mean |a| while the fixed-CPG shadow is up")
     shadow_replay: float = number(0.0, 1.0, default=0.0,
                                   doc="probability that an episode restarts one with an avoidable fall")
     stages: tuple[dict[str, Any], ...] = custom(_stages, default=(), text="a list of mappings",
@@ -308,16 +332,13 @@ class TrainConfig(Config):
         if self.ppo.batch_size > rollout:
             raise ConfigError("ppo.batch_size", f"= {self.ppo.batch_size} exceeds the rollout size "
                               f"n_steps x envs = {rollout}")
-        for key in ("shadow_fall", "shadow_action_price", "shadow_replay"):
+        for key in ("shadow_fall", "shadow_replay"):
             if getattr(self, key) > 0.0 and (self.kind != "biped" or self.backend != "sb3"):
                 raise ConfigError(key, "the fixed-CPG shadow is for kind: biped with backend: sb3")
         if self.curriculum is not None:
             if self.kind != "biped":
                 raise ConfigError("curriculum", "only kind: biped takes a curriculum")
-            path = _find_path(self.curriculum)
-            if not path.is_file():
-                raise ConfigError("curriculum", f"file {self.curriculum!r} not found")
-            object.__setattr__(self, "curriculum", str(path))
+            object.__setattr__(self, "curriculum", _curriculum(self.curriculum))
         if self.eval.terrains is not None:
             if self.kind != "biped":
                 raise ConfigError("eval.terrains", "only kind: biped takes eval terrains")
@@ -346,6 +367,7 @@ class TrainConfig(Config):
         if overrides:
             raw = merge(raw, overrides)
             name = f"{name} (+ overrides)"
+        _refuse_removed(raw, name)
         cfg = build(cls, raw, name)
         if check_envs:
             cfg._check_envs(name)

@@ -8,16 +8,8 @@ the N learners, N *shadow* bipeds with action 0 (the nominal CPG, bit for bit th
 CPG of the benchmark): each shadow starts every episode from its learner's reset state
 (terrain, pending pushes, initial noise, copied with ``get_state``/``set_state``) and is
 stepped in lockstep with it (one batch of N shadows). A learner that falls while its shadow is still up
-pays ``penalty`` on top of the env's own fall weight: an *avoidable* fall.
-
-With ``speed_term="after_shadow_fall"`` the env's speed term (``RewardWeights.forward`` x
-progress) is also taken out of the reward while the shadow is up: there the fixed CPG
-walks, and the learner has nothing to gain by leaving it (alive bonus, fall and action
-prices remain); once the shadow has fallen, the learner is paid for walking on as usual.
-
-``action_price`` > 0 makes leaving the CPG dearer while the shadow walks: every step the
-shadow is up costs ``action_price`` x mean(|a|) more (|a| after the env's dead band, as
-the env's own absolute action price), on top of the env's price, which stays.
+pays ``penalty`` on top of the env's own fall weight: an *avoidable* fall. The rest of
+the reward is the env's own, on every step.
 
 ``replay`` > 0 brings those episodes back: the start of every episode with an avoidable
 fall (its reset state: terrain, pending pushes, initial noise) goes into a buffer of the
@@ -42,12 +34,11 @@ from typing import Any
 import numpy as np
 from stable_baselines3.common.vec_env.base_vec_env import VecEnvObs, VecEnvStepReturn
 
-from agents.config import MAX_SHADOW_ACTION_PRICE, MAX_SHADOW_FALL, SHADOW_SPEED_TERMS
+from agents.config import MAX_SHADOW_FALL
 from agents.sb3_vec import TagaSB3VecEnv
-from taga_envs.envs.core import acted_action
 from taga_envs.envs.vector import TagaBipedVectorEnv
 from taga_envs.model.dispatch import ProcessLocalPool
-from taga_envs.validation import choice, real
+from taga_envs.validation import real
 
 __all__ = ["REPLAY_BUFFER", "REPLAY_SEED", "CPGShadowVecEnv"]
 
@@ -55,11 +46,10 @@ REPLAY_BUFFER = 256
 """Episode starts the replay keeps (the latest avoidable falls)."""
 REPLAY_SEED = 12345
 """The replay's draws come from ``np.random.default_rng(REPLAY_SEED + seed)`` (``seed()``)."""
-REPLAY_LOG_RATE = 0.01
-"""Share of the steps with an episode end that log the buffer's figures (``logging``, INFO).
-The draw that decides it comes from the replay's generator, so it is part of the replay's
-stream: the headlines' trainings (``biped_replay.yaml``, stop 31; ``biped_shadowrun.yaml``,
-now) were made with it."""
+REPLAY_LOG_EVERY = 100
+"""The buffer's figures are logged (``logging``, INFO) on every ``REPLAY_LOG_EVERY``-th step
+with an episode end: a count, not a draw, so logging never touches the replay's generator
+and a training's results do not depend on it."""
 _log = logging.getLogger(__name__)
 
 _shadow_pool = ProcessLocalPool("taga-shadow", lambda: 1)
@@ -75,9 +65,6 @@ class CPGShadowVecEnv(TagaSB3VecEnv):
         num_envs: number of learner bipeds (and of shadows).
         penalty: extra reward taken on a learner's fall while its shadow (action 0 from the
             same reset) has not fallen, in reward units, >= 0.
-        speed_term: ``agents.config.SHADOW_SPEED_TERMS``: "always" (the env's reward) or "after_shadow_fall".
-        action_price: extra price per step on mean(|a|) (after the dead band) while the
-            shadow is up, reward units, >= 0 (0: none).
         replay: probability in [0, 1] that an episode restarts one with an avoidable fall
             (0: none).
         seeds, **env_kwargs: as ``TagaSB3VecEnv``.
@@ -93,13 +80,11 @@ class CPGShadowVecEnv(TagaSB3VecEnv):
 
     concurrent: bool = True
 
-    def __init__(self, num_envs: int = 1, *, penalty: float, speed_term: str = "always",
-                 action_price: float = 0.0, replay: float = 0.0, seeds: Any = None,
+    def __init__(self, num_envs: int = 1, *, penalty: float, replay: float = 0.0, seeds: Any = None,
                  **env_kwargs: Any) -> None:
         self.penalty = real("shadow_fall", penalty, 0.0, MAX_SHADOW_FALL)
-        self.speed_term = choice("shadow_speed_term", speed_term, SHADOW_SPEED_TERMS)
-        self.action_price = real("shadow_action_price", action_price, 0.0, MAX_SHADOW_ACTION_PRICE)
         self.replay = real("shadow_replay", replay, 0.0, 1.0)
+        self._ending_steps = 0  # steps with an episode end, for REPLAY_LOG_EVERY
         self._replay_rng = np.random.default_rng(REPLAY_SEED)
         self._replay_buffer: deque[dict[str, Any]] = deque(maxlen=REPLAY_BUFFER)
         self._replay_counts = {"added": 0, "replayed": 0}
@@ -157,10 +142,6 @@ class CPGShadowVecEnv(TagaSB3VecEnv):
             shadow_terminated = self.shadow.step(self._shadow_actions)[2]
             obs, reward, dones, infos = super().step_wait()
         self.shadow_up &= ~shadow_terminated
-        if self.speed_term == "after_shadow_fall":
-            reward = reward - self._speed_term(infos) * self.shadow_up
-        if self.action_price > 0.0:
-            reward = reward - (self.action_price * self._action_size() * self.shadow_up).astype(np.float32)
         for i, item in enumerate(infos):
             item["shadow_up"] = bool(self.shadow_up[i])
         ended = np.nonzero(dones)[0]
@@ -180,17 +161,8 @@ class CPGShadowVecEnv(TagaSB3VecEnv):
             # This step's avoidable falls join the buffer after this step's draws.
             self._replay_buffer.extend(falls)
             self._replay_counts["added"] += len(falls)
-            if ended.size and self._replay_rng.random() < REPLAY_LOG_RATE:
-                _log.info("shadow replay: %s", self.replay_figures)
+            if ended.size:
+                self._ending_steps += 1
+                if self._ending_steps % REPLAY_LOG_EVERY == 0:
+                    _log.info("shadow replay: %s", self.replay_figures)
         return obs, reward, dones, infos
-
-    def _action_size(self) -> np.ndarray:
-        """mean(|a|) per learner of this step's actions, clipped and through the env's dead band."""
-        return np.mean(np.abs(acted_action(self._actions, self.venv.core.action_deadzone)), axis=1)
-
-    def _speed_term(self, infos: list[dict[str, Any]]) -> np.ndarray:
-        """The env's speed term of this step per learner (float32, as the rewards)."""
-        weights = self.venv.core.reward
-        speed = np.array([item["speed"] for item in infos])
-        progress = speed if weights.target_speed is None else -np.abs(speed - weights.target_speed)
-        return (weights.forward * progress).astype(np.float32)

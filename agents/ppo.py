@@ -20,7 +20,8 @@ seed                   int: PPO, torch and the envs (env i gets ``seed + i``)
 n_envs                 bipeds (biped) or pairs (pair: 2 SB3 envs per pair), one kernel call each step
 total_timesteps        SB3 env steps over all envs
 env                    kwargs of ``TagaBipedVectorEnv`` / ``TagaPairEnv`` (YAML-representable ones)
-curriculum             path of a ``configs/terrain/*.yaml`` curriculum (biped only) or null
+curriculum             a shipped curriculum's name (``randomized``) or a curriculum YAML path
+                       (biped only), or null
 ppo                    SB3 ``PPO`` hyperparameters (``PPOSettings``); ``policy_kwargs.activation_fn``
                        is a name (``tanh``, ``relu``, ``elu``)
 eval                   ``seeds`` (held-out reset seeds, one eval env each), ``terrains`` (biped:
@@ -38,10 +39,6 @@ out_dir                parent of run folders, default ``runs``
 device                 torch device, default ``cpu``
 shadow_fall            biped: extra penalty on a fall where a fixed-CPG shadow of the same episode is
                        still up (``agents.cpg_shadow``), default 0 (no shadow)
-shadow_speed_term      with ``shadow_fall``: ``always`` (default) or ``after_shadow_fall`` (no speed
-                       term while the shadow walks)
-shadow_action_price    biped: extra price on mean(|a|) (after the dead band) on every step the
-                       fixed-CPG shadow is up, default 0
 shadow_replay          biped: probability that a training episode restarts one where the learner
                        fell with its fixed-CPG shadow up (hard-example replay), default 0
 stages                 follow-on trainings (SB3): a list of mappings, each merged over this config
@@ -134,9 +131,8 @@ def make_vec_env(
         return PairBatchSB3VecEnv(n, seeds=seeds, **kwargs)
     if curriculum and cfg.get("curriculum"):
         kwargs["curriculum"] = cfg["curriculum"]
-    if shadow and (cfg.get("shadow_fall") or cfg.get("shadow_action_price") or cfg.get("shadow_replay")):
-        return CPGShadowVecEnv(n, penalty=cfg["shadow_fall"], speed_term=cfg["shadow_speed_term"],
-                               action_price=cfg["shadow_action_price"], replay=cfg["shadow_replay"],
+    if shadow and (cfg.get("shadow_fall") or cfg.get("shadow_replay")):
+        return CPGShadowVecEnv(n, penalty=cfg["shadow_fall"], replay=cfg["shadow_replay"],
                                seeds=seeds, **kwargs)
     return TagaSB3VecEnv(n, seeds=seeds, **kwargs)
 

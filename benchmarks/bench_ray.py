@@ -17,9 +17,10 @@ What is measured (wall-clock, best of ``--repeats``), all in one run on one mach
 4. 1 vs 2 remote env runners (native vector env): aggregate env-steps/s.
 6. A phase transition curve (20 phases, 280 N) here in one batch vs on Ray tasks on
    this machine: the overhead, and from it the expected speed-up on k such machines.
-5. PPO training steps/s, RLlib vs SB3, on ``configs/train/biped_terrain.yaml``'s env and
-   PPO settings (16 bipeds, rollouts of 256 steps, 10 epochs, 128x128 policy), both
-   running ``--train-steps`` env steps from the same YAML (``backend`` switched).
+5. PPO training steps/s, RLlib vs SB3, on ``configs/train/rllib_biped.yaml`` (biped_terrain's
+   env and PPO settings without the SB3-only shadow and stages: 16 bipeds, rollouts of 256
+   steps, 10 epochs, 128x128 policy), both running ``--train-steps`` env steps from the
+   same YAML (``backend`` switched).
 
 Usage::
 
@@ -112,7 +113,7 @@ def _training_rate(backend: str, steps: int, out_dir: Path) -> float:
     """Env steps per second of a whole PPO training run (sampling and updates)."""
     from agents import ppo
 
-    config = Path(__file__).resolve().parents[1] / "configs" / "train" / "biped_terrain.yaml"
+    config = Path(__file__).resolve().parents[1] / "configs" / "train" / "rllib_biped.yaml"
     overrides = {"backend": backend, "total_timesteps": steps, "time_limit_minutes": None,
                  "out_dir": str(out_dir), "eval": {"eval_freq": 10**9}, "checkpoint_freq": 10**9}
     run_dir = ppo.train(config, overrides)

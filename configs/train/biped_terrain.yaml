@@ -1,19 +1,39 @@
-# PPO higher center for the Taga biped on randomized terrain of every family
-# (configs/terrain/randomized.yaml: slopes to +-24 %, hills, sinusoids 2-16 m x 2-20 cm,
-# irregular ground, composites, forward and backward pushes of random size and phase;
-# every episode draws one family uniformly). The action is a residual on the nominal CPG
-# (action 0 walks by itself) and costs action * mean(|a|) per step, so the policy leaves
-# the CPG only where that pays (where the CPG alone would fall). Observations are
-# normalized (VecNormalize, saved with the model). The budget is wall-clock: training stops
-# after 30 minutes (time_limit_minutes) or total_timesteps, whichever comes first.
+# PPO higher center for the Taga biped on randomized terrain of every family (the shipped
+# curriculum `randomized`: slopes to +-24 %, hills, sinusoids 2-16 m x 2-20 cm, irregular
+# ground, composites, forward and backward pushes of random size and phase; every episode
+# draws one family uniformly). The recipe of the committed model `biped_terrain`
+# (taga_envs/data/models/biped_terrain.zip, seed 0):
+#   taga-envs train --config configs/train/biped_terrain.yaml
+# Two stages: 4.5 M agent steps at lr 3e-4, then 782336 more at lr 1e-4, where the
+# committed model's 30-minute budget ended its second stage. Step counts, not a
+# wall-clock budget, so the machine's speed does not set the model; about 26 min on
+# 2 cores with one torch thread (OMP_NUM_THREADS=1).
+#
+# The action is a residual on the nominal CPG (action 0 walks by itself) and costs
+# action * mean(|a|) per step, so the policy leaves the CPG only where that pays (where
+# the CPG alone would fall). Observations are normalized (VecNormalize, saved with the
+# model).
+#
+# The fixed-CPG shadow (agents/cpg_shadow.py), in both stages: every training biped gets a
+# second one from the same reset, stepped with action 0 (the fixed CPG); a fall while the
+# shadow still walks costs shadow_fall more, and the start of that episode (terrain,
+# pending pushes, initial noise) goes into a buffer that half of the later episodes
+# restart from (shadow_replay). The policy so learns from the start which falls the CPG
+# would not have taken. Measured (docs/biped-agent-notes.md): seed 0 loses none of the
+# 1294 runs of fourteen biped suites; seeds 1 and 2 lose 14 and 3 (backward pushes), so
+# the recipe does not make every seed safe. The shadow in a second stage only (after
+# 5.5 M steps without it) loses 0, 41 and 14 of five suites' 422 runs with seeds 0-2,
+# the shadow from the first step (6.5 M steps in all) 1, 4 and 1.
 name: biped_terrain
 kind: biped
 seed: 0
 n_envs: 16
-total_timesteps: 20000000        # more than 30 minutes allow (~7000 steps/s measured alone)
-time_limit_minutes: 30
-curriculum: configs/terrain/randomized.yaml
+total_timesteps: 4500000         # the first stage
+time_limit_minutes: null
+curriculum: randomized
 normalize: true
+shadow_fall: 200.0
+shadow_replay: 0.5
 env:
   action_mode: u0+gains
   # Action components within +-0.1 act as 0: where the deterministic policy has nothing
@@ -28,14 +48,13 @@ env:
   # (0.002 per W, ~1.7 per step at the nominal gait) traded robustness for a cheap gait,
   # and plain forward reward (energy 0.0005) drove the policy to ~2.5 m/s and frequent
   # falls, stuck at the +-10 % slopes level after 2M steps. No energy term: with 0.0005
-  # (about 0.4 per step) the three seeds of the previous version walked a cheaper gait than
-  # the CPG's (cost of transport 0.62 vs 0.90) that fell to pushes the CPG survives; the
-  # action price alone keeps the policy near the CPG (not inside the dead band: measured
-  # on flat ground, some component is outside it on every step). The price is on
-  # |a| (1.0), not a**2 (0.5, the previous headline): with the square a small correction
-  # costs almost nothing. Seed 0 of each lost 0 of 64 default runs; on five biped suites
-  # made later (420 runs) this one lost none, the squared price 10, all backward pushes
-  # (docs/biped-agent-notes.md; the other seeds of this config lose more).
+  # (about 0.4 per step) three seeds walked a cheaper gait than the CPG's (cost of
+  # transport 0.62 vs 0.90) that fell to pushes the CPG survives; the action price alone
+  # keeps the policy near the CPG (not inside the dead band: measured on flat ground,
+  # some component is outside it on every step). The price is on |a| (action_norm
+  # absolute), not a**2: with the square a small correction costs almost nothing.
+  # Measured without the shadow, seed 0, five biped suites (420 runs): |a| lost none,
+  # a**2 (weight 0.5) 10, all backward pushes (docs/biped-agent-notes.md).
   target_speed: 1.3
   reward_weights: {forward: 1.0, alive: 2.0, energy: 0.0, fall: 10.0, action: 1.0, action_norm: absolute}
 ppo:
@@ -59,3 +78,7 @@ eval:
   n_eval_episodes: 4
 checkpoint_freq: 500000
 progress_bar: false
+stages:
+  - name: biped_terrain_fine    # goes on from the first stage's model and statistics
+    total_timesteps: 782336
+    ppo: {learning_rate: 1.0e-4}

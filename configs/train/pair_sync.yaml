@@ -11,23 +11,23 @@ name: pair_sync
 kind: pair
 seed: 0
 n_envs: 20                      # pairs -> 40 SB3 envs
-total_timesteps: 4000000         # about 13 min here; the headline had 3.8 M. Three seeds
-                                 # run to 8.0 M were worse at the end than at 4.0 M
+total_timesteps: 4000000         # the committed model got 3.8 M within the budget; three
+                                 # seeds run to 8.0 M were worse at the end than at 4.0 M
                                  # (their checkpoints, docs/pair-env-notes.md)
 time_limit_minutes: 30
 normalize: true
 env:
   params: claim                 # CORRECTED_1991, as the analytic coupler's experiments
   # One mismatch and start phase per pair (pair k takes entry k), none of them the
-  # benchmark's (configs/bench/default.yaml), so the benchmark is held out. Run 1 (8
-  # pairs, milder masses) fell once in the benchmark, with the heavier biped (mass x 1.1)
-  # started near anti-phase: this set adds heavier and lighter bipeds and more starts
-  # near anti-phase; the last four (leg x 1.06, x 0.94, mass x 0.87, x 1.18) came with
-  # the wider hip-drive bound, so that the policy meets mismatches that need it. The
-  # last, mass x 1.18, falls at 2.76 s before the interaction (CORRECTED_1991 walks x 1.15,
-  # not x 1.16); the headline was trained with it, and x 1.14 in its place (three seeds)
-  # was worse. Drawing the characters and starts per reset (env.character_ranges,
-  # env.phase_offset_range) was worse too (docs/pair-env-notes.md).
+  # benchmark's, so the benchmark is held out. Trained on 8 pairs of milder masses, the
+  # coordinator fell once in the benchmark (the heavier biped, mass x 1.1, started near
+  # anti-phase), so this set holds heavier and lighter bipeds and more starts near
+  # anti-phase; the last four (leg x 1.06, x 0.94, mass x 0.87, x 1.18) need the wider
+  # hip-drive bound (u0_hip_limit below), so that the policy meets mismatches that need
+  # it. The last, mass x 1.18, falls at 2.76 s before the interaction (CORRECTED_1991
+  # walks x 1.15, not x 1.16); x 1.14 in its place (three seeds) was worse. Drawing the
+  # characters and starts per reset (env.character_ranges, env.phase_offset_range) was
+  # worse too (docs/pair-env-notes.md).
   character: [{u0_offset: 0.1}, {u0_offset: -0.2}, {leg_scale: 1.02}, {mass_scale: 1.05},
               {u0_offset: 0.25}, {u0_offset: -0.1}, {leg_scale: 0.98}, {mass_scale: 0.93},
               {mass_scale: 1.08}, {mass_scale: 1.13}, {mass_scale: 0.9}, {leg_scale: 1.04},
@@ -36,11 +36,11 @@ env:
   pulse: true
   action_mode: residual
   # Residuals within +-0.1 act as 0: where the deterministic policy has nothing to add
-  # it is equation (5) bit for bit. Added because the three seeds of the previous version
-  # locked a few ms after equation (5) on most runs both lock (the same stride, a slightly
-  # shifted gait). Measured with it: still later on 7-8 of 9 (the policy keeps acting,
-  # with a common bias that slows both bipeds: docs/pair-env-notes.md), but 16/18 held-out
-  # runs locked for two of three seeds (previous version 12-16).
+  # it is equation (5) bit for bit. Without it three seeds locked a few ms after equation
+  # (5) on most runs both lock (the same stride, a slightly shifted gait); with it still
+  # later on 7-8 of 9 (the policy keeps acting, with a common bias that slows both bipeds:
+  # docs/pair-env-notes.md), but 16/18 held-out runs locked for two of three seeds (12-16
+  # without).
   residual_deadzone: 0.1
   # With +-1.0 (three seeds, 16 pairs) the mean drive ran into the bound and leg x 1.05
   # stayed unlocked; with 1.6 (three seeds, 20 pairs, 2.9 M steps, no delay) every seed
@@ -73,7 +73,7 @@ env:
 ppo:
   n_steps: 256                  # x 40 envs = 10240 per rollout
   batch_size: 512
-  learning_rate: 1.0e-4         # run 1 (3e-4) peaked at 2M steps, then fell apart
+  learning_rate: 1.0e-4         # 3e-4 peaked at 2M steps, then fell apart
   gamma: 0.995
   gae_lambda: 0.95
   ent_coef: 0.0
@@ -89,16 +89,16 @@ eval:
   # the eval callback): the phase gate, equation (5) alone until the pair is within 0.03
   # cycles, or two strides within 0.05, or, from 4 s of interaction on, stalls below 0.4
   # (envs/gate.py). Training with the phase gate (three seeds, 8 M and 4 M steps)
-  # learned much less; the time-gated headline run behind it is no
-  # later than equation (5) on every run both lock, in both suites (not every seed is:
-  # docs/pair-env-notes.md). gate_slowing: behind the open gate, both drives are lowered
+  # learned much less; the committed model, trained with the time gate and run behind the
+  # phase gate, is no later than equation (5) on every run both lock, in both suites (not
+  # every seed is: docs/pair-env-notes.md). gate_slowing: behind the open gate, both drives are lowered
   # together while the pair is outside 0.03 cycles (envs/gate.py), which locks the steady
   # errors equation (5) leaves on shorter legs (docs/pair-env-notes.md, "gate_slowing").
   # gate_gain_rate: behind the open gate each biped's sensory gain a2 moves against its
   # phase lead, which locks legs shorter than about x 0.958 (docs/pair-env-notes.md,
-  # "gate_gain_rate"; 0.3 since stop 38, with the gate's GATE_PROGRESS at 0.06: "GATE_PROGRESS"),
-  # and walks with that integral minus 1.0 x dphi ("gate_gain_proportional"). Since stop 39
-  # equation (5)'s hip-distance term also counts 1 + 3 times there ("gate_distance_gain").
+  # "gate_gain_rate"; at 0.3, with the gate's GATE_PROGRESS at 0.06: "GATE_PROGRESS"),
+  # and walks with that integral minus 1.0 x dphi ("gate_gain_proportional"). There
+  # equation (5)'s hip-distance term also counts 1 + 3 times ("gate_distance_gain").
   env: {phase_offset: -0.3, character: {u0_offset: -0.2}, residual_gate: phase, residual_delay: 4.0,
         gate_slowing: 0.3, gate_gain_rate: 0.3, gate_gain_proportional: 1.0, gate_distance_gain: 3.0}
   eval_freq: 250000

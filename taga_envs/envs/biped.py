@@ -127,7 +127,7 @@ class TagaBipedEnv(gym.Env):
     |a| = 1 still acts as 1 (``envs.core.deadband``; the action price uses the result).
     ``terrain``: a ``Terrain``, a CLI spec (``"slope:0.1@3"``), or a callable
     ``rng -> Terrain`` drawn at every reset (seeded by ``reset(seed=...)``).
-    ``curriculum``: a ``Curriculum`` or a path to ``configs/terrain/*.yaml``: each
+    ``curriculum``: a ``Curriculum``, a curriculum YAML path or a shipped name (``"slopes"``): each
     episode's terrain and pushes come from its current level, and the episode's success
     (truncated, not fallen, average speed >= 0.6 m/s) moves it.
 

@@ -12,8 +12,9 @@ rate of the last ``window`` episodes played at the current level:
   taught it); review episodes do not count toward the rule.
 
 The environment calls :meth:`Curriculum.sample` at every reset and
-:meth:`Curriculum.record` at every episode end. Curricula live in YAML files under
-``configs/terrain/``::
+:meth:`Curriculum.record` at every episode end. Curricula are YAML files; the shipped
+ones (``taga_envs/data/curricula/``: ``beyond``, ``default``, ``flat_only``,
+``randomized``, ``slopes``) are reachable by name (``curriculum="slopes"``)::
 
     window: 20                  # episodes in the success-rate window
     advance_threshold: 0.8      # rate >= this: next level
@@ -42,7 +43,7 @@ optional ``force_y`` (N, + up).
 
 Every configuration error is a :class:`CurriculumError` (a ``ValueError``) whose message
 names the file and the field path, e.g.
-``configs/terrain/x.yaml: levels[2].terrain.grade: 1.7 is outside the allowed range [-1.0, 1.0]``.
+``x.yaml: levels[2].terrain.grade: 1.7 is outside the allowed range [-1.0, 1.0]``.
 """
 
 from __future__ import annotations
@@ -80,6 +81,7 @@ from taga_envs.config import (
     required_keys,
     text,
 )
+from taga_envs.data import resolve
 from taga_envs.model import MAX_PUSHES as N_PUSH
 from taga_envs.model import MAX_SLOPE_CHANGES as N_RAMP
 from taga_envs.model import Composite, Flat, Hill, Irregular, Push, Sinusoid, Slope, Terrain, parse_terrain
@@ -617,9 +619,13 @@ class Curriculum:
 
 
 def load_curriculum(curriculum: Curriculum | str | Path | None) -> Curriculum | None:
-    """A ``Curriculum`` from a Curriculum, a YAML path, or None (the envs' ``curriculum`` kwarg)."""
+    """A ``Curriculum`` from a Curriculum, a YAML path, a shipped curriculum's name
+    (``"slopes"``: ``taga_envs.data.names("curricula")``), or None (the envs' ``curriculum``
+    kwarg). A string that is neither a file nor a shipped name raises a ``ValueError``
+    naming ``curriculum`` and the shipped names."""
     if curriculum is None or isinstance(curriculum, Curriculum):
         return curriculum
     if isinstance(curriculum, (str, Path)) and str(curriculum).strip():
-        return Curriculum.from_yaml(curriculum)
-    raise InputTypeError(f"curriculum must be a Curriculum or a YAML path, got {describe(curriculum)}")
+        return Curriculum.from_yaml(resolve("curricula", curriculum, "curriculum"))
+    raise InputTypeError(f"curriculum must be a Curriculum, a YAML path or a shipped name, "
+                         f"got {describe(curriculum)}")

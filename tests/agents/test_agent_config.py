@@ -10,6 +10,7 @@ import pytest
 import yaml
 
 from agents.config import BenchConfig, SweepConfig, TrainConfig
+from taga_envs import data
 from taga_envs.envs.config import BipedEnvConfig, PairEnvConfig, yaml_keys
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -111,7 +112,7 @@ def test_bench_config_checks_pushes_noise_and_mismatches_at_load(bench, message)
 
 def test_train_config_checks_every_entry_of_a_pair_env_list(tmp_path, caplog):
     path = tmp_path / "pair.yaml"
-    tiny_pair = ROOT / "configs" / "train" / "tiny_pair.yaml"
+    tiny_pair = ROOT / "tests" / "data" / "tiny_pair.yaml"
     path.write_text(yaml.safe_dump({"base": str(tiny_pair),
                                     "env": {"character": [{"u0_offset": 0.1}, {"u0_offset": 9}]}}))
     with pytest.raises(ValueError, match=r"pair\.yaml: env\.character\[1\]: character\['u0_offset'\]"):
@@ -126,3 +127,40 @@ def test_every_committed_train_config_loads(path: Path) -> None:
     """Every config in ``configs/train`` passes the checks training runs (its stages too)."""
     cfg = TrainConfig.load(path)
     assert cfg.to_dict()["name"] == yaml.safe_load(path.read_text())["name"]
+
+
+def test_a_train_config_takes_a_shipped_curriculum_by_name(tmp_path: Path) -> None:
+    """``curriculum: randomized`` stays the name (a run's config.yaml reads on any install);
+    a file is kept as its absolute path; neither is refused naming the key and the names."""
+    assert TrainConfig.from_yaml(TINY).curriculum == "randomized"
+    own = tmp_path / "own.yaml"
+    own.write_text(data.resolve("curricula", "flat_only").read_text())
+    assert TrainConfig.from_yaml(TINY, {"curriculum": str(own)}).curriculum == str(own.resolve())
+    message = (r"tiny_biped\.yaml \(\+ overrides\): curriculum: 'slope' is neither a file nor a shipped "
+               r"curriculum \(shipped: beyond, default, ")
+    with pytest.raises(ValueError, match=message):
+        TrainConfig.from_yaml(TINY, {"curriculum": "slope"})
+
+
+def _strings(value):
+    """Every string inside parsed YAML."""
+    if isinstance(value, str):
+        yield value
+    elif isinstance(value, dict):
+        for item in value.values():
+            yield from _strings(item)
+    elif isinstance(value, list):
+        for item in value:
+            yield from _strings(item)
+
+
+@pytest.mark.parametrize("name", data.names("models"))
+def test_every_shipped_model_config_loads_and_names_no_machine_path(name: str) -> None:
+    """A shipped model's ``<name>.config.yaml`` is a train config that loads anywhere: no
+    absolute path in it (``out_dir`` left to its default, the curriculum by name)."""
+    path = data.resolve("models", name).with_name(f"{name}.config.yaml")
+    raw = yaml.safe_load(path.read_text())
+    assert not [text for text in _strings(raw) if Path(text).is_absolute()]
+    assert "out_dir" not in raw and raw["curriculum"] in (None, *data.names("curricula"))
+    cfg = TrainConfig.load(path, check_envs=False)
+    assert cfg.name == name and cfg.out_dir == "runs"

@@ -15,12 +15,14 @@ from agents.sb3_vec import PairSB3VecEnv, TagaSB3VecEnv
 
 ROOT = Path(__file__).resolve().parents[2]
 TRAIN = ROOT / "configs" / "train"
+TINY_CONFIGS = {"tiny_biped": TRAIN / "tiny_biped.yaml",
+                "tiny_pair": ROOT / "tests" / "data" / "tiny_pair.yaml"}
 
 
 @pytest.mark.slow
 @pytest.mark.parametrize("name", ["tiny_biped", "tiny_pair"])
 def test_tiny_ppo_run_writes_everything_and_reloads(name: str, tmp_path: Path) -> None:
-    run_dir = ppo.train(TRAIN / f"{name}.yaml", overrides={"out_dir": str(tmp_path)})
+    run_dir = ppo.train(TINY_CONFIGS[name], overrides={"out_dir": str(tmp_path)})
     assert run_dir.parent == tmp_path and run_dir.name.startswith(f"{name}-")
     assert (run_dir / "model.zip").is_file()
     assert list((run_dir / "checkpoints").glob("ppo_*_steps.zip"))

@@ -2,14 +2,16 @@
 
 from __future__ import annotations
 
+import logging
+import re
 from pathlib import Path
 
 import numpy as np
 import pytest
 import yaml
 
-from agents import ppo
-from agents.config import SHADOW_SPEED_TERMS, TrainConfig
+from agents import cpg_shadow, ppo
+from agents.config import TrainConfig
 from agents.cpg_shadow import REPLAY_BUFFER, CPGShadowVecEnv
 from agents.sb3_vec import TagaSB3VecEnv
 from taga_envs.envs.core import RewardWeights
@@ -18,19 +20,17 @@ ROOT = Path(__file__).resolve().parents[2]
 TINY = ROOT / "configs" / "train" / "tiny_biped.yaml"
 PENALTY = 100.0
 KWARGS = dict(action_mode="u0+gains", action_deadzone=0.1, max_episode_steps=150, init_noise=0.01,
-              curriculum=str(ROOT / "configs" / "terrain" / "randomized.yaml"))
+              curriculum="randomized")
 
 
-@pytest.mark.parametrize("speed_term", SHADOW_SPEED_TERMS)
-def test_shadow_changes_only_the_reward_of_falls_the_cpg_does_not_take(speed_term: str) -> None:
+def test_shadow_changes_only_the_reward_of_falls_the_cpg_does_not_take() -> None:
     """Envs 0-1 halve every sensory gain (they fall where the CPG walks), envs 2-3 send
     action 0 (they are the CPG, so their falls are never avoidable; env 3's shadow is made
     to fall, so that its learner walks on with the shadow down); the plain adapter on
     the same seeds gives the same observations and ends, and the same rewards except
-    -PENALTY on each avoidable fall and, with "after_shadow_fall", without the speed term
-    (1.0 x -|speed - 1.3|) on every step the shadow is up."""
+    -PENALTY on each avoidable fall."""
     kwargs = dict(KWARGS, reward_weights=RewardWeights(target_speed=1.3))
-    shadowed = CPGShadowVecEnv(4, penalty=PENALTY, speed_term=speed_term, **kwargs)
+    shadowed = CPGShadowVecEnv(4, penalty=PENALTY, **kwargs)
     plain = TagaSB3VecEnv(4, **kwargs)
     shadowed.seed(3)
     plain.seed(3)
@@ -54,40 +54,12 @@ def test_shadow_changes_only_the_reward_of_falls_the_cpg_does_not_take(speed_ter
                 assert infos[i]["avoidable_fall"] == (fell and up)
                 avoidable[i] += infos[i]["avoidable_fall"]
             expected = np.float32(reward_p[i])
-            if speed_term == "after_shadow_fall" and up:
-                expected = expected - np.float32(-abs(infos_p[i]["speed"] - 1.3))
             if fell and up:
                 expected = expected - np.float32(PENALTY)
             assert reward[i] == expected
     assert avoidable[2] == avoidable[3] == 0
     assert avoidable[0] + avoidable[1] > 0  # halved gains fall where the CPG walks
     assert down_steps > 0
-
-
-def test_action_price_is_charged_only_while_the_shadow_is_up() -> None:
-    """With ``action_price`` the reward is the plain adapter's less price x mean(|a|)
-    after the dead band (0.1) on every step the shadow is up: nothing for components
-    inside the band, nothing once the shadow has fallen (env 1's shadow is made to fall)."""
-    price = 3.0
-    shadowed = CPGShadowVecEnv(2, penalty=0.0, action_price=price, **KWARGS)
-    plain = TagaSB3VecEnv(2, **KWARGS)
-    shadowed.seed(3)
-    plain.seed(3)
-    shadowed.reset()
-    plain.reset()
-    shadowed._shadow_actions[1, 1:] = -1.0
-    charged = {True: 0, False: 0}
-    for t in range(300):
-        actions = np.full((2, 9), 0.05, np.float32)  # inside the band: no price
-        actions[:, 0] = 0.3 if t % 2 else -0.3  # |a| 0.3 -> (0.3 - 0.1) / 0.9 after the band
-        _, reward, _, infos = shadowed.step(actions)
-        _, reward_p, _, _ = plain.step(actions)
-        for i in range(2):
-            up = infos[i]["shadow_up"]
-            extra = np.float32(price * (0.2 / 0.9) / 9) if up else np.float32(0.0)
-            np.testing.assert_allclose(reward_p[i] - reward[i], extra, rtol=1e-5, atol=1e-6)
-            charged[up] += 1
-    assert charged[True] > 0 and charged[False] > 0
 
 
 def test_shadow_is_the_fixed_cpg_of_the_same_episode() -> None:
@@ -108,17 +80,11 @@ def test_shadow_fall_config_makes_the_shadow_env_and_is_checked(tmp_path: Path) 
     assert isinstance(env, CPGShadowVecEnv) and env.penalty == 50.0
     assert not isinstance(ppo.make_eval_env(cfg), CPGShadowVecEnv)  # evaluation sees the plain env
     assert not isinstance(ppo.make_vec_env(ppo.resolved_config(TINY)), CPGShadowVecEnv)
-    priced = ppo.make_vec_env(ppo.resolved_config(TINY, {"shadow_action_price": 2.0}))
-    assert isinstance(priced, CPGShadowVecEnv) and priced.action_price == 2.0 and priced.penalty == 0.0
     replaying = ppo.make_vec_env(ppo.resolved_config(TINY, {"shadow_replay": 0.25}))
     assert isinstance(replaying, CPGShadowVecEnv) and replaying.replay == 0.25 and replaying.penalty == 0.0
     for override, message in (({"shadow_fall": -1.0}, r"shadow_fall: -1\.0 is outside"),
-                              ({"shadow_speed_term": "never"}, "shadow_speed_term: must be one of"),
                               ({"shadow_fall": 5.0, "backend": "rllib"},
                                "shadow_fall: the fixed-CPG shadow is for kind: biped"),
-                              ({"shadow_action_price": -0.5}, r"shadow_action_price: -0\.5 is outside"),
-                              ({"shadow_action_price": 1.0, "backend": "rllib"},
-                               "shadow_action_price: the fixed-CPG shadow is for kind: biped"),
                               ({"shadow_replay": 1.5}, r"shadow_replay: 1\.5 is outside"),
                               ({"shadow_replay": 0.5, "backend": "rllib"},
                                "shadow_replay: the fixed-CPG shadow is for kind: biped")):
@@ -171,13 +137,55 @@ def test_replay_restarts_avoidable_falls_and_leaves_the_fresh_episodes_as_they_w
     assert again == figures["replayed"] > 0
 
 
+def test_removed_shadow_options_are_refused_naming_them(tmp_path: Path) -> None:
+    """``shadow_speed_term`` and ``shadow_action_price``, at the top or in a stage, are
+    refused with one line that names the key and says it was removed."""
+    for override, key in (({"shadow_speed_term": "always"}, "shadow_speed_term"),
+                          ({"shadow_action_price": 0.0}, "shadow_action_price"),
+                          ({"stages": [{"shadow_action_price": 1.0}]}, r"stages\[0\]\.shadow_action_price")):
+        path = tmp_path / "removed.yaml"
+        path.write_text(yaml.safe_dump({"base": str(TINY), **override}))
+        message = rf"^{re.escape(str(path))}: {key}: this option was removed; "
+        with pytest.raises(ValueError, match=message) as err:
+            TrainConfig.from_yaml(path)
+        assert "\n" not in str(err.value)
+    with pytest.raises(TypeError, match="action_price"):
+        CPGShadowVecEnv(1, penalty=1.0, action_price=1.0, **KWARGS)
+
+
+def test_logging_the_replay_never_draws_from_its_generator(caplog: pytest.LogCaptureFixture,
+                                                           monkeypatch: pytest.MonkeyPatch) -> None:
+    """The replay's figures logged on every step with an episode end (``REPLAY_LOG_EVERY``
+    1, INFO) or not at all (the default rate, the logger above INFO): the same episode
+    starts, avoidable falls and replay figures, and the replay's generator in the same state."""
+    runs = {}
+    for level, every in ((logging.INFO, 1), (logging.WARNING, cpg_shadow.REPLAY_LOG_EVERY)):
+        monkeypatch.setattr(cpg_shadow, "REPLAY_LOG_EVERY", every)
+        caplog.clear()
+        with caplog.at_level(level, logger=cpg_shadow.__name__):
+            env = CPGShadowVecEnv(3, penalty=PENALTY, replay=0.5, **KWARGS)
+            env.seed(4)
+            starts, avoidable = _episode_starts(env, 800)
+        logged = [r for r in caplog.records if r.getMessage().startswith("shadow replay:")]
+        runs[level] = {"starts": starts, "avoidable": avoidable, "figures": env.replay_figures,
+                       "rng": env._replay_rng.bit_generator.state, "logged": len(logged)}
+    on, off = runs[logging.INFO], runs[logging.WARNING]
+    assert on["logged"] > 0 and off["logged"] == 0
+    assert on["figures"] == off["figures"] and on["figures"]["replayed"] > 0
+    assert on["avoidable"] == off["avoidable"] and on["rng"] == off["rng"]
+    for row_on, row_off in zip(on["starts"], off["starts"], strict=True):
+        assert len(row_on) == len(row_off)
+        for a, b in zip(row_on, row_off, strict=True):
+            np.testing.assert_array_equal(a, b)
+
+
 def test_concurrent_shadow_step_gives_the_sequential_numbers() -> None:
     """The shadows stepped on a second thread while the learners step (the default) give
     the observations, rewards, ends and infos of the shadows stepped first, bit for bit,
     over episode ends, avoidable falls and replayed starts; 16 rows (two kernel blocks per
     batch), random actions, rows 0-3 with every sensory gain halved (they fall where the
     CPG walks)."""
-    envs = [CPGShadowVecEnv(16, penalty=PENALTY, replay=0.5, action_price=0.3, **KWARGS) for _ in range(2)]
+    envs = [CPGShadowVecEnv(16, penalty=PENALTY, replay=0.5, **KWARGS) for _ in range(2)]
     envs[1].concurrent = False
     rng = np.random.default_rng(7)
     for env in envs:

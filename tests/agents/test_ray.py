@@ -14,7 +14,7 @@ import pytest
 pytestmark = pytest.mark.ray
 
 REPO = Path(__file__).resolve().parents[2]
-TINY = REPO / "configs" / "train" / "rllib_tiny_biped.yaml"
+TINY = REPO / "tests" / "data" / "rllib_tiny_biped.yaml"
 
 
 @pytest.fixture(scope="module")

@@ -14,7 +14,7 @@ import pytest
 pytestmark = pytest.mark.ray
 
 REPO = Path(__file__).resolve().parents[2]
-TINY_PAIR = REPO / "configs" / "train" / "rllib_tiny_pair.yaml"
+TINY_PAIR = REPO / "tests" / "data" / "rllib_tiny_pair.yaml"
 PAIR_KWARGS = {"character": [{"u0_offset": 0.2}, {"mass_scale": 1.05}, {"leg_scale": 0.97}],
                "phase_offset": [0.3, -0.2, 0.0], "max_cycles": 60, "action_mode": "residual"}
 

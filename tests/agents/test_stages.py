@@ -107,5 +107,5 @@ def test_bad_stages_name_the_stage_and_key(stages, key):
 
 def test_rllib_runs_take_no_stages():
     with pytest.raises(ConfigError, match="stages"):
-        TrainConfig.load(ROOT / "configs" / "train" / "rllib_tiny_biped.yaml", {"stages": [{}]},
+        TrainConfig.load(ROOT / "tests" / "data" / "rllib_tiny_biped.yaml", {"stages": [{}]},
                          check_envs=False)

@@ -1,5 +1,5 @@
 # Test-size override of pair_sync.yaml: 2,048 agent steps.
-base: pair_sync.yaml
+base: ../../configs/train/pair_sync.yaml
 name: tiny_pair
 n_envs: 2
 total_timesteps: 2048

@@ -15,10 +15,11 @@ import yaml
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from taga_envs.envs.curriculum import Curriculum, CurriculumError, Level
+from taga_envs.data import resolve
+from taga_envs.envs.curriculum import Curriculum, CurriculumError, Level, load_curriculum
 from taga_envs.model import Flat, Hill, Irregular, Push, Sinusoid, Slope, Terrain
 
-CONFIG_DIR = Path(__file__).resolve().parents[2] / "configs" / "terrain"
+CONFIG_DIR = resolve("curricula", "default").parent
 CONFIGS = sorted(CONFIG_DIR.glob("*.yaml"))
 
 
@@ -50,6 +51,33 @@ def base_config() -> dict[str, Any]:
 def test_configs_exist():
     names = {p.name for p in CONFIGS}
     assert {"default.yaml", "flat_only.yaml", "slopes.yaml"} <= names
+
+
+def test_shipped_curricula_are_reachable_by_name_and_a_path_still_works(tmp_path):
+    """``curriculum="slopes"`` (``gym.make`` and the vector env) is the shipped file; a path
+    is read as given; a string that is neither raises a ``ValueError`` naming the field
+    and the shipped names."""
+    import gymnasium as gym
+
+    import taga_envs  # noqa: F401 - registers TagaBiped-v0
+    from taga_envs.envs.vector import TagaBipedVectorEnv
+
+    env = gym.make("TagaBiped-v0", curriculum="slopes")
+    assert env.unwrapped.curriculum.source == str(CONFIG_DIR / "slopes.yaml")
+    assert env.unwrapped.curriculum.n_levels == Curriculum.from_yaml(CONFIG_DIR / "slopes.yaml").n_levels
+    env.close()
+    vec = TagaBipedVectorEnv(2, curriculum="flat_only")
+    assert [c.n_levels for c in vec.curricula] == [1, 1]
+    vec.close()
+    own = tmp_path / "mine.yaml"
+    own.write_text((CONFIG_DIR / "flat_only.yaml").read_text())
+    assert load_curriculum(own).source == str(own) and load_curriculum(str(own)).n_levels == 1
+    shipped = "beyond, default, flat_only, randomized, slopes"
+    with pytest.raises(ValueError, match=rf"^curriculum: 'slope' is neither a file nor a shipped name "
+                                         rf"\(shipped: {shipped}\)"):
+        gym.make("TagaBiped-v0", curriculum="slope")
+    with pytest.raises(ValueError, match=r"^curriculum: '.*missing\.yaml' is neither a file"):
+        TagaBipedVectorEnv(1, curriculum=str(tmp_path / "missing.yaml"))
 
 
 @pytest.mark.parametrize("path", CONFIGS, ids=lambda p: p.name)

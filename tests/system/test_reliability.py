@@ -732,8 +732,7 @@ def test_restore_episode_restarts_an_old_episode_and_keeps_the_envs_own_draws():
     observation, and the same steps after it as that episode's), while env 1's next
     reset draws what it would have drawn without the restore (its generator and
     curriculum stay its own)."""
-    curriculum = str(Path(__file__).resolve().parents[2] / "configs" / "terrain" / "randomized.yaml")
-    kwargs = dict(max_episode_steps=40, init_noise=0.02, curriculum=curriculum)
+    kwargs = dict(max_episode_steps=40, init_noise=0.02, curriculum="randomized")
     env, untouched = TagaBipedVectorEnv(2, **kwargs), TagaBipedVectorEnv(2, **kwargs)
     obs, _ = env.reset(seed=[3, 4])
     untouched.reset(seed=[3, 4])

@@ -1,5 +1,7 @@
-# Seed 0 of configs/train/biped_shadowrun.yaml, trained alone here within its 30-minute budget (training.json: the steps of each stage).
-name: biped_shadowrun
+# The run config the committed model was trained with: configs/train/biped_terrain.yaml's
+# recipe, seed 0, within a 30-minute budget (time_limit_minutes), which ended the second
+# stage after 782352 of its 2000000 steps (training.json: the steps of each stage).
+name: biped_terrain
 kind: biped
 seed: 0
 n_envs: 16
@@ -17,7 +19,7 @@ env:
     fall: 10.0
     action: 1.0
     action_norm: absolute
-curriculum: configs/terrain/randomized.yaml
+curriculum: randomized
 ppo:
   n_steps: 256
   batch_size: 512
@@ -50,7 +52,6 @@ eval:
   n_eval_episodes: 4
 checkpoint_freq: 500000
 progress_bar: false
-out_dir: /work/scratch/alone
 device: cpu
 time_limit_minutes: 30.0
 backend: sb3
@@ -61,11 +62,9 @@ normalize:
   clip_obs: 10.0
   clip_reward: 10.0
 shadow_fall: 200.0
-shadow_speed_term: always
-shadow_action_price: 0.0
 shadow_replay: 0.5
 stages:
-- name: biped_shadowrun_fine
+- name: biped_terrain_fine
   total_timesteps: 2000000
   ppo:
     learning_rate: 0.0001

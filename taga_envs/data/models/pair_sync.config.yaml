@@ -1,3 +1,6 @@
+# The run config the committed model was trained with: configs/train/pair_sync.yaml's env,
+# reward and PPO settings, seed 0, total_timesteps 8000000 within a 30-minute budget
+# (time_limit_minutes), which ended the training after 3799080 steps (training.json).
 name: pair_sync
 kind: pair
 seed: 0
@@ -84,35 +87,33 @@ eval:
     phase_offset: -0.3
     character:
       u0_offset: -0.2
-    # Deployment (evaluate and bench; added after training, which ran the time gate of
-    # env.residual_delay 8.5): the residual waits for the phase gate, equation (5) alone
-    # until the pair is within 0.03 cycles, or two strides within 0.05, or, from 4 s of
-    # interaction on, stalls below 0.4 (docs/pair-env-notes.md, "residual_gate").
+    # Deployment settings (evaluate and bench read eval.env; training ran the time gate of
+    # env.residual_delay 8.5). residual_gate phase: the residual waits for the phase gate,
+    # equation (5) alone until the pair is within 0.03 cycles, or two strides within 0.05,
+    # or, from 4 s of interaction on, stalls below 0.4 (docs/pair-env-notes.md, "residual_gate").
     residual_gate: phase
     residual_delay: 4.0
-    # Added in stop 35: behind the open gate both drives are lowered together while the pair
-    # is outside 0.03 cycles, at up to 0.3 (docs/pair-env-notes.md, "gate_slowing").
+    # Behind the open gate both drives are lowered together while the pair is outside 0.03
+    # cycles, at up to 0.3 (docs/pair-env-notes.md, "gate_slowing").
     gate_slowing: 0.3
-    # Added in stop 37: behind the open gate each biped's sensory gain a2 moves against its
-    # phase lead at 0.3 per s per cycle (0.1 in stop 37), within x 0.8-1.2, which locks the
-    # shorter legs the hip drives cannot (docs/pair-env-notes.md, "gate_gain_rate").
-    # In stop 38 the rate went from 0.1 to 0.3 and the gate's GATE_PROGRESS from 0.03 to 0.06:
+    # Behind the open gate each biped's sensory gain a2 moves against its phase lead at 0.3
+    # per s per cycle, within x 0.8-1.2, which locks the shorter legs the hip drives cannot
+    # (docs/pair-env-notes.md, "gate_gain_rate"); with the gate's GATE_PROGRESS at 0.06,
     # equation (5)'s creep from anti-phase counts as a stall, which the rules close sooner
     # (docs/pair-env-notes.md, "GATE_PROGRESS").
     gate_gain_rate: 0.3
-    # Added later in stop 38: the a2 factor a biped walks with is the integral above minus
-    # 1.0 x dphi, which damps the integral's overshoot behind an early gate
-    # (docs/pair-env-notes.md, "gate_gain_proportional").
+    # The a2 factor a biped walks with is the integral above minus 1.0 x dphi, which damps
+    # the integral's overshoot behind an early gate (docs/pair-env-notes.md,
+    # "gate_gain_proportional").
     gate_gain_proportional: 1.0
-    # Added in stop 39: behind the open gate equation (5)'s hip-distance term counts 1 + 3
-    # times, which closes the distance an anti-phase start leaves before the step lengths
-    # are read (docs/pair-env-notes.md, "gate_distance_gain").
+    # Behind the open gate equation (5)'s hip-distance term counts 1 + 3 times, which closes
+    # the distance an anti-phase start leaves before the step lengths are read
+    # (docs/pair-env-notes.md, "gate_distance_gain").
     gate_distance_gain: 3.0
   eval_freq: 250000
   n_eval_episodes: 4
 checkpoint_freq: 500000
 progress_bar: false
-out_dir: /work/runs_wd/seed0
 device: cpu
 time_limit_minutes: 30.0
 backend: sb3
