@@ -80,7 +80,9 @@ def _machine(record: Mapping[str, Any]) -> str:
 
 
 def _source(stem: str, record: Mapping[str, Any], names: Sequence[str]) -> str:
-    return (f"\n<sub>From `{RESULTS_DIR}/{stem}.json`: {_machine(record)}; "
+    load = record.get("loadavg_1min_start")
+    load_text = f", load average {load:.1f} at the start" if load is not None else ""
+    return (f"\n<sub>From `{RESULTS_DIR}/{stem}.json`: {_machine(record)}{load_text}; "
             f"{_versions(record, names)}.</sub>\n")
 
 
@@ -188,9 +190,14 @@ def _speed_rows(results: Results) -> list[tuple[str, float, float, str]]:
     return out
 
 
-def speed_table(results: Results) -> str:
-    """Every measured case with its peer from the same run and the ratio."""
-    rows = _speed_rows(results)
+SUMMARY_CASES = ('`gym.make("TagaBiped-v0")`', "`make_vec N=256`", "kernel, 1 biped",
+                 "kernel, 1024 bipeds, threaded", "`pair_v0.parallel_env()`", "`PairBatchSB3VecEnv(K=64)`")
+"""The cases of the short speed table (``speed.summary``): one env, a large batch, the pair."""
+
+
+def speed_table(results: Results, cases: Sequence[str] | None = None) -> str:
+    """Every measured case (or those of ``cases``) with its peer from the same run and the ratio."""
+    rows = [row for row in _speed_rows(results) if cases is None or row[0] in cases]
     if not rows:
         return "(no speed result files)\n"
     body = [[case, _num(value, 0), _num(peer, 0), f"{value / peer:.2f}x", unit]
@@ -206,7 +213,8 @@ def speed_table(results: Results) -> str:
 
 def tables(results: Results) -> dict[str, Callable[[], str]]:
     """Table name -> a function that renders it from ``results`` (names as markers use them)."""
-    out: dict[str, Callable[[], str]] = {"speed": lambda: speed_table(results)}
+    out: dict[str, Callable[[], str]] = {"speed": lambda: speed_table(results),
+                                         "speed.summary": lambda: speed_table(results, SUMMARY_CASES)}
     for stem, record in results.items():
         if record.get("kind") != "bench":
             continue
