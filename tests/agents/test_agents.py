@@ -10,7 +10,7 @@ import yaml
 from stable_baselines3.common.vec_env import VecCheckNan, VecMonitor
 
 from agents import benchmark, ppo
-from agents.config import TrainConfig
+from agents.config import BenchConfig, TrainConfig
 from agents.sb3_vec import PairSB3VecEnv, TagaSB3VecEnv
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -94,7 +94,8 @@ def test_tiny_bench_columns_and_analytic_locks(tmp_path: Path) -> None:
     assert analytic["locked"] and analytic["falls"] == 0 and abs(analytic["steady_phase_error"]) < 0.05
     assert not next(r for r in pair if r["contender"] == "no_coupling")["locked"]
     out = benchmark.bench.last_run_dir  # type: ignore[attr-defined]
-    for name in ("bench.md", "biped.csv", "pair.csv", "success_vs_slope.png", "phase_difference.png"):
+    for name in ("bench.md", "biped.csv", "pair.csv", "success_vs_slope.png", "phase_difference.png",
+                 benchmark.RESULTS_FILE, benchmark.SUITE_FILE):
         assert (out / name).is_file(), name
 
 
@@ -149,13 +150,26 @@ def test_bad_bench_config_names_key() -> None:
         benchmark.load_bench_config({"pair": {"mismatchez": []}})
 
 
-@pytest.mark.parametrize("path", sorted((ROOT / "configs" / "bench").glob("*.yaml")), ids=lambda p: p.name)
+BENCH_CONFIGS = sorted([*(ROOT / "configs" / "bench").glob("*.yaml"),
+                        *(ROOT / "taga_envs" / "data" / "suites").glob("*.yaml")])
+
+
+@pytest.mark.parametrize("path", BENCH_CONFIGS, ids=lambda p: p.name)
 def test_every_bench_config_loads_and_its_conditions_make_envs(path: Path) -> None:
-    """A suite with a bad terrain, mismatch key or value fails here, not minutes into a bench run."""
+    """A suite with a bad terrain, mismatch key or value fails here, not minutes into a bench
+    run; a draw config's suite is drawn (with two seeds) and checked the same way."""
+    if BenchConfig.load(path).draw is not None:
+        for seed in (0, 1):
+            check_bench_conditions(benchmark.drawn_suite(path, seed)[0])
+    else:
+        check_bench_conditions(benchmark.load_bench_config(path))
+
+
+def check_bench_conditions(cfg: dict) -> None:
+    """Every terrain of ``cfg`` parses and every mismatch makes a pair env."""
     from taga_envs import pair_v0
     from taga_envs.model.terrain import parse_terrain
 
-    cfg = benchmark.load_bench_config(path)
     assert cfg["biped"] is not None or cfg["pair"] is not None
     for condition in benchmark.biped_conditions(cfg["biped"]) if cfg["biped"] else []:
         parse_terrain(condition["terrain"])

@@ -1,5 +1,6 @@
-# Full benchmark (a few minutes on 2 cores). Add biped.model / pair.model (a model.zip) for the
-# learned contenders, or pass --biped-model / --pair-model to python -m agents.benchmark.
+# Full benchmark (a few minutes on 2 cores). Add biped.model / pair.model (a shipped model's
+# name or a model.zip) for the learned contenders, or pass --biped-model / --pair-model:
+#   taga-envs bench --suite default --biped-model biped_terrain --pair-model pair_sync
 name: bench
 biped:
   duration: 20.0

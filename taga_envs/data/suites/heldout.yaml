@@ -1,8 +1,7 @@
-# Held-out benchmark: conditions neither configs/bench/default.yaml nor the training
-# terrain draws exactly (other slopes, hills, sinusoids, composites, irregular seeds,
-# push sizes and phases; other pair mismatches and start phases, anti-phase included).
-# Run: taga-envs bench --config configs/bench/heldout.yaml --biped-model models/biped_terrain.zip \
-#        --pair-model models/pair_sync.zip
+# Held-out benchmark: conditions neither the default suite nor the training terrain draws
+# exactly (other slopes, hills, sinusoids, composites, irregular seeds, push sizes and
+# phases; other pair mismatches and start phases, anti-phase included).
+# Run: taga-envs bench --suite heldout --biped-model biped_terrain --pair-model pair_sync
 name: heldout
 biped:
   duration: 20.0
