@@ -3,7 +3,8 @@
     taga-envs simulate [--duration S] [--dt S] [--u0 X] [--params nominal|corrected1991|paper1991]
                        [--terrain SPEC] [--push FX:DUR@T0 ...] [--json] [--plot FILE] [--gif FILE]
     taga-envs reproduce fig3|fig4|fig5|fig7|fig7map|fig8|walkrun|all [--out DIR] [--quick] [--ray ADDR]
-    taga-envs train --config FILE | evaluate RUN_DIR | bench --config FILE | curves RUN_DIR
+    taga-envs train --config FILE | evaluate RUN_DIR | curves RUN_DIR
+    taga-envs bench [--suite NAME | --config FILE | --draw [FILE]] [--seed S] [--dry-run]
     taga-envs sweep --config FILE --out-dir DIR
     taga-envs compile
     taga-envs report [--check] [--root DIR]
@@ -196,7 +197,8 @@ def build_parser() -> argparse.ArgumentParser:
     rpt.set_defaults(func=_cmd_report)
     for name, text in (("train", "train a PPO higher center: train --config configs/train/NAME.yaml"),
                        ("evaluate", "replay a run's checkpoint: evaluate RUN_DIR [--gif FILE]"),
-                       ("bench", "fixed CPG / analytic coupler / learned: bench --config FILE"),
+                       ("bench", "fixed CPG / analytic coupler / learned: bench --suite NAME | "
+                                 "--config FILE | --draw [FILE]"),
                        ("curves", "learning curves of a run: curves RUN_DIR [--out FILE.png]"),
                        ("sweep", "Ray Tune sweep (the [ray] extra): sweep --config FILE --out-dir DIR")):
         cmd = sub.add_parser(name, help=text, add_help=False)
