@@ -142,7 +142,8 @@ def resolve_model(value: str | Path, field: str = "model") -> Path:
 
 def _run_config(model_path: str | Path) -> dict[str, Any] | None:
     """The run config a model was trained with: ``<name>.config.yaml`` beside ``<name>.zip``
-    (how ``models/`` keeps several), else the ``config.yaml`` of its folder or the one above."""
+    (how the shipped models in ``taga_envs/data/models/`` keep several), else the ``config.yaml``
+    of its folder or the one above."""
     p = Path(model_path).resolve()
     beside = p.with_name(f"{p.stem}.config.yaml")
     # an RLlib run folder (or its checkpoint folder) holds its config.yaml / the one above

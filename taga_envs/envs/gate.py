@@ -71,7 +71,8 @@ GATE_PROGRESS = 0.06
 counts as equation (5) converging. From anti-phase, equation (5) often creeps from about
 0.2 to 0.05 cycles at 5-8 % a stride for 10 s or more (a lock at 18-29 s, the step lengths
 still settling at 40 s); at 0.06 that creep is a stall, and the rules behind the open gate
-close it (0.03 until stop 38: docs/pair-env-notes.md, "GATE_PROGRESS")."""
+close it, where 0.03 would count it as progress and leave the pair to equation (5)
+(docs/pair-env-notes.md, "GATE_PROGRESS")."""
 GATE_STALL_MAX = 0.4
 """Stride-mean |dphi| (cycles) above which no progress does not count as a stall: the pair
 is still near anti-phase (0.5), which it leaves slowly."""

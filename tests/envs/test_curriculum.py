@@ -95,7 +95,7 @@ def test_every_config_loads_and_samples_every_level(path):
         assert np.isfinite(terrain.height(np.linspace(0.0, 50.0, 11))).all()
 
 
-def test_default_config_follows_the_issue_order():
+def test_default_config_goes_from_flat_through_terrains_to_pushes():
     cur = Curriculum.from_yaml(CONFIG_DIR / "default.yaml")
     rng = np.random.default_rng(0)
     samples = [level.sample(rng) for level in cur.levels]
@@ -432,7 +432,7 @@ def test_invalid_field_names_the_field_and_the_file(tmp_path, path, value, field
         Curriculum.from_dict(data)
 
 
-def test_the_issue_example_message(tmp_path):
+def test_the_docstring_example_message(tmp_path):
     data = base_config()
     data["levels"][2] = {"name": "steep", "terrain": {"kind": "slope", "grade": 1.7}}
     file = write(tmp_path, data, "x.yaml")

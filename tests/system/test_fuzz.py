@@ -1,4 +1,4 @@
-"""Fuzzing the entry points (issue 12): every input either works or raises ValueError /
+"""Fuzzing the entry points: every input either works or raises ValueError /
 TypeError naming the field; nothing hangs (the profile's deadline bounds each example).
 
 Profiles (``tests/conftest.py``): ``HYPOTHESIS_PROFILE=ci`` (default, derandomized, few

@@ -1,6 +1,6 @@
 # Default terrain curriculum for the Taga (1991) biped, easiest level first.
 #
-# Order (the issue's): flat -> slopes growing to +-15 % -> the seed paper's hill
+# Order: flat -> slopes growing to +-15 % -> the seed paper's hill
 # (+9 % then -9 %, Fig. 5C) -> an 8 m sinusoid with amplitude growing to 16 cm ->
 # irregular ground of growing roughness (a fresh random profile every episode) ->
 # forward pushes on the head (200 N, then the paper's 280 N, 0.2 s, at a random time).

@@ -8,10 +8,10 @@
 # size and phase that the fixed CPG walks.
 #
 # Every level but flat also carries one push of random size (backward to forward, small
-# ones included), time and duration: with pushes in 4 of 14 levels only (the previous
-# version) about 3 % of the episodes held a forward push of 350 N or more, and the
-# trained centers fell on most 400 N pushes and on some the fixed CPG survives. A push
-# lasts at most 0.3 s of a 20 s episode, so the terrain itself is still most of the data.
+# ones included), time and duration: with pushes in 4 of the 14 levels only, about 3 % of
+# the episodes held a forward push of 350 N or more, and the centers trained on that fell
+# on most 400 N pushes and on some the fixed CPG survives. A push lasts at most 0.3 s of
+# a 20 s episode, so the terrain itself is still most of the data.
 
 description: "randomized: slopes, hills, sinusoids, irregular ground, composites, each with a push (uniform mixture)"
 
