@@ -33,7 +33,7 @@ def _numeric_info(info: dict) -> list[np.ndarray]:
     for key in sorted(info):
         value = info[key]
         if isinstance(value, np.ndarray) and value.dtype.kind in "USO":
-            continue  # strings (the vector env's terrain specs) are not numbers
+            continue  # string arrays are not numbers
         if isinstance(value, (bool, int, float, np.number, np.bool_, np.ndarray)):
             out.append(np.atleast_1d(np.asarray(value, dtype=np.float64)))
     return out

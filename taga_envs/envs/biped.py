@@ -95,9 +95,10 @@ class TagaBipedEnv(gym.Env):
     The same keys after ``reset`` (zeros) and ``step``, in the single and the vector env:
     ``distance`` (m since reset), ``speed`` (m/s over the step), ``energy`` (J in the
     step), ``work`` (J since reset), ``touchdowns`` (right, left in the step), ``time``
-    (s), ``fell``, ``diverged``, ``terrain`` (the episode's terrain as its
-    ``parse_terrain`` spec string, ``Terrain.spec_string()``), and with a curriculum
-    ``level``. Values are numbers, bools, arrays and strings only.
+    (s), ``fell``, ``diverged``, and with a curriculum ``level``. Values are numbers,
+    bools and arrays of one dtype and shape per key (TorchRL's spec readers need that).
+    The episode's terrain as its ``parse_terrain`` spec string (``Terrain.spec_string()``)
+    is ``env.unwrapped.terrain_spec`` (the vector env: ``terrain_specs``).
 
     ## State save and restore
 
@@ -181,6 +182,13 @@ class TagaBipedEnv(gym.Env):
             self.core.max_episode_steps = None
 
     @property
+    def terrain_spec(self) -> str:
+        """The episode's terrain as its ``parse_terrain`` spec string (``"slope:0.05@3.0"``);
+        kept out of the info, which is numeric only (``env.unwrapped.terrain_spec``, or
+        ``get_attr("terrain_spec")`` of a Gymnasium vector env)."""
+        return self._terrain_spec
+
+    @property
     def max_episode_steps(self) -> int | None:
         """The env's own truncation (env steps); None under ``gym.make`` (its TimeLimit truncates)."""
         return self.core.max_episode_steps
@@ -201,7 +209,7 @@ class TagaBipedEnv(gym.Env):
         self._episode_open = True
         self._terrain_spec = terrain_spec(terrain)
         observed = self.core.observe()
-        info = self.core.info_row(self.core.reset_outcome()[0], self._terrain_spec)
+        info = self.core.info_row(self.core.reset_outcome()[0])
         if self.curriculum is not None:
             info["level"] = self.curriculum.level_index
         if self.render_mode == "human":
@@ -219,7 +227,7 @@ class TagaBipedEnv(gym.Env):
         row = self.core.outcome_matrix()[0]
         reward = float(row[OUT_REWARD])
         terminated, truncated = bool(row[OUT_TERMINATED] > 0), bool(row[OUT_TRUNCATED] > 0)
-        info = self.core.info_row(row, self._terrain_spec)
+        info = self.core.info_row(row)
         if self.curriculum is not None:
             if terminated or truncated:
                 self.curriculum.record(episode_succeeded(truncated, terminated, info["distance"],

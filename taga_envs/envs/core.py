@@ -77,9 +77,10 @@ _PROBE_ROWS = np.array([PROBE_FIELDS[name] for name in PROBE_INPUTS], dtype=np.i
 _OBS_COLUMNS = np.array(fastpath_columns(), dtype=np.int64)
 
 TerrainSource = Terrain | str | Callable[[np.random.Generator], Terrain] | None
-INFO_KEYS = ("distance", "speed", "energy", "work", "touchdowns", "time", "fell", "diverged", "terrain")
+INFO_KEYS = ("distance", "speed", "energy", "work", "touchdowns", "time", "fell", "diverged")
 """The info keys of every reset and step, single and vector env alike (plus ``level``
-with a curriculum); values are numbers, bools, arrays and the terrain's spec string."""
+with a curriculum); values are numbers, bools and arrays of fixed dtype and shape, which
+TorchRL's spec readers need (the terrain's spec string is the envs' ``terrain_spec``)."""
 
 
 class RenderModes(list):
@@ -445,14 +446,13 @@ class BipedEnvCore:
                 "energy": out[:, OUT_ENERGY], "distance": out[:, OUT_DISTANCE], "work": out[:, OUT_WORK],
                 "touchdowns": out[:, OUT_TD_RIGHT:OUT_TD_LEFT + 1], "time": out[:, OUT_TIME]}
 
-    def info_row(self, out: np.ndarray, terrain: str) -> dict[str, Any]:
-        """The info of one biped from its outcome row ``(N_OUT,)`` (plain floats, bools,
-        a touchdowns array and the terrain spec string: keys ``INFO_KEYS``)."""
+    def info_row(self, out: np.ndarray) -> dict[str, Any]:
+        """The info of one biped from its outcome row ``(N_OUT,)`` (plain floats, bools
+        and a touchdowns array: keys ``INFO_KEYS``)."""
         o = out.tolist()
         return {"distance": o[OUT_DISTANCE], "speed": o[OUT_SPEED], "energy": o[OUT_ENERGY],
                 "work": o[OUT_WORK], "touchdowns": np.array([o[OUT_TD_RIGHT], o[OUT_TD_LEFT]]),
-                "time": o[OUT_TIME], "fell": o[OUT_FELL] > 0, "diverged": o[OUT_DIVERGED] > 0,
-                "terrain": terrain}
+                "time": o[OUT_TIME], "fell": o[OUT_FELL] > 0, "diverged": o[OUT_DIVERGED] > 0}
 
     def reset_outcome(self) -> np.ndarray:
         """The outcome matrix ``(N, N_OUT)`` of a fresh episode: all zeros (the infos of

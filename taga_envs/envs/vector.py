@@ -43,10 +43,25 @@ from .core import (
 )
 from .curriculum import load_curriculum
 
-__all__ = ["INFO_KEYS", "TagaBipedVectorEnv"]
+__all__ = ["AUTORESET_MODES", "INFO_KEYS", "TagaBipedVectorEnv"]
 MAX_NUM_ENVS = 1 << 20
 """Most envs in one vector env (a million bipeds take about 1 GB of kernel arrays)."""
+AUTORESET_MODES = (AutoresetMode.NEXT_STEP, AutoresetMode.DISABLED)
+"""The autoreset modes the vector env runs: Gymnasium's default ``NEXT_STEP`` and
+``DISABLED`` (the caller resets ended envs with ``options={"reset_mask": mask}``; what
+TorchRL's ``GymWrapper`` asks for)."""
 _OUTCOME_INFO = ("distance", "speed", "energy", "work", "touchdowns", "time", "fell", "diverged")
+
+
+def check_autoreset_mode(value: Any) -> AutoresetMode:
+    """``autoreset_mode`` as an ``AutoresetMode`` of ``AUTORESET_MODES`` (the enum or its
+    value string, ``"NextStep"`` or ``"Disabled"``)."""
+    for mode in AUTORESET_MODES:
+        if value is mode or (isinstance(value, str) and value == mode.value):
+            return mode
+    error = ValueError if isinstance(value, (str, AutoresetMode)) else InputTypeError
+    raise error("autoreset_mode must be AutoresetMode.NEXT_STEP or AutoresetMode.DISABLED "
+                f"(or 'NextStep', 'Disabled'), got {show(value)}")
 
 
 class TagaBipedVectorEnv(VectorEnv):
@@ -58,9 +73,16 @@ class TagaBipedVectorEnv(VectorEnv):
     (default 1000; ``gym.make_vec`` passes its kwarg or the registered 1000) truncates.
 
     Infos after ``reset`` and ``step`` carry the single env's keys (``INFO_KEYS``, plus
-    ``level`` with a curriculum) as arrays of ``num_envs`` entries (``terrain``: an
-    array of spec strings), each with its Gymnasium ``_key`` mask. The caller's action
+    ``level`` with a curriculum) as numeric arrays of ``num_envs`` entries, each with its
+    Gymnasium ``_key`` mask (after ``reset(options={"reset_mask": mask})``: ``mask``).
+    ``terrain_specs`` holds every env's terrain as its spec string. The caller's action
     array is never modified.
+
+    ``autoreset_mode``: ``AutoresetMode.NEXT_STEP`` (default) or ``DISABLED`` (or their
+    strings ``"NextStep"``, ``"Disabled"``; ``metadata["autoreset_mode"]`` and the
+    ``autoreset_mode`` attribute say which). With ``DISABLED`` (TorchRL's ``GymWrapper``
+    asks for it) ended envs wait for ``reset(options={"reset_mask": mask})``; a step
+    before raises.
 
     ## State save and restore
 
@@ -81,8 +103,10 @@ class TagaBipedVectorEnv(VectorEnv):
                  reward_weights: RewardWeights | None = None, target_speed: float | None = None,
                  init_noise: float = 0.0, pushes: tuple[Push, ...] | list[Push] = (),
                  curriculum: Any = None, action_deadzone: float = 0.0,
-                 render_mode: str | None = None) -> None:
+                 render_mode: str | None = None,
+                 autoreset_mode: AutoresetMode | str = AutoresetMode.NEXT_STEP) -> None:
         render_mode = check_render_mode(render_mode, self.metadata["render_modes"])
+        self.autoreset_mode = check_autoreset_mode(autoreset_mode)
         if render_mode is not None:
             require_pygame()  # fail here, naming the extra, not at the first frame
         self.num_envs = integer("num_envs", num_envs, 1, MAX_NUM_ENVS)
@@ -103,17 +127,23 @@ class TagaBipedVectorEnv(VectorEnv):
         base = load_curriculum(curriculum)
         self.curricula = [base.copy() for _ in range(self.num_envs)] if base is not None else None
         self.render_mode = render_mode
-        self.metadata = dict(self.metadata, render_fps=int(round(1.0 / self.core.control_dt)))
+        self.metadata = dict(self.metadata, render_fps=int(round(1.0 / self.core.control_dt)),
+                             autoreset_mode=self.autoreset_mode)
         self.single_action_space = spaces.Box(-1.0, 1.0, (self.core.n_actions,), np.float32)
         self.single_observation_space = spaces.Box(-OBS_BOUND, OBS_BOUND, (OBS_SIZE,), np.float32)
         self.action_space = batch_space(self.single_action_space, self.num_envs)
         self.observation_space = batch_space(self.single_observation_space, self.num_envs)
         self._rngs = [seeding.np_random(None)[0] for _ in range(self.num_envs)]
-        self._autoreset = np.zeros(self.num_envs, dtype=bool)
+        self._autoreset = np.zeros(self.num_envs, dtype=bool)  # ended, awaiting their restart
         self._episode_open = np.zeros(self.num_envs, dtype=bool)  # started, not yet ended
         self._terrains: list[Any] = [None] * self.num_envs
         self._terrain_specs = ["flat"] * self.num_envs
-        self._terrain_info: np.ndarray | None = None  # the spec strings as an array, built lazily
+
+    @property
+    def terrain_specs(self) -> tuple[str, ...]:
+        """Every env's current terrain as its ``parse_terrain`` spec string (``"flat"``,
+        ``"slope:0.05@3.0"``): kept out of the infos, which are numeric only."""
+        return tuple(self._terrain_specs)
 
     def _reset_env(self, i: int) -> None:
         rng = self._rngs[i]
@@ -123,7 +153,6 @@ class TagaBipedVectorEnv(VectorEnv):
             terrain, pushes = resolve_terrain(self.terrain_sources[i], rng), self.pushes
         self._terrains[i] = terrain
         self._terrain_specs[i] = terrain_spec(terrain)
-        self._terrain_info = None
         self.core.reset_biped(i, rng, terrain, pushes)
         self._episode_open[i] = True
 
@@ -136,18 +165,17 @@ class TagaBipedVectorEnv(VectorEnv):
         self._reset_env(i)
         self._autoreset[i] = False
 
-    def _infos(self, out: dict[str, np.ndarray]) -> dict[str, Any]:
-        """The infos of all envs: ``INFO_KEYS`` (and ``level``) with their masks."""
-        if self._terrain_info is None:
-            self._terrain_info = np.array(self._terrain_specs)
+    def _infos(self, out: dict[str, np.ndarray], mask: np.ndarray | None = None) -> dict[str, Any]:
+        """The infos of all envs: ``INFO_KEYS`` (and ``level``) with their masks (all
+        True, or ``mask``: the envs a masked reset restarted)."""
         infos: dict[str, Any] = {}
         for key in _OUTCOME_INFO:
             infos[key] = out[key].copy()
-        infos["terrain"] = self._terrain_info.copy()
         if self.curricula is not None:
             infos["level"] = np.array([c.level_index for c in self.curricula])
+        present = np.ones(self.num_envs, dtype=bool) if mask is None else mask
         for key in list(infos):
-            infos[f"_{key}"] = np.ones(self.num_envs, dtype=bool)
+            infos[f"_{key}"] = present.copy()
         return infos
 
     def _seeds(self, seed: Any) -> list[int | None]:
@@ -164,24 +192,49 @@ class TagaBipedVectorEnv(VectorEnv):
             raise ValueError(f"seed list must have num_envs = {self.num_envs} entries")
         return [None if s is None else integer(f"seed[{i}]", s, 0) for i, s in enumerate(seeds)]
 
+    def _reset_mask(self, options: dict | None) -> np.ndarray | None:
+        """``options["reset_mask"]`` checked (a bool array of ``num_envs`` with a True, as
+        Gymnasium's own vector envs take it), or None; any other option is refused."""
+        if not isinstance(options, dict) or "reset_mask" not in options:
+            check_reset_options(options)
+            return None
+        if set(options) != {"reset_mask"}:
+            raise ValueError(f"options may hold only 'reset_mask' (the vector env's one reset option), "
+                             f"got keys {sorted(map(str, options))}")
+        mask = options["reset_mask"]
+        if not isinstance(mask, np.ndarray) or mask.dtype != np.bool_ or mask.shape != (self.num_envs,):
+            raise InputTypeError(f"options['reset_mask'] must be a bool numpy array of shape "
+                                 f"({self.num_envs},), got {show(mask)}")
+        if not mask.any():
+            raise ValueError("options['reset_mask'] must hold at least one True (the envs to reset)")
+        return mask.copy()
+
     def reset(self, *, seed: int | list[int | None] | None = None, options: dict | None = None):
-        check_reset_options(options)
+        """Reset every env, or with ``options={"reset_mask": mask}`` only the envs where
+        ``mask`` is True (the others keep their episodes; their observation rows are
+        returned unchanged). ``seed``: an int seeds env i with ``seed + i``, or a list of
+        ``num_envs`` seeds (None: the env's generator goes on)."""
+        mask = self._reset_mask(options)
         seeds = self._seeds(seed)
+        envs = np.arange(self.num_envs) if mask is None else np.nonzero(mask)[0]
         if self.curricula is not None:  # episodes cut by this reset count, judged as truncations
-            for i in np.nonzero(self._episode_open & (self.core.steps > 0))[0]:
+            for i in envs[(self._episode_open & (self.core.steps > 0))[envs]]:
                 self.curricula[i].record(self.core.cut_success(int(i)))
-        for i, s in enumerate(seeds):
-            if s is not None:
-                self._rngs[i] = seeding.np_random(s)[0]
-            self._reset_env(i)
-        self._autoreset[:] = False
+        for i in envs:
+            if seeds[i] is not None:
+                self._rngs[i] = seeding.np_random(seeds[i])[0]
+            self._reset_env(int(i))
+        self._autoreset[envs] = False
         observed = self.core.observe()
-        return observed["obs"], self._infos(self.core.outcome_row_dict(self.core.reset_outcome()))
+        return observed["obs"], self._infos(self.core.outcome_row_dict(self.core.reset_outcome()), mask)
 
     def step(self, actions):
         n_act = self.core.n_actions
         a = action_array("actions", actions, (self.num_envs, n_act),
                          f" (num_envs, n_actions) for action_mode {self.core.action_mode!r}")
+        if self.autoreset_mode is AutoresetMode.DISABLED and self._autoreset.any():
+            raise RuntimeError(f"envs {np.nonzero(self._autoreset)[0].tolist()} ended (autoreset_mode "
+                               "DISABLED): reset them with reset(options={'reset_mask': mask}) first")
         restart = self._autoreset.copy()
         if restart.any():
             # Ignored actions of restarting envs must not trip the finiteness check; the
@@ -273,7 +326,6 @@ class TagaBipedVectorEnv(VectorEnv):
             set_rng_state(self.action_space.np_random, snapshot["action_space_rng"])
         self._autoreset[envs] = snapshot["autoreset"]
         self._episode_open[envs] = snapshot["episode_open"]
-        self._terrain_info = None
 
     def restore_episode(self, snapshot: dict[str, Any], index: int) -> None:
         """Restore a one-env ``get_state`` snapshot into env ``index`` (body, CPG,

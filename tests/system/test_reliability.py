@@ -209,7 +209,7 @@ def _episode_trace(env, actions: np.ndarray) -> list[tuple]:
                       {k: (v.tobytes() if isinstance(v, np.ndarray) else v) for k, v in info.items()}))
         if terminated or truncated:
             obs, info = env.reset()
-            trace.append((obs.tobytes(), info["terrain"]))
+            trace.append((obs.tobytes(), env.terrain_spec))
     return trace
 
 
@@ -266,7 +266,7 @@ def test_the_vector_env_restores_all_envs_and_moves_one_env():
         for a in acts:
             obs, reward, terminated, truncated, info = v.step(a)
             out.append((obs.copy(), reward.copy(), terminated.copy(), truncated.copy(),
-                        info["terrain"].copy()))
+                        v.terrain_specs))
         return out
 
     first = trace(vec, actions[20:])
@@ -565,7 +565,8 @@ def test_single_env_infos_have_the_same_keys_at_reset_and_step_and_plain_values(
     assert set(reset_info) == set(step_info)
     assert all(_plain(v) for info in (reset_info, step_info) for v in info.values())
     terrain = env.core.batch.terrains[0]
-    assert parse_terrain(reset_info["terrain"]) == terrain == parse_terrain(step_info["terrain"])
+    assert "terrain" not in reset_info  # a string: TorchRL's spec readers take numbers only
+    assert parse_terrain(env.terrain_spec) == terrain
     assert reset_info["distance"] == 0.0 and reset_info["fell"] is False
     with_curriculum = TagaBipedEnv(curriculum=_curriculum())
     _, reset_info = with_curriculum.reset(seed=0)
@@ -583,7 +584,8 @@ def test_vector_env_infos_match_the_single_env_keys_with_masks():
         assert {k for k in info if not k.startswith("_")} == keys
         assert all(info[f"_{k}"].all() for k in keys)
         assert all(isinstance(v, np.ndarray) and len(v) == 2 for v in info.values())
-    assert infos[-1]["terrain"].tolist() == ["flat", "irregular:3,0.02@3.0"]
+    assert all(info[k].dtype.kind in "biuf" for info in infos for k in info)  # numbers and bools only
+    assert vec.terrain_specs == ("flat", "irregular:3,0.02@3.0")
 
 
 def test_pair_env_infos_have_the_same_keys_at_reset_and_step():
@@ -748,4 +750,4 @@ def test_restore_episode_restarts_an_old_episode_and_keeps_the_envs_own_draws():
     env.reset_env(1)
     untouched.reset_env(1)
     np.testing.assert_array_equal(env.core.observe()["obs"][1], untouched.core.observe()["obs"][1])
-    assert env.step(zeros)[4]["terrain"][1] == untouched.step(zeros)[4]["terrain"][1]
+    assert env.terrain_specs[1] == untouched.terrain_specs[1]
