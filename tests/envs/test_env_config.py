@@ -8,7 +8,7 @@ import inspect
 import pytest
 
 from taga_envs.envs.biped import TagaBipedEnv
-from taga_envs.envs.config import BipedEnvConfig, PairEnvConfig
+from taga_envs.envs.config import BipedEnvConfig, PairEnvConfig, VectorEnvConfig
 from taga_envs.envs.pair import TagaPairEnv
 from taga_envs.envs.vector import TagaBipedVectorEnv
 
@@ -20,7 +20,7 @@ def _keyword_parameters(cls: type, skip: tuple[str, ...] = ()) -> dict[str, obje
 
 @pytest.mark.parametrize("env_cls, config_cls, skip", [
     (TagaBipedEnv, BipedEnvConfig, ()),
-    (TagaBipedVectorEnv, BipedEnvConfig, ("num_envs",)),
+    (TagaBipedVectorEnv, BipedEnvConfig, ("num_envs", "autoreset_mode")),
     (TagaPairEnv, PairEnvConfig, ()),
 ])
 def test_env_config_fields_are_the_constructor_keywords(env_cls, config_cls, skip):
@@ -29,3 +29,11 @@ def test_env_config_fields_are_the_constructor_keywords(env_cls, config_cls, ski
     assert list(defaults) == list(params)
     for name, default in params.items():
         assert defaults[name] == default, name
+
+
+def test_vector_env_config_holds_the_vector_envs_own_keywords():
+    params = _keyword_parameters(TagaBipedVectorEnv)
+    own = {f.name: f.default for f in dataclasses.fields(VectorEnvConfig)}
+    assert set(own) == set(params) - {f.name for f in dataclasses.fields(BipedEnvConfig)}
+    for name, default in own.items():
+        assert params[name] == default, name
