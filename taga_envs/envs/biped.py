@@ -50,12 +50,12 @@ class TagaBipedEnv(gym.Env):
     ## Description
 
     A 2-D walker whose six coupled neural oscillators drive hips, knees and ankles and
-    entrain with the body and the ground (spec ``shared/spec/taga-model.md``). The agent
+    entrain with the body and the ground (the model: ``docs/model.md``). The agent
     is the higher center: every control step (20 ms) it sets the tonic drive u0, the
     sensory feedback gains a1-a8 and optionally a hip-only drive per side. It never
     commands joint torques. With action 0 the biped walks by itself (``NOMINAL``).
 
-    ## Action space
+    ## Action Space
 
     ``Box(-1, 1, (k,), float32)``; values outside are clipped, non-finite or mis-shaped
     actions raise ``ValueError``. Held for one control step.
@@ -66,7 +66,7 @@ class TagaBipedEnv(gym.Env):
     | 1-8 | sensory gains a1..a8 | nominal x 2**a (0.5x to 2x) | ``u0+gains``, ``u0+gains+hip`` |
     | 9, 10 | hip-only drive right, left (neurons 1-2, 3-4) | 1.0 a | ``u0+gains+hip`` |
 
-    ## Observation space
+    ## Observation Space
 
     ``Box(-1e4, 1e4, (62,), float32)`` (clipped to the bounds; ``envs.observation``):
 
@@ -79,7 +79,16 @@ class TagaBipedEnv(gym.Env):
     ``- fall`` once when it falls or diverges. Weights: ``RewardWeights`` (kwargs
     ``reward_weights`` or ``target_speed``); defaults 1.0, 0.5, 0.002, 10.
 
-    ## Episode end
+    ## Starting State
+
+    The hip at x = 0, 1.09 m above the terrain there, at rest; the right thigh and shank
+    at link angle 0.45 pi (ankle ahead of the hip), the left ones at 0.57 pi (pi/2 is
+    straight down); every neuron's u and v at 0; nominal drives and gains. ``init_noise``
+    adds Gaussian noise of that std (rad) to the four link angles. A callable terrain, or
+    a curriculum level's terrain and pushes, is drawn at every reset from
+    ``reset(seed=...)``'s generator: the same seed replays the same episode bit for bit.
+
+    ## Episode End
 
     Terminated when the hip drops below 0.6 m above the terrain (a fall) or the
     simulation diverges (``info["diverged"]``). Truncated after ``max_episode_steps``
@@ -132,7 +141,7 @@ class TagaBipedEnv(gym.Env):
     episode's terrain and pushes come from its current level, and the episode's success
     (truncated, not fallen, average speed >= 0.6 m/s) moves it.
 
-    ## Version history
+    ## Version History
 
     * v0: initial release.
     """

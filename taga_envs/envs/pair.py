@@ -1,12 +1,11 @@
 """``taga_pair_v0``: two Taga bipeds walking side by side, coupled through their higher centers.
 
-The seed paper's section 4 (spec ``shared/spec/seed-paper.md``, claims 6 and 7 of
-``taga-model.md``): each biped's higher center receives a pulse at the instant a foot of
-the *other* biped touches the ground, and may integrate the position and speed
-difference into its hip drive (equation (5)). Here the pulses are part of the
-environment and the agents are the two higher centers: each agent sets the hip-only
-tonic drive ``u0_hip`` of its own biped. ``agents.analytic_coupler.AnalyticCoupler``
-is equation (5) written as such a policy.
+The seed paper's section 4 (the model: ``docs/model.md``): each biped's higher center
+receives a pulse at the instant a foot of the *other* biped touches the ground, and may
+integrate the position and speed difference into its hip drive (equation (5)). Here the
+pulses are part of the environment and the agents are the two higher centers: each agent
+sets the hip-only tonic drive ``u0_hip`` of its own biped.
+``agents.analytic_coupler.AnalyticCoupler`` is equation (5) written as such a policy.
 
 ``model.group.PairBatch`` is the simulator under the env: K pairs (2K bipeds, one
 ``BipedBatch``) with the touchdown pulses routed inside each pair. The env uses K = 1;
@@ -296,7 +295,7 @@ class TagaPairEnv(ParallelEnv):
     ## Description
 
     Two bipeds (one ``BipedBatch`` of 2) walk on their own copies of the same terrain,
-    by their own CPGs (spec ``shared/spec/taga-model.md``). biped_1 differs slightly
+    by their own CPGs (the model: ``docs/model.md``). biped_1 differs slightly
     (``character``), so without interaction they drift apart in phase and position.
     Two couplings implement the seed paper's section 4:
 
@@ -315,10 +314,10 @@ class TagaPairEnv(ParallelEnv):
 
     ``"biped_0"``, ``"biped_1"``. Both live and end together.
 
-    ## Action space (per agent)
+    ## Action Space
 
-    ``Box(-1, 1, (1,), float32)``; clipped; non-finite, mis-shaped or unknown-agent
-    actions raise ``ValueError``. Held for one control step (20 ms).
+    Per agent: ``Box(-1, 1, (1,), float32)``; clipped; non-finite, mis-shaped or
+    unknown-agent actions raise ``ValueError``. Held for one control step (20 ms).
 
     | action_mode | meaning |
     |---|---|
@@ -333,9 +332,9 @@ class TagaPairEnv(ParallelEnv):
     Actions are checked but ignored (u0_hip stays 0) with ``higher_center=False`` and
     until the interaction starts (obs 70).
 
-    ## Observation space (per agent)
+    ## Observation Space
 
-    ``Box(-1e4, 1e4, (71,), float32)`` (``envs.observation``):
+    Per agent: ``Box(-1e4, 1e4, (71,), float32)`` (``envs.observation``):
 
     {observation_table}
 
@@ -354,7 +353,16 @@ class TagaPairEnv(ParallelEnv):
     ``reward_mode="shared"`` gives both agents the mean, ``"individual"`` each its own
     (they differ only in the alive and fall terms).
 
-    ## Episode end
+    ## Starting State
+
+    Both bipeds start as ``TagaBiped-v0``'s (the hip at rest 1.09 m above the terrain at
+    x = 0, scaled by the leg length; ``init_noise`` on each biped's link angles) on the same
+    terrain, u0_hip 0. With ``phase_offset`` the later biped is held frozen at that state
+    for its share of a stride. ``reset(seed=...)`` seeds the draws of ``character_ranges``,
+    ``phase_offset_range``, the terrain, the noise and the action spaces: the same seed
+    gives the same episode.
+
+    ## Episode End
 
     Terminated for both agents when either biped falls (hip below 0.6 m above the
     terrain) or its simulation diverges; truncated after ``max_cycles`` steps (default
@@ -431,7 +439,7 @@ class TagaPairEnv(ParallelEnv):
     episode's draw). ``reset(seed=...)`` seeds those draws, the terrain, the noise and the
     action spaces: the same seed gives the same episode.
 
-    ## Version history
+    ## Version History
 
     * v0: initial release.
     """

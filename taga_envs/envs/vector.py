@@ -67,22 +67,47 @@ def check_autoreset_mode(value: Any) -> AutoresetMode:
 class TagaBipedVectorEnv(VectorEnv):
     """Native batch of ``num_envs`` TagaBiped-v0 envs (same kwargs as the single env).
 
-    ``terrain`` may also be a list of ``num_envs`` terrain sources (per-env terrain),
-    and ``curriculum`` is copied per env (each env advances on its own episodes).
-    ``render_mode="rgb_array"`` returns one frame per env. ``max_episode_steps``
-    (default 1000; ``gym.make_vec`` passes its kwarg or the registered 1000) truncates.
+    ## Description
+
+    ``num_envs`` bipeds of ``TagaBipedEnv`` in one batch, all stepped by one kernel call.
+    Env i is bit-identical to a single ``TagaBipedEnv`` reset with ``seed + i`` and given
+    the same actions. ``gym.make_vec("TagaBiped-v0", num_envs=N,
+    vectorization_mode="vector_entry_point")`` returns this env.
+
+    ## Action Space
+
+    ``Box(-1, 1, (num_envs, k), float32)``, each row as the single env's action
+    (``single_action_space``). The caller's action array is never modified.
+
+    ## Observation Space
+
+    ``Box(-1e4, 1e4, (num_envs, 62), float32)``, each row as the single env's observation
+    (``single_observation_space``).
+
+    ## Rewards
+
+    The single env's, per env: ``(num_envs,)`` float64.
+
+    ## Starting State
+
+    The single env's, per env; ``reset(seed=s)`` seeds env i with ``s + i`` (or give a list
+    of ``num_envs`` seeds, None for a fresh one).
+
+    ## Episode End
+
+    The single env's, per env. ``max_episode_steps`` (default 1000; ``gym.make_vec``
+    passes its kwarg or the registered 1000) truncates. Autoreset is Gymnasium 1.x's
+    ``AutoresetMode.NEXT_STEP``: an env that ended on step t returns its reset observation
+    on step t + 1 (reward 0, not ended, its action ignored). With
+    ``autoreset_mode=AutoresetMode.DISABLED`` (TorchRL's ``GymWrapper`` asks for it) ended
+    envs wait for ``reset(options={"reset_mask": mask})``; a step before raises.
+
+    ## Info
 
     Infos after ``reset`` and ``step`` carry the single env's keys (``INFO_KEYS``, plus
     ``level`` with a curriculum) as numeric arrays of ``num_envs`` entries, each with its
     Gymnasium ``_key`` mask (after ``reset(options={"reset_mask": mask})``: ``mask``).
-    ``terrain_specs`` holds every env's terrain as its spec string. The caller's action
-    array is never modified.
-
-    ``autoreset_mode``: ``AutoresetMode.NEXT_STEP`` (default) or ``DISABLED`` (or their
-    strings ``"NextStep"``, ``"Disabled"``; ``metadata["autoreset_mode"]`` and the
-    ``autoreset_mode`` attribute say which). With ``DISABLED`` (TorchRL's ``GymWrapper``
-    asks for it) ended envs wait for ``reset(options={"reset_mask": mask})``; a step
-    before raises.
+    ``terrain_specs`` holds every env's terrain as its spec string.
 
     ## State save and restore
 
@@ -93,6 +118,20 @@ class TagaBipedVectorEnv(VectorEnv):
     into env j; the envs then continue bit for bit. A snapshot of another env kind,
     ``num_envs``, action mode, ``dt``, ``control_dt``, ``params`` or curriculum is
     refused with a ``ValueError``.
+
+    ## Arguments
+
+    ``num_envs``, then the single env's keyword arguments. ``terrain`` may also be a list
+    of ``num_envs`` terrain sources (per-env terrain), and ``curriculum`` is copied per env
+    (each env advances on its own episodes). ``render_mode="rgb_array"`` returns one frame
+    per env. ``max_episode_steps`` must be an integer (there is no wrapper to defer to).
+    ``autoreset_mode``: ``AutoresetMode.NEXT_STEP`` (default) or ``DISABLED`` (or their
+    strings ``"NextStep"``, ``"Disabled"``); ``metadata["autoreset_mode"]`` and the
+    ``autoreset_mode`` attribute say which.
+
+    ## Version History
+
+    * v0: initial release.
     """
 
     metadata = {"render_modes": ["rgb_array"], "render_fps": 50, "autoreset_mode": AutoresetMode.NEXT_STEP}

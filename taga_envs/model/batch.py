@@ -636,7 +636,7 @@ class BipedBatch:
 
     @property
     def work(self) -> np.ndarray:
-        """``(N,)`` work sum |torque x joint speed| dt since reset (J)."""
+        """``(N,)`` work, the sum of ``|torque x joint speed| dt`` since reset (J)."""
         return self._get(self.aux, AUX_WORK)
 
     @property

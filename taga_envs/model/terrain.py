@@ -245,7 +245,7 @@ class Sinusoid(Terrain):
 @dataclass(frozen=True)
 class Irregular(Terrain):
     """Seeded smooth random ground from ``start``: knots every ``correlation_length`` m
-    with N(0, ``roughness``^2) heights (the first one 0), joined by smoothstep so the
+    with N(0, ``roughness**2``) heights (the first one 0), joined by smoothstep so the
     ground is C1. The correlation length must exceed a step (about 0.85 m)."""
 
     seed: int = 0

@@ -21,7 +21,7 @@ from taga_envs.model import NOMINAL, BipedBatch, Flat
 
 
 def _table_rows(doc: str) -> list[tuple[str, str, str]]:
-    section = doc[doc.index("## Observation space"):doc.index("## Rewards")]
+    section = doc[doc.index("## Observation Space"):doc.index("## Rewards")]
     rows = re.findall(r"^\s*\| ([0-9-]+) \| (.+?) \| (.+?) \|$", section, re.M)
     return rows
 
