@@ -21,6 +21,7 @@ extensions = [
     "myst_parser",
     "sphinx.ext.autodoc",
     "sphinx.ext.napoleon",
+    "taga_docs",
 ]
 
 source_suffix = {".md": "markdown"}
