@@ -49,7 +49,7 @@ import numpy as np
 import yaml
 
 from agents.bench_draw import draw_suite, fresh_seed, suite_yaml
-from agents.config import REPO_ROOT, BenchConfig, eval_env_kwargs, read_yaml
+from agents.config import BenchConfig, eval_env_kwargs, read_yaml
 from taga_envs import data
 from taga_envs.console import OneLineParser
 from taga_envs.envs.core import CONTROL_DT, episode_succeeded
@@ -131,13 +131,7 @@ def resolve_model(value: str | Path, field: str = "model") -> Path:
     path = Path(value)
     if path.exists():
         return path
-    try:
-        return data.resolve("models", str(value), field)
-    except ValueError:
-        checkout = REPO_ROOT / "models" / f"{value}.zip"  # a checkout that keeps them at its root
-        if "/" not in str(value) and checkout.is_file():
-            return checkout
-        raise
+    return data.resolve("models", str(value), field)
 
 
 def _run_config(model_path: str | Path) -> dict[str, Any] | None:
@@ -739,7 +733,7 @@ def bench(config: str | Path | Mapping[str, Any] | None = None, *, seed: int | N
     if run_dir is not None:
         write_report(rows, run_dir, traces)
         write_results(rows, cfg, run_dir / RESULTS_FILE)
-        (run_dir / SUITE_FILE).write_text(suite_text)
+        (run_dir / SUITE_FILE).write_text(suite_text, encoding="utf-8", newline="\n")
         bench.last_run_dir = run_dir  # type: ignore[attr-defined]
     return rows
 
@@ -865,7 +859,7 @@ def main(argv: Sequence[str] | None = None) -> int:
             cfg, text = drawn_suite({**raw, "out_dir": None}, args.seed, origin)
             path = Path(args.out_dir) / f"{cfg['name']}.yaml"
             path.parent.mkdir(parents=True, exist_ok=True)
-            path.write_text(text)
+            path.write_text(text, encoding="utf-8", newline="\n")  # the same bytes on any OS
             print(path)
             return 0
         rows = bench(raw, seed=args.seed, log=sys.stderr, origin=origin)
