@@ -15,7 +15,7 @@ Chosen constants (the papers give none): tau0 = 1.0 s, c1 = 0.5 /m, c2 = 2.0 s/m
 (``TAU0``, ``C1``, ``C2``), rate limited to |du0_hip/dt| <= 0.5 /s (``RATE_SCALE``) by the
 action bound; the touchdown pulse -0.75 for 0.4 s into the other biped's same-side hip
 flexor (``PULSE_AMPLITUDE``, ``PULSE_DURATION``); the claim parameters ``CORRECTED_1991``.
-How they were chosen, and what they give: ``docs/pair-coupling.md``.
+How they were chosen, and what they give: ``docs/rationale/pair-coupling.md``.
 """
 
 from __future__ import annotations

@@ -16,7 +16,7 @@ free periods are there: the frequency difference that the pulses would have to e
 for a coordinator whose drives settle at that point. ``--a2`` also walks each biped_1
 character with its sensory gain a2 scaled by each factor given (the pair env's
 ``gate_gain_rate`` moves that factor): a lower a2 lengthens the period at every drive.
-``docs/pair-env-notes.md`` reads it.
+``docs/rationale/pair-coordinator.md`` reads it.
 
     python scripts/free_walk_curves.py --character leg_scale=0.95 leg_scale=1.05 --json curves.json
     python scripts/free_walk_curves.py --character leg_scale=0.955 --a2 0.85,0.9,0.95,1

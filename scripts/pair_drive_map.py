@@ -13,7 +13,7 @@ Per row the script prints the time to lock (s, |dphi| <= 0.05 from then on), the
 phase difference over the last 10 strides (cycles) and the step-length difference (%).
 A coordinator bounded by ``--u0-hip-limit`` can only hold the pair locked (|dphi| <=
 0.05) at equal speed where some point inside the bound has both;
-``docs/pair-env-notes.md`` reads the maps for leg length x 1.05 and for the common drive.
+``docs/rationale/pair-coordinator.md`` reads the maps for leg length x 1.05 and for the common drive.
 
     python scripts/pair_drive_map.py --character leg_scale=1.05 --own -1,-0.8,-0.6 \\
         --other -1,-0.9 --json map.json

@@ -19,7 +19,7 @@
 # shadow still walks costs shadow_fall more, and the start of that episode (terrain,
 # pending pushes, initial noise) goes into a buffer that half of the later episodes
 # restart from (shadow_replay). The policy so learns from the start which falls the CPG
-# would not have taken. Measured (docs/biped-agent-notes.md): seed 0 loses none of the
+# would not have taken. Measured (docs/rationale/biped-agent.md): seed 0 loses none of the
 # 1294 runs of fourteen biped suites; seeds 1 and 2 lose 14 and 3 (backward pushes), so
 # the recipe does not make every seed safe. The shadow in a second stage only (after
 # 5.5 M steps without it) loses 0, 41 and 14 of five suites' 422 runs with seeds 0-2,
@@ -54,7 +54,7 @@ env:
   # some component is outside it on every step). The price is on |a| (action_norm
   # absolute), not a**2: with the square a small correction costs almost nothing.
   # Measured without the shadow, seed 0, five biped suites (420 runs): |a| lost none,
-  # a**2 (weight 0.5) 10, all backward pushes (docs/biped-agent-notes.md).
+  # a**2 (weight 0.5) 10, all backward pushes (docs/rationale/biped-agent.md).
   target_speed: 1.3
   reward_weights: {forward: 1.0, alive: 2.0, energy: 0.0, fall: 10.0, action: 1.0, action_norm: absolute}
 ppo:

@@ -5,7 +5,7 @@
 # step lengths, and the residual pays action * a**2 per step: it is used to lock faster
 # and to close what equation (5) leaves (leg length x 1.03 settles at 0.05 cycles).
 # The hip drives may go to +-1.6 (u0_hip_limit; the env's default is 1.0): a slower pair
-# locks mismatches that equation (5) cannot, leg x 1.05 included (docs/pair-env-notes.md).
+# locks mismatches that equation (5) cannot, leg x 1.05 included (docs/rationale/pair-coordinator.md).
 # Observations are normalized (VecNormalize). Budget: 30 minutes of wall-clock.
 name: pair_sync
 kind: pair
@@ -13,7 +13,7 @@ seed: 0
 n_envs: 20                      # pairs -> 40 SB3 envs
 total_timesteps: 4000000         # the committed model got 3.8 M within the budget; three
                                  # seeds run to 8.0 M were worse at the end than at 4.0 M
-                                 # (their checkpoints, docs/pair-env-notes.md)
+                                 # (their checkpoints, docs/rationale/pair-coordinator.md)
 time_limit_minutes: 30
 normalize: true
 env:
@@ -27,7 +27,7 @@ env:
   # it. The last, mass x 1.18, falls at 2.76 s before the interaction (CORRECTED_1991
   # walks x 1.15, not x 1.16); x 1.14 in its place (three seeds) was worse. Drawing the
   # characters and starts per reset (env.character_ranges, env.phase_offset_range) was
-  # worse too (docs/pair-env-notes.md).
+  # worse too (docs/rationale/pair-coordinator.md).
   character: [{u0_offset: 0.1}, {u0_offset: -0.2}, {leg_scale: 1.02}, {mass_scale: 1.05},
               {u0_offset: 0.25}, {u0_offset: -0.1}, {leg_scale: 0.98}, {mass_scale: 0.93},
               {mass_scale: 1.08}, {mass_scale: 1.13}, {mass_scale: 0.9}, {leg_scale: 1.04},
@@ -39,7 +39,7 @@ env:
   # it is equation (5) bit for bit. Without it three seeds locked a few ms after equation
   # (5) on most runs both lock (the same stride, a slightly shifted gait); with it still
   # later on 7-8 of 9 (the policy keeps acting, with a common bias that slows both bipeds:
-  # docs/pair-env-notes.md), but 16/18 held-out runs locked for two of three seeds (12-16
+  # docs/rationale/pair-coordinator.md), but 16/18 held-out runs locked for two of three seeds (12-16
   # without).
   residual_deadzone: 0.1
   # With +-1.0 (three seeds, 16 pairs) the mean drive ran into the bound and leg x 1.05
@@ -51,7 +51,7 @@ env:
   # them, at its own time, bit for bit; the residual then locks the rest (slowing the
   # pair) and trims the step lengths. With 1.6 and this delay (three seeds, 3.8 M steps)
   # two seeds locked every default and held-out run, never later on 7 of 9 and 7 of 7,
-  # within 0.033 % on the default benchmark (docs/pair-env-notes.md).
+  # within 0.033 % on the default benchmark (docs/rationale/pair-coordinator.md).
   residual_delay: 8.5
   phase_offset: [0.2, -0.25, 0.35, -0.4, 0.5, 0.25, -0.35, 0.4,
                  0.48, -0.42, 0.4, -0.48, 0.15, 0.38, -0.2, 0.5,
@@ -63,11 +63,11 @@ env:
   # made the coordinator lock strides earlier and close the step lengths (seed 0,
   # default benchmark: max step-length difference 0.21 % -> 0.04 %). Tried beside it, on
   # seed 0: drive 0.3 (a price on the mean of the two hip drives; see
-  # docs/pair-env-notes.md) and distance 1.0 / speed 0.1, both no better held out; drive
+  # docs/rationale/pair-coordinator.md) and distance 1.0 / speed 0.1, both no better held out; drive
   # 1.0 with lock 0.5 (two seeds) locked a stride later than equation 5 on most runs;
   # lock 2.0 (three seeds) and action_mode differential (three seeds) were worse; so was
   # env.residual_delay 17 and 9 with the +-1 bound (three seeds each: 0.2-0.7 %
-  # step-length difference and fewer locks; docs/pair-env-notes.md), and lock_band 0.015
+  # step-length difference and fewer locks; docs/rationale/pair-coordinator.md), and lock_band 0.015
   # (three seeds behind the phase gate: 0.10-0.60 %).
   reward_weights: {phase: 2.0, action: 0.5, lock: 1.0, lock_band: 0.04}
 ppo:
@@ -91,11 +91,11 @@ eval:
   # (envs/gate.py). Training with the phase gate (three seeds, 8 M and 4 M steps)
   # learned much less; the committed model, trained with the time gate and run behind the
   # phase gate, is no later than equation (5) on every run both lock, in both suites (not
-  # every seed is: docs/pair-env-notes.md). gate_slowing: behind the open gate, both drives are lowered
+  # every seed is: docs/rationale/pair-coordinator.md). gate_slowing: behind the open gate, both drives are lowered
   # together while the pair is outside 0.03 cycles (envs/gate.py), which locks the steady
-  # errors equation (5) leaves on shorter legs (docs/pair-env-notes.md, "gate_slowing").
+  # errors equation (5) leaves on shorter legs (docs/rationale/pair-coordinator.md, "gate_slowing").
   # gate_gain_rate: behind the open gate each biped's sensory gain a2 moves against its
-  # phase lead, which locks legs shorter than about x 0.958 (docs/pair-env-notes.md,
+  # phase lead, which locks legs shorter than about x 0.958 (docs/rationale/pair-coordinator.md,
   # "gate_gain_rate"; at 0.3, with the gate's GATE_PROGRESS at 0.06: "GATE_PROGRESS"),
   # and walks with that integral minus 1.0 x dphi ("gate_gain_proportional"). There
   # equation (5)'s hip-distance term also counts 1 + 3 times ("gate_distance_gain").

@@ -41,7 +41,8 @@ from .observation import BIPED_OBSERVATION, PROBE_INPUTS, STATE_INPUTS, fastpath
 ACTION_MODES = ("u0", "u0+gains", "u0+gains+hip")
 ACTION_NORMS = ("squared", "absolute")  # RewardWeights.action_norm: the action price on a**2 or |a|
 ENV_DT = 2e-4
-"""RK4 step of the envs (s): the stable bound of spec section 5 (why: ``docs/env-notes.md``)."""
+"""RK4 step of the envs (s): the stable bound ``model.params.DT_MAX``
+(why: ``docs/rationale/integration.md``)."""
 CONTROL_DT = 0.02
 """Default control step of every env (s): one action per 20 ms, 100 RK4 steps of ``ENV_DT``."""
 U0_RANGE = 1.5

@@ -1,7 +1,7 @@
 """``PhaseGate``: when a pair's learned residual starts acting (``residual_gate="phase"``).
 
 Equation (5) locks most pairs on its own; a residual that acts while it converges moves
-the gait and, measured, locks a few ms to a stride later (docs/pair-env-notes.md). The
+the gait and, measured, locks a few ms to a stride later (docs/rationale/pair-coordinator.md). The
 phase gate keeps each pair on equation (5) alone, bit for bit, until the pair's phase
 difference says that equation (5) has done what it can:
 
@@ -24,7 +24,7 @@ hip drives together while the last stride's mean |dphi| is above ``GATE_BAND``, 
 that rate (rate-action units, full from ``GATE_BAND + GATE_SETTLED`` on). A pair that
 equation (5) leaves at a steady error (shorter legs past about x 0.965: 0.06-0.12 cycles)
 locks when both bipeds walk slower, which a memoryless residual trained on fixed pairs does
-not keep doing until the error is gone (docs/pair-env-notes.md, "gate_slowing").
+not keep doing until the error is gone (docs/rationale/pair-coordinator.md, "gate_slowing").
 
 ``PhaseGate.adapt_gain``: with the env's ``gate_gain_rate``, an open gate also moves each
 biped's sensory gain a2 (``GATE_GAIN``, the contralateral thigh's feedback onto the hip
@@ -34,12 +34,12 @@ A lower a2 lengthens a biped's free stride period and a higher one shortens it, 
 hip drive, so the leader slows its rhythm and the follower quickens its own until the
 steady phase error is gone. The hip drives alone cannot do that: at equal speed, the free
 periods of shorter legs than about x 0.958 stay further apart than the pulses pull
-together (docs/pair-env-notes.md, "gate_gain_rate"). Every row is a pair; the arithmetic of
+together (docs/rationale/pair-coordinator.md, "gate_gain_rate"). Every row is a pair; the arithmetic of
 one row does not depend on the others, so one env (one row) and the batched adapter (K
 rows) give the same bits. With the env's ``gate_gain_proportional`` the factor each biped
 walks with is that integral minus the proportional part times dphi (within the same
 bound): without it the integral winds up while the pulses close a large error behind an
-early gate, and the phase overshoots to the other side (docs/pair-env-notes.md,
+early gate, and the phase overshoots to the other side (docs/rationale/pair-coordinator.md,
 "gate_gain_proportional").
 
 ``PhaseGate.stiffened``: with the env's ``gate_distance_gain``, an open gate also adds that
@@ -47,7 +47,7 @@ many times equation (5)'s hip-distance term (c1 dx / tau0) to each biped's rate 
 Equation (5)'s own loop (c1 = 0.5) closes the hip distance an anti-phase start leaves
 (0.2-0.3 m at a lock at 15-19 s) over some 15 s, the last centimetres still moving when the
 benchmark reads the step lengths at 40 s; once the phase is the gate's, the stiffer loop
-closes it in time (docs/pair-env-notes.md, "gate_distance_gain").
+closes it in time (docs/rationale/pair-coordinator.md, "gate_distance_gain").
 """
 
 from __future__ import annotations
@@ -72,7 +72,7 @@ counts as equation (5) converging. From anti-phase, equation (5) often creeps fr
 0.2 to 0.05 cycles at 5-8 % a stride for 10 s or more (a lock at 18-29 s, the step lengths
 still settling at 40 s); at 0.06 that creep is a stall, and the rules behind the open gate
 close it, where 0.03 would count it as progress and leave the pair to equation (5)
-(docs/pair-env-notes.md, "GATE_PROGRESS")."""
+(docs/rationale/pair-coordinator.md, "GATE_PROGRESS")."""
 GATE_STALL_MAX = 0.4
 """Stride-mean |dphi| (cycles) above which no progress does not count as a stall: the pair
 is still near anti-phase (0.5), which it leaves slowly."""

@@ -78,14 +78,14 @@ from .observation import PAIR_EXTRA, PAIR_OBS_SIZE, PAIR_OWN_ROW
 AGENTS = ("biped_0", "biped_1")
 U0_HIP_LIMIT_MAX = 3.0
 """The largest ``u0_hip_limit`` the env takes (a hip drive past about -2 stops the walk:
-docs/pair-env-notes.md)."""
+docs/rationale/pair-coordinator.md)."""
 RATE_SCALE = 0.5
 """``action_mode="rate"``: d(u0_hip)/dt = RATE_SCALE * a (1/s), a in [-1, 1]."""
 DEFAULT_CHARACTER: dict[str, float] = {"u0_offset": 0.15, "leg_scale": 1.0, "mass_scale": 1.0}
 """biped_1's default difference from biped_0 (``character_params``): u0 + 0.15, a slightly
-faster walker (measured drift in ``docs/pair-env-notes.md``)."""
+faster walker (measured drift in ``docs/rationale/pair-coupling.md``)."""
 EQ5_TAU0 = 1.0
-"""Time constant of equation (5) (s); constants measured in ``docs/pair-coupling.md``."""
+"""Time constant of equation (5) (s); constants measured in ``docs/rationale/pair-coupling.md``."""
 EQ5_C1 = 0.5
 """Position gain of equation (5) (1/m)."""
 EQ5_C2 = 2.0
@@ -143,7 +143,7 @@ def residual_action(mode: str, action: np.ndarray, deadzone: float,
         return residual
     # Equation (5) moves the two drives by opposite amounts, so their mean has no restoring
     # force: a residual common to both agents would integrate it (a slower pair that locks
-    # later, docs/pair-env-notes.md). Only the difference acts, and the mean stays put.
+    # later, docs/rationale/pair-coordinator.md). Only the difference acts, and the mean stays put.
     half = 0.5 * (residual[0::2] - residual[1::2])
     out = np.empty_like(residual)
     out[0::2], out[1::2] = half, -half
@@ -432,7 +432,7 @@ class TagaPairEnv(ParallelEnv):
     ``u0_hip_limit`` (in [0,
     3]): the bound of every hip drive; equation (5) alone stays well inside 1, and a
     slower pair (mean drive down to about -1.6) locks mismatches that it cannot
-    (``docs/pair-env-notes.md``). ``character_ranges`` (instead of ``character``): a
+    (``docs/rationale/pair-coordinator.md``). ``character_ranges`` (instead of ``character``): a
     list of boxes ``{key: [low, high]}`` over the character keys; every reset picks a box
     and draws biped_1's character in it; ``phase_offset_range`` ``[low, high]`` draws the
     start phase (``envs.mismatch``; ``env.character`` and ``env.phase_offset`` hold the

@@ -41,7 +41,8 @@ MAX_SPAN_CHUNKS = 50
 """Longest speculative span (chunks; 0.1 s, well under a step, so a foot touches down at
 most once in it and a failed span wastes little)."""
 PULSE_AMPLITUDE = -0.75
-"""Default pulse added to a hip flexor neuron's input (< 0 inhibitory; ``docs/pair-env-notes.md``)."""
+"""Default pulse added to a hip flexor neuron's input (< 0 inhibitory;
+``docs/rationale/pair-coupling.md``)."""
 PULSE_DURATION = 0.4
 """Default pulse duration (s); rounded to whole 2 ms chunks."""
 HIP_FLEXOR_NEURONS = (0, 2)

@@ -90,25 +90,25 @@ eval:
     # Deployment settings (evaluate and bench read eval.env; training ran the time gate of
     # env.residual_delay 8.5). residual_gate phase: the residual waits for the phase gate,
     # equation (5) alone until the pair is within 0.03 cycles, or two strides within 0.05,
-    # or, from 4 s of interaction on, stalls below 0.4 (docs/pair-env-notes.md, "residual_gate").
+    # or, from 4 s of interaction on, stalls below 0.4 (docs/rationale/pair-coordinator.md, "residual_gate").
     residual_gate: phase
     residual_delay: 4.0
     # Behind the open gate both drives are lowered together while the pair is outside 0.03
-    # cycles, at up to 0.3 (docs/pair-env-notes.md, "gate_slowing").
+    # cycles, at up to 0.3 (docs/rationale/pair-coordinator.md, "gate_slowing").
     gate_slowing: 0.3
     # Behind the open gate each biped's sensory gain a2 moves against its phase lead at 0.3
     # per s per cycle, within x 0.8-1.2, which locks the shorter legs the hip drives cannot
-    # (docs/pair-env-notes.md, "gate_gain_rate"); with the gate's GATE_PROGRESS at 0.06,
+    # (docs/rationale/pair-coordinator.md, "gate_gain_rate"); with the gate's GATE_PROGRESS at 0.06,
     # equation (5)'s creep from anti-phase counts as a stall, which the rules close sooner
-    # (docs/pair-env-notes.md, "GATE_PROGRESS").
+    # (docs/rationale/pair-coordinator.md, "GATE_PROGRESS").
     gate_gain_rate: 0.3
     # The a2 factor a biped walks with is the integral above minus 1.0 x dphi, which damps
-    # the integral's overshoot behind an early gate (docs/pair-env-notes.md,
+    # the integral's overshoot behind an early gate (docs/rationale/pair-coordinator.md,
     # "gate_gain_proportional").
     gate_gain_proportional: 1.0
     # Behind the open gate equation (5)'s hip-distance term counts 1 + 3 times, which closes
     # the distance an anti-phase start leaves before the step lengths are read
-    # (docs/pair-env-notes.md, "gate_distance_gain").
+    # (docs/rationale/pair-coordinator.md, "gate_distance_gain").
     gate_distance_gain: 3.0
   eval_freq: 250000
   n_eval_episodes: 4
