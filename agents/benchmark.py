@@ -27,6 +27,11 @@ used, runs every contender on it and keeps ``suite.yaml`` beside the results. Ch
 model first, then draw: the result is one anyone can repeat, on any machine, from the
 command and seed in ``suite.yaml``'s header (``--draw --dry-run`` writes only the suite).
 
+At the start the command says on stderr what it runs (the suites, the runs per suite and
+contender, the models, the run folder; an empty config, an empty file or ``{}``, runs the
+defaults and says ``all defaults``), then counts the runs done (a bar on a terminal, else
+a line every tenth); stdout holds the summary tables and the run folder.
+
     taga-envs bench --suite heldout --biped-model biped_terrain --pair-model pair_sync
     taga-envs bench --draw --seed 4711 --biped-model biped_terrain
     taga-envs bench --draw configs/bench/drawn_anti.yaml --pair-model pair_sync
@@ -48,7 +53,7 @@ from typing import Any, TextIO
 import numpy as np
 import yaml
 
-from agents.bench_draw import draw_suite, fresh_seed, suite_yaml
+from agents.bench_draw import DEFAULT_DRAW, draw_suite, fresh_seed, suite_yaml
 from agents.config import BenchConfig, eval_env_kwargs, read_yaml
 from taga_envs import data
 from taga_envs.console import OneLineParser
@@ -650,8 +655,6 @@ def drawn_suite(config: str | Path | Mapping[str, Any], seed: int | None = None,
     else a fresh one): ``(config, yaml_text)``, the config with its models and ``out_dir``,
     the text its conditions as bench YAML under a header naming the command (``origin``,
     e.g. ``--draw``; default ``--config <path>``) and the seed."""
-    from agents.bench_draw import DEFAULT_DRAW
-
     spec = BenchConfig.load(config)
     if spec.draw is None:
         raise ValueError(f"{config if isinstance(config, (str, Path)) else '<dict>'}: no draw: block "

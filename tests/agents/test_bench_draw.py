@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import hashlib
 import io
+import json
 from pathlib import Path
 
 import pytest
@@ -95,7 +96,8 @@ def test_a_tiny_drawn_suite_runs_and_its_yaml_runs_again(tmp_path):
     assert run_dir.name.startswith("tiny_drawn_s4-")
     suite = run_dir / benchmark.SUITE_FILE
     assert suite.read_text() == benchmark.drawn_suite(TINY_DRAW, 4)[1]
-    assert (run_dir / benchmark.RESULTS_FILE).is_file()
+    record = json.loads((run_dir / benchmark.RESULTS_FILE).read_text())
+    assert record["config"]["draw"] == {"seed": 4, "command": "agents.benchmark.bench(<dict>, seed=4)"}
     again = BenchConfig.load(suite).to_dict()
     assert {r["condition"] for r in rows if r["suite"] == "biped"} == {
         c["condition"] for c in benchmark.biped_conditions(again["biped"])}
@@ -180,6 +182,15 @@ def test_an_empty_config_says_all_defaults(tmp_path, capsys, monkeypatch):
     err = capsys.readouterr().err
     assert f"from --config {empty} (all defaults): biped: " in err
     assert "runs x 1 contender (fixed_cpg); pair: " in err
+
+
+def test_a_plain_run_keeps_its_conditions_as_a_suite_file(tmp_path, monkeypatch):
+    monkeypatch.setattr(benchmark, "bench_biped", lambda cfg, progress=None: [])
+    monkeypatch.setattr(benchmark, "bench_pair", lambda cfg, traces=None, progress=None: [])
+    tiny = ROOT / "configs" / "bench" / "tiny.yaml"
+    benchmark.bench({**yaml.safe_load(tiny.read_text()), "out_dir": str(tmp_path)})
+    suite = benchmark.bench.last_run_dir / benchmark.SUITE_FILE  # type: ignore[attr-defined]
+    assert BenchConfig.load(suite).to_dict() == BenchConfig.load(tiny).to_dict()
 
 
 def test_suite_resolves_a_shipped_name(tmp_path, capsys, monkeypatch):
