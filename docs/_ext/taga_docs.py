@@ -18,7 +18,8 @@ A block ``{taga-config} agents.config.TrainConfig`` (one or more dotted config c
 becomes the table of their keys (the same function, ``head="key"``): the train, bench and
 sweep YAML references. A block ``{taga-shipped} curricula`` (or ``suites``, ``models``)
 becomes the table of the files that ship with the package under that kind
-(``taga_envs.data.names``), each with the ``description`` its YAML holds. A block
+(``taga_envs.data.names``), each with the ``description`` its YAML holds (else the first
+sentence of its leading comment). A block
 ``{taga-cli} simulate`` becomes what ``taga-envs simulate --help`` prints.
 
 ``expand`` and ``render_env`` are plain functions of the page text: ``tests/docs`` reads
@@ -119,7 +120,19 @@ def _description(kind: str, name: str) -> str:
         return ""
     if kind == "models":
         return MODEL_KINDS.get(data.get("kind"), "")
-    return str(data.get("description", ""))
+    return str(data.get("description", "")) or _header_sentence(path.read_text())
+
+
+def _header_sentence(text: str) -> str:
+    """The first sentence of a YAML file's leading comment block ("" without one)."""
+    words = []
+    for line in text.splitlines():
+        if not line.startswith("#"):
+            break
+        words.append(line.lstrip("#").strip())
+    header = " ".join(w for w in words if w)
+    match = re.match(r"(.+?\.)(\s|$)", header)
+    return match.group(1) if match else header
 
 
 def render_shipped(kind: str) -> str:
