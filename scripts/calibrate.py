@@ -3,7 +3,7 @@
 
 Searches the 11 quantities of ``taga_envs.analysis.claims.PARAM_NAMES`` (ankle gains
 p_af in [20, 150] N m and p_ae in [40, 200] N m, u0 in [4.8, 6.5], a multiplier in
-[0.6, 1.6] on each feedback gain a1..a8 of ``CORRECTED_1991``; spec section 6) in
+[0.6, 1.6] on each feedback gain a1..a8 of ``CORRECTED_1991``; docs/model.md) in
 normalized [0, 1]^11 coordinates with box bounds, starting from ``CORRECTED_1991``.
 Every generation is scored by ``claims.evaluate`` (three batched ``simulate_batch``
 calls: flat + terrains for all, then the 280 N and 840 N pushes for those that walk

@@ -57,14 +57,14 @@ def _read_only(trajectory: Trajectory) -> Trajectory:
 @pytest.fixture(scope="session")
 def nominal_flat_run() -> Trajectory:
     """``NOMINAL`` (the calibrated set) walking 20 s on flat ground from the initial
-    condition of spec section 5: RK4 step 1e-4 s, a sample every 0.01 s."""
+    condition of docs/model.md: RK4 step 1e-4 s, a sample every 0.01 s."""
     return _read_only(simulate(NOMINAL, Flat(), duration=20.0))
 
 
 @pytest.fixture(scope="session")
 def corrected_flat_run() -> Trajectory:
     """``CORRECTED_1991`` walking 20 s on flat ground (step 1e-4 s, a sample every 0.01 s):
-    the reference gait of spec section 6."""
+    the reference gait of docs/model.md."""
     return _read_only(simulate(CORRECTED_1991, Flat(), duration=20.0))
 
 

@@ -1,5 +1,5 @@
 """Analyses of simulated gaits: walking / steadiness tests, step-cycle phase, and the
-claim suite used to calibrate the model against the seed paper (spec sections 6-7).
+claim suite used to calibrate the model against the seed paper (docs/model.md).
 
 * ``gait``: ``walked``, ``steady``, ``steady_period``, ``phase_at`` for one ``Trajectory``.
 * ``claims``: the per-candidate test suite (flat gait, pushes, slopes, rough ground)

@@ -1,5 +1,5 @@
 """The calibration claim suite: does a parameter set walk like a person AND meet the seed
-paper's robustness claims (spec sections 6-7)?
+paper's robustness claims (docs/model.md: the parameter sets and the paper's claims)?
 
 A candidate is 11 numbers (``PARAM_NAMES``): the ankle gains p_af, p_ae (N m), the tonic
 drive u0, and a multiplier on each feedback gain a1..a8 of ``CORRECTED_1991``; every
@@ -63,7 +63,7 @@ PARAM_NAMES: tuple[str, ...] = ("p_af", "p_ae", "u0", "a1", "a2", "a3", "a4", "a
 """Calibrated quantities: ankle flexor/extensor gains (N m), u0, multipliers on a1..a8."""
 LOWER = np.array([20.0, 40.0, 4.8] + [0.6] * 8)
 UPPER = np.array([150.0, 200.0, 6.5] + [1.6] * 8)
-"""Search box of spec section 6 (physical units)."""
+"""Search box of docs/model.md (physical units)."""
 
 CLAIMS: tuple[str, ...] = ("flat_walk", "flat_gait", "flat_steady", "push_280", "push_840_falls",
                            "uphill_10", "downhill_15", "sinusoid", "hill", "irregular")

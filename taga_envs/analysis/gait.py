@@ -1,7 +1,7 @@
 """Gait tests on one ``Trajectory``: did it walk, is the gait steady, what phase is it in.
 
 All times in s, speeds in m/s. The step cycle is counted from right touchdowns (the
-seed paper's convention, spec section 7): a stride is one right touchdown to the next.
+seed paper's convention, docs/model.md): a stride is one right touchdown to the next.
 """
 
 from __future__ import annotations

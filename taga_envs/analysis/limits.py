@@ -12,7 +12,7 @@ Where the slope starts matters: from the initial condition the stride settles on
 after about four strides (x ~ 7 m), and a slope that begins at x = 3 m meets the biped
 in that transient. For ``CORRECTED_1991`` (measured with this module, 1/800 resolution)
 the limits are +7.2 % / -17.8 % with ``start=3.0`` but +14.3 % / -18.1 % with
-``start=8.0``; the 9 % uphill fall of spec section 6 is a start-at-3-m effect. Pass
+``start=8.0``; the 9 % uphill fall of docs/model.md is a start-at-3-m effect. Pass
 ``start=8.0`` to test the seed's claim ("in the steady state of walking on a flat
 terrain, the terrain suddenly changes").
 """

@@ -48,7 +48,7 @@ from .ptc import (
 from .tasks import LOCAL, TaskRunner
 
 RIGHT_HIP_FLEXOR = HIP_FLEXOR_NEURONS[0]
-"""Neuron index (0-based) of the right hip flexor (neuron 1 of spec section 4)."""
+"""Neuron index (0-based) of the right hip flexor (neuron 1 of docs/model.md)."""
 LEFT_HIP_FLEXOR = HIP_FLEXOR_NEURONS[1]
 """Neuron index (0-based) of the left hip flexor (neuron 3)."""
 

@@ -39,7 +39,7 @@ from .ptc import steady_reference
 
 TARGETS = ("both", "right")
 """Where a touchdown's pulse goes. ``"both"``: a right (left) touchdown pulses the other
-biped's right (left) hip flexor (the pair env, the spec's same-side scheme); ``"right"``:
+biped's right (left) hip flexor (the pair env, the same-side scheme of docs/model.md); ``"right"``:
 only right touchdowns send a pulse, into the right hip flexor (the seed's Fig. 7A pulse)."""
 FINAL_STRIDES = 3
 SETTLE_STRIDES = 5

@@ -2,8 +2,8 @@
 
 A ``PairRecord`` holds one episode (hip positions and speeds every control step, and
 every touchdown of both bipeds; ``taga_envs.envs.rollout.rollout`` records one). The
-functions below measure, from it, what the seed paper's section 4 claims (spec
-``taga-model.md`` claims 6 and 7):
+functions below measure, from it, what the seed paper's section 4 claims about two
+coupled bipeds (``docs/reproduce.md``, Fig. 7 and Fig. 8):
 
 * ``phase_difference``: at each right touchdown of biped_0, how much later (cycles)
   biped_1's nearest right touchdown comes, in units of biped_0's stride period, wrapped

@@ -1,4 +1,4 @@
-"""Mechanical energy of a biped from its generalized coordinates (spec appendix)."""
+"""Mechanical energy of a biped from its generalized coordinates (docs/model.md)."""
 
 from __future__ import annotations
 

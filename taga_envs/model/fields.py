@@ -63,7 +63,7 @@ MAX_PUSHES = N_PUSH
 MAX_SLOPE_CHANGES = N_RAMP
 """Most slope changes one terrain may have (a hill takes 3)."""
 NEURONS = N_NEURONS
-"""Neurons of the rhythm generator (spec section 4); ``extra`` inputs are ``(N, NEURONS)``."""
+"""Neurons of the rhythm generator (docs/model.md); ``extra`` inputs are ``(N, NEURONS)``."""
 N_FEEDBACK_GAINS = 8
 """Sensory feedback gains a1..a8."""
 

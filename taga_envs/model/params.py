@@ -4,11 +4,11 @@ Every value is in SI units (kg, m, s, N, N m, rad). Constructing a dataclass wit
 non-physical value raises ``ValueError`` naming the field and the allowed range, so a
 bad parameter never reaches the kernel.
 
-Presets (spec section 6):
+Presets (docs/model.md):
 
 * ``PAPER_1991``: the published values (ankle gains p_af = 100, p_ae = 75), with the
-  spec's reference drive u0 = 5.74. With the consistent physics it does not walk
-  steadily (spec section 6); it is kept for comparison.
+  reference drive u0 = 5.74 of the papers. With the consistent physics it does not walk
+  steadily (docs/model.md); it is kept for comparison.
 * ``CORRECTED_1991``: published values with the ankle gains that walk under the
   consistent physics (p_af = 73.5, p_ae = 52.2) and u0 = 5.74. Never changes.
 * ``NOMINAL``: the project default, calibrated (see ``configs/calibration/nominal.json``):
@@ -25,7 +25,7 @@ from ..config import Config, ConfigError, build, nested, number
 from ..validation import real
 
 DT_MAX = 2.0e-4
-"""Largest stable RK4 step with the knee stop of spec section 2 (s)."""
+"""Largest stable RK4 step with the knee stop of docs/model.md (s)."""
 DT_MIN = 1.0e-6
 """Smallest RK4 step (s): 1/100 of the reference step 1e-4 s, already far below the
 integration error that matters, and the bound that keeps one second of simulated time
@@ -49,7 +49,7 @@ def _finite(default: float) -> Any:
 
 @dataclass(frozen=True)
 class BodyParams(Config):
-    """Masses (kg), lengths (m) and gravity (m/s^2) of spec section 1."""
+    """Masses (kg), lengths (m) and gravity (m/s^2) of docs/model.md."""
 
     hip_mass: float = _positive(48.0)  # M
     thigh_mass: float = _positive(7.0)  # m1
@@ -67,7 +67,7 @@ class BodyParams(Config):
 
 @dataclass(frozen=True)
 class JointParams(Config):
-    """Passive joint torques (spec section 2): hip/knee friction and the knee stop."""
+    """Passive joint torques (docs/model.md): hip/knee friction and the knee stop."""
 
     hip_damping: float = _nonnegative(10.0)  # b1, N m s (times |x5 - pi/2|)
     knee_damping: float = _nonnegative(10.0)  # b2, N m s
@@ -77,7 +77,7 @@ class JointParams(Config):
 
 @dataclass(frozen=True)
 class GroundParams(Config):
-    """Ground spring-damper (spec section 3)."""
+    """Ground spring-damper (docs/model.md)."""
 
     stiffness: float = _nonnegative(10000.0)  # kg, N/m
     damping: float = _nonnegative(1000.0)  # bg, N s/m
@@ -85,7 +85,7 @@ class GroundParams(Config):
 
 @dataclass(frozen=True)
 class NeuralParams(Config):
-    """Matsuoka oscillator constants (spec section 4). Time constants in s."""
+    """Matsuoka oscillator constants (docs/model.md). Time constants in s."""
 
     tau_hip: float = _positive(0.05)  # tau, neurons 1-4
     tau_adapt_hip: float = _positive(0.6)  # tau', neurons 1-4
@@ -116,7 +116,7 @@ def _gain(default: float) -> Any:
 
 @dataclass(frozen=True)
 class FeedbackGains(Config):
-    """Sensory feedback gains a1..a8 (spec section 4), dimensionless per rad."""
+    """Sensory feedback gains a1..a8 (docs/model.md), dimensionless per rad."""
 
     a1: float = _gain(1.5)
     a2: float = _gain(1.0)
@@ -187,7 +187,7 @@ NOMINAL = CORRECTED_1991.with_(
 )
 """The calibrated set (``scripts/calibrate.py``, CMA-ES, seed 1; record in
 ``configs/calibration/nominal.json``): ankle gains, u0 and a1-a8 moved from the published
-values so that the corrected physics meets the seed paper's claims (spec section 7)."""
+values so that the corrected physics meets the seed paper's claims (docs/model.md)."""
 
 NOMINAL_STRIDE_PERIOD = 1.185
 """Stride period (s) of ``NOMINAL`` on flat ground (measured 1.1844 s at dt = 2e-4 s): the

@@ -38,7 +38,7 @@ NEURON_NAMES = (
     "knee F R", "knee E R", "knee F L", "knee E L",
     "ankle F R", "ankle E R", "ankle F L", "ankle E L",
 )
-"""Neurons 1..12 in the order of spec section 4 (F flexor, E extensor, R/L leg)."""
+"""Neurons 1..12 in the order of docs/model.md (F flexor, E extensor, R/L leg)."""
 
 
 # --------------------------------------------------------------------------- kinematics
@@ -49,7 +49,7 @@ def stick_points_from_state(state_row: np.ndarray, l1: float, l2: float) -> np.n
     Args:
         state_row: a state vector ``(36,)`` (or a stack ``(..., 36)``): cols 0, 1 the hip
             x, y (m); 2..5 the thigh right, shank right, thigh left, shank left angles
-            (rad, the spec's convention: distal end at proximal + l (cos a, -sin a)).
+            (rad, the convention of docs/model.md: distal end at proximal + l (cos a, -sin a)).
         l1: thigh length (m).
         l2: shank length (m).
 

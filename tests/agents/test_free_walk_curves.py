@@ -8,7 +8,7 @@ import pytest
 
 
 def test_nominal_curve_matches_the_spec_gait_and_a_longer_leg_needs_a_slower_period(tmp_path, load_script):
-    """At u0_hip = 0 the nominal biped walks the spec's gait (period 1.098 s, stride
+    """At u0_hip = 0 the nominal biped walks the reference gait of docs/model.md (period 1.098 s, stride
     1.697 m, section 6); a lower drive walks slower with longer periods and shorter
     strides (claim 8's direction); leg x 1.05 strides longer at the same drive, and at the
     nominal speed its period is longer (a positive gap), which the JSON holds too."""

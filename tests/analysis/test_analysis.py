@@ -1,5 +1,5 @@
 """Analyses: push phase transition curves, pulse phase response and the two-biped map,
-slope limits, the u0 sweep (walk / run). Small resolutions; figures from spec sections 6-7
+slope limits, the u0 sweep (walk / run). Small resolutions; figures from docs/model.md
 and measured values of ``CORRECTED_1991``."""
 
 from __future__ import annotations

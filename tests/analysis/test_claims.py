@@ -1,4 +1,4 @@
-"""NOMINAL (the calibrated set) against the seed paper's claims (spec section 7)."""
+"""NOMINAL (the calibrated set) against the seed paper's claims (docs/model.md)."""
 
 from __future__ import annotations
 
