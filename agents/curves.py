@@ -15,7 +15,6 @@ bold, with the min-max band.
 
 from __future__ import annotations
 
-import argparse
 import json
 import re
 from collections.abc import Sequence
@@ -23,6 +22,8 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
+
+from taga_envs.console import EXIT_USAGE, OneLineParser, one_line
 
 CURVE_TAGS = {
     "train_reward": "rollout/ep_rew_mean",
@@ -171,7 +172,7 @@ def plot_seed_curves(runs: Sequence[dict[str, tuple[np.ndarray, np.ndarray]]], l
 
 def main(argv: Sequence[str] | None = None) -> int:
     """``curves RUN_DIR [RUN_DIR ...] [--out PNG] [--json FILE]``."""
-    parser = argparse.ArgumentParser(prog="taga-envs curves", description=__doc__.split("\n\n")[0])
+    parser = OneLineParser(prog="taga-envs curves", description=__doc__.split("\n\n")[0])
     parser.add_argument("run_dir", nargs="+", help="one run folder, or several (seeds of one config)")
     parser.add_argument("--out", default=None, help="PNG path (default FIRST_RUN_DIR/curves.png)")
     parser.add_argument("--json", default=None, help="also write the curves as JSON")
@@ -180,7 +181,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     try:
         runs = [learning_curves(d) for d in run_dirs]
     except ValueError as exc:
-        parser.exit(2, f"error: {exc}\n")
+        parser.exit(EXIT_USAGE, f"{parser.prog}: error: {one_line(exc)}\n")
     target = args.out or run_dirs[0] / "curves.png"
     if len(runs) == 1:
         out = plot_curves(runs[0], target, title=run_dirs[0].name)

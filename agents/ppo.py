@@ -3,8 +3,13 @@
 Read top to bottom, CleanRL style: the config (``agents.config.TrainConfig``), the env
 builders, ``train`` (one run folder per run) and ``evaluate`` (reload, measure, GIF).
 
-    python -m agents.ppo train --config configs/train/biped_terrain.yaml
-    python -m agents.ppo evaluate runs/biped_terrain-20260101-120000 --episodes 3 --gif walk.gif
+    taga-envs train --config configs/train/biped_terrain.yaml
+    taga-envs evaluate runs/biped_terrain-20260101-120000 --episodes 3 --gif walk.gif
+
+``taga-envs train`` says on stderr what it runs (the config in short, the step budget,
+the run folder) and how far it is: SB3's progress bar in a terminal (with tqdm and rich),
+else a line every 5 % of the steps. An empty config file is refused: a full default
+training takes hours, and an empty file is more likely a mistake than a wish.
 
 Config (YAML, rl-zoo3 style; ``base: other.yaml`` merges this file over another), read by
 ``agents.config.TrainConfig`` (every key's type and range declared there; errors name the
@@ -34,7 +39,8 @@ normalize              observation (and reward) normalization, SB3 ``VecNormaliz
                        (default), ``true`` (``norm_obs`` and ``norm_reward``, ``clip_obs`` 10) or a
                        mapping of ``NormalizeSettings``; its statistics are saved beside every model
                        (``<model>.vecnormalize.pkl``) and used, frozen, by ``evaluate`` and ``bench``
-progress_bar           SB3's progress bar (needs tqdm and rich), default false
+progress_bar           SB3's progress bar (needs tqdm and rich), default false; ``taga-envs train``
+                       shows it anyway when stderr is a terminal
 out_dir                parent of run folders, default ``runs``
 device                 torch device, default ``cpu``
 shadow_fall            biped: extra penalty on a fall where a fixed-CPG shadow of the same episode is
@@ -58,6 +64,7 @@ from __future__ import annotations
 import copy
 import datetime as _dt
 import json
+import sys
 from collections.abc import Callable, Mapping, Sequence
 from pathlib import Path
 from typing import Any
@@ -66,7 +73,7 @@ import numpy as np
 import yaml
 
 from agents.config import TrainConfig, eval_env_kwargs
-from taga_envs.console import OneLineParser
+from taga_envs.console import OneLineParser, one_line
 from taga_envs.envs.config import BipedEnvConfig, PairEnvConfig, env_kwargs
 
 # --- 1. the config: agents.config.TrainConfig (typed, one validator) -------------------------
@@ -318,16 +325,136 @@ def _rollout_reporter(report: Callable[[Mapping[str, Any]], None]) -> Any:
     return RolloutReport()
 
 
+# --- 3a. what a training says on stderr (``taga-envs train``) -------------------------------
+PROGRESS_EVERY = 0.05
+"""Share of the step budget between two progress lines (without a progress bar)."""
+FIRST_PROGRESS_S = 30.0
+"""Seconds after which the first progress line comes even before ``PROGRESS_EVERY`` of the
+steps (the rate and the time left, early in a training of hours)."""
+
+
+def _same(value: Any, default: Any) -> bool:
+    """Whether an env option's YAML value is its default (a list equals a tuple)."""
+    if isinstance(value, (list, tuple)) and isinstance(default, (list, tuple)):
+        return list(value) == list(default)
+    try:
+        return bool(value == default)
+    except Exception:  # noqa: BLE001 - arrays and other values without a plain ==
+        return False
+
+
+def _changed_env_options(cfg: Mapping[str, Any]) -> list[str]:
+    """``key=value`` of every ``env`` option of ``cfg`` that is not the env's default."""
+    import dataclasses
+
+    defaults = {f.name: f.default for f in dataclasses.fields(BipedEnvConfig if cfg["kind"] == "biped"
+                                                                else PairEnvConfig)}
+    return [f"{key}={json.dumps(value, default=str)}" for key, value in cfg["env"].items()
+            if key not in defaults or not _same(value, defaults[key])]
+
+
+def describe_training(loaded: TrainConfig, source: str, run_dir: Path) -> list[str]:
+    """The lines ``taga-envs train`` starts with: the resolved config in short (kind,
+    backend, envs, the step budget, curriculum, env options off their defaults, time
+    limit) and where the results go."""
+    cfg = loaded.to_dict()
+    stages = loaded.stage_configs() if cfg["stages"] else [loaded]
+    steps = [stage.total_timesteps for stage in stages]
+    budget = f"{sum(steps):,} env steps"
+    if len(steps) > 1:
+        budget += f" in {len(steps)} stages ({' + '.join(f'{n:,}' for n in steps)})"
+    parts = [f"kind {cfg['kind']}", f"backend {cfg['backend']}", f"{cfg['n_envs']} envs", budget]
+    if cfg["curriculum"] is not None:
+        parts.append(f"curriculum {cfg['curriculum']}")
+    changed = _changed_env_options(cfg)
+    parts.append(f"env {', '.join(changed)}" if changed else "env defaults")
+    if cfg["time_limit_minutes"] is not None:
+        parts.append(f"at most {cfg['time_limit_minutes']:g} min")
+    return [f"taga-envs train: {cfg['name']} from {source}: {'; '.join(parts)}",
+            f"taga-envs train: results in {run_dir}/ (config.yaml now; model.zip and training.json "
+            "at the end)"]
+
+
+def _progress_bar_wanted(cfg: Mapping[str, Any], verbose: bool) -> bool:
+    """SB3's progress bar: asked for by the config, or a talking training in a terminal
+    with tqdm and rich installed (SB3's bar needs both)."""
+    import importlib.util
+
+    if cfg["progress_bar"]:
+        return True
+    return (verbose and sys.stderr.isatty() and importlib.util.find_spec("tqdm") is not None
+            and importlib.util.find_spec("rich") is not None)
+
+
+def _progress_lines(total: int, label: str = "") -> Any:
+    """An SB3 callback that prints a line on stderr every ``PROGRESS_EVERY`` of ``total``
+    env steps (and once after ``FIRST_PROGRESS_S`` if that comes first): share done,
+    steps, seconds, steps per second, the time left, mean episode return."""
+    import time
+
+    from stable_baselines3.common.callbacks import BaseCallback
+
+    parts = round(1.0 / PROGRESS_EVERY)
+
+    class ProgressLines(BaseCallback):
+        def _on_training_start(self) -> None:
+            self._start = time.monotonic()
+            self._first = self.model.num_timesteps
+            self._next = 1
+            self._early = True  # the line after FIRST_PROGRESS_S is still to come
+
+        def _on_step(self) -> bool:
+            done = self.model.num_timesteps - self._first
+            seconds = time.monotonic() - self._start
+            early = self._early and seconds >= FIRST_PROGRESS_S
+            if self._next > parts or (done * parts < self._next * total and not early):
+                return True  # SB3 ends on whole rollouts: past 100 % only the end line follows
+            self._early = False
+            self._next = max(self._next, done * parts // total + 1)
+            rate = done / max(seconds, 1e-9)
+            left = f", about {max(total - done, 0) / rate / 60:.0f} min left" if 0 < done < total else ""
+            episodes = [e["r"] for e in self.model.ep_info_buffer]
+            mean = f", mean episode return {np.mean(episodes):.1f}" if episodes else ""
+            share = min(100 * done // total, 100)
+            print(f"taga-envs train: {label}{share:3d} % ({done:,} of {total:,} steps), {seconds:.0f} s, "
+                  f"{rate:,.0f} steps/s{left}{mean}", file=sys.stderr, flush=True)
+            return True
+
+        def _on_training_end(self) -> None:
+            done = self.model.num_timesteps - self._first
+            print(f"taga-envs train: {label}done, {done:,} steps (whole rollouts) in "
+                  f"{time.monotonic() - self._start:.0f} s", file=sys.stderr, flush=True)
+
+    return ProgressLines()
+
+
+def _refuse_empty(config: str | Path | Mapping[str, Any]) -> None:
+    """Refuse a config file that holds no keys (empty, or comments only): ``ValueError``
+    naming the file. A default training runs for hours; an empty file is a mistake far
+    more often than a wish for every default (write ``name: ppo`` for that)."""
+    if not isinstance(config, (str, Path)) or not Path(config).is_file():
+        return  # a mapping, or a missing file TrainConfig.load reports
+    try:
+        data = yaml.safe_load(Path(config).read_text())
+    except (yaml.YAMLError, OSError, UnicodeDecodeError):
+        return  # TrainConfig.load names the file and the problem
+    if data is None or data == {}:
+        raise ValueError(f"config {config}: the file holds no keys (a training of every default runs for "
+                         "hours; name at least one key, e.g. `name: ppo`, or start from configs/train/)")
+
+
 def train(config: str | Path | Mapping[str, Any], overrides: Mapping[str, Any] | None = None,
           report: Callable[[Mapping[str, Any]], None] | None = None,
-          init_from: str | Path | None = None) -> Path:
+          init_from: str | Path | None = None, verbose: bool = False) -> Path:
     """Train PPO from a config (YAML path or dict, ``overrides`` merged on top); returns the
     run folder with ``config.yaml``, ``tb/``, ``checkpoints/``, ``eval/`` and ``model.zip``.
     ``report`` receives the episode figures after every rollout (SB3) or iteration (RLlib).
     ``init_from``: an SB3 model (``.zip``) to go on training instead of a fresh policy:
     its network and, with ``normalize``, its VecNormalize statistics (``load_policy``'s
-    file beside it, which must exist); the config's PPO settings apply to the new steps."""
-    return train_run(config, overrides, report, init_from)[0]
+    file beside it, which must exist); the config's PPO settings apply to the new steps.
+    ``verbose``: say on stderr what runs and how far it is (``describe_training``, SB3's
+    progress bar in a terminal, else a line every ``PROGRESS_EVERY`` of the steps)."""
+    return train_run(config, overrides, report, init_from, verbose)[0]
 
 
 def _continued(init_from: str | Path, cfg: Mapping[str, Any], env: Any, tensorboard_log: str) -> Any:
@@ -357,13 +484,14 @@ def _initial_normalizer(init_from: str | Path, env: Any) -> Any:
 
 def train_run(config: str | Path | Mapping[str, Any], overrides: Mapping[str, Any] | None = None,
               report: Callable[[Mapping[str, Any]], None] | None = None,
-              init_from: str | Path | None = None) -> tuple[Path, Any, Any]:
+              init_from: str | Path | None = None, verbose: bool = False) -> tuple[Path, Any, Any]:
     """``train``, returning ``(run folder, the trained PPO model, its training VecEnv)`` (the
     env closed; with ``normalize`` a ``VecNormalize`` whose statistics were saved; an RLlib
     run returns ``(run folder, None, None)``). With ``stages`` the model and env are the last
     stage's."""
     import time
 
+    _refuse_empty(config)
     loaded = TrainConfig.load(config, overrides)
     cfg = loaded.to_dict()
     if init_from is not None:  # refused before anything is built or written
@@ -373,6 +501,10 @@ def train_run(config: str | Path | Mapping[str, Any], overrides: Mapping[str, An
             raise ValueError(f"init_from: no model file {str(init_from)!r}")
     run_dir = _run_dir(cfg)
     (run_dir / "config.yaml").write_text(yaml.safe_dump(cfg, sort_keys=False))
+    if verbose:
+        source = str(config) if isinstance(config, (str, Path)) else "a mapping"
+        for line in describe_training(loaded, source, run_dir):
+            print(line, file=sys.stderr, flush=True)
     if cfg["backend"] == "rllib":
         from agents import rllib_backend
 
@@ -383,14 +515,15 @@ def train_run(config: str | Path | Mapping[str, Any], overrides: Mapping[str, An
     limit = cfg["time_limit_minutes"]
     deadline = None if limit is None else time.monotonic() + 60.0 * float(limit)
     if not cfg["stages"]:
-        model, env = _train_sb3(cfg, run_dir, report, init_from, deadline)
+        model, env = _train_sb3(cfg, run_dir, report, init_from, deadline, verbose)
         return run_dir, model, env
-    return _train_stages(loaded.stage_configs(), run_dir, report, init_from, deadline)
+    return _train_stages(loaded.stage_configs(), run_dir, report, init_from, deadline, verbose)
 
 
 def _train_stages(stage_configs: Sequence[TrainConfig], run_dir: Path,
                   report: Callable[[Mapping[str, Any]], None] | None,
-                  init_from: str | Path | None, deadline: float | None) -> tuple[Path, Any, Any]:
+                  init_from: str | Path | None, deadline: float | None,
+                  verbose: bool = False) -> tuple[Path, Any, Any]:
     """The trainings ``stage_configs`` one after another, each a run folder
     ``<run_dir>/stage<k>-<name>/`` going on from the previous stage's model (its
     VecNormalize statistics with it), all within one wall-clock budget; the last model
@@ -414,7 +547,8 @@ def _train_stages(stage_configs: Sequence[TrainConfig], run_dir: Path,
         stage_dir = run_dir / f"stage{k}-{stage.name}"
         stage_dir.mkdir()
         (stage_dir / "config.yaml").write_text(yaml.safe_dump(stage_cfg, sort_keys=False))
-        model, env = _train_sb3(stage_cfg, stage_dir, report, init_from, deadline)
+        model, env = _train_sb3(stage_cfg, stage_dir, report, init_from, deadline, verbose,
+                                label=f"stage {k} of {len(stage_configs)}: ")
         stages.append({"name": stage.name, **json.loads((stage_dir / "training.json").read_text())})
         init_from = stage_dir / "model.zip"
         if stages[-1].get("interrupted"):
@@ -433,9 +567,11 @@ def _train_stages(stage_configs: Sequence[TrainConfig], run_dir: Path,
 
 
 def _train_sb3(cfg: Mapping[str, Any], run_dir: Path, report: Callable[[Mapping[str, Any]], None] | None,
-               init_from: str | Path | None, deadline: float | None) -> tuple[Any, Any]:
+               init_from: str | Path | None, deadline: float | None, verbose: bool = False,
+               label: str = "") -> tuple[Any, Any]:
     """One SB3 training of ``cfg`` (no ``stages``) into ``run_dir``, stopped at ``deadline``
-    (``time.monotonic()`` seconds) if given: ``(model, its closed training VecEnv)``."""
+    (``time.monotonic()`` seconds) if given: ``(model, its closed training VecEnv)``.
+    ``verbose``: progress on stderr, each line starting with ``label``."""
     from stable_baselines3 import PPO
     from stable_baselines3.common.callbacks import CallbackList, CheckpointCallback, EvalCallback
     from stable_baselines3.common.vec_env import VecMonitor
@@ -489,17 +625,21 @@ def _train_sb3(cfg: Mapping[str, Any], run_dir: Path, report: Callable[[Mapping[
         callbacks.append(_wall_clock_limit(deadline))
     if report is not None:
         callbacks.append(_rollout_reporter(report))
+    bar = _progress_bar_wanted(cfg, verbose)
+    if verbose and not bar:
+        callbacks.append(_progress_lines(cfg["total_timesteps"], label))
     started = _dt.datetime.now()
     try:
         model.learn(
             total_timesteps=cfg["total_timesteps"],
             callback=CallbackList(callbacks),
-            progress_bar=cfg["progress_bar"],
+            progress_bar=bar,
             tb_log_name="ppo",
         )
         interrupted = False
     except KeyboardInterrupt:  # an interrupted run keeps what it learned so far
-        print(f"interrupted at {model.num_timesteps} steps; saving {run_dir / 'model.zip'}")
+        print(f"taga-envs train: interrupted at {model.num_timesteps:,} steps; "
+              f"saving {run_dir / 'model.zip'}", file=sys.stderr, flush=True)
         interrupted = True
     model.save(run_dir / "model.zip")
     if cfg["normalize"]:
@@ -619,7 +759,7 @@ def evaluate(
 
 def main(argv: Sequence[str] | None = None) -> int:
     """``train --config FILE [--set key=value ...]`` or ``evaluate RUN_DIR [--episodes N] [--gif PATH]``."""
-    parser = OneLineParser(prog="agents.ppo", description=__doc__.split("\n\n")[0])
+    parser = OneLineParser(prog="taga-envs", description=__doc__.split("\n\n")[0])
     sub = parser.add_subparsers(dest="command", required=True)
     p_train = sub.add_parser("train", help="train PPO from a YAML config")
     p_train.add_argument("--config", required=True, help="configs/train/*.yaml")
@@ -644,11 +784,11 @@ def main(argv: Sequence[str] | None = None) -> int:
                 overrides["out_dir"] = args.out_dir
             if args.seed is not None:
                 overrides["seed"] = args.seed
-            print(train(args.config, overrides or None, init_from=args.init_from))
+            print(train(args.config, overrides or None, init_from=args.init_from, verbose=True))
         else:
             evaluate(args.run_dir, episodes=args.episodes, gif=args.gif, checkpoint=args.checkpoint)
     except ValueError as exc:
-        parser.exit(2, f"error: {exc}\n")
+        parser.exit(2, f"taga-envs {args.command}: error: {one_line(exc)}\n")
     return 0
 
 

@@ -23,7 +23,6 @@ Run the same command again after an interrupt: Tune resumes the unfinished trial
 
 from __future__ import annotations
 
-import argparse
 import csv
 import math
 from collections.abc import Mapping, Sequence
@@ -33,6 +32,7 @@ from typing import Any
 import yaml
 
 from agents.config import METRIC, SweepConfig
+from taga_envs.console import EXIT_USAGE, OneLineParser, one_line
 
 
 def load_sweep(path: str | Path) -> SweepConfig:
@@ -174,12 +174,12 @@ def _cell(value: Any) -> str:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    parser = argparse.ArgumentParser(prog="taga-envs sweep", description=__doc__.splitlines()[0])
+    parser = OneLineParser(prog="taga-envs sweep", description=__doc__.splitlines()[0])
     parser.add_argument("--config", required=True, help="configs/sweep/NAME.yaml")
     parser.add_argument("--out-dir", required=True, help="results folder (run again to resume)")
     args = parser.parse_args(argv)
     try:
         print(run_sweep(args.config, args.out_dir))
     except ValueError as exc:
-        parser.exit(2, f"error: {exc}\n")
+        parser.exit(EXIT_USAGE, f"{parser.prog}: error: {one_line(exc)}\n")
     return 0

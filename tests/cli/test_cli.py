@@ -42,6 +42,17 @@ def test_simulate_gif_writes_an_animation(tmp_path):
     assert frames.shape[0] >= 40 and frames.shape[1:3] == (400, 600)
 
 
+def test_simulate_creates_the_missing_folders_of_plot_and_gif(tmp_path, monkeypatch, capsys):
+    """The README's demo writes ``out/walk.png`` in a fresh clone, where ``out/`` (git-ignored)
+    does not exist yet."""
+    monkeypatch.chdir(tmp_path)
+    assert main(["simulate", "--duration", "1", "--plot", "out/walk.png", "--gif", "out/gif/walk.gif"]) == 0
+    assert (tmp_path / "out" / "walk.png").stat().st_size > 10_000
+    assert (tmp_path / "out" / "gif" / "walk.gif").stat().st_size > 10_000
+    out = capsys.readouterr().out
+    assert "plot: out/walk.png" in out and "gif: out/gif/walk.gif" in out
+
+
 def test_bad_input_exits_2_with_the_field_on_stderr(capsys):
     assert main(["simulate", "--dt", "0.01"]) == 2
     assert "dt" in capsys.readouterr().err
