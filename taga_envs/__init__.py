@@ -3,6 +3,12 @@
 Importing the package registers ``TagaBiped-v0`` with Gymnasium (single env and a
 native vector env for ``gym.make_vec(..., vectorization_mode="vector_entry_point")``),
 with its default episode length of 1000 steps (``gym.spec("TagaBiped-v0").max_episode_steps``).
+
+Gymnasium 1.x loads no plugins: a process that has not imported ``taga_envs`` (a spawned
+or forkserver worker of TorchRL's ``GymEnv(..., num_envs=N)`` or SB3's ``SubprocVecEnv``)
+knows the env as ``"taga_envs:TagaBiped-v0"``, which imports the package first.
+``gym.make_vec(..., vectorization_mode="async")`` hands its workers the env spec, so the
+short id works there.
 """
 
 import gymnasium as _gym
