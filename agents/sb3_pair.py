@@ -32,6 +32,7 @@ from taga_envs.envs.pair import (
     DV_INDEX,
     DX_INDEX,
     TagaPairEnv,
+    contain_pairs,
     distance_action,
     hip_drive_target,
     pair_observation,
@@ -209,6 +210,9 @@ class PairBatchSB3VecEnv(VecEnv):
             self.gate.update(np.abs(dphi[0::2]), sim.episode_time()[0::2] - self.interaction_time)
         obs = self._observe(phase)
         rewards = self._rewards(obs, dphi, down, ended)
+        bad = contain_pairs(obs, rewards, s.reward_weights.fall)  # nothing non-finite leaves a step
+        if bad is not None:
+            diverged, ended = diverged | bad, ended | bad[0::2]
         counts = sim.event_counts.copy()
         new_td, self._prev_counts = counts - self._prev_counts, counts
         infos = self._infos(new_td, fell, diverged, dphi)

@@ -232,8 +232,9 @@ class TagaBipedEnv(gym.Env):
         a = action_array("action", action, (n_actions,), f" for action_mode {self.core.action_mode!r}")
         self.core.apply_actions(a[None])
         self.core.step()
-        obs = self.core.observe()["obs"][0]
-        row = self.core.outcome_matrix()[0]
+        observed, out = self.core.observe()["obs"], self.core.outcome_matrix()
+        self.core.contain(observed, out)  # nothing non-finite leaves a step
+        obs, row = observed[0], out[0]
         reward = float(row[OUT_REWARD])
         terminated, truncated = bool(row[OUT_TERMINATED] > 0), bool(row[OUT_TRUNCATED] > 0)
         info = self.core.info_row(row)

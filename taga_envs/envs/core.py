@@ -16,6 +16,8 @@ from typing import Any
 import numpy as np
 
 from ..analysis.gait import MIN_WALKING_SPEED
+from ..config import Config, number, optional
+from ..config import choice as choice_field
 from ..model import NOMINAL, BipedBatch, BipedParams, Flat, Push, Terrain, parse_terrain
 from ..model.batch import INTERRUPT_WORK, check_snapshot
 from ..model.fields import PROBE_FIELDS, perturb_link_angles
@@ -63,6 +65,11 @@ DRIVE_INPUTS = ("u0", "u0_hip_right", "u0_hip_left", *(f"gain_{k + 1}" for k in 
 """The drive fields ``fastpath.write_drives`` writes, in its column order."""
 OUTCOME_INPUTS = ("fell", "diverged", "work", "td_count_right", "td_count_left")
 """The bookkeeping fields ``fastpath.step_outcome`` reads, in its column order."""
+REWARD_WEIGHT_MAX = 1.0e6
+"""Largest reward weight (``RewardWeights``, ``pair.PairRewardWeights``). The kernel flags
+a biped diverged before a position passes ``kernel.DIVERGENCE_BOUND`` or a speed
+``kernel.VELOCITY_BOUND``, so every reward term stays far inside the float range at this
+weight: no valid configuration gives a reward of inf (at 1e308 the first step did)."""
 SUCCESS_SPEED = MIN_WALKING_SPEED
 """An episode succeeds (for curricula) if it is truncated, not ended, and the biped
 averaged at least this speed (m/s): standing still is not walking."""
@@ -107,29 +114,22 @@ def terrain_spec(terrain: Terrain) -> str:
 
 
 @dataclass(frozen=True)
-class RewardWeights:
+class RewardWeights(Config):
     """Reward = forward * (dx/dt, or -|dx/dt - target_speed|) + alive
     - energy * (sum |torque x joint speed|, W) - fall (once, on a fall or divergence)
     - action * mean(a**2) (the clipped action after the dead band: a price for leaving the
     nominal CPG, 0 by default), or action * mean(|a|) with ``action_norm`` "absolute": a price
     whose slope does not vanish at 0, so that a small correction costs as much per unit as a
-    large one."""
+    large one. Every weight is in [0, ``REWARD_WEIGHT_MAX``]."""
 
-    forward: float = 1.0
-    alive: float = 0.5
-    energy: float = 0.002
-    fall: float = 10.0
-    target_speed: float | None = None
-    action: float = 0.0
-    action_norm: str = "squared"
-
-    def __post_init__(self) -> None:
-        for name in ("forward", "alive", "energy", "fall", "action"):  # stored as floats, bools refused
-            object.__setattr__(self, name, real(f"reward weight {name}", getattr(self, name), 0.0))
-        choice("reward weight action_norm", self.action_norm, ACTION_NORMS)
-        if self.target_speed is not None:
-            object.__setattr__(self, "target_speed", real("target_speed", self.target_speed, 0.0, 5.0,
-                                                          low_open=True, high_open=True))
+    forward: float = number(0.0, REWARD_WEIGHT_MAX, default=1.0, doc="per m/s of progress")
+    alive: float = number(0.0, REWARD_WEIGHT_MAX, default=0.5, doc="per step while up")
+    energy: float = number(0.0, REWARD_WEIGHT_MAX, default=0.002, doc="per W of joint power")
+    fall: float = number(0.0, REWARD_WEIGHT_MAX, default=10.0, doc="once, on a fall or divergence")
+    target_speed: float | None = optional(number(0.0, 5.0, low_open=True, high_open=True),
+                                          doc="m/s; None: reward forward progress")
+    action: float = number(0.0, REWARD_WEIGHT_MAX, default=0.0, doc="per unit of the action norm")
+    action_norm: str = choice_field(*ACTION_NORMS, default="squared")
 
 
 def deadband(action: np.ndarray, width: float) -> np.ndarray:
@@ -298,6 +298,7 @@ class BipedEnvCore:
         self._ended = np.zeros(n, dtype=bool)
         self._action_cost = np.zeros(n)  # mean squared clipped action of the last step
         self._bound: BipedBatch | None = None  # the batch the index arrays below belong to
+        self._obs_finite = self._out_finite = True  # the last observe / outcome_matrix (``contain``)
 
     @classmethod
     def over_batch(cls, batch: BipedBatch, *, params: BipedParams = NOMINAL,
@@ -412,9 +413,9 @@ class BipedEnvCore:
                                 self._points)
         self.batch.terrain_at(self._points, out=(self._ground, self._slope))
         obs = np.empty((self.n, OBS_SIZE), dtype=np.float32)
-        fastpath.assemble_observation(state, self._state_index, _OBS_COLUMNS, self._probe, _PROBE_ROWS,
-                                      self._ground, self.u0, self.gain_factors, self.hip_drive, OBS_BOUND,
-                                      obs)
+        self._obs_finite = fastpath.assemble_observation(
+            state, self._state_index, _OBS_COLUMNS, self._probe, _PROBE_ROWS, self._ground, self.u0,
+            self.gain_factors, self.hip_drive, OBS_BOUND, obs)
         return {"obs": obs}
 
     def outcome_matrix(self) -> np.ndarray:
@@ -424,15 +425,31 @@ class BipedEnvCore:
         w = self.reward
         out = np.empty((self.n, N_OUT))
         limit = NO_STEP_LIMIT if self.max_episode_steps is None else int(self.max_episode_steps)
-        fastpath.step_outcome(self.batch.state.reshape(-1), self._hip_x_index, self.batch.aux.reshape(-1),
-                              self._aux_index, self.steps, limit, self.start_x, self._prev_x,
-                              self._prev_work, self._prev_td, self._ended,
-                              float(self.control_dt), float(w.forward), float(w.alive), float(w.energy),
-                              float(w.fall), math.nan if w.target_speed is None else float(w.target_speed),
-                              out)
+        self._out_finite = fastpath.step_outcome(
+            self.batch.state.reshape(-1), self._hip_x_index, self.batch.aux.reshape(-1), self._aux_index,
+            self.steps, limit, self.start_x, self._prev_x, self._prev_work, self._prev_td, self._ended,
+            float(self.control_dt), float(w.forward), float(w.alive), float(w.energy), float(w.fall),
+            math.nan if w.target_speed is None else float(w.target_speed), out)
         if self.reward.action > 0.0:  # only then, so that a zero weight leaves rewards bit for bit
-            out[:, OUT_REWARD] -= self.reward.action * self._action_cost
+            out[:, OUT_REWARD] -= self.reward.action * self._action_cost  # finite: a weight <= 1e6 times <= 1
         return out
+
+    def contain(self, obs: np.ndarray, out: np.ndarray) -> None:
+        """Make a step's observations ``(N, 62)`` and outcome matrix ``(N, N_OUT)`` (the last
+        ``observe`` and ``outcome_matrix``) finite, in place: a biped with a non-finite value
+        ends its episode as a diverging one does (``diverged`` and ``terminated`` set, reward
+        ``-fall`` where it was not finite, the other values 0). Every step pays two flag tests:
+        the numba helpers that wrote the arrays say whether all was finite."""
+        if self._obs_finite and self._out_finite:
+            return
+        bad = ~(np.isfinite(out).all(axis=1) & np.isfinite(obs).all(axis=1))
+        reward = out[:, OUT_REWARD]
+        reward[bad & ~np.isfinite(reward)] = -self.reward.fall
+        np.nan_to_num(out, copy=False, nan=0.0, posinf=0.0, neginf=0.0)
+        np.nan_to_num(obs, copy=False, nan=0.0, posinf=0.0, neginf=0.0)
+        out[bad, OUT_DIVERGED] = out[bad, OUT_TERMINATED] = 1.0
+        out[bad, OUT_TRUNCATED] = 0.0
+        self._ended |= bad
 
     def outcome(self) -> dict[str, np.ndarray]:
         """Rewards, terminations, truncations and info pieces since the last call."""

@@ -129,9 +129,11 @@ def assemble_observation(state, state_index, columns, probe, probe_rows, ground,
     float32, each clipped to +-bound. ``state_index (N, 35)``: flat offsets of the state
     fields ``observation.STATE_INPUTS``; ``columns``: the first column of each block of
     ``observation.FASTPATH_BLOCKS``; ``probe_rows`` as in ``profile_points``. ``ground (N,
-    13)`` is the terrain height at ``profile_points``."""
+    13)`` is the terrain height at ``profile_points``. Returns whether no value was NaN
+    (an infinite one is clipped to the bound; the env ends a step with a NaN as diverged)."""
     half_pi = 0.5 * np.pi
     n_profile = ground.shape[1] - 3
+    finite = True
     for i in range(obs.shape[0]):
         s = state_index[i]
         hip_ground = ground[i, 0]
@@ -160,7 +162,9 @@ def assemble_observation(state, state_index, columns, probe, probe_rows, ground,
             row[columns[C_PROFILE] + j] = ground[i, 3 + j] - hip_ground
         for j in range(obs.shape[1]):
             v = row[j]
+            finite = finite and v == v
             obs[i, j] = np.float32(-bound if v < -bound else (bound if v > bound else v))
+    return finite
 
 
 @njit(**_JIT)
@@ -172,7 +176,10 @@ def step_outcome(state, hip_x_index, aux, aux_index, steps, max_steps, start_x, 
 
     ``aux_index (N, 5)``: fell, diverged, work, touchdown counts right and left.
     ``target_speed`` NaN means reward forward speed, else -|speed - target|.
-    Reward = w_forward progress + w_alive (while up) - w_energy P - w_fall (once)."""
+    Reward = w_forward progress + w_alive (while up) - w_energy P - w_fall (once).
+    Returns whether every value written is finite (the env ends a step with one that is
+    not as diverged)."""
+    finite = True
     for i in range(out.shape[0]):
         fell = aux[aux_index[i, 0]] > 0.0
         diverged = aux[aux_index[i, 1]] > 0.0
@@ -204,3 +211,6 @@ def step_outcome(state, hip_x_index, aux, aux_index, steps, max_steps, start_x, 
         prev_td[i, 0] = td_right
         prev_td[i, 1] = td_left
         ended[i] = ended[i] or terminated
+        for j in range(N_OUT):
+            finite = finite and np.isfinite(out[i, j])
+    return finite

@@ -25,6 +25,7 @@ from gymnasium import spaces
 from pettingzoo import ParallelEnv
 
 from ..analysis.phase import wrap_phase
+from ..config import Config, ConfigError, build, number
 from ..extras import require_pygame
 from ..model import NOMINAL, BipedParams, Flat, Terrain
 from ..model.fields import perturb_link_angles
@@ -50,6 +51,7 @@ from .core import (
     MAX_EPISODE_STEPS,
     OBS_BOUND,
     OBS_SIZE,  # noqa: F401 - re-exported
+    REWARD_WEIGHT_MAX,
     BipedEnvCore,
     TerrainSource,
     check_config,
@@ -263,30 +265,39 @@ def pair_rewards(w: PairRewardWeights, obs: np.ndarray, dphi: np.ndarray, down: 
     return out
 
 
+def contain_pairs(obs: np.ndarray, rewards: np.ndarray, fall: float) -> np.ndarray | None:
+    """Make a step's observations ``(2K, 71)`` and rewards ``(2K,)`` of K pairs finite, in
+    place: None when they were (one ``np.isfinite`` per array, every step), else the
+    ``(2K,)`` bipeds of the pairs that held a non-finite value, which end their episode as
+    a diverging pair does (a reward that was not finite becomes ``-fall``, the other values 0)."""
+    if np.isfinite(obs).all() and np.isfinite(rewards).all():
+        return None
+    bad = ~(np.isfinite(obs).all(axis=1) & np.isfinite(rewards))
+    rewards[~np.isfinite(rewards)] = -fall
+    np.nan_to_num(obs, copy=False, nan=0.0, posinf=0.0, neginf=0.0)
+    return np.repeat(bad.reshape(-1, 2).any(axis=1), 2)
+
+
 @dataclass(frozen=True)
-class PairRewardWeights:
+class PairRewardWeights(Config):
     """Per-agent reward = ``phase * cos(2 pi dphi) - distance * |dx| - speed * |dv| + alive``
     ``- fall`` (once, when the episode ends by a fall or divergence); dphi the phase
     difference (cycles), dx the hip x difference (m), dv the hip speed difference (m/s);
     ``- action * a**2`` with a the agent's own clipped action (a price for a residual's
     departure from equation 5); ``- drive * m**2`` with m the mean of the pair's two hip
     drives u0_hip (equation 5 keeps it 0); ``+ lock`` while |dphi| <= ``lock_band``
-    (cycles, in (0, 0.5]). ``action``, ``drive`` and ``lock`` are 0 by default."""
+    (cycles, in (0, 0.5]). ``action``, ``drive`` and ``lock`` are 0 by default; every
+    weight is in [0, ``REWARD_WEIGHT_MAX``]."""
 
-    phase: float = 1.0
-    distance: float = 0.5
-    speed: float = 0.5
-    alive: float = 0.5
-    fall: float = 10.0
-    action: float = 0.0
-    drive: float = 0.0
-    lock: float = 0.0
-    lock_band: float = 0.04
-
-    def __post_init__(self) -> None:
-        for f in fields(self):  # stored as floats; numpy scalars accepted, bools refused
-            object.__setattr__(self, f.name, real(f"reward weight {f.name}", getattr(self, f.name), 0.0))
-        real("reward weight lock_band", self.lock_band, 0.0, 0.5, low_open=True)
+    phase: float = number(0.0, REWARD_WEIGHT_MAX, default=1.0, doc="times cos(2 pi dphi)")
+    distance: float = number(0.0, REWARD_WEIGHT_MAX, default=0.5, doc="per m of |dx|")
+    speed: float = number(0.0, REWARD_WEIGHT_MAX, default=0.5, doc="per m/s of |dv|")
+    alive: float = number(0.0, REWARD_WEIGHT_MAX, default=0.5, doc="per step while both are up")
+    fall: float = number(0.0, REWARD_WEIGHT_MAX, default=10.0, doc="once, on a fall or divergence")
+    action: float = number(0.0, REWARD_WEIGHT_MAX, default=0.0, doc="times a**2")
+    drive: float = number(0.0, REWARD_WEIGHT_MAX, default=0.0, doc="times the mean hip drive squared")
+    lock: float = number(0.0, REWARD_WEIGHT_MAX, default=0.0, doc="per step within lock_band")
+    lock_band: float = number(0.0, 0.5, low_open=True, default=0.04, doc="cycles")
 
 
 class TagaPairEnv(ParallelEnv):
@@ -504,7 +515,10 @@ class TagaPairEnv(ParallelEnv):
             unknown = [show(k) for k in reward_weights if not (isinstance(k, str) and k in names)]
             if unknown:
                 raise ValueError(f"reward_weights has unknown key(s) {', '.join(unknown)}")
-            reward_weights = PairRewardWeights(**reward_weights)
+            try:
+                reward_weights = build(PairRewardWeights, reward_weights)
+            except ConfigError as err:  # ``reward_weights.phase = 1e+308 is outside ...``
+                raise err.for_argument("reward_weights") from None
         elif not isinstance(reward_weights, PairRewardWeights):
             raise InputTypeError(f"reward_weights must be a PairRewardWeights, a dict or None, "
                                  f"got {show(reward_weights)}")
@@ -664,7 +678,11 @@ class TagaPairEnv(ParallelEnv):
         if self.residual_gate == "phase":
             self._gate.update(np.abs(dphi[0::2]), np.array([sim.time - self._interaction_time]))
         obs = self._observe(phase)
-        rewards = self._rewards(obs, dphi, down, ended)
+        own = self._rewards(obs, dphi, down, ended)
+        bad = contain_pairs(obs, own, self.reward_weights.fall)  # nothing non-finite leaves a step
+        if bad is not None:
+            diverged, ended = diverged | bad, True
+        rewards = dict(zip(AGENTS, own.tolist(), strict=True))
         counts = sim.event_counts.copy()
         new_td, self._prev_counts = counts - self._prev_counts, counts
         infos = self._infos(new_td, fell, diverged, dphi)
@@ -692,10 +710,10 @@ class TagaPairEnv(ParallelEnv):
     def _per_agent(obs: np.ndarray) -> dict[str, np.ndarray]:
         return {agent: obs[i] for i, agent in enumerate(AGENTS)}
 
-    def _rewards(self, obs: np.ndarray, dphi: np.ndarray, down: np.ndarray, ended: bool) -> dict[str, float]:
-        own = pair_rewards(self.reward_weights, obs, dphi, down, np.array([ended]), self._last_action,
-                           self.reward_mode)
-        return dict(zip(AGENTS, own.tolist(), strict=True))
+    def _rewards(self, obs: np.ndarray, dphi: np.ndarray, down: np.ndarray, ended: bool) -> np.ndarray:
+        """Both agents' rewards ``(2,)``."""
+        return pair_rewards(self.reward_weights, obs, dphi, down, np.array([ended]), self._last_action,
+                            self.reward_mode)
 
     def _infos(self, new_td: np.ndarray, fell: np.ndarray, diverged: np.ndarray,
                dphi: np.ndarray) -> dict[str, dict]:

@@ -287,8 +287,9 @@ class TagaBipedVectorEnv(VectorEnv):
             self._reset_env(int(i))
         self.core.apply_actions(a)
         self.core.step(hold=restart if restart.any() else None)
-        observed = self.core.observe()
-        out = self.core.outcome()
+        observed, matrix = self.core.observe(), self.core.outcome_matrix()
+        self.core.contain(observed["obs"], matrix)  # nothing non-finite leaves a step
+        out = self.core.outcome_row_dict(matrix)
         reward = np.where(restart, 0.0, out["reward"])
         terminated = out["terminated"] & ~restart
         truncated = out["truncated"] & ~restart
