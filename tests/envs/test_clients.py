@@ -30,8 +30,8 @@ ZEROS2 = np.zeros((2, 9))
 
 
 def _fresh_python(code: str, timeout: float = 240.0) -> dict:
-    """Run ``code`` in a new interpreter from an empty folder's point of view (only what
-    ``code`` imports is imported) and return the JSON object it prints last."""
+    """Run ``code`` in a new interpreter (only what ``code`` imports is imported, as in a
+    spawned worker) and return the JSON object it prints last."""
     done = subprocess.run([sys.executable, "-c", textwrap.dedent(code)], capture_output=True, text=True,
                           timeout=timeout, check=False)
     assert done.returncode == 0, done.stderr[-3000:]
