@@ -44,5 +44,8 @@ def resolve(kind: str, name_or_path: str | Path, field: str | None = None) -> Pa
         if shipped.is_file():
             return shipped
     label = field or kind
-    raise ValueError(f"{label}: {text!r} is neither a file nor a shipped name "
-                     f"(shipped: {', '.join(names(kind)) or 'none'})")
+    shipped_names = ", ".join(names(kind)) or "none"
+    if "/" in text or "\\" in text or path.suffix:
+        raise ValueError(f"{label}: cannot read {text!r}: no such file "
+                         f"(or give a shipped name: {shipped_names})")
+    raise ValueError(f"{label}: {text!r} is neither a file nor a shipped name (shipped: {shipped_names})")
