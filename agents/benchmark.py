@@ -56,7 +56,7 @@ import yaml
 from agents.bench_draw import DEFAULT_DRAW, draw_suite, fresh_seed, suite_yaml
 from agents.config import BenchConfig, eval_env_kwargs, read_yaml
 from taga_envs import data
-from taga_envs.console import OneLineParser
+from taga_envs.console import OneLineParser, one_line
 from taga_envs.envs.core import CONTROL_DT, episode_succeeded
 from taga_envs.envs.mismatch import character_text
 from taga_envs.model import NOMINAL, Push
@@ -867,7 +867,7 @@ def main(argv: Sequence[str] | None = None) -> int:
             return 0
         rows = bench(raw, seed=args.seed, log=sys.stderr, origin=origin)
     except ValueError as exc:
-        parser.exit(2, f"{parser.prog}: error: {exc}\n")
+        parser.exit(2, f"{parser.prog}: error: {one_line(exc)}\n")  # YAML errors span lines
     summ = summarize(rows)
     for suite in ("biped", "pair"):
         print(_markdown([r for r in summ if r["suite"] == suite]))

@@ -32,6 +32,7 @@ from taga_envs.config import (
     ListOf,
     Nested,
     build,
+    check_choice,
     check_keys,
     check_mapping,
     check_number,
@@ -47,11 +48,12 @@ from taga_envs.config import (
     text,
 )
 from taga_envs.envs.config import BipedEnvConfig, PairEnvConfig, env_kwargs
-from taga_envs.envs.curriculum import load_unique_yaml
+from taga_envs.envs.curriculum import load_unique_yaml, yaml_error_text
 from taga_envs.envs.mismatch import PHASE_OFFSET_LIMITS
 from taga_envs.model import NOMINAL
 from taga_envs.model.group import character_params
 from taga_envs.model.params import NOMINAL_STRIDE_PERIOD
+from taga_envs.model.terrain import SEED_MAX as TERRAIN_SEED_MAX
 from taga_envs.validation import real
 
 REPO_ROOT = Path(__file__).resolve().parents[1]
@@ -63,6 +65,13 @@ SAMPLERS = ("choice", "uniform", "loguniform", "randint", "grid")
 METRIC = "episode_return_mean"
 MAX_SHADOW_FALL = 1.0e6
 """Largest ``shadow_fall`` (reward units)."""
+SEED_MAX = 2**32 - 1
+"""Largest seed of a train, bench or sweep config (numpy's legacy seeding, which SB3's
+``set_random_seed`` calls, takes seeds below 2**32)."""
+COUNT_MAX = 10**9
+"""Largest count of iterations of a sweep's scheduler."""
+PAIR_PARAMS = ("nominal", "corrected1991", "claim")
+"""The preset names a pair train config's ``env.params`` takes (``agents.ppo``'s ``_params``)."""
 REMOVED_TRAIN_KEYS = ("shadow_speed_term", "shadow_action_price")
 """Train config keys that are refused with a message of their own: the fixed-CPG shadow
 takes ``shadow_fall`` and ``shadow_replay`` only."""
@@ -101,7 +110,7 @@ def read_yaml(path: Path, *, with_base: bool = False, _chain: tuple[Path, ...] =
     try:
         data = load_unique_yaml(path.read_text())
     except yaml.YAMLError as err:  # a duplicate key among them: PyYAML would keep the last
-        raise ConfigError("", f"malformed YAML: {err}", str(path)) from None
+        raise ConfigError("", f"malformed YAML: {yaml_error_text(err)}", str(path)) from None
     if data is None:
         data = {}
     if not isinstance(data, Mapping):
@@ -215,7 +224,7 @@ class PPOSettings(Config):
 class EvalSettings(Config):
     """Held-out evaluation: one eval env per seed."""
 
-    seeds: tuple[int, ...] = listof(integer(0), default=(1000, 1001), min_len=1)
+    seeds: tuple[int, ...] = listof(integer(0, SEED_MAX), default=(1000, 1001), min_len=1)
     terrains: tuple[Any, ...] | None = optional(listof(text()), omit_none=True,
                                                 doc="biped: one terrain spec per seed")
     env: Mapping[str, Any] = custom(check_mapping, default={}, text="overrides of env for evaluation")
@@ -326,6 +335,11 @@ class TrainConfig(Config):
         for key, mapping in (("env", self.env), ("eval.env", self.eval.env)):
             try:
                 env_kwargs(self.env_config_class, mapping)
+                if self.kind == "pair" and "params" in mapping:  # a preset's name, not a BipedParams
+                    try:
+                        check_choice(mapping["params"], PAIR_PARAMS)
+                    except ConfigError as err:
+                        raise err.under("params") from None
             except ConfigError as err:
                 raise err.under(key) from None
         rollout = self.ppo.n_steps * self.n_envs * (2 if self.kind == "pair" else 1)
@@ -406,8 +420,8 @@ class TrainConfig(Config):
             kwargs = settings["env"] if key == "env" else eval_env_kwargs(settings)
             try:
                 make_vec_env(settings, n=1, env_kwargs=kwargs).close()
-            except ValueError as exc:
-                raise ConfigError(key, str(exc), source) from exc
+            except (ValueError, TypeError) as exc:  # the env constructors name the argument
+                raise ConfigError(key, str(exc), source, type_error=isinstance(exc, TypeError)) from exc
             if self.kind == "pair":
                 self._check_pair_lists(key, kwargs, source)
         if self.eval.terrains is not None:
@@ -459,7 +473,7 @@ class BipedSuite(Config):
     """The single-biped suite of the benchmark."""
 
     duration: float = number(0.1, 600.0, default=20.0, doc="s per run")
-    seeds: tuple[int, ...] = listof(integer(0), default=(0,))
+    seeds: tuple[int, ...] = listof(integer(0, SEED_MAX), default=(0,))
     init_noise: float = number(0.0, 0.2, default=0.0, doc="rad (the env's limit)")
     model: str | None = optional(text(), doc="a shipped model's name (biped_terrain), a model.zip or "
                                  "an RLlib run folder")
@@ -467,7 +481,7 @@ class BipedSuite(Config):
                                                                   0.10, 0.15))
     slope_start: float = number(default=3.0, doc="m")
     terrains: tuple[str, ...] = listof(text(), default=("hill:0.09,-0.09@3", "sine:8,0.08", "sine:8,0.16"))
-    irregular_seeds: tuple[int, ...] = listof(integer(0), default=(1, 2, 3, 4, 5, 6))
+    irregular_seeds: tuple[int, ...] = listof(integer(0, TERRAIN_SEED_MAX), default=(1, 2, 3, 4, 5, 6))
     irregular_roughness: float = number(0.0, 1.0, default=0.04, doc="m")
     pushes: PushSuite | None = custom(lambda v: None if v is None else Nested(PushSuite)(v),
                                       default=PushSuite, text="a mapping of push settings or null")
@@ -496,7 +510,7 @@ class PairSuite(Config):
     """The pair suite of the benchmark."""
 
     duration: float = number(0.1, 600.0, default=40.0, doc="s per run")
-    seeds: tuple[int, ...] = listof(integer(0), default=(0,))
+    seeds: tuple[int, ...] = listof(integer(0, SEED_MAX), default=(0,))
     model: str | None = optional(text(), doc="a shipped model's name (pair_sync) or a model.zip")
     tol: float = number(0.0, 1.0, low_open=True, default=0.05, doc="cycles")
     mismatches: tuple[Mapping[str, Any], ...] = listof(
@@ -557,9 +571,9 @@ class SchedulerSettings(Config):
     """Early stopping: ``asha`` (Ray Tune's ASHAScheduler) or ``none``."""
 
     type: str = choice("asha", "none", default="asha")
-    grace_period: int = integer(1, default=1, doc="iterations")
+    grace_period: int = integer(1, COUNT_MAX, default=1, doc="iterations")
     reduction_factor: float = number(1.0, low_open=True, default=2.0)
-    max_t: int = integer(1, default=10**6, doc="iterations")
+    max_t: int = integer(1, COUNT_MAX, default=10**6, doc="iterations")
 
 
 def _sampler(spec: Any) -> Any:
@@ -601,11 +615,11 @@ class SweepConfig(Config):
     name: str | None = optional(text(nonempty=True, forbid="/"), doc="default: the file's stem")
     metric: str = text(METRIC)
     mode: str = choice("max", "min", default="max")
-    num_samples: int = integer(1, default=1)
-    cpus_per_trial: int = integer(1, default=1)
+    num_samples: int = integer(1, 10**6, default=1)
+    cpus_per_trial: int = integer(1, 10**5, default=1)
     scheduler: SchedulerSettings = nested(SchedulerSettings)
     search_space: Mapping[str, Any] = custom(_search_space, default={}, text="dotted key -> sampler")
-    seed: int = integer(1, default=1)
+    seed: int = integer(1, SEED_MAX, default=1)
 
     @classmethod
     def load(cls, path: str | Path) -> SweepConfig:

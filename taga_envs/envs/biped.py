@@ -22,6 +22,7 @@ from .core import (
     RewardWeights,
     TerrainSource,
     check_config,
+    check_curriculum_conflicts,
     check_render_mode,
     check_reset_options,
     check_rng_state,
@@ -141,6 +142,11 @@ class TagaBipedEnv(gym.Env):
     episode's terrain and pushes come from its current level, and the episode's success
     (truncated, not fallen, average speed >= 0.6 m/s) moves it.
 
+    Refused together, with a ``ValueError`` naming both (one would override the other
+    without a word): ``terrain`` or ``pushes`` with ``curriculum`` (its levels draw every
+    episode's terrain and pushes), and ``target_speed`` with a ``reward_weights`` that has
+    a ``target_speed`` of its own.
+
     ## Version History
 
     * v0: initial release.
@@ -156,6 +162,7 @@ class TagaBipedEnv(gym.Env):
                  pushes: tuple[Push, ...] | list[Push] = (), curriculum: Any = None,
                  action_deadzone: float = 0.0, render_mode: str | None = None) -> None:
         render_mode = check_render_mode(render_mode, RENDER_MODES)
+        check_curriculum_conflicts(curriculum, terrain=terrain, pushes=pushes)
         if render_mode is not None:
             require_pygame()  # fail here, naming the extra, not at the first frame
         self.core = BipedEnvCore(1, params=params, action_mode=action_mode, control_dt=control_dt,

@@ -90,7 +90,7 @@ class BipedEnvConfig(Config):
     terrain: Any = anything(None, kind="Terrain, str, callable or None",
                             allowed="a `Terrain`; a spec string (`slope:0.05@3`); a callable `rng -> "
                                     "Terrain`, drawn at every reset; the vector env also takes a list of "
-                                    "`num_envs` of these",
+                                    "`num_envs` of these; not with `curriculum`",
                             doc="the ground of every episode (None: flat)")
     action_mode: str = anything("u0+gains", allowed=ACTION_MODES,
                                 doc="what the action sets: u0; u0 and the gains a1-a8; and the hip drives")
@@ -109,13 +109,13 @@ class BipedEnvConfig(Config):
                                                   text="a `RewardWeights` or None",
                                                   doc="reward terms (None: `RewardWeights()`)")
     target_speed: float | None = anything(None, bounds=(0.0, 5.0, True, True), unit="m/s",
-                                          allowed="or None",
+                                          allowed="or None; not with a `reward_weights.target_speed`",
                                           doc="reward tracking this speed instead of forward progress")
     init_noise: float = anything(0.0, bounds=(0.0, 0.2, False, False), unit="rad",
                                  doc="std of the noise on the initial link angles, drawn at every reset")
     pushes: Any = anything((), kind="list of Push",
                            allowed=f"at most {MAX_PUSHES} `Push` or `(force_x, duration, start[, force_y])` "
-                                   "tuples (N, s, s, N)",
+                                   "tuples (N, s, s, N); not with `curriculum`",
                            doc="pushes on the hip in every episode")
     curriculum: Any = anything(None, yaml=False, kind="Curriculum, str or None",
                                allowed="a `Curriculum`, a shipped name (`\"slopes\"`) or a YAML path",
@@ -157,13 +157,14 @@ class PairEnvConfig(Config):
                               doc="biped_1 relative to biped_0 (None: u0 + 0.15; `{}`: identical)")
     pulse: bool = anything(True, doc="touchdown pulses into the other biped's same-side hip flexor")
     pulse_amplitude: float = anything(PULSE_AMPLITUDE, bounds=(-10.0, 10.0, False, False),
-                                      doc="input added to the hip flexor neuron by a pulse")
+                                      doc="input added to the hip flexor neuron by a pulse (the default "
+                                          "with `pulse=False`)")
     pulse_duration: float = anything(PULSE_DURATION, bounds=(CHUNK_DT, 1.0, False, False), unit="s",
-                                     doc="length of a pulse")
+                                     doc="length of a pulse (the default with `pulse=False`)")
     higher_center: bool = anything(True, doc="the agents' actions act (False: u0_hip stays 0)")
     action_mode: str = anything("rate", allowed=PAIR_ACTION_MODES,
                                 doc="what the action sets: the hip drive's rate, its level, or a residual "
-                                    "on equation (5)")
+                                    "on equation (5) (the default with `higher_center=False`)")
     phase_offset: float = anything(0.0, bounds=(*PHASE_OFFSET_LIMITS, False, False), unit="cycles",
                                    doc="biped_1 starts this fraction of a stride later (negative: biped_0)")
     interaction_start: float = anything(INTERACTION_START, bounds=(0.0, 600.0, False, False), unit="s",
@@ -210,13 +211,15 @@ class PairEnvConfig(Config):
                                          doc="behind the open gate, extra hip-distance term in each rate "
                                              "action")
     u0_hip_limit: float = anything(U0_HIP_LIMIT, bounds=(0.0, U0_HIP_LIMIT_MAX, False, False),
-                                   doc="bound of every hip drive u0_hip")
+                                   doc="bound of every hip drive u0_hip (the default with "
+                                       "`higher_center=False`)")
     character_ranges: Any = anything(None, kind="list of dict or None",
                                      allowed="boxes `{key: [low, high]}` over the `character` keys; not "
                                              "with `character`",
                                      doc="biped_1's character drawn at every reset, in one box")
     phase_offset_range: Any = anything(None, kind="[low, high] or None",
-                                       allowed="cycles, within [{:g}, {:g}]".format(*PHASE_OFFSET_LIMITS),
+                                       allowed="cycles, within [{:g}, {:g}]; not with a nonzero "
+                                               "`phase_offset`".format(*PHASE_OFFSET_LIMITS),
                                        doc="the start phase drawn at every reset (instead of `phase_offset`)")
     render_mode: str | None = anything(None, yaml=False, allowed=("human", "rgb_array"), doc="rendering")
 

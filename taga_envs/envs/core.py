@@ -178,6 +178,23 @@ def check_reset_options(options: Any, *, any_mapping: bool = False) -> None:
     raise ValueError(f"options must be {allowed} (the env takes no reset options), got {show(options)}")
 
 
+def refuse_together(first: str, second: str, why: str) -> None:
+    """Raise the ``ValueError`` of two options given together where one would silently
+    override the other (``first`` and ``second`` named, ``why`` says which wins)."""
+    raise ValueError(f"{first} and {second} cannot be given together: {why}")
+
+
+def check_curriculum_conflicts(curriculum: Any, **options: Any) -> None:
+    """Refuse (``ValueError`` naming both) ``terrain`` or ``pushes`` beside a ``curriculum``:
+    the curriculum's levels would replace them without a word. None, ``()`` and ``[]`` are
+    not given."""
+    if curriculum is None:
+        return
+    for name, value in options.items():
+        if value is not None and not (isinstance(value, (list, tuple)) and len(value) == 0):
+            refuse_together(name, "curriculum", f"the curriculum draws every episode's {name}; give one")
+
+
 def check_max_episode_steps(value: int | None) -> int | None:
     """``max_episode_steps`` as an int in [1, ``MAX_EPISODE_STEPS``], or None (no limit of
     the env's own: a ``TimeLimit`` wrapper's)."""
@@ -282,6 +299,11 @@ class BipedEnvCore:
         reward = reward if reward is not None else RewardWeights()
         if not isinstance(reward, RewardWeights):
             raise InputTypeError(f"reward_weights must be a RewardWeights, got {show(reward)}")
+        if target_speed is not None:  # checked here, so that its error names the argument
+            target_speed = real("target_speed", target_speed, 0.0, 5.0, low_open=True, high_open=True)
+        if target_speed is not None and reward.target_speed is not None:
+            refuse_together("target_speed", "reward_weights.target_speed", "the argument would replace the "
+                            "weights' target speed; give one")
         self.reward = reward if target_speed is None else replace(reward, target_speed=target_speed)
         self.init_noise = real("init_noise", init_noise, 0.0, 0.2)
         self.action_deadzone = check_deadzone("action_deadzone", action_deadzone)

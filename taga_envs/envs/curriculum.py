@@ -16,10 +16,10 @@ The environment calls :meth:`Curriculum.sample` at every reset and
 ones (``taga_envs/data/curricula/``: ``beyond``, ``default``, ``flat_only``,
 ``randomized``, ``slopes``) are reachable by name (``curriculum="slopes"``)::
 
-    window: 20                  # episodes in the success-rate window
+    window: 20                  # episodes in the success-rate window (at most 10**6)
     advance_threshold: 0.8      # rate >= this: next level
     fallback_threshold: 0.3     # rate < this: previous level
-    min_episodes: 20            # optional, default = window
+    min_episodes: 20            # optional, default = window (at most 10**9)
     start_level: 0              # optional, default 0
     review: 0.3                 # optional, default 0: share of episodes replaying an earlier level
     description: "..."          # optional
@@ -85,8 +85,9 @@ from taga_envs.data import resolve
 from taga_envs.model import MAX_PUSHES as N_PUSH
 from taga_envs.model import MAX_SLOPE_CHANGES as N_RAMP
 from taga_envs.model import Composite, Flat, Hill, Irregular, Push, Sinusoid, Slope, Terrain, parse_terrain
+from taga_envs.model.terrain import SEED_MAX as TERRAIN_SEED_MAX
 
-__all__ = ["TERRAIN_KINDS", "Curriculum", "CurriculumError", "Level", "load_unique_yaml"]
+__all__ = ["TERRAIN_KINDS", "Curriculum", "CurriculumError", "Level", "load_unique_yaml", "yaml_error_text"]
 
 TERRAIN_KINDS: dict[str, type[Terrain]] = {
     "flat": Flat,
@@ -103,6 +104,10 @@ _PUSH_FIELDS: dict[str, str] = {
 """YAML push key -> :class:`Push` field."""
 _PUSH_REQUIRED = ("force", "duration", "start")
 _SEED_MAX = 2**63 - 1
+WINDOW_MAX = 10**6
+"""Largest ``window`` (episodes; the window is a deque of that many outcomes)."""
+EPISODES_MAX = 10**9
+"""Largest ``min_episodes``."""
 _MODEL_ERROR = re.compile(r"^(?P<cls>\w+)\.(?P<field>\w+)(?: = | )(?P<detail>.*)$", re.DOTALL)
 
 
@@ -230,7 +235,7 @@ def _terrain_plan(spec: Any, path: str = "terrain") -> _TerrainPlan:
             continue
         if name == "seed":
             if data["seed"] is not None:
-                seed = _at(join(path, "seed"), Integer(0), data["seed"])
+                seed = _at(join(path, "seed"), Integer(0, TERRAIN_SEED_MAX), data["seed"])
             continue
         draws[name] = _Draw.parse(data[name], join(path, name))
     for f in dataclasses.fields(cls):
@@ -351,6 +356,18 @@ class _DuplicateKeyLoader(yaml.SafeLoader):
         return super().construct_mapping(node, deep=deep)
 
 
+def yaml_error_text(err: yaml.YAMLError) -> str:
+    """A YAML error in one line: ``duplicate key 'name' at line 2, column 1`` (PyYAML's own
+    text spans lines and quotes the source)."""
+    problem = getattr(err, "problem", None)
+    mark = getattr(err, "problem_mark", None)
+    if problem is None or mark is None:
+        return " ".join(str(err).split())
+    context = getattr(err, "context", None)
+    where = f"line {mark.line + 1}, column {mark.column + 1}"
+    return f"{context}: {problem} at {where}" if context else f"{problem} at {where}"
+
+
 def load_unique_yaml(text: str) -> Any:
     """``yaml.safe_load(text)``, but a duplicate mapping key raises ``yaml.YAMLError``
     (PyYAML keeps the last value silently; the train and bench configs read theirs here)."""
@@ -361,11 +378,12 @@ def load_unique_yaml(text: str) -> Any:
 class CurriculumRule(Config):
     """The advance / fall-back rule of a curriculum file (its keys beside ``levels``)."""
 
-    window: int = integer(1, doc="episodes in the success-rate window")
+    window: int = integer(1, WINDOW_MAX, doc="episodes in the success-rate window")
     advance_threshold: float = number(0.0, 1.0, doc="success rate at or above which the level goes up")
     fallback_threshold: float = number(0.0, 1.0, doc="success rate below which the level goes down")
-    min_episodes: int | None = optional(integer(1), doc="episodes at a level before a change (null: window)")
-    start_level: int = integer(0, default=0)
+    min_episodes: int | None = optional(integer(1, EPISODES_MAX),
+                                        doc="episodes at a level before a change (null: window)")
+    start_level: int = integer(0, default=0, doc="at most the last level's index")
     description: str = text("")
     review: float = number(0.0, 1.0, default=0.0, doc="share of episodes replaying an earlier level")
 
@@ -455,7 +473,7 @@ class Curriculum:
             with open(path, encoding="utf-8") as stream:  # marks in errors then name the file
                 data = yaml.load(stream, Loader=_DuplicateKeyLoader)
         except yaml.YAMLError as err:
-            raise CurriculumError("", f"malformed YAML: {err}", source) from None
+            raise CurriculumError("", f"malformed YAML: {yaml_error_text(err)}", source) from None
         except UnicodeDecodeError as err:
             raise CurriculumError("", f"not UTF-8 text: {err}", source) from None
         except ValueError as err:  # e.g. an integer of more digits than Python converts

@@ -61,6 +61,7 @@ from .core import (
     check_rng_state,
     check_snapshot,
     deadband,
+    refuse_together,
     resolve_terrain,
     rng_state,
     set_rng_state,
@@ -450,6 +451,13 @@ class TagaPairEnv(ParallelEnv):
     episode's draw). ``reset(seed=...)`` seeds those draws, the terrain, the noise and the
     action spaces: the same seed gives the same episode.
 
+    Refused together, with a ``ValueError`` naming both (one would override the other
+    without a word): ``character`` with ``character_ranges``; a nonzero ``phase_offset``
+    with ``phase_offset_range``; ``pulse_amplitude`` or ``pulse_duration`` other than the
+    default with ``pulse=False``; ``residual_deadzone``, ``residual_delay`` above 0 or
+    ``residual_gate="phase"`` with the ``rate`` or ``level`` action mode; ``action_mode``
+    or ``u0_hip_limit`` other than the default with ``higher_center=False``.
+
     ## Version History
 
     * v0: initial release.
@@ -477,7 +485,8 @@ class TagaPairEnv(ParallelEnv):
         self.character_ranges = character_boxes(character_ranges)
         self.phase_offset_range = phase_range(phase_offset_range)
         if self.character_ranges is not None and character is not None:
-            raise ValueError("give character or character_ranges, not both")
+            refuse_together("character", "character_ranges", "the ranges draw biped_1's character at every "
+                            "reset; give one")
         character = DEFAULT_CHARACTER if character is None else character
         self.params = (params, character_params(params, character))
         self.character = dict(character)
@@ -501,6 +510,7 @@ class TagaPairEnv(ParallelEnv):
         self.phase_offset = _number("phase_offset", phase_offset, *PHASE_OFFSET_LIMITS)
         self.interaction_start = _number("interaction_start", interaction_start, 0.0, 600.0)
         self.max_cycles = integer("max_cycles", max_cycles, 1, MAX_EPISODE_STEPS)
+        self._refuse_conflicts()
         control_dt = _number("control_dt", control_dt, CHUNK_DT, 1.0)
         chunks = control_dt / CHUNK_DT
         if abs(chunks - round(chunks)) > 1e-6:
@@ -554,6 +564,26 @@ class TagaPairEnv(ParallelEnv):
         self.observation_spaces = {agent: spaces.Box(-OBS_BOUND, OBS_BOUND, (PAIR_OBS_SIZE,), np.float32)
                                    for agent in AGENTS}
         self.action_spaces = {agent: spaces.Box(-1.0, 1.0, (1,), np.float32) for agent in AGENTS}
+
+    def _refuse_conflicts(self) -> None:
+        """Refuse (``ValueError`` naming both) the options another one would override without
+        a word (the class docstring's Arguments lists them); called once their values are checked."""
+        if self.phase_offset != 0.0 and self.phase_offset_range is not None:
+            refuse_together("phase_offset", "phase_offset_range", "the range draws the start phase at "
+                            "every reset; give one")
+        if not self.pulse:
+            for name, default in (("pulse_amplitude", PULSE_AMPLITUDE), ("pulse_duration", PULSE_DURATION)):
+                if getattr(self, name) != default:
+                    refuse_together(name, "pulse=False", "there are no pulses")
+        if self.action_mode not in RESIDUAL_MODES:
+            for name, off in (("residual_deadzone", 0.0), ("residual_delay", 0.0), ("residual_gate", "time")):
+                if getattr(self, name) != off:
+                    refuse_together(name, f"action_mode={self.action_mode!r}",
+                                    f"it acts in the residual modes {RESIDUAL_MODES} only")
+        if not self.higher_center:
+            for name, default in (("action_mode", "rate"), ("u0_hip_limit", U0_HIP_LIMIT)):
+                if getattr(self, name) != default:
+                    refuse_together(name, "higher_center=False", "the actions do not act (u0_hip stays 0)")
 
     # --- spaces ---------------------------------------------------------------------------
     def observation_space(self, agent: str) -> spaces.Box:

@@ -32,6 +32,7 @@ from .core import (
     RewardWeights,
     TerrainSource,
     check_config,
+    check_curriculum_conflicts,
     check_render_mode,
     check_reset_options,
     check_rng_state,
@@ -127,7 +128,9 @@ class TagaBipedVectorEnv(VectorEnv):
     per env. ``max_episode_steps`` must be an integer (there is no wrapper to defer to).
     ``autoreset_mode``: ``AutoresetMode.NEXT_STEP`` (default) or ``DISABLED`` (or their
     strings ``"NextStep"``, ``"Disabled"``); ``metadata["autoreset_mode"]`` and the
-    ``autoreset_mode`` attribute say which.
+    ``autoreset_mode`` attribute say which. Refused together as in the single env:
+    ``terrain`` or ``pushes`` with ``curriculum``, ``target_speed`` with a
+    ``reward_weights`` that has a ``target_speed`` of its own.
 
     ## Version History
 
@@ -146,6 +149,7 @@ class TagaBipedVectorEnv(VectorEnv):
                  autoreset_mode: AutoresetMode | str = AutoresetMode.NEXT_STEP) -> None:
         render_mode = check_render_mode(render_mode, self.metadata["render_modes"])
         self.autoreset_mode = check_autoreset_mode(autoreset_mode)
+        check_curriculum_conflicts(curriculum, terrain=terrain, pushes=pushes)
         if render_mode is not None:
             require_pygame()  # fail here, naming the extra, not at the first frame
         self.num_envs = integer("num_envs", num_envs, 1, MAX_NUM_ENVS)

@@ -37,7 +37,7 @@ def test_train_env_keys_come_from_the_env_config_classes(tmp_path):
     ({"ppo": {"policy_kwargs": {"activation_fn": "gelu"}}},
      r"ppo\.policy_kwargs\.activation_fn: must be one of"),
     ({"seed": True}, r"seed: must be an integer, got True \(bool\)"),
-    ({"eval": {"seeds": [1, -2]}}, r"eval\.seeds\[1\]: -2 must be >= 0"),
+    ({"eval": {"seeds": [1, -2]}}, r"eval\.seeds\[1\]: -2 is outside the allowed range \[0, 4294967295\]"),
     ({"env": {"target_speed": True}}, r"env: target_speed must be a real number, got True"),
     ({"rllib": {"num_cpus": 0}}, r"rllib\.num_cpus: 0 is outside the allowed range \[1, 100000\]"),
 ])
@@ -62,7 +62,7 @@ def test_bench_and_sweep_configs(tmp_path):
     assert BenchConfig.load({"pair": None}).pair is None
     bad = tmp_path / "sweep.yaml"
     bad.write_text(f"train: {TINY}\nscheduler: {{type: asha, grace_period: 0}}\n")
-    with pytest.raises(ValueError, match=r"sweep\.yaml: scheduler\.grace_period: 0 must be >= 1"):
+    with pytest.raises(ValueError, match=r"sweep\.yaml: scheduler\.grace_period: 0 is outside the allowed range \[1, 1000000000\]"):
         SweepConfig.load(bad)
 
 

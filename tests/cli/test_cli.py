@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+from pathlib import Path
 
 from taga_envs.cli import main
 
@@ -62,6 +63,32 @@ def test_bad_input_exits_2_with_the_field_on_stderr(capsys):
     assert "FX:DUR@T0" in capsys.readouterr().err
     assert main(["simulate", "--params", "fast"]) == 2
     assert "params" in capsys.readouterr().err
+
+
+def test_config_errors_of_every_agents_command_are_one_line_naming_the_key(tmp_path, capsys):
+    """A duplicate key (PyYAML's own text spans four lines), a wrong type where a preset name
+    belongs, a curriculum's window beyond what the code holds: one line each, the key named."""
+    dup = tmp_path / "dup.yaml"
+    dup.write_text("name: a\nname: b\n")
+    for command in ("train", "bench"):  # sweep reads its YAML so too, once Ray is there
+        assert main([command, "--config", str(dup)]) == 2
+        err = capsys.readouterr().err
+        assert err.count("\n") == 1 and "duplicate key 'name' at line 2, column 1" in err, err
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("base: " + str(Path(__file__).parents[1] / "data" / "tiny_pair.yaml") + "\n"
+                   "env: {params: [1]}\n")
+    assert main(["train", "--config", str(bad)]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "env.params: must be one of ('nominal', 'corrected1991', 'claim')" in err
+    curriculum = tmp_path / "huge.yaml"
+    curriculum.write_text("window: 9223372036854775808\nadvance_threshold: 0.8\nfallback_threshold: 0.2\n"
+                          "levels: [{name: flat, terrain: flat}]\n")
+    bad.write_text(f"base: {Path(__file__).parents[2] / 'configs' / 'train' / 'tiny_biped.yaml'}\n"
+                   f"curriculum: {curriculum}\n")
+    assert main(["train", "--config", str(bad)]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "window: 9223372036854775808 is outside the allowed range [1, 1000000]" \
+        in err
 
 
 def test_reproduce_command_writes_the_figure(tmp_path, capsys):

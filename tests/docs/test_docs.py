@@ -95,7 +95,8 @@ def test_an_env_block_without_an_arguments_section_is_refused():
 # --- the ranges the tables print are the ones the constructors enforce ---------------------------
 
 _PAIR_GATE = {"residual_gate": "phase", "action_mode": "residual"}
-"""The gate rules take values above 0 only behind the phase gate, in a residual mode."""
+"""The gate rules take values above 0 only behind the phase gate, in a residual mode (the
+residual options only in a residual mode)."""
 _TOO_COSTLY = {("num_envs", "high")}
 """Ends not constructed at (a million bipeds take about 1 GB): only the value past them is tried."""
 
@@ -108,7 +109,7 @@ def _bounded(config: type, env: type, extra: dict[str, Any] | None = None) -> li
 BOUNDED = [
     *_bounded(BipedEnvConfig, TagaBipedEnv),
     *_bounded(VectorEnvConfig, TagaBipedVectorEnv),
-    *[(env, name, bounds, _PAIR_GATE if name.startswith("gate_") else {})
+    *[(env, name, bounds, _PAIR_GATE if name.startswith(("gate_", "residual_")) else {})
       for env, name, bounds, _ in _bounded(PairEnvConfig, TagaPairEnv)],
 ]
 

@@ -366,7 +366,8 @@ def edit(path: list[Any], value: Any) -> dict[str, Any]:
 
 INVALID = [
     # top level
-    (["window"], 0, "window", "must be"),
+    (["window"], 0, "window", r"outside the allowed range \[1, 1000000\]"),
+    (["window"], 2**63, "window", r"outside the allowed range \[1, 1000000\]"),
     (["window"], 2.5, "window", "integer"),
     (["window"], True, "window", "integer"),
     (["window"], ..., "window", "missing"),
@@ -375,7 +376,7 @@ INVALID = [
     (["fallback_threshold"], -0.1, "fallback_threshold", "outside"),
     (["fallback_threshold"], 0.9, "fallback_threshold", "must be < advance_threshold"),
     (["fallback_threshold"], ..., "fallback_threshold", "missing"),
-    (["min_episodes"], 0, "min_episodes", "must be"),
+    (["min_episodes"], 0, "min_episodes", r"outside the allowed range \[1, 1000000000\]"),
     (["start_level"], 3, "start_level", r"3 is outside the allowed range \[0, 2\]"),
     (["color"], "red", "color", "unknown key"),
     (["levels"], [], "levels", "non-empty"),
@@ -403,7 +404,7 @@ INVALID = [
     (["levels", 1, "terrain", "amplitude"], 0.1, "levels[1].terrain.amplitude", "unknown key"),
     (["levels", 2, "terrain", "roughness"], 2.0, "levels[2].terrain.roughness", "outside"),
     (["levels", 2, "terrain", "correlation_length"], 0.5, "levels[2].terrain.correlation_length", "outside"),
-    (["levels", 2, "terrain", "seed"], -1, "levels[2].terrain.seed", ">= 0"),
+    (["levels", 2, "terrain", "seed"], -1, "levels[2].terrain.seed", r"outside the allowed range \[0, "),
     (["levels", 2, "terrain", "seed"], 1.5, "levels[2].terrain.seed", "integer"),
     (["levels", 2, "terrain", "seed"], [1, 2], "levels[2].terrain.seed", "integer"),
     # a push
