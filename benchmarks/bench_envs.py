@@ -19,6 +19,11 @@ runs of about ``--seconds`` each, because shared machines are noisy):
    The figure is the aggregate ``N * vector steps / wall``.
 3. **Peer.** ``gym.make("BipedalWalker-v3")`` single env, random actions, reset on
    termination/truncation (``bench_core.bench_walker``).
+4. **Vector env resets against N.** For N = 256, 4,096, 16,384 and 65,536 (``--reset-sizes``):
+   ``gym.make_vec`` (make), a seeded full ``reset`` (best of ``--repeats``), one step of zero
+   actions, and ``reset(options={"reset_mask": mask})`` of 1 % of the envs (best of
+   ``--repeats``), with the reset time per env. A reset touches only the envs it resets, so
+   the time per env should not grow with N.
 
 How to read the figures:
 
@@ -37,6 +42,7 @@ Usage::
     python benchmarks/bench_envs.py               # full run (about 1 minute)
     python benchmarks/bench_envs.py --quick       # smoke test
     python benchmarks/bench_envs.py --json out.json
+    python benchmarks/bench_envs.py --resets-only  # part 4 alone (about 30 s)
 
 The first ``import taga_envs`` + step in a fresh process loads numba's on-disk cache
 (seconds), or compiles the kernels (minutes) when the cache is missing or stale.
@@ -66,6 +72,8 @@ VECTOR_SIZES = (16, 256)
 SINGLE_TARGET = 1.0  # single env steps/s >= 1.0x BipedalWalker
 VECTOR_TARGET = 5.0  # vector N=256 aggregate >= 5x BipedalWalker single env
 VECTOR_TARGET_N = 256
+RESET_SIZES = (256, 4096, 16384, 65536)
+RESET_FRACTION = 0.01  # the masked reset restarts 1 % of the envs (at least one)
 
 
 # --- timing -------------------------------------------------------------------------------
@@ -139,7 +147,51 @@ def bench_vector(n: int, seconds: float, repeats: int, warmup: int, seed: int = 
             "vector_steps_per_s": steps_per_s / n}
 
 
+def bench_resets(n: int, repeats: int, seed: int = 0) -> dict[str, Any]:
+    """Wall seconds of make, a seeded full reset, one step and a masked reset of
+    ``RESET_FRACTION`` of the envs of the native vector env of ``n`` envs (default kwargs;
+    the resets best of ``repeats``)."""
+    t0 = time.perf_counter()
+    envs = gym.make_vec(ENV_ID, num_envs=n, vectorization_mode="vector_entry_point")
+    make_s = time.perf_counter() - t0
+    full = []
+    for r in range(repeats):
+        t0 = time.perf_counter()
+        envs.reset(seed=seed + r)
+        full.append(time.perf_counter() - t0)
+    t0 = time.perf_counter()
+    envs.step(np.zeros(envs.action_space.shape, dtype=np.float32))
+    step_s = time.perf_counter() - t0
+    k = max(1, round(n * RESET_FRACTION))
+    mask = np.zeros(n, dtype=bool)
+    mask[np.linspace(0, n - 1, k).astype(np.int64)] = True  # spread over the batch
+    partial = []
+    for _ in range(repeats):
+        t0 = time.perf_counter()
+        envs.reset(options={"reset_mask": mask})
+        partial.append(time.perf_counter() - t0)
+    envs.close()
+    return {"n": n, "make_s": make_s, "reset_s": min(full), "reset_s_all": full,
+            "reset_us_per_env": 1e6 * min(full) / n, "step_s": step_s, "partial_k": k,
+            "partial_reset_s": min(partial), "partial_reset_s_all": partial,
+            "partial_us_per_env": 1e6 * min(partial) / k}
+
+
 # --- report -------------------------------------------------------------------------------
+def print_resets(rows: list[dict[str, Any]], repeats: int) -> None:
+    print(f"Vector env resets against N (default kwargs; resets best of {repeats}):")
+    head = (f"{'N':>7} {'make s':>8} {'reset s':>8} {'us/env':>7} {'step s':>8} {'k (1 %)':>8} "
+            f"{'reset k s':>10} {'us/env':>7}")
+    print(head)
+    print("-" * len(head))
+    for r in rows:
+        print(f"{r['n']:>7d} {r['make_s']:>8.3f} {r['reset_s']:>8.3f} {r['reset_us_per_env']:>7.1f} "
+              f"{r['step_s']:>8.3f} {r['partial_k']:>8d} {r['partial_reset_s']:>10.4f} "
+              f"{r['partial_us_per_env']:>7.1f}")
+    print("reset s: a seeded full reset; reset k s: reset(options={'reset_mask': mask}) of k envs;")
+    print("us/env: that time per reset env. step s: one step of zero actions (all N envs).")
+
+
 def target_for(row: dict[str, Any]) -> float | None:
     if row["n"] == 1:  # the target is for the default step; dt = 1e-4 is shown for reference
         return None if "1e-4" in row["case"] else SINGLE_TARGET
@@ -147,16 +199,24 @@ def target_for(row: dict[str, Any]) -> float | None:
 
 
 def print_report(res: dict[str, Any]) -> None:
-    m, nb, walker = res["machine"], res["numba"], res["bipedal_walker"]
+    m, nb = res["machine"], res["numba"]
     print(f"CPU      : {m['model']} (llvm: {m['llvm_host_cpu']}), avx512f={'yes' if m['avx512f'] else 'no'}, "
           f"avx2={'yes' if m['avx2'] else 'no'}, cpus={m['usable_cpus']}/{m['logical_cpus']}")
     print(f"numba    : {nb['version']}, threads={nb['num_threads']}, threading layer={nb['threading_layer']}")
-    print(f"software : python {res['python']}, numpy {res['numpy']}, gymnasium {walker['gymnasium']}, "
+    print(f"software : python {res['python']}, numpy {res['numpy']}, gymnasium {gym.__version__}, "
           f"kernel.py sha256 {res['kernel_sha256']}")
     print(f"mode     : {'quick' if res['quick'] else 'full'}, {res['seconds']:g} s per repeat, "
           f"best of {res['repeats']}, load avg {res['loadavg_1min_start']:.2f} -> "
           f"{res['loadavg_1min_end']:.2f}, total {res['total_wall_s']:.0f} s")
     print()
+    if "taga" in res:
+        print_speed(res)
+    if "resets" in res:
+        print_resets(res["resets"], res["repeats"])
+
+
+def print_speed(res: dict[str, Any]) -> None:
+    walker = res["bipedal_walker"]
     w_sps = walker["steps_per_s"]
     head = (f"{'case':<28} {'steps/s':>10} {'RTF':>8} {'resets':>7} {'ep len':>7} "
             f"{'x BW':>7} {'target':>7} {'met':>4}")
@@ -175,10 +235,23 @@ def print_report(res: dict[str, Any]) -> None:
     print("steps/s = env.step calls/s (vector: N * vector steps/s); both envs step 1/50 simulated s,")
     print("so x BW (= steps/s / BipedalWalker steps/s) is also the simulated-time ratio. RTF = steps/s / 50.")
     print("resets = episodes ended during the timed repeats; ep len = mean env steps per episode.")
+    print()
+
+
+def numba_info() -> dict[str, Any]:
+    try:
+        layer = numba.threading_layer()
+    except ValueError:  # no parallel region ran
+        layer = "not initialised"
+    return {"version": numba.__version__, "num_threads": numba.get_num_threads(), "threading_layer": layer}
 
 
 def main(argv: list[str] | None = None) -> int:
-    args = env_bench_parser(__doc__.splitlines()[0]).parse_args(argv)
+    ap = env_bench_parser(__doc__.splitlines()[0])
+    ap.add_argument("--resets-only", action="store_true", help="run only the vector env resets against N")
+    ap.add_argument("--reset-sizes", type=int, nargs="+", default=list(RESET_SIZES), metavar="N",
+                    help=f"num_envs of the reset part (default {' '.join(map(str, RESET_SIZES))})")
+    args = ap.parse_args(argv)
 
     t_start = time.perf_counter()
     res, seconds, warmup = env_bench_header(args)
@@ -196,6 +269,15 @@ def main(argv: list[str] | None = None) -> int:
         ("TagaBipedEnv() unwrapped", lambda: TagaBipedEnv()),
         ("TagaBipedEnv(dt=1e-4)", lambda: TagaBipedEnv(dt=1e-4)),
     ]
+    res["resets"] = []
+    for n in args.reset_sizes:
+        row = bench_resets(n, args.repeats)
+        res["resets"].append(row)
+        print(f"  resets N={n}: reset {row['reset_s']:.3f} s, {row['partial_k']} envs "
+              f"{row['partial_reset_s']:.4f} s", file=sys.stderr, flush=True)
+    if args.resets_only:
+        res["numba"] = numba_info()
+        return finish_run(res, t_start, args.json, print_report)
     res["taga"] = []
     for name, make in singles:
         row = bench_single(name, make, seconds, args.repeats, warmup)
@@ -205,12 +287,7 @@ def main(argv: list[str] | None = None) -> int:
         row = bench_vector(n, seconds, args.repeats, max(2, warmup // 10))
         res["taga"].append(row)
         print(f"  {row['case']}: {row['steps_per_s']:.0f} steps/s", file=sys.stderr, flush=True)
-    try:
-        layer = numba.threading_layer()
-    except ValueError:  # no parallel region ran
-        layer = "not initialised"
-    res["numba"] = {"version": numba.__version__, "num_threads": numba.get_num_threads(),
-                    "threading_layer": layer}
+    res["numba"] = numba_info()
     res["bipedal_walker"] = bench_walker(seconds, args.repeats)
     w_sps = res["bipedal_walker"]["steps_per_s"]
     res["walker_fps"] = WALKER_FPS

@@ -376,33 +376,66 @@ class BipedEnvCore:
             cost = np.abs(clipped) if self.reward.action_norm == "absolute" else np.square(clipped)
             np.mean(cost, axis=1, out=self._action_cost)
 
-    def _write_drives(self) -> None:
+    def _write_drives(self, lanes: np.ndarray | None = None) -> None:
+        """Write the drives of bipeds ``lanes`` (default all) into the kernel's parameters."""
         self._bind()
-        fastpath.write_drives(self.u0, self.hip_drive, self.gain_factors, self.nominal_gains,
-                              self.batch.params.reshape(-1), self._drive_index)
+        if lanes is None:
+            fastpath.write_drives(self.u0, self.hip_drive, self.gain_factors, self.nominal_gains,
+                                  self.batch.params.reshape(-1), self._drive_index)
+        else:
+            fastpath.write_drives(self.u0[lanes], self.hip_drive[lanes], self.gain_factors[lanes],
+                                  self.nominal_gains, self.batch.params.reshape(-1), self._drive_index[lanes])
 
     # --- reset ------------------------------------------------------------------------
     def reset_biped(self, i: int, rng: np.random.Generator, terrain: Terrain,
                     pushes: Sequence[Push] = ()) -> None:
-        """Start biped ``i`` anew on ``terrain`` with nominal drives."""
-        self.batch.set_terrain(i, terrain)
-        self.batch.reset([i])
-        if self.init_noise > 0:
-            state = self.batch.state_matrix()[i:i + 1]
-            perturb_link_angles(state, rng.normal(0.0, self.init_noise, 4))
-            self.batch.reset([i], state=state)
-        self.batch.set_pushes(i, pushes)
-        self.u0[i] = self.params.u0
-        self.gain_factors[i] = 1.0
-        self.hip_drive[i] = 0.0
-        self._write_drives()
-        self.steps[i] = 0
-        x = self.batch.hip_x[i]
-        self.start_x[i] = self._prev_x[i] = x
-        self._prev_work[i] = 0.0
-        self._prev_td[i] = 0.0
-        self._ended[i] = False
-        self._action_cost[i] = 0.0
+        """Start biped ``i`` anew on ``terrain`` with nominal drives (``init_noise`` drawn
+        from ``rng``)."""
+        noise = rng.normal(0.0, self.init_noise, 4)[None, :] if self.init_noise > 0 else None
+        self.reset_bipeds(np.array([i], dtype=np.int64), [terrain], [pushes], noise)
+
+    def reset_bipeds(self, lanes: np.ndarray, terrains: Sequence[Terrain], pushes: Sequence[Sequence[Push]],
+                     noise: np.ndarray | None = None) -> None:
+        """Start bipeds ``lanes`` (an int64 array of distinct indices) anew with nominal
+        drives: biped ``lanes[j]`` on ``terrains[j]`` with ``pushes[j]``, its link angles
+        offset by ``noise[j]`` (rad, ``(k, 4)``; None: none). Batched writes that touch
+        only these k bipeds: O(k), whatever N is (``reset_biped`` is the one-biped case)."""
+        batch = self.batch
+        batch.set_terrains(lanes, terrains)
+        if noise is None:
+            batch.reset(lanes)
+        else:
+            state = batch.initial_states(lanes)
+            perturb_link_angles(state, noise)
+            batch.reset(lanes, state=state)
+        batch.set_pushes_many(lanes, pushes)
+        self.u0[lanes] = self.params.u0
+        self.gain_factors[lanes] = 1.0
+        self.hip_drive[lanes] = 0.0
+        self._write_drives(lanes)
+        self.steps[lanes] = 0
+        x = batch.state.reshape(-1)[self._hip_x_index[lanes]]
+        self.start_x[lanes] = x
+        self._prev_x[lanes] = x
+        self._prev_work[lanes] = 0.0
+        self._prev_td[lanes] = 0.0
+        self._ended[lanes] = False
+        self._action_cost[lanes] = 0.0
+
+    def observe_lanes(self, lanes: np.ndarray) -> np.ndarray:
+        """``observe()["obs"][lanes]`` bit for bit, ``(k, 62)`` float32, at O(k) whatever N
+        is (the rows a partial reset changed; the kernel probes only these bipeds)."""
+        self._bind()
+        state = self.batch.state.reshape(-1)
+        probe = self.batch.probe_lanes(lanes)
+        points = np.empty((len(lanes), 3 + PROFILE_POINTS))
+        fastpath.profile_points(state, self._hip_x_index[lanes], probe, _PROBE_ROWS, PROFILE_OFFSETS, points)
+        ground, _ = self.batch.terrain_at_lanes(lanes, points)
+        obs = np.empty((len(lanes), OBS_SIZE), dtype=np.float32)
+        fastpath.assemble_observation(state, self._state_index[lanes], _OBS_COLUMNS, probe, _PROBE_ROWS,
+                                      ground, self.u0[lanes], self.gain_factors[lanes], self.hip_drive[lanes],
+                                      OBS_BOUND, obs)
+        return obs
 
     # --- stepping ---------------------------------------------------------------------
     def _integrate(self) -> None:

@@ -46,12 +46,53 @@ from .curriculum import load_curriculum
 
 __all__ = ["AUTORESET_MODES", "INFO_KEYS", "TagaBipedVectorEnv"]
 MAX_NUM_ENVS = 1 << 20
-"""Most envs in one vector env (a million bipeds take about 1 GB of kernel arrays)."""
+"""Most envs in one vector env. Measured at 2**20 on two cores: the process peaks at about
+4.8 GB (about 4.3 kB per env: kernel arrays, their index arrays, observation buffers and a
+full reset's temporaries); make and a full reset take seconds, one step minutes."""
 AUTORESET_MODES = (AutoresetMode.NEXT_STEP, AutoresetMode.DISABLED)
 """The autoreset modes the vector env runs: Gymnasium's default ``NEXT_STEP`` and
 ``DISABLED`` (the caller resets ended envs with ``options={"reset_mask": mask}``; what
 TorchRL's ``GymWrapper`` asks for)."""
 _OUTCOME_INFO = ("distance", "speed", "energy", "work", "touchdowns", "time", "fell", "diverged")
+
+
+class _Generators:
+    """The envs' generators, each made when first drawn from. ``seeding.np_random(seed)``
+    costs about 25 us, 1.7 s of a seeded reset at N = 65,536 (and of every make, for the
+    unseeded ones), while an env whose reset draws nothing (no noise, a fixed terrain, no
+    curriculum) never needs its generator made. An entry is a ``Generator``, or the seed
+    it will be made from (None: fresh entropy); made later it is the same generator."""
+
+    def __init__(self, n: int) -> None:
+        self._items: list[np.random.Generator | int | None] = [None] * n
+
+    def __len__(self) -> int:
+        return len(self._items)
+
+    def __getitem__(self, i: int) -> np.random.Generator:
+        item = self._items[i]
+        if not isinstance(item, np.random.Generator):
+            item = self._items[i] = seeding.np_random(item)[0]
+        return item
+
+    def __setitem__(self, i: int, generator: np.random.Generator) -> None:
+        self._items[i] = generator
+
+    def __iter__(self) -> Any:
+        return (self[i] for i in range(len(self._items)))
+
+    def seed(self, envs: list[int], seeds: list[int | None]) -> None:
+        """Env ``envs[j]``'s generator becomes ``seeding.np_random(seeds[j])`` (made when
+        first used); a None seed leaves that env's generator going on."""
+        items = self._items
+        for i, seed in zip(envs, seeds, strict=True):
+            if seed is not None:
+                items[i] = seed
+
+
+_NO_DRAWS = np.random.default_rng(0)
+"""The generator handed to ``resolve_terrain`` for a fixed terrain source, which draws
+nothing (only a callable source draws, from its env's own generator)."""
 
 
 def check_autoreset_mode(value: Any) -> AutoresetMode:
@@ -101,7 +142,9 @@ class TagaBipedVectorEnv(VectorEnv):
     ``AutoresetMode.NEXT_STEP``: an env that ended on step t returns its reset observation
     on step t + 1 (reward 0, not ended, its action ignored). With
     ``autoreset_mode=AutoresetMode.DISABLED`` (TorchRL's ``GymWrapper`` asks for it) ended
-    envs wait for ``reset(options={"reset_mask": mask})``; a step before raises.
+    envs wait for ``reset(options={"reset_mask": mask})``; a step before raises. Resetting
+    k envs (a masked reset, the autoresets of a step) costs O(k) whatever ``num_envs`` is:
+    batched writes of those envs' rows alone, their observation rows computed alone.
 
     ## Info
 
@@ -162,9 +205,9 @@ class TagaBipedVectorEnv(VectorEnv):
         sources = terrain if isinstance(terrain, list) else [terrain] * self.num_envs
         if len(sources) != self.num_envs:
             raise ValueError(f"terrain list must have num_envs = {self.num_envs} entries, got {len(sources)}")
-        for source in sources:
+        for source in {id(source): source for source in sources}.values():  # each distinct one once
             if not callable(source) or isinstance(source, Terrain):
-                resolve_terrain(source, np.random.default_rng(0))
+                resolve_terrain(source, _NO_DRAWS)
         self.terrain_sources = sources
         self.pushes = env_pushes(pushes)
         base = load_curriculum(curriculum)
@@ -176,9 +219,10 @@ class TagaBipedVectorEnv(VectorEnv):
         self.single_observation_space = spaces.Box(-OBS_BOUND, OBS_BOUND, (OBS_SIZE,), np.float32)
         self.action_space = batch_space(self.single_action_space, self.num_envs)
         self.observation_space = batch_space(self.single_observation_space, self.num_envs)
-        self._rngs = [seeding.np_random(None)[0] for _ in range(self.num_envs)]
+        self._rngs = _Generators(self.num_envs)
         self._autoreset = np.zeros(self.num_envs, dtype=bool)  # ended, awaiting their restart
         self._episode_open = np.zeros(self.num_envs, dtype=bool)  # started, not yet ended
+        self._obs: np.ndarray | None = None  # the observations last returned (own copy), None: unknown
         self._terrains: list[Any] = [None] * self.num_envs
         self._terrain_specs = ["flat"] * self.num_envs
 
@@ -188,16 +232,52 @@ class TagaBipedVectorEnv(VectorEnv):
         ``"slope:0.05@3.0"``): kept out of the infos, which are numeric only."""
         return tuple(self._terrain_specs)
 
-    def _reset_env(self, i: int) -> None:
-        rng = self._rngs[i]
+    def _reset_envs(self, envs: np.ndarray) -> None:
+        """Start the next episode of envs ``envs`` (distinct int64 indices), each from its
+        own generator: terrain and pushes (its curriculum's, or the kwargs': a fixed source
+        resolved once for all), then the init noise. Per env only these draws run in
+        Python; every write is one batched call over the k envs (``core.reset_bipeds``)."""
+        rngs, lanes = self._rngs, envs.tolist()
         if self.curricula is not None:
-            terrain, pushes = self.curricula[i].sample(rng)
+            drawn = [self.curricula[i].sample(rngs[i]) for i in lanes]
+            terrains, pushes = [terrain for terrain, _ in drawn], [push for _, push in drawn]
         else:
-            terrain, pushes = resolve_terrain(self.terrain_sources[i], rng), self.pushes
-        self._terrains[i] = terrain
-        self._terrain_specs[i] = terrain_spec(terrain)
-        self.core.reset_biped(i, rng, terrain, pushes)
-        self._episode_open[i] = True
+            terrains, pushes = self._episode_terrains(lanes), [self.pushes] * len(lanes)
+        noise = None
+        if self.core.init_noise > 0:
+            noise = np.empty((len(lanes), 4))
+            for j, i in enumerate(lanes):
+                noise[j] = rngs[i].normal(0.0, self.core.init_noise, 4)
+        self.core.reset_bipeds(envs, terrains, pushes, noise)
+        if len(set(map(id, terrains))) == 1:  # one terrain for all: its spec string once
+            spec = terrain_spec(terrains[0])
+            for i in lanes:
+                self._terrains[i], self._terrain_specs[i] = terrains[0], spec
+        else:
+            specs: dict[int, str] = {}
+            for i, terrain in zip(lanes, terrains, strict=True):
+                if id(terrain) not in specs:
+                    specs[id(terrain)] = terrain_spec(terrain)
+                self._terrains[i], self._terrain_specs[i] = terrain, specs[id(terrain)]
+        self._episode_open[envs] = True
+
+    def _episode_terrains(self, lanes: list[int]) -> list[Terrain]:
+        """The next episode's terrain of envs ``lanes`` from their terrain sources: a
+        callable draws from its env's generator, a fixed source is resolved once per call
+        (one object for all its envs, so the batch builds its spec and table once)."""
+        sources = [self.terrain_sources[i] for i in lanes]
+        if len(set(map(id, sources))) == 1 and (not callable(sources[0]) or isinstance(sources[0], Terrain)):
+            return [resolve_terrain(sources[0], _NO_DRAWS)] * len(lanes)
+        fixed: dict[int, Terrain] = {}
+        terrains = []
+        for i, source in zip(lanes, sources, strict=True):
+            if callable(source) and not isinstance(source, Terrain):
+                terrains.append(resolve_terrain(source, self._rngs[i]))
+                continue
+            if id(source) not in fixed:
+                fixed[id(source)] = resolve_terrain(source, _NO_DRAWS)
+            terrains.append(fixed[id(source)])
+        return terrains
 
     def reset_env(self, i: int) -> None:
         """Start env ``i``'s next episode now, from its own generator (terrain, pushes,
@@ -205,7 +285,8 @@ class TagaBipedVectorEnv(VectorEnv):
         other env. For adapters that return the reset observation in the step an episode
         ended (SB3); read it with ``core.observe()``."""
         i = integer("i", i, 0, self.num_envs - 1)
-        self._reset_env(i)
+        self._obs = None
+        self._reset_envs(np.array([i], dtype=np.int64))
         self._autoreset[i] = False
 
     def _infos(self, out: dict[str, np.ndarray], mask: np.ndarray | None = None) -> dict[str, Any]:
@@ -221,19 +302,21 @@ class TagaBipedVectorEnv(VectorEnv):
             infos[f"_{key}"] = present.copy()
         return infos
 
-    def _seeds(self, seed: Any) -> list[int | None]:
+    def _seeds(self, seed: Any, envs: np.ndarray) -> list[int | None] | None:
+        """The seeds of envs ``envs`` from ``reset``'s ``seed`` (None: no env is seeded)."""
         if seed is None:
-            return [None] * self.num_envs
+            return None
         if isinstance(seed, (int, np.integer)) and not isinstance(seed, (bool, np.bool_)):
             # Checked here, before reset records the cut episodes in the curricula.
             first = integer("seed", seed, 0)
-            return [first + i for i in range(self.num_envs)]
+            return [first + i for i in envs.tolist()]
         if not isinstance(seed, (list, tuple, np.ndarray)):
             raise InputTypeError(f"seed must be an int, a list of num_envs ints or None, got {show(seed)}")
         seeds = list(seed)
         if len(seeds) != self.num_envs:
             raise ValueError(f"seed list must have num_envs = {self.num_envs} entries")
-        return [None if s is None else integer(f"seed[{i}]", s, 0) for i, s in enumerate(seeds)]
+        checked = [None if s is None else integer(f"seed[{i}]", s, 0) for i, s in enumerate(seeds)]
+        return [checked[i] for i in envs.tolist()]
 
     def _reset_mask(self, options: dict | None) -> np.ndarray | None:
         """``options["reset_mask"]`` checked (a bool array of ``num_envs`` with a True, as
@@ -258,18 +341,22 @@ class TagaBipedVectorEnv(VectorEnv):
         returned unchanged). ``seed``: an int seeds env i with ``seed + i``, or a list of
         ``num_envs`` seeds (None: the env's generator goes on)."""
         mask = self._reset_mask(options)
-        seeds = self._seeds(seed)
-        envs = np.arange(self.num_envs) if mask is None else np.nonzero(mask)[0]
+        envs = np.arange(self.num_envs) if mask is None else np.flatnonzero(mask)
+        seeds = self._seeds(seed, envs)
         if self.curricula is not None:  # episodes cut by this reset count, judged as truncations
             for i in envs[(self._episode_open & (self.core.steps > 0))[envs]]:
                 self.curricula[i].record(self.core.cut_success(int(i)))
-        for i in envs:
-            if seeds[i] is not None:
-                self._rngs[i] = seeding.np_random(seeds[i])[0]
-            self._reset_env(int(i))
+        if seeds is not None:
+            self._rngs.seed(envs.tolist(), seeds)
+        kept, self._obs = self._obs, None  # unknown until this reset is through
+        self._reset_envs(envs)
         self._autoreset[envs] = False
-        observed = self.core.observe()
-        return observed["obs"], self._infos(self.core.outcome_row_dict(self.core.reset_outcome()), mask)
+        if mask is not None and kept is not None and 2 * len(envs) <= self.num_envs:
+            kept[envs] = self.core.observe_lanes(envs)  # the other rows are unchanged: O(k)
+            self._obs = kept
+        else:
+            self._obs = self.core.observe()["obs"]
+        return self._obs.copy(), self._infos(self.core.outcome_row_dict(self.core.reset_outcome()), mask)
 
     def step(self, actions):
         n_act = self.core.n_actions
@@ -287,8 +374,9 @@ class TagaBipedVectorEnv(VectorEnv):
         # refused after them would leave the envs reset and reset them again next step.
         if not np.isfinite(a).all():
             raise ValueError("action must be finite (got NaN or inf)")
-        for i in np.nonzero(restart)[0]:
-            self._reset_env(int(i))
+        self._obs = None  # unknown until this step is through
+        if restart.any():
+            self._reset_envs(np.flatnonzero(restart))
         self.core.apply_actions(a)
         self.core.step(hold=restart if restart.any() else None)
         observed, matrix = self.core.observe(), self.core.outcome_matrix()
@@ -304,6 +392,7 @@ class TagaBipedVectorEnv(VectorEnv):
         infos = self._infos(out)
         self._autoreset = ended
         self._episode_open &= ~ended
+        self._obs = observed["obs"].copy()  # for the rows a partial reset keeps
         return observed["obs"], reward, terminated, truncated, infos
 
     def render(self):
@@ -369,6 +458,7 @@ class TagaBipedVectorEnv(VectorEnv):
         if snapshot["action_space_rng"] is not None:
             set_rng_state(self.action_space.np_random, snapshot["action_space_rng"])
         self._autoreset[envs] = snapshot["autoreset"]
+        self._obs = None  # restored envs observe anew
         self._episode_open[envs] = snapshot["episode_open"]
 
     def restore_episode(self, snapshot: dict[str, Any], index: int) -> None:

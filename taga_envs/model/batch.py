@@ -124,6 +124,37 @@ _NO_OUTPUT = np.zeros((1, 1, 1))
 
 _LINK_ROWS = np.array([STATE_THIGH_R, STATE_SHANK_R, STATE_THIGH_L, STATE_SHANK_L])
 _HIP_ROWS = np.array([P_U0_HIP_R, P_U0_HIP_L])
+_TERRAIN_ROWS = (P_TERRAIN_H0, P_TERRAIN_S0, *(P_RAMP_X + k for k in range(N_RAMP)),
+                 *(P_RAMP_DS + k for k in range(N_RAMP)), P_TABLE_OFFSET, P_TABLE_N, P_TABLE_X0,
+                 P_TABLE_INV_DX)
+"""The parameter rows a terrain writes (``_terrain_row`` gives their values)."""
+_PUSH_ROWS = tuple(range(P_PUSH, P_PUSH + 4 * N_PUSH))
+"""The parameter rows of the push windows (``_push_row`` gives their values)."""
+
+
+def _terrain_row(spec: Any, offset: int) -> list[float]:
+    """The values of ``_TERRAIN_ROWS`` for terrain ``spec`` (a ``TerrainSpec``) with its
+    table at ``offset`` of the batch's tables."""
+    ramps = [float(spec.ramp_x[k]) if k < len(spec.ramp_x) else 0.0 for k in range(N_RAMP)]
+    ramps += [float(spec.ramp_ds[k]) if k < len(spec.ramp_ds) else 0.0 for k in range(N_RAMP)]
+    if spec.table is None:
+        table = [0.0, 2.0, 0.0, 1.0]
+    else:
+        table = [float(offset), float(len(spec.table)), float(spec.table_x0), 1.0 / spec.table_dx]
+    return [float(spec.h0), float(spec.s0), *ramps, *table]
+
+
+def _push_row(pushes: Sequence[Push]) -> list[float]:
+    """The values of ``_PUSH_ROWS`` for up to ``N_PUSH`` pushes: (force_x, force_y, t_on,
+    t_off) per window, an unused window never on."""
+    row: list[float] = []
+    for w in range(N_PUSH):
+        if w < len(pushes):
+            push = pushes[w]
+            row += [push.force_x, push.force_y, push.start, push.start + push.duration]
+        else:
+            row += [0.0, 0.0, math.inf, math.inf]
+    return row
 
 INITIAL_HIP_HEIGHT = 1.09
 """Hip height (m) above the terrain at x = 0 at the start (spec section 5)."""
@@ -223,6 +254,53 @@ def _finite_array(name: str, value: np.ndarray | float, shape: tuple[int, ...]) 
     return arr
 
 
+def _groups(items: Sequence[Any]) -> list[tuple[Any, np.ndarray]]:
+    """``items`` grouped by identity: ``(item, positions)`` pairs, positions an int64 array.
+
+    The batched writers do their per-object work (a terrain's spec and table, a push
+    list's check, a body's rows) once per distinct object, not once per biped: the
+    vector env hands the same terrain and push list to every env it resets."""
+    if not len(items):
+        return []
+    if len(set(map(id, items))) == 1:  # the common case, in C: no Python work per item
+        return [(items[0], np.arange(len(items)))]
+    positions: dict[int, list[int]] = {}
+    objects: dict[int, Any] = {}
+    for j, item in enumerate(items):
+        key = id(item)
+        if key not in positions:
+            positions[key], objects[key] = [], item
+        positions[key].append(j)
+    return [(objects[key], np.asarray(where, dtype=np.int64)) for key, where in positions.items()]
+
+
+def _repeats(idx: np.ndarray) -> bool:
+    """Whether the 1-D ``idx`` holds an index twice: one O(k) pass for increasing indices
+    (what the envs pass), a sort otherwise (``np.unique`` hashes: 0.5 s at 262,144)."""
+    if len(idx) < 2 or bool((idx[1:] > idx[:-1]).all()):
+        return False
+    ordered = np.sort(idx)
+    return bool((ordered[1:] == ordered[:-1]).any())
+
+
+def _map_math(function: Any, values: np.ndarray) -> np.ndarray:
+    """``function`` (a scalar ``math`` function) of every entry of ``values (k,)``."""
+    bits = np.ascontiguousarray(values, dtype=np.float64).view(np.int64)
+    if len(bits) and bool((bits == bits[0]).all()):  # one value (the noiseless start), sign bit included
+        return np.full(len(values), function(float(values[0])))
+    return np.fromiter(map(function, values.tolist()), dtype=np.float64, count=len(values))
+
+
+def _table_key(terrain: Terrain) -> Any:
+    """What two terrains must share to share a terrain table: equality (the spec cache's
+    key too), or identity for a terrain kind that is not hashable."""
+    try:
+        hash(terrain)
+    except TypeError:
+        return ("id", id(terrain))
+    return terrain
+
+
 class BipedBatch:
     """N independent bipeds integrated together by the kernel.
 
@@ -267,8 +345,9 @@ class BipedBatch:
         self.aux = np.zeros((self.n_blocks, N_AUX, LANES))
         self.params = np.zeros((self.n_blocks, N_PARAM, LANES))
         self._pushes: list[list[Push]] = [[] for _ in range(self.n)]
-        for i, p in enumerate(params_list):
-            self._set_rows(i, _body_rows(p))
+        for p, lanes in _groups(params_list):  # one write per distinct BipedParams
+            rows = _body_rows(p)
+            self._write_params(lanes, list(rows), [list(rows.values())])
         self.params[:, P_FREEZE_ON_FALL, :] = 1.0 if freeze_on_fall else 0.0
         self._build_terrain_tables()
         self._state_index = self._index(self.state, np.arange(N_STATE))
@@ -302,6 +381,20 @@ class BipedBatch:
         for row, value in rows.items():
             self.params[b, row, lane] = value
 
+    @staticmethod
+    def _lane_index(arr: np.ndarray, lanes: np.ndarray, rows: Sequence[int] | np.ndarray) -> np.ndarray:
+        """Flat indices ``(k, len(rows))`` of ``rows`` for bipeds ``lanes`` alone (built per
+        call, O(k): the reset paths touch only the bipeds they reset)."""
+        base = (lanes // LANES) * (arr.shape[1] * LANES) + lanes % LANES
+        return base[:, None] + np.asarray(rows, dtype=np.int64)[None, :] * LANES
+
+    def _write_params(self, lanes: np.ndarray, rows: Sequence[int], values: Any, *, pad: bool = True) -> None:
+        """Write ``values`` (broadcast to ``(len(lanes), len(rows))``) into parameter
+        ``rows`` of bipeds ``lanes`` in one scatter, then (``pad``) re-pad the last block."""
+        self.params.reshape(-1)[self._lane_index(self.params, lanes, rows)] = values
+        if pad:
+            self._pad_lanes()
+
     def _pad_lanes(self) -> None:
         """Padding lanes copy the last block's lane 0 so they stay numerically harmless."""
         last = self.n_blocks - 1
@@ -310,40 +403,64 @@ class BipedBatch:
             self.params[last, :, used:] = self.params[last, :, :1]
 
     def _build_terrain_tables(self) -> None:
-        # Offset 0 holds a zero table for terrains without one; each biped with a table
-        # owns a slot (offset, capacity) that ``set_terrain`` reuses when it fits.
+        # Offset 0 holds a zero table for terrains without one. A tabled terrain's table
+        # lives in a slot of ``tables`` that every biped on an equal terrain shares; a
+        # slot no biped uses any more is reused before ``tables`` grows.
         self.tables = np.zeros(2)
-        self._slots: list[tuple[int, int]] = [(0, 0)] * self.n
-        shared: dict[int, tuple[int, int]] = {}
-        pending: list[np.ndarray] = [self.tables]
-        offset = 2
-        for i, terrain in enumerate(self.terrains):
-            spec = terrain.spec()
-            if spec.table is not None and id(terrain) in shared:
-                self._slots[i] = shared[id(terrain)]
-            elif spec.table is not None:
-                values = spec.table_array()
-                pending.append(values)
-                self._slots[i] = shared[id(terrain)] = (offset, len(values))
-                offset += len(values)
-        self.tables = np.concatenate(pending)
-        for i, terrain in enumerate(self.terrains):
-            self._write_terrain_rows(i, terrain.spec(), self._slots[i][0])
+        self._slots: list[int] = [0] * self.n  # each biped's table offset (0: none)
+        self._slot_users: dict[int, int] = {}  # offset -> bipeds on it
+        self._slot_capacity: dict[int, int] = {}  # offset -> table entries it holds
+        self._slot_keys: dict[int, Any] = {}  # offset -> ``_table_key`` of its table
+        self._table_slots: dict[Any, int] = {}  # ``_table_key`` -> offset of its slot
+        self._free_slots: dict[int, list[int]] = {}  # capacity -> offsets no biped uses
+        self.set_terrains(np.arange(self.n), self.terrains)
 
-    def _write_terrain_rows(self, i: int, spec, offset: int) -> None:  # noqa: ANN001
-        if len(spec.ramp_x) > N_RAMP:
-            raise ValueError(f"terrain {i} has {len(spec.ramp_x)} slope changes; at most {N_RAMP}")
-        rows = {P_TERRAIN_H0: spec.h0, P_TERRAIN_S0: spec.s0}
-        for k in range(N_RAMP):
-            rows[P_RAMP_X + k] = spec.ramp_x[k] if k < len(spec.ramp_x) else 0.0
-            rows[P_RAMP_DS + k] = spec.ramp_ds[k] if k < len(spec.ramp_ds) else 0.0
-        if spec.table is None:
-            rows.update({P_TABLE_OFFSET: 0, P_TABLE_N: 2, P_TABLE_X0: 0.0, P_TABLE_INV_DX: 1.0})
+    def _release_slots(self, lanes: np.ndarray) -> None:
+        """Take bipeds ``lanes`` off their table slots; a slot left without a biped is freed."""
+        if not self._slot_users:  # no biped has a table
+            return
+        for lane in lanes.tolist():
+            offset = self._slots[lane]
+            if offset == 0:
+                continue
+            self._slots[lane] = 0
+            users = self._slot_users[offset] - 1
+            if users:
+                self._slot_users[offset] = users
+                continue
+            del self._slot_users[offset]
+            key = self._slot_keys.pop(offset)
+            if self._table_slots.get(key) == offset:
+                del self._table_slots[key]
+            self._free_slots.setdefault(self._slot_capacity[offset], []).append(offset)
+
+    def _table_slot(self, terrain: Terrain, values: np.ndarray, lanes: np.ndarray,
+                    grown: list[np.ndarray]) -> int:
+        """Put bipeds ``lanes`` on a slot holding ``terrain``'s table ``values`` and return
+        its offset: the slot of an equal terrain if one is in use, else a free slot large
+        enough (rewritten in place), else a new one (appended to ``grown``, which the
+        caller concatenates to ``tables`` once)."""
+        key = _table_key(terrain)
+        offset = self._table_slots.get(key)
+        if offset is not None:
+            self._slot_users[offset] += len(lanes)  # before the release: it may hold these bipeds
+            self._release_slots(lanes)
         else:
-            rows.update({P_TABLE_OFFSET: offset, P_TABLE_N: len(spec.table),
-                         P_TABLE_X0: spec.table_x0, P_TABLE_INV_DX: 1.0 / spec.table_dx})
-        self._set_rows(i, rows)
-        self._pad_lanes()
+            self._release_slots(lanes)  # a biped's own slot can take its next table in place
+            fits = [c for c, free in self._free_slots.items() if c >= len(values) and free]
+            if fits:
+                offset = self._free_slots[len(values) if len(values) in fits else min(fits)].pop()
+                self.tables[offset:offset + len(values)] = values
+            else:
+                offset = len(self.tables) + sum(len(g) for g in grown)
+                grown.append(values)
+                self._slot_capacity[offset] = len(values)
+            self._slot_users[offset] = len(lanes)
+            self._slot_keys[offset] = key
+            self._table_slots[key] = offset
+        for lane in lanes.tolist():
+            self._slots[lane] = offset
+        return offset
 
     def _biped(self, i: Any) -> int:
         """``i`` as a biped index in ``[0, n)``: a negative or padding index would write
@@ -361,58 +478,148 @@ class BipedBatch:
 
     def set_terrain(self, i: int, terrain: Terrain) -> None:
         """Give biped ``i`` a new terrain (takes effect at once; call before ``reset``)."""
-        i = self._biped(i)
-        if not isinstance(terrain, Terrain):
-            raise ValueError(f"terrain must be a Terrain, got {type(terrain).__name__}")
-        spec = terrain.spec()
-        offset, capacity = self._slots[i]
-        if spec.table is not None:
-            values = spec.table_array()
-            shared = sum(1 for slot in self._slots if slot[0] == offset) > 1
-            if len(values) > capacity or shared or offset == 0:
-                offset, capacity = len(self.tables), len(values)
-                self.tables = np.concatenate([self.tables, values])
+        self.set_terrains([self._biped(i)], [terrain])
+
+    def set_terrains(self, indices: Sequence[int] | np.ndarray, terrains: Terrain | Sequence[Terrain]
+                     ) -> None:
+        """Give bipeds ``indices`` new terrains: ``terrains`` one per index, or one
+        ``Terrain`` for all (takes effect at once; call before ``reset``). Each distinct
+        terrain object's spec and table are handled once and bipeds on equal tabled
+        terrains share one table, so k bipeds cost O(k) and one table at most per terrain.
+        Every terrain is checked first: a refused one changes nothing."""
+        lanes = self._lanes(indices)
+        items = [terrains] * len(lanes) if isinstance(terrains, Terrain) else list(terrains)
+        if len(items) != len(lanes):
+            raise ValueError(f"terrains: {len(items)} terrains for {len(lanes)} indices")
+        groups = _groups(items)
+        specs = []
+        for terrain, where in groups:
+            if not isinstance(terrain, Terrain):
+                raise ValueError(f"terrain must be a Terrain, got {type(terrain).__name__}")
+            spec = terrain.spec()
+            if len(spec.ramp_x) > N_RAMP:
+                raise ValueError(f"terrain {int(lanes[where[0]])} has {len(spec.ramp_x)} slope changes; "
+                                 f"at most {N_RAMP}")
+            specs.append(spec)
+        values = np.empty((len(lanes), len(_TERRAIN_ROWS)))
+        grown: list[np.ndarray] = []
+        for (terrain, where), spec in zip(groups, specs, strict=True):
+            group = lanes[where]
+            if spec.table is None:
+                self._release_slots(group)
+                offset = 0
             else:
-                self.tables[offset:offset + len(values)] = values
-            self._slots[i] = (offset, capacity)
-        self.terrains[i] = terrain
-        self._write_terrain_rows(i, spec, offset)
+                offset = self._table_slot(terrain, spec.table_array(), group, grown)
+            values[where] = _terrain_row(spec, offset)
+            for lane in group.tolist():
+                self.terrains[lane] = terrain
+        if grown:
+            self.tables = np.concatenate([self.tables, *grown])
+        self._write_params(lanes, _TERRAIN_ROWS, values)
 
     # --- state ----------------------------------------------------------------------
     def reset(self, indices: Sequence[int] | np.ndarray | None = None,
               state: np.ndarray | None = None) -> None:
         """Put bipeds ``indices`` (default all) at the initial condition of spec
-        section 5 (or at ``state``, shape ``(len(indices), 36)``), time 0, counters 0."""
-        idx = np.arange(self.n) if indices is None else np.asarray(indices, dtype=np.int64)
+        section 5 (or at ``state``, shape ``(len(indices), 36)``), time 0, counters 0.
+        One scatter per kernel array for all k bipeds: O(k), whatever N is."""
+        idx = self._reset_lanes(indices)
+        if state is None:
+            state = self._initial_states(idx)
+        else:
+            state = _finite_array("state", state, (len(idx), N_STATE))
+        if _repeats(idx):  # a repeated biped ends at its last row, as in order
+            last = len(idx) - 1 - np.unique(idx[::-1], return_index=True)[1]
+            idx, state = idx[last], state[last]
+        aux = np.zeros((len(idx), N_AUX))
+        aux[:, AUX_ACTIVE] = 1.0
+        thigh, shank = np.empty(len(idx)), np.empty(len(idx))
+        for params, where in _groups([self.params_list[i] for i in idx.tolist()]):
+            thigh[where], shank[where] = params.body.thigh_length, params.body.shank_length
+        ankles = []
+        for rx, ry, th, sh in ((AUX_REST_X_R, AUX_REST_Y_R, STATE_THIGH_R, STATE_SHANK_R),
+                               (AUX_REST_X_L, AUX_REST_Y_L, STATE_THIGH_L, STATE_SHANK_L)):
+            # math's cos and sin, not numpy's: the ones the single biped always used (a
+            # SIMD loop may round differently in the last bit).
+            cos_th, cos_sh = _map_math(math.cos, state[:, th]), _map_math(math.cos, state[:, sh])
+            sin_th, sin_sh = _map_math(math.sin, state[:, th]), _map_math(math.sin, state[:, sh])
+            aux[:, rx] = state[:, STATE_HIP_X] + thigh * cos_th + shank * cos_sh
+            aux[:, ry] = state[:, STATE_HIP_Y] - thigh * sin_th - shank * sin_sh
+            ankles.append(aux[:, rx])
+        ground = self._terrain_heights(idx, np.stack(ankles, axis=1))
+        aux[:, AUX_CONTACT_R] = aux[:, AUX_REST_Y_R] < ground[:, 0]
+        aux[:, AUX_CONTACT_L] = aux[:, AUX_REST_Y_L] < ground[:, 1]
+        self.state.reshape(-1)[self._lane_index(self.state, idx, np.arange(N_STATE))] = state
+        self.aux.reshape(-1)[self._lane_index(self.aux, idx, np.arange(N_AUX))] = aux
+        self._write_pushes(idx, [()] * len(idx))
+
+    def _reset_lanes(self, indices: Sequence[int] | np.ndarray | None) -> np.ndarray:
+        idx = np.arange(self.n) if indices is None else np.asarray(indices, dtype=np.int64).reshape(-1)
         if idx.size and (idx.min() < 0 or idx.max() >= self.n):
             raise ValueError(f"indices must be in [0, {self.n})")
-        if state is not None:
-            state = _finite_array("state", state, (len(idx), N_STATE))
-        for j, i in enumerate(idx):
-            b, lane = divmod(int(i), LANES)
-            if state is None:
-                s = np.zeros(N_STATE)
-                hip_y = INITIAL_HIP_HEIGHT + float(self.terrains[i].height(0.0))
-                s[STATE_HIP_X], s[STATE_HIP_Y] = 0.0, hip_y
-                s[STATE_THIGH_R] = s[STATE_SHANK_R] = INITIAL_RIGHT_ANGLE
-                s[STATE_THIGH_L] = s[STATE_SHANK_L] = INITIAL_LEFT_ANGLE
-            else:
-                s = state[j]
-            self.state[b, :, lane] = s
-            self.aux[b, :, lane] = 0.0
-            self.aux[b, AUX_ACTIVE, lane] = 1.0
-            p = self.params_list[i].body
-            for side, (rx, ry, rc, th, sh) in enumerate((
-                    (AUX_REST_X_R, AUX_REST_Y_R, AUX_CONTACT_R, STATE_THIGH_R, STATE_SHANK_R),
-                    (AUX_REST_X_L, AUX_REST_Y_L, AUX_CONTACT_L, STATE_THIGH_L, STATE_SHANK_L))):
-                del side
-                ax = s[STATE_HIP_X] + p.thigh_length * math.cos(s[th]) + p.shank_length * math.cos(s[sh])
-                ay = s[STATE_HIP_Y] - p.thigh_length * math.sin(s[th]) - p.shank_length * math.sin(s[sh])
-                self.aux[b, rx, lane], self.aux[b, ry, lane] = ax, ay
-                below = ay < float(self.terrains[i].height(ax))
-                self.aux[b, rc, lane] = 1.0 if below else 0.0
-        for i in idx:
-            self.set_pushes(int(i), [])
+        return idx
+
+    def initial_states(self, indices: Sequence[int] | np.ndarray | None = None) -> np.ndarray:
+        """``(k, 36)`` the initial condition of spec section 5 of bipeds ``indices``
+        (default all): at rest, the hip ``INITIAL_HIP_HEIGHT`` above each one's terrain at
+        x = 0 (what ``reset`` without ``state`` starts from)."""
+        return self._initial_states(self._reset_lanes(indices))
+
+    def _initial_states(self, idx: np.ndarray) -> np.ndarray:
+        s = np.zeros((len(idx), N_STATE))
+        s[:, STATE_HIP_Y] = INITIAL_HIP_HEIGHT + self._terrain_heights(idx, np.zeros((len(idx), 1)))[:, 0]
+        s[:, STATE_THIGH_R] = s[:, STATE_SHANK_R] = INITIAL_RIGHT_ANGLE
+        s[:, STATE_THIGH_L] = s[:, STATE_SHANK_L] = INITIAL_LEFT_ANGLE
+        return s
+
+    def _compact(self, arr: np.ndarray, lanes: np.ndarray) -> np.ndarray:
+        """Bipeds ``lanes`` of kernel array ``arr`` as a block array of their own (lane j
+        holds biped ``lanes[j]``; the padding lanes copy lane 0 of their block)."""
+        k = len(lanes)
+        out = np.empty(((k + LANES - 1) // LANES, arr.shape[1], LANES))
+        rows = np.arange(arr.shape[1])
+        out.reshape(-1)[self._lane_index(out, np.arange(k), rows)] = \
+            arr.reshape(-1)[self._lane_index(arr, lanes, rows)]
+        out[-1, :, k - (len(out) - 1) * LANES:] = out[-1, :, :1]
+        return out
+
+    def probe_lanes(self, indices: Sequence[int] | np.ndarray) -> np.ndarray:
+        """``probe()[:, indices]`` bit for bit, ``(N_OBS, k)``, at O(k) whatever N is: the
+        kernel probes a compact copy of these bipeds' lanes (a lane's arithmetic does not
+        depend on where it sits). For the rows a partial reset changed."""
+        lanes = self._lanes(indices)
+        out = np.zeros((1, N_OBS, len(lanes)))
+        if len(lanes):
+            state, params, aux = (self._compact(a, lanes) for a in (self.state, self.params, self.aux))
+            args = (state.reshape(-1), params.reshape(-1), aux.reshape(-1), self.tables, len(lanes), 0, 0,
+                    float(self.dt), _NO_OUTPUT, out, _NO_OUTPUT)
+            run_blocks(kernel.OP_PROBE, len(state), args, threaded=False)
+        return out[0]
+
+    def terrain_at_lanes(self, indices: Sequence[int] | np.ndarray, x: np.ndarray
+                         ) -> tuple[np.ndarray, np.ndarray]:
+        """``terrain_at`` for bipeds ``indices`` alone: height and slope at ``x (k, m)``
+        (m; row j under biped ``indices[j]``), O(k) whatever N is."""
+        lanes = self._lanes(indices)
+        x = np.ascontiguousarray(x, dtype=np.float64)
+        if x.ndim != 2 or x.shape[0] != len(lanes):
+            raise ValueError(f"x must have shape ({len(lanes)}, m), got {x.shape}")
+        if not np.isfinite(x).all():  # a NaN would index the terrain table anywhere
+            raise ValueError("x must be finite")
+        height, slope = np.empty_like(x), np.empty_like(x)
+        if len(lanes):
+            kernel.terrain_blocks(self._compact(self.params, lanes).reshape(-1), self.tables, len(lanes), x,
+                                  height, slope)
+        return height, slope
+
+    def _terrain_heights(self, lanes: np.ndarray, x: np.ndarray) -> np.ndarray:
+        """``(k, m)`` terrain heights (m) of bipeds ``lanes`` at their ``x (k, m)`` (m): one
+        ``Terrain.height`` call per distinct terrain (elementwise, so bit-identical to one
+        call per point)."""
+        out = np.empty_like(x)
+        for terrain, where in _groups([self.terrains[i] for i in lanes.tolist()]):
+            out[where] = terrain.height(x[where])
+        return out
 
     def _run(self, op: int, n_steps: int, n_records: int = 0, out_state: np.ndarray = _NO_OUTPUT,
              out_obs: np.ndarray = _NO_OUTPUT, out_aux: np.ndarray = _NO_OUTPUT) -> None:
@@ -485,19 +692,27 @@ class BipedBatch:
     def set_pushes(self, i: int, pushes: Sequence[Push]) -> None:
         """Replace biped ``i``'s external-force windows (at most ``N_PUSH``: ``Push`` or
         ``(force_x, duration, start[, force_y])`` tuples)."""
-        i = self._biped(i)
-        pushes = check_pushes("pushes", pushes, N_PUSH)
-        rows: dict[int, float] = {}
-        for w in range(N_PUSH):
-            base = P_PUSH + 4 * w
-            if w < len(pushes):
-                push = pushes[w]
-                rows.update({base: push.force_x, base + 1: push.force_y,
-                             base + 2: push.start, base + 3: push.start + push.duration})
-            else:
-                rows.update({base: 0.0, base + 1: 0.0, base + 2: math.inf, base + 3: math.inf})
-        self._set_rows(i, rows)
-        self._pushes[i] = pushes
+        self.set_pushes_many([self._biped(i)], [pushes])
+
+    def set_pushes_many(self, indices: Sequence[int] | np.ndarray, pushes: Sequence[Sequence[Push]]) -> None:
+        """Replace the external-force windows of bipeds ``indices``: ``pushes`` holds one
+        push list per index (each as ``set_pushes`` takes it). Each distinct list object
+        is checked once, all before any is written; one scatter writes them all."""
+        lanes = self._lanes(indices)
+        items = list(pushes)
+        if len(items) != len(lanes):
+            raise ValueError(f"pushes: {len(items)} push lists for {len(lanes)} indices")
+        self._write_pushes(lanes, items)
+
+    def _write_pushes(self, lanes: np.ndarray, items: Sequence[Sequence[Push]]) -> None:
+        checked = [(check_pushes("pushes", value, N_PUSH), where) for value, where in _groups(items)]
+        values = np.empty((len(lanes), len(_PUSH_ROWS)))
+        for windows, where in checked:
+            values[where] = _push_row(windows)
+            for lane in lanes[where].tolist():
+                self._pushes[lane] = windows
+        # Not re-padded: the padding lanes keep the windows they had (they never act).
+        self._write_params(lanes, _PUSH_ROWS, values, pad=False)
 
     def set_drive(self, *, u0: np.ndarray | float | None = None,
                   u0_hip_right: np.ndarray | float | None = None,
@@ -765,7 +980,7 @@ class BipedBatch:
         idx = idx.astype(np.int64)
         if idx.size and (idx.min() < 0 or idx.max() >= self.n):
             raise ValueError(f"{what} must be in [0, {self.n}), got {show(indices)}")
-        if len(np.unique(idx)) != len(idx):
+        if _repeats(idx):
             raise ValueError(f"{what} must not repeat a biped, got {show(indices)}")
         return idx
 

@@ -98,7 +98,7 @@ _PAIR_GATE = {"residual_gate": "phase", "action_mode": "residual"}
 """The gate rules take values above 0 only behind the phase gate, in a residual mode (the
 residual options only in a residual mode)."""
 _TOO_COSTLY = {("num_envs", "high")}
-"""Ends not constructed at (a million bipeds take about 1 GB): only the value past them is tried."""
+"""Ends not constructed at (a million envs take seconds and 4.8 GB): only the value past them is tried."""
 
 
 def _bounded(config: type, env: type, extra: dict[str, Any] | None = None) -> list[tuple]:
