@@ -102,13 +102,15 @@ def _value(k: Any, step: float) -> float:
     return round(float(int(k) * step), 6)
 
 
-def _need(path: str, bounds: tuple[float, float], step: float, count: int = 1) -> None:
-    """Refuse a range that holds fewer than ``count`` values of its grid."""
+def _need(path: str, bounds: tuple[float, float], step: float, count: int = 1,
+          count_key: str | None = None) -> None:
+    """Refuse a range that holds fewer than ``count`` values of its grid (the error names the
+    range and ``count_key``, the key that asks for ``count`` values)."""
     n = len(grid(bounds, step))
     if count > 0 and n < count:
         what = "no value" if n == 0 else f"only {n} values"
-        raise ConfigError(path, f"[{bounds[0]:g}, {bounds[1]:g}] holds {what} on the {step:g} grid; "
-                          f"{count} distinct asked for")
+        asked = f"{count_key} = {count} distinct asked for" if count_key else f"{count} distinct asked for"
+        raise ConfigError(path, f"[{bounds[0]:g}, {bounds[1]:g}] holds {what} on the {step:g} grid; {asked}")
 
 
 # --- the draw's config ------------------------------------------------------------------------
@@ -123,7 +125,7 @@ class SlopeDraw(Config):
     start: float = number(0.0, 100.0, default=3.0, doc="m")
 
     def _check_together(self) -> None:
-        _need("grade", self.grade, STEPS["grade"], self.count)
+        _need("grade", self.grade, STEPS["grade"], self.count, "count")
 
 
 @dataclass(frozen=True)
@@ -214,9 +216,9 @@ class PushDraw(Config):
     duration: tuple[float, float] = span(0.01, 5.0, default=(0.2, 0.2), doc="s")
 
     def _check_together(self) -> None:
-        _need("forward", self.forward, STEPS["force"], self.forward_count)
-        _need("backward", self.backward, STEPS["force"], self.backward_count)
-        _need("phases", (0.0, 1.0 - STEPS["phase"]), STEPS["phase"], self.phases)
+        _need("forward", self.forward, STEPS["force"], self.forward_count, "forward_count")
+        _need("backward", self.backward, STEPS["force"], self.backward_count, "backward_count")
+        _need("phases", (0.0, 1.0 - STEPS["phase"]), STEPS["phase"], self.phases, "phases")
         _need("start", self.start, STEPS["time"])
         _need("duration", self.duration, STEPS["push_duration"])
 

@@ -27,7 +27,7 @@ def test_every_reward_weight_is_refused_past_the_maximum_naming_it(cls):
                                "drive", "lock") if name in cls.__dataclass_fields__]
     for name in names:
         assert getattr(cls(**{name: REWARD_WEIGHT_MAX}), name) == REWARD_WEIGHT_MAX
-        with pytest.raises(ValueError, match=rf"{cls.__name__}\.{name} = 1e\+308 is outside the allowed range"):
+        with pytest.raises(ValueError, match=rf"{cls.__name__}\.{name} = 1e\+308 is outside the allowed"):
             cls(**{name: 1e308})
 
 
@@ -90,3 +90,17 @@ def test_a_non_finite_reward_ends_that_pair_of_the_sb3_batch():
         if dones.any():
             break
     assert dones.any() and all(infos[i]["diverged"] for i in np.nonzero(dones)[0])
+
+
+def test_a_non_finite_reward_ends_that_env_of_the_sb3_adapter_which_restarts_it():
+    from agents.sb3_vec import TagaSB3VecEnv
+
+    env = TagaSB3VecEnv(2)
+    env.reset()
+    env.venv.core.reward = RewardWeights()
+    _force(env.venv.core.reward, energy=math.inf)
+    env.step_async(np.zeros((2, 9), np.float32))
+    obs, rewards, dones, infos = env.step_wait()
+    assert dones.all() and all(info["diverged"] for info in infos)
+    assert np.isfinite(obs).all() and np.isfinite(rewards).all()
+    assert all(np.isfinite(info["terminal_observation"]).all() for info in infos)

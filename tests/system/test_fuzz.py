@@ -1,33 +1,47 @@
-"""Fuzzing the entry points: every input either works or raises ValueError /
-TypeError naming the field; nothing hangs (the profile's deadline bounds each example).
+"""Fuzzing the entry points as a new user's mistakes arrive: every input either works, with
+nothing non-finite in what it returns, or raises ValueError / TypeError naming the field;
+nothing hangs (the profile's deadline bounds each example).
+
+Surfaces: the model's parameters, terrain specs, the options of the three envs (single,
+vector, pair, their conflicting pairs included), actions, reward weights, curriculum files,
+the config classes of every YAML, train and bench configs mutated one key at a time, and
+the command line.
 
 Profiles (``tests/conftest.py``): ``HYPOTHESIS_PROFILE=ci`` (default, derandomized, few
-examples) and ``HYPOTHESIS_PROFILE=long`` (many random examples, for local runs).
+examples: the file runs in well under a minute) and ``HYPOTHESIS_PROFILE=long`` (ten times
+the examples, random), which ``python scripts/fuzz.py`` runs. The slower tests take a share
+of the profile's ``max_examples`` (``_share``), so that the long profile scales them too.
 """
 
 from __future__ import annotations
 
 import contextlib
+import copy
 import dataclasses
 import io
 import math
 import os
 import tempfile
+from pathlib import Path
 from typing import Any
 
 import numpy as np
 import pytest
 import yaml
-from hypothesis import event, given, note
+from gymnasium.vector import AutoresetMode
+from hypothesis import event, given, note, settings
 from hypothesis import strategies as st
 
 from taga_envs import pair_v0
 from taga_envs.cli import main as cli_main
+from taga_envs.config import Config, ConfigError, build
+from taga_envs.config import keys as config_keys
 from taga_envs.envs.biped import TagaBipedEnv
 from taga_envs.envs.core import ACTION_MODES as BIPED_ACTION_MODES
-from taga_envs.envs.core import RewardWeights
-from taga_envs.envs.curriculum import Curriculum
+from taga_envs.envs.core import REWARD_WEIGHT_MAX, RewardWeights
+from taga_envs.envs.curriculum import Curriculum, CurriculumRule
 from taga_envs.envs.pair import ACTION_MODES as PAIR_ACTION_MODES
+from taga_envs.envs.pair import PULSE_AMPLITUDE, PULSE_DURATION, U0_HIP_LIMIT, PairRewardWeights
 from taga_envs.envs.vector import TagaBipedVectorEnv
 from taga_envs.model import (
     BipedParams,
@@ -49,6 +63,23 @@ from taga_envs.model import (
 )
 
 ERRORS = (ValueError, TypeError)
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+
+
+def _share(fraction: float) -> settings:
+    """Settings of a slower test: ``fraction`` of the profile's examples (at least 10)."""
+    return settings(max_examples=max(10, int(settings.default.max_examples * fraction)))
+
+
+def assert_finite(*values: Any) -> None:
+    """Every number in ``values`` (arrays, dicts of them, scalars; strings and bools skipped) is finite."""
+    for value in values:
+        if isinstance(value, dict):
+            assert_finite(*value.values())
+        elif isinstance(value, np.ndarray) and value.dtype.kind in "fc":
+            assert np.isfinite(value).all(), value
+        elif isinstance(value, (float, np.floating)):
+            assert math.isfinite(value), value
 
 
 @pytest.fixture(scope="module", autouse=True)
@@ -75,6 +106,7 @@ numbers = st.one_of(
     st.floats(-1e3, 1e3).map(np.float64),
 )
 anything = st.one_of(numbers, junk)
+weight_values = st.one_of(st.floats(0.0, 2 * REWARD_WEIGHT_MAX), numbers, junk)
 
 
 def names_field(err: BaseException, names: tuple[str, ...]) -> bool:
@@ -193,22 +225,51 @@ ENV_VALUES: dict[str, st.SearchStrategy] = {
     "pushes": st.one_of(st.lists(st.one_of(
         st.builds(Push, st.floats(-500, 500), st.floats(0.01, 1), st.floats(0, 5)),
         st.tuples(numbers, numbers, numbers), junk), max_size=5), junk),
-    "reward_weights": st.one_of(st.builds(RewardWeights), junk),
+    "reward_weights": st.one_of(st.builds(
+        RewardWeights, forward=st.floats(0, REWARD_WEIGHT_MAX), energy=st.floats(0, REWARD_WEIGHT_MAX),
+        fall=st.floats(0, REWARD_WEIGHT_MAX), action=st.floats(0, REWARD_WEIGHT_MAX),
+        target_speed=st.one_of(st.none(), st.floats(0.1, 4.9))), junk),
     "params": st.one_of(st.just(BipedParams()), junk),
-    "curriculum": junk,
+    "curriculum": st.one_of(st.sampled_from(["slopes", "flat_only"]), junk),
+    "action_deadzone": st.one_of(st.floats(-0.1, 0.6), numbers, junk),
     "render_mode": st.one_of(st.sampled_from(["rgb_array", "human", "rgb"]), junk),
 }
 ALIASES = {"pushes": ("pushes", "Push."), "reward_weights": ("reward",), "terrain": TERRAIN_NAMES,
-           "target_speed": ("target_speed",)}
+           "target_speed": ("target_speed",), "curriculum": ("curriculum", "curricula")}
+EXTREME_ACTIONS = (1.0, -1.0, 5.0, -5.0, 0.3)
+"""Actions of every step of a fuzzed env: the box's corners, beyond them (clipped), and inside."""
 
 
 def _names(kwargs: dict[str, Any]) -> tuple[str, ...]:
     return tuple(name for key in kwargs for name in ALIASES.get(key, (key,)))
 
 
-def _step_ok(env, action) -> None:
-    obs = env.step(action)[0]
-    assert np.isfinite(obs).all()
+def no_biped_conflict(kwargs: dict[str, Any], curriculum: Any) -> None:
+    """An accepted biped config gives no option that another overrides (the conflicts the
+    envs refuse): no terrain or pushes beside a curriculum, one target speed."""
+    if curriculum is not None:
+        assert kwargs.get("terrain") is None and not kwargs.get("pushes"), kwargs
+    weights = kwargs.get("reward_weights")
+    assert kwargs.get("target_speed") is None or weights is None or weights.target_speed is None, kwargs
+
+
+def no_pair_conflict(env) -> None:
+    """An accepted pair config gives no option that another overrides."""
+    assert env.phase_offset == 0.0 or env.phase_offset_range is None
+    assert env.pulse or (env.pulse_amplitude, env.pulse_duration) == (PULSE_AMPLITUDE, PULSE_DURATION)
+    assert env.action_mode in ("residual", "differential") or \
+        (env.residual_deadzone, env.residual_delay, env.residual_gate) == (0.0, 0.0, "time")
+    assert env.higher_center or (env.action_mode, env.u0_hip_limit) == ("rate", U0_HIP_LIMIT)
+
+
+def _steps_ok(env, steps: int = 3) -> None:
+    """A few steps of extreme actions: every observation, reward and info is finite."""
+    shape = env.action_space.shape
+    for k in range(steps):
+        obs, reward, terminated, truncated, info = env.step(np.full(shape, EXTREME_ACTIONS[k], np.float32))
+        assert_finite(obs, reward, info)
+        if np.ndim(terminated) == 0 and (terminated or truncated):
+            env.reset(seed=k)
 
 
 @given(kwargs=st.dictionaries(st.sampled_from(sorted(ENV_VALUES)), st.none(), min_size=1, max_size=4)
@@ -221,10 +282,69 @@ def test_fuzz_env_kwargs(kwargs):
     except ERRORS as err:
         check_error(err, _names(kwargs))
         return
+    no_biped_conflict(kwargs, env.curriculum)
     if env.core.substeps > 2000:  # a valid but slow control step: construction was the point
         return
+    assert_finite(*env.reset(seed=0))
+    _steps_ok(env)
+
+
+VECTOR_VALUES: dict[str, st.SearchStrategy] = {
+    "num_envs": st.one_of(st.integers(-1, 4), st.just(np.int64(2)), huge_ints, junk),
+    "autoreset_mode": st.one_of(st.sampled_from([AutoresetMode.NEXT_STEP, AutoresetMode.DISABLED,
+                                                 AutoresetMode.SAME_STEP, "NextStep", "Disabled", "next"]),
+                                junk),
+    "terrain": st.one_of(ENV_VALUES["terrain"], st.lists(st.one_of(terrain_specs(), terrains), max_size=3)),
+    **{k: ENV_VALUES[k] for k in ("action_mode", "control_dt", "max_episode_steps", "target_speed",
+                                   "init_noise", "pushes", "reward_weights", "curriculum",
+                                   "action_deadzone")},
+}
+
+
+@_share(0.5)
+@given(kwargs=st.dictionaries(st.sampled_from(sorted(VECTOR_VALUES)), st.none(), min_size=1, max_size=4)
+       .flatmap(lambda keys: st.fixed_dictionaries({k: VECTOR_VALUES[k] for k in keys})))
+def test_fuzz_vector_env_kwargs(kwargs):
+    try:
+        env = TagaBipedVectorEnv(**kwargs)
+    except ERRORS as err:
+        check_error(err, _names(kwargs))
+        return
+    no_biped_conflict(kwargs, env.curricula)
+    if env.core.substeps * env.num_envs > 2000:
+        return
+    assert_finite(*env.reset(seed=0))
+    for k in range(3):
+        if env.autoreset_mode is AutoresetMode.DISABLED and env._autoreset.any():
+            env.reset(options={"reset_mask": env._autoreset.copy()})
+        actions = np.full(env.action_space.shape, EXTREME_ACTIONS[k], np.float32)
+        assert_finite(*env.step(actions))
+
+
+
+@_share(0.5)
+@given(cls=st.sampled_from([RewardWeights, PairRewardWeights]), data=st.data())
+def test_fuzz_reward_weights(cls, data):
+    """Any weights: refused naming the weight, or every reward of a few extreme steps finite
+    (``energy=1e308`` made the first reward -inf, ``forward=1e308`` +inf within 60 steps)."""
+    names = [f.name for f in dataclasses.fields(cls)]
+    values = data.draw(st.dictionaries(st.sampled_from(names), weight_values, min_size=1, max_size=3))
+    try:
+        weights = cls(**values)
+    except ERRORS as err:
+        check_error(err, tuple(f"{cls.__name__}.{name}" for name in values))
+        return
+    if cls is RewardWeights:
+        env = TagaBipedEnv(reward_weights=weights, action_mode="u0")
+        assert_finite(*env.reset(seed=0))
+        _steps_ok(env, 5)
+        return
+    env = pair_v0.parallel_env(reward_weights=weights, interaction_start=0.0)
     env.reset(seed=0)
-    _step_ok(env, np.zeros(env.action_space.shape, np.float32))
+    for k in range(3):
+        if not env.agents:
+            env.reset(seed=k)
+        assert_finite(*env.step({a: np.full(1, EXTREME_ACTIONS[k], np.float32) for a in env.agents}))
 
 
 PAIR_VALUES: dict[str, st.SearchStrategy] = {
@@ -241,7 +361,8 @@ PAIR_VALUES: dict[str, st.SearchStrategy] = {
     "dt": st.one_of(st.sampled_from([1e-4, 2e-4, 5e-5, 3e-5, 1e-12]), numbers, junk),
     "reward_mode": st.one_of(st.sampled_from(["shared", "individual", "both"]), junk),
     "reward_weights": st.one_of(
-        st.dictionaries(st.sampled_from(["phase", "alive", "nope"]), numbers, max_size=2), junk),
+        st.dictionaries(st.sampled_from(["phase", "alive", "lock_band", "nope"]), weight_values, max_size=2),
+        junk),
     "terrain": st.one_of(terrain_specs(), terrains, junk),
     "init_noise": st.one_of(st.floats(0, 0.3), numbers, junk),
     "residual_deadzone": st.one_of(st.floats(-0.1, 0.6), numbers, junk),
@@ -252,6 +373,11 @@ PAIR_VALUES: dict[str, st.SearchStrategy] = {
     "gate_gain_proportional": st.one_of(st.floats(-0.5, 6.0), numbers, junk),
     "gate_distance_gain": st.one_of(st.floats(-0.5, 11.0), numbers, junk),
     "u0_hip_limit": st.one_of(st.floats(-0.5, 3.5), numbers, junk),
+    "character_ranges": st.one_of(st.lists(st.dictionaries(
+        st.sampled_from(["u0_offset", "leg_scale", "mass_scale", "x"]),
+        st.one_of(st.lists(st.floats(-1.0, 2.0), min_size=2, max_size=2), numbers), max_size=2), max_size=2),
+        junk),
+    "phase_offset_range": st.one_of(st.lists(st.floats(-1.2, 1.2), min_size=2, max_size=2), junk),
     "render_mode": st.one_of(st.just("rgb_array"), junk),
 }
 
@@ -264,9 +390,12 @@ def test_fuzz_pair_env_kwargs(kwargs):
     except ERRORS as err:
         check_error(err, _names(kwargs) + ("character",))
         return
-    env.reset(seed=0)
-    obs = env.step({a: np.zeros(1, np.float32) for a in env.agents})[0]
-    assert all(np.isfinite(o).all() for o in obs.values())
+    no_pair_conflict(env)
+    assert_finite(*env.reset(seed=0))
+    for k in range(3):
+        if not env.agents:
+            env.reset(seed=k)
+        assert_finite(*env.step({a: np.full(1, EXTREME_ACTIONS[k], np.float32) for a in env.agents}))
 
 
 # --- actions in every mode, single, vector and pair --------------------------------------------------------
@@ -400,6 +529,128 @@ def test_fuzz_curriculum_files(data):
         os.unlink(path)
 
 
+# --- config classes and config files ---------------------------------------------------------------------
+# The values a YAML file can hold (and numpy scalars, which the classes take too).
+yaml_values = st.one_of(
+    st.none(), st.booleans(), st.integers(-10, 10**6), huge_ints,
+    st.floats(allow_nan=True, allow_infinity=True),
+    st.text(max_size=6), st.sampled_from(["1e-3", "0x10", "nan", "", "true", "ppo"]),
+    st.lists(st.one_of(st.integers(-3, 300), st.floats(-2, 2), st.text(max_size=2)), max_size=3),
+    st.dictionaries(st.sampled_from(["a", "pi", "vf", "u0_offset", "kind"]), st.integers(-2, 64), max_size=2),
+    st.floats(-1e3, 1e3).map(np.float64), st.integers(0, 100).map(np.int64),
+)
+
+
+def _config_classes() -> dict[type, dict[str, Any]]:
+    """Every config class of the YAML files with a valid mapping of it (its defaults, where it
+    has them), imported here: the agents layer loads torch."""
+    from agents import bench_draw
+    from agents import config as agent_config
+
+    classes: dict[type, dict[str, Any]] = {
+        CurriculumRule: {"window": 5, "advance_threshold": 0.8, "fallback_threshold": 0.2},
+        RewardWeights: {}, PairRewardWeights: {},
+    }
+    for module in (agent_config, bench_draw):
+        for value in vars(module).values():
+            if isinstance(value, type) and issubclass(value, Config) and value is not Config \
+                    and value.__module__ == module.__name__:
+                try:
+                    classes[value] = value().to_dict()
+                except (TypeError, ValueError):  # a required key: the mapping comes from a file
+                    continue
+    return classes
+
+
+CONFIG_CLASSES = _config_classes()
+
+
+@_share(1.0)
+@given(cls=st.sampled_from(sorted(CONFIG_CLASSES, key=lambda c: c.__name__)), data=st.data(),
+       value=yaml_values)
+def test_fuzz_config_classes(cls, data, value):
+    """One key of a valid mapping set to any value: the class is built (and reads back from
+    its ``to_dict``), or a ``ConfigError`` names that key, whatever the value's type."""
+    key = data.draw(st.sampled_from(config_keys(cls)))
+    mapping = {**CONFIG_CLASSES[cls], key: value}
+    try:
+        made = build(cls, mapping, "fuzz.yaml")
+    except ERRORS as err:
+        check_error(err, (key,))
+        assert isinstance(err, ConfigError) and str(err).startswith("fuzz.yaml: "), repr(err)
+        return
+    assert build(cls, made.to_dict()) == made
+
+
+def _leaves(data: Any, prefix: tuple = ()) -> list[tuple]:
+    """Every key path of a nested mapping (mappings and their keys, lists as wholes)."""
+    out = []
+    if isinstance(data, dict):
+        for key, value in data.items():
+            out.append((*prefix, key))
+            out += _leaves(value, (*prefix, key))
+    return out
+
+
+def _train_files() -> dict[str, dict[str, Any]]:
+    from agents.config import read_yaml
+
+    files = {"pair": "tests/data/tiny_pair.yaml", "biped": "configs/train/tiny_biped.yaml"}
+    return {kind: read_yaml(Path(ROOT) / name, with_base=True) for kind, name in files.items()}
+
+
+TRAIN_FILES = _train_files()
+
+
+def _mutated(raw: dict[str, Any], path: tuple, value: Any) -> dict[str, Any]:
+    out = copy.deepcopy(raw)
+    node = out
+    for key in path[:-1]:
+        node = node[key]
+    node[path[-1]] = value
+    return out
+
+
+@_share(0.5)
+@given(kind=st.sampled_from(["biped", "pair"]), data=st.data(), value=yaml_values)
+def test_fuzz_train_configs(kind, data, value):
+    """A tiny train config with one key (in the file, or an env option it leaves out) set to
+    any value: it loads, its envs built, or the error names the file and that key."""
+    from agents.config import TrainConfig
+    from taga_envs.envs.config import BipedEnvConfig, PairEnvConfig, yaml_keys
+
+    raw = TRAIN_FILES[kind]
+    env_keys = yaml_keys(BipedEnvConfig if kind == "biped" else PairEnvConfig)
+    paths = sorted({*(p for p in _leaves(raw) if p[0] != "stages"), *(("env", k) for k in env_keys)}, key=str)
+    path = data.draw(st.sampled_from(paths))
+    note(f"{'.'.join(map(str, path))} = {value!r}")
+    try:
+        cfg = TrainConfig.load(_mutated(raw, path, value), source="fuzz.yaml")
+    except ERRORS as err:
+        check_error(err, (str(path[-1]),))
+        assert str(err).startswith("fuzz.yaml"), err
+        return
+    assert TrainConfig.load(cfg.to_dict(), check_envs=False).to_dict() == cfg.to_dict()
+
+
+BENCH_FILE = yaml.safe_load((Path(ROOT) / "configs" / "bench" / "tiny.yaml").read_text(encoding="utf-8"))
+
+
+@_share(0.5)
+@given(data=st.data(), value=yaml_values)
+def test_fuzz_bench_configs(data, value):
+    """The tiny bench config with one key set to any value: it loads, or the error names that key."""
+    from agents.config import BenchConfig
+
+    path = data.draw(st.sampled_from(sorted(_leaves(BENCH_FILE), key=str)))
+    try:
+        cfg = BenchConfig.load(_mutated(BENCH_FILE, path, value))
+    except ERRORS as err:
+        check_error(err, (str(path[-1]),))
+        return
+    assert BenchConfig.load(cfg.to_dict()) == cfg
+
+
 # --- CLI flags ----------------------------------------------------------------------------------------------
 flag_values = {
     "--duration": st.sampled_from(["0.05", "0.3", "0", "-1", "nan", "inf", "1e9", "abc", "", "1e5"]),
@@ -431,3 +682,10 @@ def test_fuzz_cli_flags(flags, command, figure):
         assert len(lines) == 1 and "Traceback" not in err.getvalue()
     else:
         assert out.getvalue().strip().startswith("{")
+
+
+def test_the_fuzz_script_runs_this_file_under_the_long_profile(load_script):
+    cmd, env = load_script("fuzz").command(["-k", "env", "--seed", "7"])
+    assert env["HYPOTHESIS_PROFILE"] == "long"
+    assert cmd[1:3] == ["-m", "pytest"] and cmd[4] == os.path.abspath(__file__)
+    assert cmd[-3:] == ["-k", "env", "--hypothesis-seed=7"]
