@@ -106,7 +106,7 @@ class BipedEnvConfig(Config):
                                                      "a `TimeLimit` wrapper's)",
                                              doc="env steps before truncation")
     reward_weights: RewardWeights | None = custom(_weights(RewardWeights), default=None,
-                                                  text="a `RewardWeights` or None",
+                                                  text="a `RewardWeights` (each weight in [0, 1e6]) or None",
                                                   doc="reward terms (None: `RewardWeights()`)")
     target_speed: float | None = anything(None, bounds=(0.0, 5.0, True, True), unit="m/s",
                                           allowed="or None; not with a `reward_weights.target_speed`",
@@ -178,8 +178,8 @@ class PairEnvConfig(Config):
     reward_mode: str = anything("shared", allowed=REWARD_MODES,
                                 doc="both agents get the mean reward, or each its own")
     reward_weights: PairRewardWeights | None = custom(_weights(PairRewardWeights), default=None,
-                                                      text="a `PairRewardWeights`, a mapping of its fields, "
-                                                           "or None",
+                                                      text="a `PairRewardWeights`, a mapping of its fields "
+                                                           "(each weight in [0, 1e6]), or None",
                                                       doc="reward terms, the dataclass or a mapping "
                                                           "(None: `PairRewardWeights()`)")
     terrain: Any = anything(None, kind="Terrain, str, callable or None",
