@@ -10,8 +10,9 @@ from gymnasium import spaces
 
 from ..extras import require_pygame
 from ..model import MAX_PUSHES, NOMINAL, BipedParams, Push, Terrain
-from ..model.batch import check_pushes, check_snapshot
-from ..validation import action_array, flag, integer, show
+from ..model.batch import check_pushes
+from ..model.snapshot import Context
+from ..validation import action_array, integer
 from .core import (
     CONTROL_DT,
     ENV_DT,
@@ -21,12 +22,9 @@ from .core import (
     RenderModes,
     RewardWeights,
     TerrainSource,
-    check_config,
     check_curriculum_conflicts,
     check_render_mode,
     check_reset_options,
-    check_rng_state,
-    env_config,
     episode_succeeded,
     resolve_terrain,
     rng_state,
@@ -36,6 +34,7 @@ from .core import (
 from .curriculum import load_curriculum  # noqa: F401 - its old home, kept importable
 from .fastpath import OUT_REWARD, OUT_TERMINATED, OUT_TRUNCATED
 from .observation import BIPED_OBSERVATION
+from .snapshot import BIPED_SNAPSHOT
 
 RENDER_MODES = ("human", "rgb_array")
 
@@ -118,8 +117,10 @@ class TagaBipedEnv(gym.Env):
     position); ``env.set_state(snapshot)`` puts the env back there, and it continues bit
     for bit (same observations, rewards, infos, and after the next ``reset`` the same
     episode draws). A snapshot of another env kind, action mode, ``dt``,
-    ``control_dt``, ``params`` or curriculum is refused with a ``ValueError``. For
-    model-predictive control, tree search and checkpoints of long runs.
+    ``control_dt``, ``params``, curriculum or format, or with any field malformed, is
+    refused with a ``ValueError`` naming the field, the env unchanged (the declared
+    format: ``envs.snapshot``). For model-predictive control, tree search and
+    checkpoints of long runs.
 
     ## Arguments
 
@@ -283,42 +284,35 @@ class TagaBipedEnv(gym.Env):
             self._viewer = None
 
     # --- state save and restore -----------------------------------------------------------
-    def _config(self) -> dict[str, Any]:
-        """What a snapshot must match: it restores state, never these settings."""
-        return env_config(self.core, self.curriculum)
-
     def get_state(self) -> dict[str, Any]:
-        """A small picklable snapshot of the env (see "State save and restore" above)."""
-        return {"kind": "TagaBipedEnv", "config": self._config(),
-                "core": self.core.get_state(np.arange(1)),
-                "rng": rng_state(self.np_random), "action_space_rng": rng_state(self.action_space.np_random),
-                "episode_open": self._episode_open, "terrain_spec": self._terrain_spec,
-                "curriculum": None if self.curriculum is None else self.curriculum.state_dict()}
+        """A small picklable snapshot of the env (see "State save and restore" above) in
+        the format ``envs.snapshot.BIPED_SNAPSHOT`` declares."""
+        return BIPED_SNAPSHOT.write(
+            self, core=self.core.get_state(np.arange(1)), rng=rng_state(self.np_random),
+            action_space_rng=rng_state(self.action_space.np_random), episode_open=self._episode_open,
+            terrain_spec=self._terrain_spec,
+            curriculum=None if self.curriculum is None else self.curriculum.state_dict())
+
+    def check_state(self, snapshot: Any) -> None:
+        """Raise the ``SnapshotError`` (a ``ValueError`` naming the field) ``set_state``
+        would raise for ``snapshot``; changes nothing."""
+        lanes = np.arange(1)
+        parts = {"BipedEnvCore": lambda value, path, ctx: self.core.check_state(value, lanes, path=path)}
+        BIPED_SNAPSHOT.check(snapshot, (), Context(owner=self, parts=parts))
 
     def set_state(self, snapshot: dict[str, Any]) -> None:
         """Restore a ``get_state`` snapshot; the env continues bit for bit from there.
-        Refused (``ValueError``, the env unchanged) for a snapshot of another env kind or
-        configuration."""
-        check_snapshot(snapshot, "TagaBipedEnv")
-        check_config(snapshot["config"], self._config())
-        # Every part is checked before any is restored: a refused snapshot changes nothing.
-        self.core.check_state(snapshot["core"], np.arange(1))
-        check_rng_state(self.np_random, snapshot["rng"], "snapshot['rng']")
-        check_rng_state(self.action_space.np_random, snapshot["action_space_rng"],
-                        "snapshot['action_space_rng']")
-        if self.curriculum is not None:
-            self.curriculum.copy().load_state_dict(snapshot["curriculum"])
-        episode_open = flag("snapshot['episode_open']", snapshot["episode_open"])
-        spec = snapshot["terrain_spec"]
-        if not isinstance(spec, str):
-            raise ValueError(f"snapshot['terrain_spec'] must be a string, got {show(spec)}")
-        self.core.set_state(snapshot["core"], np.arange(1))
+        Refused (``SnapshotError``, a ``ValueError`` naming the field; the env unchanged)
+        for a snapshot of another env kind, configuration or format, or with any field
+        malformed."""
+        self.check_state(snapshot)  # every part before any is restored: a refused snapshot changes nothing
+        self.core.set_state(snapshot["core"], np.arange(1), checked=True)
         set_rng_state(self.np_random, snapshot["rng"])
-        set_rng_state(self.action_space.np_random, snapshot["action_space_rng"])
+        set_rng_state(self.action_space.np_random, snapshot["action_space_rng"], "action_space_rng")
         if self.curriculum is not None:
             self.curriculum.load_state_dict(snapshot["curriculum"])
-        self._episode_open = episode_open
-        self._terrain_spec = spec
+        self._episode_open = bool(snapshot["episode_open"])
+        self._terrain_spec = snapshot["terrain_spec"]
 
 
 TagaBipedEnv.__doc__ = TagaBipedEnv.__doc__.replace(

@@ -19,8 +19,9 @@ from ..analysis.gait import MIN_WALKING_SPEED
 from ..config import Config, number, optional
 from ..config import choice as choice_field
 from ..model import NOMINAL, BipedBatch, BipedParams, Flat, Push, Terrain, parse_terrain
-from ..model.batch import INTERRUPT_WORK, check_snapshot
+from ..model.batch import INTERRUPT_WORK
 from ..model.fields import PROBE_FIELDS, perturb_link_angles
+from ..model.snapshot import Context, check_rng_state
 from ..validation import InputTypeError, choice, integer, real, show
 from . import fastpath
 from .fastpath import (
@@ -229,41 +230,11 @@ def rng_state(rng: np.random.Generator) -> dict[str, Any]:
     return rng.bit_generator.state
 
 
-def check_rng_state(rng: np.random.Generator, state: Any, name: str = "snapshot") -> None:
-    """Raise a ``ValueError`` naming ``name`` unless ``state`` is a valid state of
-    ``rng``'s bit generator (tried on a scratch one: ``rng`` is not changed)."""
-    kind = type(rng.bit_generator)
-    if not isinstance(state, Mapping) or state.get("bit_generator") != kind.__name__:
-        raise ValueError(f"{name}: an RNG state of {kind.__name__} was expected, got {show(state)}")
-    try:
-        kind().state = dict(state)
-    except (TypeError, ValueError, KeyError) as err:  # numpy's own errors name no field
-        raise ValueError(f"{name}: not a valid {kind.__name__} state ({err}): {show(state)}") from None
-
-
-def set_rng_state(rng: np.random.Generator, state: Mapping[str, Any], name: str = "snapshot") -> None:
+def set_rng_state(rng: np.random.Generator, state: Mapping[str, Any], name: str = "rng") -> None:
     """Put ``rng`` back at ``state`` (from ``rng_state``), in place; a bad state raises a
-    ``ValueError`` naming ``name`` and leaves ``rng`` as it was."""
-    check_rng_state(rng, state, name)
+    ``SnapshotError`` naming ``name`` and leaves ``rng`` as it was."""
+    check_rng_state(state, (name,), type(rng.bit_generator))
     rng.bit_generator.state = dict(state)
-
-
-def env_config(core: BipedEnvCore, curriculum: Any) -> dict[str, Any]:
-    """The settings a snapshot must match (it restores state, not these)."""
-    return {"n": core.n, "action_mode": core.action_mode, "action_deadzone": core.action_deadzone,
-            "dt": core.batch.dt, "control_dt": core.control_dt,
-            "params": core.params,
-            "curriculum": None if curriculum is None else tuple(level.name for level in curriculum.levels)}
-
-
-def check_config(saved: Any, mine: Mapping[str, Any]) -> None:
-    """Refuse (``ValueError``) a snapshot whose settings differ from this env's."""
-    if not isinstance(saved, Mapping) or set(saved) != set(mine):
-        raise ValueError("snapshot: its config does not have this env's settings")
-    for key, value in mine.items():
-        if not (saved[key] is value or saved[key] == value):
-            raise ValueError(f"snapshot: {key} = {show(saved[key])} differs from this env's {show(value)} "
-                             "(a snapshot restores state, not settings)")
 
 
 class BipedEnvCore:
@@ -554,33 +525,30 @@ class BipedEnvCore:
     """The per-biped running values of the core (drives and the step bookkeeping)."""
 
     def get_state(self, indices: np.ndarray) -> dict[str, Any]:
-        """Snapshot of bipeds ``indices``: the batch's and this core's running values."""
-        snapshot: dict[str, Any] = {"kind": "BipedEnvCore", "batch": self.batch.get_state(indices)}
-        for name in self._RUNNING:
-            snapshot[name.lstrip("_")] = getattr(self, name)[indices].copy()
-        return snapshot
+        """Snapshot of bipeds ``indices`` (``envs.snapshot.CORE_SNAPSHOT``): the batch's
+        and this core's running values."""
+        from .snapshot import CORE_SNAPSHOT  # the snapshot module reads this module's ranges
 
-    def set_state(self, snapshot: Mapping[str, Any], indices: np.ndarray) -> None:
+        running = {name.lstrip("_"): getattr(self, name)[indices].copy() for name in self._RUNNING}
+        return CORE_SNAPSHOT.write(self, batch=self.batch.get_state(indices), **running)
+
+    def set_state(self, snapshot: Mapping[str, Any], indices: np.ndarray, *, checked: bool = False) -> None:
         """Restore a ``get_state`` snapshot into bipeds ``indices`` (checked first: a
-        refused snapshot changes nothing)."""
-        self.check_state(snapshot, indices)
-        self.batch.set_state(snapshot["batch"], indices)
+        refused snapshot changes nothing; ``checked``: the caller's ``check_state``
+        passed this very snapshot for these indices)."""
+        if not checked:
+            self.check_state(snapshot, indices)
+        self.batch.set_state(snapshot["batch"], indices, checked=True)
         for name in self._RUNNING:
             getattr(self, name)[indices] = snapshot[name.lstrip("_")]
 
-    def check_state(self, snapshot: Mapping[str, Any], indices: np.ndarray) -> None:
-        """Raise the ``ValueError`` ``set_state`` would, changing nothing (the envs check
+    def check_state(self, snapshot: Any, indices: np.ndarray, *, path: tuple[Any, ...] = ()) -> None:
+        """Raise the ``SnapshotError`` ``set_state`` would (naming the field, from
+        ``path``: where the snapshot sits in its env's), changing nothing (the envs check
         every part of their snapshot before restoring any)."""
-        check_snapshot(snapshot, "BipedEnvCore")
-        for name in self._RUNNING:
-            key = name.lstrip("_")
-            mine, saved = getattr(self, name), snapshot.get(key)
-            if not isinstance(saved, np.ndarray) or saved.shape != (len(indices), *mine.shape[1:]) \
-                    or saved.dtype != mine.dtype:
-                raise ValueError(f"snapshot[{key!r}] must be a {mine.dtype} array of shape "
-                                 f"{(len(indices), *mine.shape[1:])}")
-            if saved.dtype.kind == "f" and not np.isfinite(saved).all():
-                raise ValueError(f"snapshot[{key!r}] must be finite (got NaN or inf)")
-        if (snapshot["steps"] < 0).any():
-            raise ValueError(f"snapshot['steps'] must be >= 0, got {show(snapshot['steps'])}")
-        self.batch.check_state(snapshot["batch"], indices)
+        from .snapshot import CORE_SNAPSHOT
+
+        k = {"k": len(indices)}
+        parts = {"BipedBatch": lambda value, where, ctx: self.batch.check_state(value, indices, path=where,
+                                                                                dims=k)}
+        CORE_SNAPSHOT.check(snapshot, path, Context(owner=self, dims=dict(k), parts=parts))

@@ -44,6 +44,7 @@ from ..model.group import (  # noqa: F401 - the engine's names, importable from 
 )
 from ..model.group import HIP_FLEXOR_NEURONS as PULSE_NEURONS  # noqa: F401
 from ..model.params import NOMINAL_STRIDE_PERIOD
+from ..model.snapshot import Context
 from ..validation import InputTypeError, action_array, choice, flag, integer, real, show
 from .core import (
     CONTROL_DT,
@@ -54,12 +55,9 @@ from .core import (
     REWARD_WEIGHT_MAX,
     BipedEnvCore,
     TerrainSource,
-    check_config,
     check_deadzone,
     check_render_mode,
     check_reset_options,
-    check_rng_state,
-    check_snapshot,
     deadband,
     refuse_together,
     resolve_terrain,
@@ -77,6 +75,7 @@ from .gate import (
 )
 from .mismatch import PHASE_OFFSET_LIMITS, character_boxes, draw_character, draw_phase_offset, phase_range
 from .observation import PAIR_EXTRA, PAIR_OBS_SIZE, PAIR_OWN_ROW
+from .snapshot import PAIR_ENV_SNAPSHOT
 
 AGENTS = ("biped_0", "biped_1")
 U0_HIP_LIMIT_MAX = 3.0
@@ -396,9 +395,11 @@ class TagaPairEnv(ParallelEnv):
     timers, holds, the chunk clock, last touchdowns and stride periods, u0_hip), the
     env's step count, live agents, RNG state and the action spaces' RNG states.
     ``env.set_state(snapshot)`` puts the env back there; it continues bit for bit
-    (pulses and touchdowns included). A snapshot of another env kind or settings
-    (params, character, pulses, action mode, dt, control_dt) is refused with a
-    ``ValueError``. ``PairBatch.get_state`` / ``set_state`` do the same for K pairs.
+    (pulses and touchdowns included). A snapshot of another env kind, settings
+    (params, character, pulses, action mode, dt, control_dt) or format, or with any
+    field malformed, is refused with a ``ValueError`` naming the field, the env
+    unchanged (the declared format: ``envs.snapshot``). ``PairBatch.get_state`` /
+    ``set_state`` do the same for K pairs.
 
     ## Arguments
 
@@ -805,90 +806,49 @@ class TagaPairEnv(ParallelEnv):
         return self.sim.touchdowns(self._agent_index(agent, "agent"), 0 if side == "right" else 1)
 
     # --- state save and restore -------------------------------------------------------------
-    def _config(self) -> dict[str, Any]:
-        """What a snapshot must match: it restores state, never these settings."""
-        # A drawn character is the episode's state (the snapshot's "character"), not a setting.
-        params = self.params if self.character_ranges is None else (self.params[0], self.character_ranges)
-        return {"params": params, "pulse": self.pulse, "pulse_amplitude": self.pulse_amplitude,
-                "pulse_duration": self.pulse_duration, "higher_center": self.higher_center,
-                "action_mode": self.action_mode, "residual_deadzone": self.residual_deadzone,
-                "residual_delay": self.residual_delay, "residual_gate": self.residual_gate,
-                "gate_slowing": self.gate_slowing, "gate_gain_rate": self.gate_gain_rate,
-                "gate_gain_proportional": self.gate_gain_proportional,
-                "gate_distance_gain": self.gate_distance_gain,
-                "u0_hip_limit": self.u0_hip_limit, "dt": self.sim.batch.dt, "control_dt": self.control_dt}
-
     def get_state(self) -> dict[str, Any]:
-        """A small picklable snapshot of the env (see "State save and restore" above)."""
-        return {"kind": "TagaPairEnv", "config": self._config(), "sim": self.sim.get_state(),
-                "rng": rng_state(self._rng),
-                "action_space_rngs": [rng_state(self.action_spaces[a].np_random) for a in AGENTS],
-                "steps": self.steps, "prev_counts": self._prev_counts.copy(),
-                "interaction_time": self._interaction_time, "agents": list(self.agents),
-                "hip_drive": self._core.hip_drive.copy(), "terrain_spec": self._terrain_spec,
-                "last_dx": self._last_dx.copy(), "last_dv": self._last_dv.copy(),
-                "gate": self._gate.get_state(), "character": dict(self.character),
-                "phase_offset": self.phase_offset}
+        """A small picklable snapshot of the env (see "State save and restore" above), in
+        the format ``envs.snapshot.PAIR_ENV_SNAPSHOT`` declares."""
+        return PAIR_ENV_SNAPSHOT.write(
+            self, character=dict(self.character), phase_offset=self.phase_offset, sim=self.sim.get_state(),
+            rng=rng_state(self._rng),
+            action_space_rngs=[rng_state(self.action_spaces[a].np_random) for a in AGENTS],
+            steps=self.steps, prev_counts=self._prev_counts.copy(), interaction_time=self._interaction_time,
+            agents=list(self.agents), hip_drive=self._core.hip_drive.copy(), terrain_spec=self._terrain_spec,
+            last_dx=self._last_dx.copy(), last_dv=self._last_dv.copy(), gate=self._gate.get_state())
+
+    def check_state(self, snapshot: Any) -> None:
+        """Raise the ``SnapshotError`` (a ``ValueError`` naming the field) ``set_state``
+        would raise for ``snapshot``; changes nothing."""
+        def sim_part(value: Any, path: tuple[Any, ...], ctx: Context) -> Any:
+            # A drawn character is the episode's: biped_1 walks with the snapshot's.
+            params = list(self.params) if self.character_ranges is None else \
+                [self.params[0], character_params(self.params[0], ctx.record["character"])]
+            return self.sim.check_state(value, path=path, params=params)
+
+        PAIR_ENV_SNAPSHOT.check(snapshot, (), Context(owner=self, parts={"PairBatch": sim_part}))
 
     def set_state(self, snapshot: dict[str, Any]) -> None:
         """Restore a ``get_state`` snapshot; the env continues bit for bit from there.
-        Refused (``ValueError``, the env unchanged) for a snapshot of another env kind or
-        settings."""
-        check_snapshot(snapshot, "TagaPairEnv")
-        check_config(snapshot["config"], self._config())
-        agents = list(snapshot["agents"])
-        if agents not in ([], list(AGENTS)):
-            raise ValueError(f"snapshot['agents'] must be [] or {list(AGENTS)}, got {show(agents)}")
-        phase_offset = _number("snapshot['phase_offset']", snapshot["phase_offset"], *PHASE_OFFSET_LIMITS)
-        parts = self._check_state(snapshot)  # all but the sim (checked against its character below)
-        drawn, before = self.character_ranges is not None, self.character
-        if drawn:  # the batch refuses a snapshot of other params: the drawn ones go first
+        Refused (``SnapshotError``, a ``ValueError`` naming the field; the env unchanged)
+        for a snapshot of another env kind, settings or format, or with any field malformed."""
+        self.check_state(snapshot)  # every part before any is restored: a refused snapshot changes nothing
+        if self.character_ranges is not None:
             self._use_character(snapshot["character"])
-        try:
-            self.sim.set_state(snapshot["sim"])
-        except (ValueError, TypeError):
-            if drawn:
-                self._use_character(before)
-            raise
-        self.phase_offset = phase_offset
-        self._rng = np.random.Generator(type(self._rng.bit_generator)())
+        self.sim.set_state(snapshot["sim"], checked=True)
+        self.phase_offset = float(snapshot["phase_offset"])
+        self._rng = np.random.Generator(np.random.PCG64())
         set_rng_state(self._rng, snapshot["rng"])
         for agent, state in zip(AGENTS, snapshot["action_space_rngs"], strict=True):
-            set_rng_state(self.action_spaces[agent].np_random, state)
-        self.steps = parts["steps"]
-        self._prev_counts = parts["prev_counts"]
-        self._interaction_time = parts["interaction_time"]
-        self.agents = agents
-        self._core.hip_drive = parts["hip_drive"]
+            set_rng_state(self.action_spaces[agent].np_random, state, "action_space_rngs")
+        self.steps = int(snapshot["steps"])
+        self._prev_counts = snapshot["prev_counts"].copy()
+        self._interaction_time = float(snapshot["interaction_time"])
+        self.agents = list(snapshot["agents"])
+        self._core.hip_drive = snapshot["hip_drive"].copy()
         self._terrain_spec = snapshot["terrain_spec"]
-        self._last_dx, self._last_dv = parts["last_dx"], parts["last_dv"]
+        self._last_dx, self._last_dv = snapshot["last_dx"].copy(), snapshot["last_dv"].copy()
         self._gate.set_state(snapshot["gate"])
-
-    def _check_state(self, snapshot: Mapping[str, Any]) -> dict[str, Any]:
-        """The snapshot's env-level values checked (``ValueError`` naming the key, nothing
-        changed): RNG states, step count, touchdown counts, interaction time (s), hip
-        drives, terrain spec, last dx (m) / dv (m/s), phase gate."""
-        check_rng_state(self._rng, snapshot["rng"], "snapshot['rng']")
-        rngs = snapshot["action_space_rngs"]
-        if not isinstance(rngs, (list, tuple)) or len(rngs) != len(AGENTS):
-            raise ValueError(f"snapshot['action_space_rngs'] must be a list of {len(AGENTS)} RNG states")
-        for j, (agent, state) in enumerate(zip(AGENTS, rngs, strict=True)):
-            check_rng_state(self.action_spaces[agent].np_random, state, f"snapshot['action_space_rngs'][{j}]")
-        spec = snapshot["terrain_spec"]
-        if not isinstance(spec, str):
-            raise ValueError(f"snapshot['terrain_spec'] must be a string, got {show(spec)}")
-        self._gate.check_state(snapshot["gate"])
-        parts: dict[str, Any] = {
-            "steps": integer("snapshot['steps']", snapshot["steps"], 0),
-            "interaction_time": real("snapshot['interaction_time']", snapshot["interaction_time"]),
-        }
-        shapes = {"prev_counts": (2, 2), "hip_drive": (2, 2), "last_dx": (2,), "last_dv": (2,)}
-        for key, shape in shapes.items():
-            value = action_array(f"snapshot[{key!r}]", snapshot[key], shape)
-            if not np.isfinite(value).all():
-                raise ValueError(f"snapshot[{key!r}] must be finite, got {show(snapshot[key])}")
-            parts[key] = value.copy()  # never the snapshot's own array
-        return parts
 
 
 TagaPairEnv.__doc__ = TagaPairEnv.__doc__.replace(

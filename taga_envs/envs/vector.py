@@ -19,7 +19,7 @@ from gymnasium.vector.utils import batch_space
 
 from ..extras import require_pygame
 from ..model import NOMINAL, BipedParams, Push, Terrain
-from ..model.batch import check_snapshot
+from ..model.snapshot import Context
 from ..validation import InputTypeError, action_array, integer, show
 from .biped import env_pushes
 from .core import (
@@ -31,18 +31,16 @@ from .core import (
     BipedEnvCore,
     RewardWeights,
     TerrainSource,
-    check_config,
     check_curriculum_conflicts,
     check_render_mode,
     check_reset_options,
-    check_rng_state,
-    env_config,
     resolve_terrain,
     rng_state,
     set_rng_state,
     terrain_spec,
 )
 from .curriculum import load_curriculum
+from .snapshot import VECTOR_SNAPSHOT
 
 __all__ = ["AUTORESET_MODES", "INFO_KEYS", "TagaBipedVectorEnv"]
 MAX_NUM_ENVS = 1 << 20
@@ -160,8 +158,9 @@ class TagaBipedVectorEnv(VectorEnv):
     positions, pending autoresets). ``set_state(snapshot)`` restores an all-envs
     snapshot, or a one-env snapshot into the env it came from or, with ``index=j``,
     into env j; the envs then continue bit for bit. A snapshot of another env kind,
-    ``num_envs``, action mode, ``dt``, ``control_dt``, ``params`` or curriculum is
-    refused with a ``ValueError``.
+    ``num_envs``, action mode, ``dt``, ``control_dt``, ``params``, curriculum or format,
+    or with any field malformed, is refused with a ``ValueError`` naming the field, the
+    envs unchanged (the declared format: ``envs.snapshot``).
 
     ## Arguments
 
@@ -411,52 +410,60 @@ class TagaBipedVectorEnv(VectorEnv):
         return None
 
     # --- state save and restore -----------------------------------------------------------
-    def _config(self) -> dict[str, Any]:
-        base = self.curricula[0] if self.curricula is not None else None
-        return env_config(self.core, base)
-
     def _env_index(self, index: Any) -> int:
         return integer("index", index, 0, self.num_envs - 1)
 
     def get_state(self, index: int | None = None) -> dict[str, Any]:
-        """A snapshot of every env, or of env ``index`` alone (see the class docstring)."""
+        """A snapshot of every env, or of env ``index`` alone (see the class docstring), in
+        the format ``envs.snapshot.VECTOR_SNAPSHOT`` declares."""
         envs = np.arange(self.num_envs) if index is None else np.array([self._env_index(index)])
-        return {
-            "kind": "TagaBipedVectorEnv", "config": self._config(),
-            "index": None if index is None else int(envs[0]),
-            "core": self.core.get_state(envs),
-            "rngs": [rng_state(self._rngs[i]) for i in envs],
-            "action_space_rng": rng_state(self.action_space.np_random) if index is None else None,
-            "autoreset": self._autoreset[envs].copy(), "episode_open": self._episode_open[envs].copy(),
-            "terrains": [self._terrains[i] for i in envs],
-            "terrain_specs": [self._terrain_specs[i] for i in envs],
-            "curricula": None if self.curricula is None else [self.curricula[i].state_dict() for i in envs],
-        }
+        lanes = envs.tolist()
+        return VECTOR_SNAPSHOT.write(
+            self, index=None if index is None else lanes[0], core=self.core.get_state(envs),
+            rngs=[rng_state(self._rngs[i]) for i in lanes],
+            action_space_rng=rng_state(self.action_space.np_random) if index is None else None,
+            autoreset=self._autoreset[envs].copy(), episode_open=self._episode_open[envs].copy(),
+            terrain_specs=[self._terrain_specs[i] for i in lanes],
+            curricula=None if self.curricula is None else [self.curricula[i].state_dict() for i in lanes])
 
-    def set_state(self, snapshot: dict[str, Any], index: int | None = None) -> None:
-        """Restore a ``get_state`` snapshot: an all-envs one (``index`` None), or a one-env
-        one into its own env or env ``index``. Refused (``ValueError``, nothing changed)
-        for a snapshot of another env kind or configuration."""
-        check_snapshot(snapshot, "TagaBipedVectorEnv")
-        check_config(snapshot["config"], self._config())
-        if snapshot["index"] is None:
+    def _snapshot_envs(self, saved: Any, index: Any) -> np.ndarray:
+        """The envs a snapshot of env ``saved`` (None: all) restores into with ``index``."""
+        if saved is None:
             if index is not None:
                 raise ValueError("index: an all-envs snapshot restores all envs; take get_state(index=i) "
                                  "to move one env")
-            envs = np.arange(self.num_envs)
-        else:
-            envs = np.array([self._env_index(snapshot["index"] if index is None else index)])
-        self._check_state(snapshot, envs)  # every part before any is restored
-        self.core.set_state(snapshot["core"], envs)
-        for j, i in enumerate(envs):
-            self._rngs[i] = np.random.Generator(type(self._rngs[i].bit_generator)())
-            set_rng_state(self._rngs[i], snapshot["rngs"][j])
-            self._terrains[i] = snapshot["terrains"][j]
+            return np.arange(self.num_envs)
+        return np.array([self._env_index(saved if index is None else index)])
+
+    def check_state(self, snapshot: Any, index: int | None = None) -> np.ndarray:
+        """The envs ``set_state(snapshot, index)`` restores, or the ``SnapshotError`` (a
+        ``ValueError`` naming the field) it raises; changes nothing."""
+        def core_part(value: Any, path: tuple[Any, ...], ctx: Context) -> np.ndarray:
+            envs = self._snapshot_envs(ctx.record["index"], index)
+            ctx.dims["k"] = len(envs)
+            self.core.check_state(value, envs, path=path)
+            return envs
+
+        ctx = Context(owner=self, parts={"BipedEnvCore": core_part})
+        VECTOR_SNAPSHOT.check(snapshot, (), ctx)
+        return ctx.results["BipedEnvCore"]
+
+    def set_state(self, snapshot: dict[str, Any], index: int | None = None) -> None:
+        """Restore a ``get_state`` snapshot: an all-envs one (``index`` None), or a one-env
+        one into its own env or env ``index``. Refused (``SnapshotError``, a ``ValueError``
+        naming the field; nothing changed) for a snapshot of another env kind,
+        configuration or format, or with any field malformed."""
+        envs = self.check_state(snapshot, index)  # every part before any is restored
+        self.core.set_state(snapshot["core"], envs, checked=True)
+        for j, i in enumerate(envs.tolist()):
+            self._rngs[i] = np.random.Generator(np.random.PCG64())
+            set_rng_state(self._rngs[i], snapshot["rngs"][j], "rngs")
+            self._terrains[i] = self.core.batch.terrains[i]
             self._terrain_specs[i] = snapshot["terrain_specs"][j]
             if self.curricula is not None:
                 self.curricula[i].load_state_dict(snapshot["curricula"][j])
         if snapshot["action_space_rng"] is not None:
-            set_rng_state(self.action_space.np_random, snapshot["action_space_rng"])
+            set_rng_state(self.action_space.np_random, snapshot["action_space_rng"], "action_space_rng")
         self._autoreset[envs] = snapshot["autoreset"]
         self._obs = None  # restored envs observe anew
         self._episode_open[envs] = snapshot["episode_open"]
@@ -474,32 +481,3 @@ class TagaBipedVectorEnv(VectorEnv):
         set_rng_state(self._rngs[i], own_rng)
         if own_curriculum is not None:
             self.curricula[i].load_state_dict(own_curriculum)
-
-    def _check_state(self, snapshot: dict[str, Any], envs: np.ndarray) -> None:
-        """Raise the ``ValueError`` (naming the snapshot key) that makes ``set_state``
-        refuse ``snapshot`` for ``envs``, changing nothing."""
-        k = len(envs)
-        for key in ("rngs", "terrains", "terrain_specs"):
-            value = snapshot[key]
-            if not isinstance(value, (list, tuple)) or len(value) != k:
-                raise ValueError(f"snapshot[{key!r}] must be a list of {k} entries, got {show(value)}")
-        for j, i in enumerate(envs):
-            check_rng_state(self._rngs[i], snapshot["rngs"][j], f"snapshot['rngs'][{j}]")
-            terrain, spec = snapshot["terrains"][j], snapshot["terrain_specs"][j]
-            if not isinstance(terrain, Terrain):
-                raise ValueError(f"snapshot['terrains'][{j}] must be a Terrain, got {show(terrain)}")
-            if not isinstance(spec, str):
-                raise ValueError(f"snapshot['terrain_specs'][{j}] must be a string, got {show(spec)}")
-        if snapshot["action_space_rng"] is not None:
-            check_rng_state(self.action_space.np_random, snapshot["action_space_rng"],
-                            "snapshot['action_space_rng']")
-        for key in ("autoreset", "episode_open"):
-            value = snapshot[key]
-            if not isinstance(value, np.ndarray) or value.dtype != bool or value.shape != (k,):
-                raise ValueError(f"snapshot[{key!r}] must be a bool array of shape ({k},), got {show(value)}")
-        if self.curricula is not None:
-            if not isinstance(snapshot["curricula"], (list, tuple)) or len(snapshot["curricula"]) != k:
-                raise ValueError(f"snapshot['curricula'] must be a list of {k} entries")
-            for j, i in enumerate(envs):
-                self.curricula[i].copy().load_state_dict(snapshot["curricula"][j])
-        self.core.check_state(snapshot["core"], envs)

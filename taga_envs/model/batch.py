@@ -103,7 +103,8 @@ from .layout import (
     STATE_THIGH_R,
     STATE_VEL,
 )
-from .params import BipedParams, validate_dt
+from .params import DT_MAX, DT_MIN, BipedParams, validate_dt
+from .snapshot import Array, Context, Flag, Instance, Path, Real, Record, Seq, Setting, refuse
 from .terrain import Flat, Terrain
 
 PARALLEL_MIN_BIPEDS = 4 * LANES
@@ -987,103 +988,145 @@ class BipedBatch:
     def _columns(self, arr: np.ndarray, rows: int) -> np.ndarray:
         return self._index(arr, np.arange(rows))
 
+    @property
+    def freeze_on_fall(self) -> bool:
+        """Whether a biped that fell stops integrating (the constructor's setting)."""
+        return bool(self.params[0, P_FREEZE_ON_FALL, 0] > 0.0)
+
     def get_state(self, indices: Sequence[int] | np.ndarray | None = None) -> dict[str, Any]:
-        """A snapshot of bipeds ``indices`` (default all): a small picklable dict.
+        """A snapshot of bipeds ``indices`` (default all): a small picklable dict in the
+        format ``BATCH_SNAPSHOT`` declares.
 
         Holds copies of the kernel arrays (``state (k, 36)``, kernel bookkeeping ``aux
-        (k, 20)``: clock, contacts, touchdown counters, work, fall flags; ``params (k,
-        87)``: drives, gains, push windows, terrain rows), the ``Terrain`` and ``Push``
-        objects (frozen dataclasses) and the ``BipedParams``. ``set_state`` restores
-        it; the bipeds then continue bit for bit as from the moment of the snapshot."""
+        (k, 20)``: clock, contacts, touchdown counters, work, fall flags; ``drives (k,
+        23)``: u0, hip drives, gains, extra inputs), the ``Terrain`` and ``Push`` objects
+        (frozen dataclasses) and the ``BipedParams`` (which give every other parameter
+        row). ``set_state`` restores it; the bipeds then continue bit for bit as from the
+        moment of the snapshot."""
         idx = self._lanes(indices)
         flat = self.state.reshape(-1), self.aux.reshape(-1), self.params.reshape(-1)
-        return {
-            "kind": "BipedBatch",
-            "layout": SNAPSHOT_LAYOUT,
-            "dt": self.dt,
-            "n": self.n,
-            "indices": idx.copy(),
-            "state": flat[0][self._columns(self.state, N_STATE)[idx]],
-            "aux": flat[1][self._columns(self.aux, N_AUX)[idx]],
-            "params": flat[2][self._columns(self.params, N_PARAM)[idx]],
-            "terrains": tuple(self.terrains[i] for i in idx),
-            "pushes": tuple(tuple(self._pushes[i]) for i in idx),
-            "biped_params": tuple(self.params_list[i] for i in idx),
-        }
+        return BATCH_SNAPSHOT.write(
+            self, indices=idx.copy(), state=flat[0][self._columns(self.state, N_STATE)[idx]],
+            aux=flat[1][self._columns(self.aux, N_AUX)[idx]],
+            drives=flat[2][self._index(self.params, _DRIVE_ROWS)[idx]],
+            terrains=tuple(self.terrains[i] for i in idx), pushes=tuple(tuple(self._pushes[i]) for i in idx),
+            biped_params=tuple(self.params_list[i] for i in idx))
 
-    def set_state(self, snapshot: Mapping[str, Any], indices: Sequence[int] | np.ndarray | None = None
-                  ) -> None:
+    def set_state(self, snapshot: Mapping[str, Any], indices: Sequence[int] | np.ndarray | None = None, *,
+                  checked: bool = False) -> None:
         """Restore a ``get_state`` snapshot into bipeds ``indices`` (default: the ones it
-        was taken from). Refused (``ValueError``) if it comes from another kind of
-        object, another kernel layout or ``dt``, or bipeds with other ``BipedParams``;
-        nothing changes then. A biped's terrain table is rewritten only if its terrain
-        changed since the snapshot."""
-        target = self.check_state(snapshot, indices)
-        terrains, pushes = snapshot["terrains"], snapshot["pushes"]
-        for j, i in enumerate(target):
-            current = self.terrains[i]
-            if not (current is terrains[j] or current == terrains[j]):
-                self.set_terrain(int(i), terrains[j])  # rewrites the table only when it changed
-        params = snapshot["params"].copy()
-        params[:, P_TABLE_OFFSET] = self._get(self.params, P_TABLE_OFFSET)[target]  # where the table is now
+        was taken from). Refused (``SnapshotError``, a ``ValueError`` naming the field)
+        if it comes from another kind of object, another kernel layout or ``dt``, or
+        bipeds with other ``BipedParams``, or any field is malformed; nothing changes
+        then. ``checked``: the caller's ``check_state`` passed this very snapshot for
+        these indices (an owner checks all its parts first). A biped's terrain table is
+        rewritten only if its terrain changed since the snapshot."""
+        if not checked:
+            target = self.check_state(snapshot, indices)
+        else:
+            target = snapshot["indices"].astype(np.int64) if indices is None else self._lanes(indices)
+        terrains = snapshot["terrains"]
+        changed = [j for j, i in enumerate(target.tolist())
+                   if not (self.terrains[i] is terrains[j] or self.terrains[i] == terrains[j])]
+        if changed:  # a biped's terrain table is rewritten only when its terrain changed
+            self.set_terrains(target[changed], [terrains[j] for j in changed])
+        self.set_pushes_many(target, snapshot["pushes"])
         self.state.reshape(-1)[self._columns(self.state, N_STATE)[target]] = snapshot["state"]
         self.aux.reshape(-1)[self._columns(self.aux, N_AUX)[target]] = snapshot["aux"]
-        self.params.reshape(-1)[self._columns(self.params, N_PARAM)[target]] = params
+        self.params.reshape(-1)[self._index(self.params, _DRIVE_ROWS)[target]] = snapshot["drives"]
         self._pad_lanes()
-        for j, i in enumerate(target):
-            self._pushes[i] = list(pushes[j])
 
-    def check_state(self, snapshot: Mapping[str, Any], indices: Sequence[int] | np.ndarray | None = None
-                    ) -> np.ndarray:
-        """The lanes ``set_state(snapshot, indices)`` writes, or the ``ValueError`` it
-        raises; changes nothing (owners check every part of their snapshot first)."""
-        check_snapshot(snapshot, "BipedBatch")
-        if snapshot["layout"] != SNAPSHOT_LAYOUT or snapshot["dt"] != self.dt:
-            raise ValueError(f"snapshot: kernel layout {snapshot['layout']} / dt {snapshot['dt']} differ "
-                             f"from this batch's {SNAPSHOT_LAYOUT} / {self.dt}")
-        source = np.asarray(snapshot["indices"])
-        k = len(source)
+    def check_state(self, snapshot: Any, indices: Sequence[int] | np.ndarray | None = None, *,
+                    path: Path = (), dims: Mapping[str, int] | None = None,
+                    params: Sequence[BipedParams] | None = None) -> np.ndarray:
+        """The lanes ``set_state(snapshot, indices)`` writes, or the ``SnapshotError`` it
+        raises; changes nothing (owners check every part of their snapshot first).
+        ``path``: where the snapshot sits in its owner's (field paths start there);
+        ``dims``: the owner's sizes (``{"k": bipeds}``); ``params``: the ``BipedParams``
+        each target biped will have (default: its own now)."""
+        BATCH_SNAPSHOT.check(snapshot, path, Context(owner=self, noun="batch", dims=dict(dims or {})))
+        source = snapshot["indices"]
         if indices is None:
-            if source.size and int(source.max()) >= self.n:
-                raise ValueError(f"snapshot: it holds biped {int(source.max())}, this batch has {self.n}")
-            target = self._lanes(source)
+            beyond = source >= self.n
+            if beyond.any():
+                j = int(np.argmax(beyond))
+                raise refuse((*path, "indices", (j,)), f"= {int(source[j])}: the snapshot holds biped "
+                             f"{int(source[j])}, this batch has {self.n}")
+            target = source.astype(np.int64)
         else:
             target = self._lanes(indices)
-            if len(target) != k:
-                raise ValueError(f"indices: the snapshot holds {k} biped(s), got {len(target)} indices")
-        for name, width in (("state", N_STATE), ("aux", N_AUX), ("params", N_PARAM)):
-            arr = snapshot[name]
-            if not isinstance(arr, np.ndarray) or arr.shape != (k, width) or arr.dtype != np.float64:
-                raise ValueError(f"snapshot[{name!r}] must be a float64 array of shape {(k, width)}")
-        # The kernel never leaves a non-finite state (it freezes a diverging lane at its last
-        # good one), and one restored would crash the next step.
-        if not np.isfinite(snapshot["state"]).all():
-            raise ValueError("snapshot['state'] must be finite (got NaN or inf)")
-        terrains, pushes, biped_params = snapshot["terrains"], snapshot["pushes"], snapshot["biped_params"]
-        if not all(isinstance(v, (list, tuple)) and len(v) == k for v in (terrains, pushes, biped_params)):
-            raise ValueError(f"snapshot: terrains, pushes and biped_params must hold {k} entries each")
-        for j, i in enumerate(target):
-            mine = self.params_list[i]
-            if not (mine is biped_params[j] or mine == biped_params[j]):
-                raise ValueError(f"snapshot: biped {int(source[j])} has other BipedParams than biped "
-                                 f"{int(i)} of this batch (a snapshot restores state, not parameters)")
-            if not isinstance(terrains[j], Terrain):
-                raise ValueError(f"snapshot: terrains[{j}] is not a Terrain")
-            if not isinstance(pushes[j], (list, tuple)) or not all(isinstance(p, Push) for p in pushes[j]):
-                raise ValueError(f"snapshot: pushes[{j}] must be a tuple of Push")
+            if len(target) != len(source):
+                raise ValueError(f"indices: the snapshot holds {len(source)} biped(s), got {len(target)} "
+                                 "indices")
+        saved = snapshot["biped_params"]
+        for j, i in enumerate(target.tolist()):
+            mine = self.params_list[i] if params is None else params[j]
+            if not (mine is saved[j] or mine == saved[j]):
+                raise refuse((*path, "biped_params", j), f"differs from the BipedParams biped {i} of this "
+                             "batch walks with (a snapshot restores state, not parameters)")
         return target
 
 
 SNAPSHOT_LAYOUT = (N_STATE, N_AUX, N_PARAM, N_PUSH, N_RAMP, LANES)
 """The kernel layout a snapshot's arrays are in; a snapshot of another layout is refused."""
+DRIVE_COLUMNS = tuple(DRIVE_FIELDS)
+"""The columns of a batch snapshot's ``drives`` (``fields.DRIVE_FIELDS`` order): ``u0``,
+``u0_hip_right``, ``u0_hip_left``, ``gain_1`` .. ``gain_8``, ``extra_1`` .. ``extra_12``."""
+_DRIVE_ROWS = np.array([DRIVE_FIELDS[name] for name in DRIVE_COLUMNS])
+_STATE_BOUND = np.full(N_STATE, kernel.DIVERGENCE_BOUND)
+_STATE_BOUND[STATE_VEL:STATE_VEL + kernel.N_Q] = kernel.VELOCITY_BOUND
+"""The magnitude beyond which the kernel flags a state diverged (so never leaves one there)."""
+_FLAG_ROWS = [AUX_CONTACT_R, AUX_CONTACT_L, AUX_FELL, AUX_DIVERGED, AUX_ACTIVE]
+_COUNT_ROWS = [AUX_STEPS, AUX_TD_COUNT_R, AUX_TD_COUNT_L]
+_AUX_LOW = np.zeros(N_AUX)
+_AUX_LOW[[AUX_REST_X_R, AUX_REST_Y_R, AUX_REST_X_L, AUX_REST_Y_L, AUX_TD_X_R, AUX_TD_X_L]] = -math.inf
+_AUX_HIGH = np.full(N_AUX, math.inf)
+_AUX_HIGH[_FLAG_ROWS] = 1.0
+_AUX_WHOLE = np.zeros(N_AUX, bool)
+_AUX_WHOLE[_FLAG_ROWS + _COUNT_ROWS] = True
+"""``aux`` columns: flags 0 or 1, step and touchdown counts whole numbers >= 0, times,
+double support and work >= 0, the contact rest points and touchdown positions any finite x, y."""
 
 
-def check_snapshot(snapshot: Any, kind: str) -> None:
-    """Refuse (``ValueError``) anything but a snapshot dict of ``kind``."""
-    if not isinstance(snapshot, Mapping) or "kind" not in snapshot:
-        raise InputTypeError(f"snapshot must be a dict from get_state(), got {show(snapshot)}")
-    if snapshot["kind"] != kind:
-        raise ValueError(f"snapshot: it is a {snapshot['kind']!r} snapshot, this needs a {kind!r} one")
+def _distinct_indices(record: Mapping[str, Any], path: Path, ctx: Context) -> None:
+    """indices: no biped twice."""
+    source = record["indices"]
+    _, first = np.unique(source, return_index=True)
+    if len(first) != len(source):
+        j = int(np.setdiff1d(np.arange(len(source)), first)[0])
+        raise refuse((*path, "indices", (j,)), f"= {int(source[j])} repeats a biped")
+
+
+def _terrains_fit(record: Mapping[str, Any], path: Path, ctx: Context) -> None:
+    """terrains: at most ``N_RAMP`` slope changes each (the kernel's terrain rows)."""
+    seen: set[int] = set()
+    for j, terrain in enumerate(record["terrains"]):
+        if id(terrain) in seen:
+            continue
+        seen.add(id(terrain))
+        ramps = len(terrain.spec().ramp_x)
+        if ramps > N_RAMP:
+            raise refuse((*path, "terrains", j), f"has {ramps} slope changes; the kernel takes {N_RAMP}")
+
+
+BATCH_SNAPSHOT = Record({
+    "layout": Setting(lambda batch: SNAPSHOT_LAYOUT),
+    "dt": Setting(lambda batch: batch.dt, Real(DT_MIN, DT_MAX)),
+    "freeze_on_fall": Setting(lambda batch: batch.freeze_on_fall, Flag()),
+    "indices": Array("int64", ("k",), low=0, high=MAX_BIPEDS - 1),
+    "state": Array("float64", ("k", N_STATE), low=-_STATE_BOUND, high=_STATE_BOUND),
+    "aux": Array("float64", ("k", N_AUX), low=_AUX_LOW, high=_AUX_HIGH, whole=_AUX_WHOLE),
+    "drives": Array("float64", ("k", len(DRIVE_COLUMNS))),
+    "terrains": Seq(Instance(Terrain), "k"),
+    "pushes": Seq(Seq(Instance(Push), max_length=N_PUSH), "k"),
+    "biped_params": Seq(Instance(BipedParams, revalidate=False), "k"),
+}, kind="BipedBatch", rules=(_distinct_indices, _terrains_fit))
+"""The ``BipedBatch`` snapshot: ``k`` bipeds (``indices``, their lanes in the batch it
+came from) with ``state (k, 36)`` within the kernel's divergence bounds, ``aux (k, 20)``
+(``_AUX_LOW`` .. ``_AUX_HIGH``), finite ``drives (k, 23)`` (``DRIVE_COLUMNS``), and per
+biped its terrain, at most ``N_PUSH`` pushes and its ``BipedParams``; ``layout``,
+``dt`` and ``freeze_on_fall`` are the batch's settings. Every other parameter row
+derives from ``biped_params``, ``terrains`` and ``pushes`` and is not stored."""
 
 
 @dataclass(frozen=True)

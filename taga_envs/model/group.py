@@ -17,10 +17,12 @@ from typing import Any
 
 import numpy as np
 
-from ..validation import InputTypeError, integer, real, show
-from .batch import INITIAL_HIP_HEIGHT, INITIAL_LEFT_ANGLE, INITIAL_RIGHT_ANGLE, BipedBatch, check_snapshot
+from ..validation import InputTypeError, real, show
+from .batch import DRIVE_COLUMNS, INITIAL_HIP_HEIGHT, INITIAL_LEFT_ANGLE, INITIAL_RIGHT_ANGLE, BipedBatch
 from .fields import N_FEEDBACK_GAINS
 from .layout import (
+    AUX_TD_COUNT_L,
+    AUX_TD_COUNT_R,
     N_STATE,
     STATE_HIP_X,
     STATE_HIP_Y,
@@ -30,6 +32,20 @@ from .layout import (
     STATE_THIGH_R,
 )
 from .params import DT_MAX, NOMINAL_STRIDE_PERIOD, BipedParams, BodyParams
+from .snapshot import (
+    MAX_COUNT,
+    Array,
+    Context,
+    Int,
+    Part,
+    Path,
+    Record,
+    Seq,
+    Setting,
+    refuse,
+    refuse_where,
+    shown,
+)
 from .terrain import Terrain
 
 CHUNK_DT = 0.002
@@ -70,6 +86,103 @@ _HIP_MOTION_FIELDS = ("hip_x", "hip_vx")
 _HIP_DRIVE_FIELDS = ("u0_hip_right", "u0_hip_left")
 _PULSE_FIELDS = tuple(f"extra_{neuron + 1}" for neuron in HIP_FLEXOR_NEURONS)
 _GAIN_FIELDS = tuple(f"gain_{k + 1}" for k in range(N_FEEDBACK_GAINS))
+
+
+_PULSE_COLUMNS = [DRIVE_COLUMNS.index(name) for name in _PULSE_FIELDS]
+_HIP_COLUMNS = [DRIVE_COLUMNS.index(name) for name in _HIP_DRIVE_FIELDS]
+_TOUCHDOWN_COUNT_COLUMNS = [AUX_TD_COUNT_R, AUX_TD_COUNT_L]
+
+
+def _group_clock(record: Mapping[str, Any], path: Path, ctx: Context) -> None:
+    """origin <= chunk, hold >= origin, clock_offset = (hold - origin) x CHUNK_DT,
+    pulse_until <= chunk + pulse_chunks, exact_until <= chunk + MAX_SPAN_CHUNKS + 2 (the
+    clock and what the chunks since each biped's start give)."""
+    chunk, origin, hold = int(record["chunk"]), record["origin"], record["hold"]
+    refuse_where(origin > chunk, (*path, "origin"), lambda at: f"= {origin[at]} is after chunk = {chunk}")
+    refuse_where(hold < origin, (*path, "hold"), lambda at: f"= {hold[at]} is before origin = {origin[at]}")
+    offset, want = record["clock_offset"], (hold - origin) * CHUNK_DT
+    refuse_where(offset != want, (*path, "clock_offset"),
+                 lambda at: f"= {shown(offset[at])} differs from (hold - origin) x {CHUNK_DT} s = "
+                            f"{shown(want[at])}")
+    until, latest = record["pulse_until"], chunk + ctx.owner.pulse_chunks[:, None]
+    refuse_where(until > latest, (*path, "pulse_until"),
+                 lambda at: f"= {until[at]} is beyond chunk + pulse_chunks = {latest[at]}")
+    exact = int(record["exact_until"])
+    if exact > chunk + MAX_SPAN_CHUNKS + 2:
+        raise refuse((*path, "exact_until"), f"= {exact} is beyond chunk + {MAX_SPAN_CHUNKS + 2} = "
+                     f"{chunk + MAX_SPAN_CHUNKS + 2} (the longest span redone chunk by chunk)")
+
+
+def _group_pulses(record: Mapping[str, Any], path: Path, ctx: Context) -> None:
+    """pulse_on is pulse_until > chunk; the kernel's pulse and hip inputs (batch.drives
+    extra_1, extra_3; u0_hip_right, u0_hip_left) are pulse_on x pulse_amplitude and u0_hip."""
+    on, want = record["pulse_on"], record["pulse_until"] > int(record["chunk"])
+    refuse_where(on != want, (*path, "pulse_on"),
+                 lambda at: f"= {on[at]} but pulse_until > chunk is {want[at]}")
+    drives = record["batch"]["drives"]
+    given = np.zeros(drives.shape)
+    given[:, _PULSE_COLUMNS] = on * ctx.owner.pulse_amplitude
+    bad = np.zeros(drives.shape, bool)
+    bad[:, _PULSE_COLUMNS] = drives[:, _PULSE_COLUMNS] != given[:, _PULSE_COLUMNS]
+    refuse_where(bad, (*path, "batch", "drives"),
+                 lambda at: f"= {shown(drives[at])} differs from pulse_on x pulse_amplitude = "
+                            f"{shown(given[at])} (the pulse input)")
+    hips, u0_hip = drives[:, _HIP_COLUMNS], record["u0_hip"]
+    refuse_where((hips != u0_hip[:, None]).any(axis=1), (*path, "u0_hip"),
+                 lambda at: f"= {shown(u0_hip[at])} differs from the kernel's hip drives "
+                            f"{hips[at].tolist()} (batch.drives)")
+
+
+def _group_touchdowns(record: Mapping[str, Any], path: Path, ctx: Context) -> None:
+    """counts are the kernel's touchdown counts (batch.aux); right_count, last_touchdown
+    and last_period follow from events (count, last time, last right-to-right interval)."""
+    counts, kernel_counts = record["counts"], record["batch"]["aux"][:, _TOUCHDOWN_COUNT_COLUMNS]
+    refuse_where(counts != kernel_counts, (*path, "counts"),
+                 lambda at: f"= {shown(counts[at])} differs from the kernel's count "
+                            f"{shown(kernel_counts[at])} (batch.aux)")
+    right_count, last, period = record["right_count"], record["last_touchdown"], record["last_period"]
+    for i, (right, left) in enumerate(record["events"]):
+        if right_count[i] != len(right):
+            raise refuse((*path, "right_count", (i,)), f"= {right_count[i]} differs from the {len(right)} "
+                         f"right touchdowns in events[{i}][0]")
+        for side, times in enumerate((right, left)):
+            want = float(times[-1, 0]) if len(times) else 0.0
+            if last[i, side] != want:
+                raise refuse((*path, "last_touchdown", (i, side)), f"= {shown(last[i, side])} differs from "
+                             f"{want!r}, the last time in events[{i}][{side}] (0 before one)")
+        want = float(right[-1, 0] - right[-2, 0]) if len(right) > 1 else NOMINAL_STRIDE_PERIOD
+        if period[i] != want:
+            raise refuse((*path, "last_period", (i,)), f"= {shown(period[i])} differs from {want!r}, the "
+                         f"last interval of events[{i}][0] (NOMINAL_STRIDE_PERIOD before two)")
+
+
+GROUP_SNAPSHOT = Record({
+    "batch": Part("BipedBatch"),
+    "chunk": Int(0, MAX_COUNT),
+    "exact_until": Int(0, MAX_COUNT),
+    "events": Seq(Seq(Array("float64", (None, 2), low=np.array([0.0, -np.inf])), 2), "n"),
+    "hold": Array("int64", ("n",), low=0, high=MAX_COUNT),
+    "clock_offset": Array("float64", ("n",), low=0.0),
+    "counts": Array("float64", ("n", 2), low=0.0, whole=True),
+    "pulse_until": Array("int64", ("n", 2), low=0, high=MAX_COUNT),
+    "pulse_on": Array("bool", ("n", 2)),
+    "last_touchdown": Array("float64", ("n", 2), low=0.0),
+    "last_period": Array("float64", ("n",), low=0.0),
+    "right_count": Array("int64", ("n",), low=0),
+    "pulses_received": Array("int64", ("n", 2), low=0),
+    "u0_hip": Array("float64", ("n",), low=lambda group: -group.u0_hip_limit,
+                    high=lambda group: group.u0_hip_limit),
+    "pulse_amplitude": Setting(lambda group: group.pulse_amplitude),
+    "pulse_chunks": Setting(lambda group: group.pulse_chunks),
+    "pulse_start": Array("float64", ("n",)),
+    "origin": Array("int64", ("n",), low=0, high=MAX_COUNT),
+}, kind="GroupBatch", rules=(_group_clock, _group_pulses, _group_touchdowns))
+"""The ``GroupBatch`` snapshot of ``n`` bipeds: the whole batch (``BipedBatch`` snapshot
+in lane order), the chunk clock, each biped's touchdown events ``(m, 2)`` (time >= 0 s,
+ankle x m) and the bookkeeping arrays; ``pulse_amplitude`` and ``pulse_chunks`` are the
+group's settings. ``rules`` tie the derived fields to what they derive from."""
+PAIR_SNAPSHOT = GROUP_SNAPSHOT.with_kind("PairBatch")
+"""The ``PairBatch`` snapshot: ``GROUP_SNAPSHOT`` of kind ``"PairBatch"``."""
 
 
 @dataclass(frozen=True)
@@ -468,58 +581,56 @@ class GroupBatch:
 
     # --- state save and restore -----------------------------------------------------------------
     _BOOKKEEPING = ("hold", "clock_offset", "_counts", "pulse_until", "_pulse_on", "last_touchdown",
-                    "last_period", "_right_count", "pulses_received", "u0_hip", "pulse_amplitude",
-                    "pulse_chunks", "pulse_start", "origin")
-    """Every per-biped array of the Python-side bookkeeping (besides ``chunk``,
-    ``_exact_until`` and ``events``)."""
+                    "last_period", "_right_count", "pulses_received", "u0_hip", "pulse_start", "origin")
+    """Every per-biped array of the Python-side bookkeeping a snapshot restores (besides
+    ``chunk``, ``_exact_until`` and ``events``; ``pulse_amplitude`` and ``pulse_chunks``
+    are settings)."""
+    _SNAPSHOT = GROUP_SNAPSHOT
 
     def get_state(self) -> dict[str, Any]:
-        """A picklable snapshot: the batch's kernel arrays (``BipedBatch.get_state``), the
-        chunk clock, and copies of every bookkeeping array and touchdown event list."""
-        snapshot: dict[str, Any] = {"kind": self._KIND, "batch": self.batch.get_state(), "chunk": self.chunk,
-                                    "exact_until": self._exact_until,
-                                    "events": [[self.touchdowns(i, side) for side in range(2)]
-                                               for i in range(self.n)]}
-        for name in self._BOOKKEEPING:
-            snapshot[name.lstrip("_")] = getattr(self, name).copy()
-        return snapshot
+        """A picklable snapshot in the format ``GROUP_SNAPSHOT`` declares: the batch's
+        kernel arrays (``BipedBatch.get_state``), the chunk clock, and copies of every
+        bookkeeping array and touchdown event list."""
+        arrays = {name.lstrip("_"): getattr(self, name).copy() for name in self._BOOKKEEPING}
+        events = [[self.touchdowns(i, side) for side in range(2)] for i in range(self.n)]
+        return self._SNAPSHOT.write(self, batch=self.batch.get_state(), chunk=self.chunk,
+                                    exact_until=self._exact_until, events=events, **arrays)
 
-    def set_state(self, snapshot: Mapping[str, Any]) -> None:
-        """Restore a ``get_state`` snapshot of a batch of the same kind, size and params
-        (refused with ``ValueError`` otherwise, nothing changed); it then continues bit for bit."""
-        chunk, exact_until, events = self.check_state(snapshot)
-        self.batch.set_state(snapshot["batch"])
+    def set_state(self, snapshot: Mapping[str, Any], *, checked: bool = False) -> None:
+        """Restore a ``get_state`` snapshot of a batch of the same kind, size, params and
+        pulses (refused with a ``SnapshotError``, a ``ValueError`` naming the field,
+        otherwise; nothing changed); it then continues bit for bit. ``checked``: the
+        caller's ``check_state`` passed this very snapshot (its owner checks all parts first)."""
+        chunk, exact_until, events = self._restored(snapshot) if checked else self.check_state(snapshot)
+        self.batch.set_state(snapshot["batch"], checked=True)
         for name in self._BOOKKEEPING:
             setattr(self, name, snapshot[name.lstrip("_")].copy())
         self.chunk, self._exact_until, self.events = chunk, exact_until, events
         self.event_counts = np.array([[len(side) for side in biped] for biped in self.events], np.float64)
 
-    def check_state(self, snapshot: Mapping[str, Any]) -> tuple[int, int, list[Any]]:
+    def check_state(self, snapshot: Any, *, path: Path = (),
+                    params: Sequence[BipedParams] | None = None) -> tuple[int, int, list[Any]]:
         """The chunk clock, exact-until chunk and touchdown events ``set_state`` restores,
-        or the ``ValueError`` it raises (naming the snapshot key); changes nothing."""
-        check_snapshot(snapshot, self._KIND)
-        for name in self._BOOKKEEPING:
-            mine, saved = getattr(self, name), snapshot[name.lstrip("_")]
-            if not isinstance(saved, np.ndarray) or saved.shape != mine.shape or saved.dtype != mine.dtype:
-                raise ValueError(f"snapshot[{name.lstrip('_')!r}] must be a {mine.dtype} array of shape "
-                                 f"{mine.shape}")
-        chunk = integer("snapshot['chunk']", snapshot["chunk"], 0)
-        exact_until = integer("snapshot['exact_until']", snapshot["exact_until"])
-        events = snapshot["events"]
-        if not isinstance(events, (list, tuple)) or len(events) != self.n \
-                or any(not isinstance(e, (list, tuple)) or len(e) != 2 for e in events):
-            raise ValueError(f"snapshot['events'] must hold 2 event arrays for each of {self.n} bipeds")
-        restored = []
-        for i, biped in enumerate(events):
-            sides = []
-            for side, times in enumerate(biped):
-                arr = np.asarray(times)
-                if arr.dtype.kind not in "iuf" or arr.size % 2 or not np.isfinite(arr).all():
-                    raise ValueError(f"snapshot['events'][{i}][{side}] must be finite (time, x) pairs")
-                sides.append([(float(t), float(x)) for t, x in arr.reshape(-1, 2)])
-            restored.append(sides)
-        self.batch.check_state(snapshot["batch"])
-        return chunk, exact_until, restored
+        or the ``SnapshotError`` it raises (naming the field, from ``path``: where the
+        snapshot sits in its owner's); changes nothing. ``params``: the ``BipedParams``
+        each biped will have (default: its own now)."""
+        def batch_part(value: Any, where: Path, ctx: Context) -> np.ndarray:
+            lanes = self.batch.check_state(value, path=where, dims={"k": self.n}, params=params)
+            if not np.array_equal(lanes, np.arange(self.n)):
+                raise refuse((*where, "indices"), f"= {value['indices'].tolist()} must be 0 .. {self.n - 1}: "
+                             "a group snapshot holds its whole batch in lane order")
+            return lanes
+
+        self._SNAPSHOT.check(snapshot, path, Context(owner=self, noun="group", dims={"n": self.n},
+                                                     parts={"BipedBatch": batch_part}))
+        return self._restored(snapshot)
+
+    @staticmethod
+    def _restored(snapshot: Mapping[str, Any]) -> tuple[int, int, list[Any]]:
+        """The chunk clock, exact-until chunk and event lists of a checked snapshot."""
+        events = [[[(float(t), float(x)) for t, x in side.tolist()] for side in biped]
+                  for biped in snapshot["events"]]
+        return int(snapshot["chunk"]), int(snapshot["exact_until"]), events
 
 
 class PairBatch(GroupBatch):
@@ -528,6 +639,7 @@ class PairBatch(GroupBatch):
     ``GroupBatch`` less ``graph``; ``dt`` defaults to the envs' 2e-4 s."""
 
     _KIND = "PairBatch"
+    _SNAPSHOT = PAIR_SNAPSHOT
 
     def __init__(self, params: Sequence[BipedParams], terrains: Terrain | Sequence[Terrain], *,
                  dt: float = DT_MAX, pulse_amplitude: np.ndarray | float = PULSE_AMPLITUDE,

@@ -329,7 +329,7 @@ _NAN_STATE = np.full((1, 36), np.nan)
 
 
 @pytest.mark.parametrize(("kind", "path", "value", "match"), [
-    ("biped", ("rng",), _JUNK_RNG, r"snapshot\['rng'\]"),
+    ("biped", ("rng",), _JUNK_RNG, r"set_state: rng\."),
     ("biped", ("action_space_rng",), _JUNK_RNG, "action_space_rng"),
     ("biped", ("curriculum", "level_index"), 7, "level_index"),
     ("biped", ("core", "steps"), np.array([-5]), "steps"),
