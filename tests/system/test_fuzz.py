@@ -502,8 +502,10 @@ curricula = st.fixed_dictionaries(
      "advance_threshold": st.one_of(st.floats(0, 1.2), yaml_anything),
      "fallback_threshold": st.one_of(st.floats(-0.1, 1), yaml_anything),
      "levels": st.one_of(st.lists(level, min_size=1, max_size=3), yaml_anything)},
-    optional={"min_episodes": st.integers(-1, 10), "start_level": st.integers(-1, 4),
-              "review": st.floats(0, 1), "bogus": st.integers()})
+    optional={"min_episodes": st.one_of(st.integers(-1, 10), yaml_anything),
+              "start_level": st.one_of(st.integers(-1, 4), yaml_anything),
+              "review": st.one_of(st.floats(0, 1), yaml_anything), "description": yaml_anything,
+              "bogus": st.integers()})
 
 
 @given(data=st.one_of(curricula, st.text(max_size=40)))
@@ -530,15 +532,16 @@ def test_fuzz_curriculum_files(data):
 
 
 # --- config classes and config files ---------------------------------------------------------------------
-# The values a YAML file can hold (and numpy scalars, which the classes take too).
+# The values a YAML file can hold; ``config_values`` adds numpy scalars, which the classes take too.
 yaml_values = st.one_of(
     st.none(), st.booleans(), st.integers(-10, 10**6), huge_ints,
     st.floats(allow_nan=True, allow_infinity=True),
     st.text(max_size=6), st.sampled_from(["1e-3", "0x10", "nan", "", "true", "ppo"]),
     st.lists(st.one_of(st.integers(-3, 300), st.floats(-2, 2), st.text(max_size=2)), max_size=3),
     st.dictionaries(st.sampled_from(["a", "pi", "vf", "u0_offset", "kind"]), st.integers(-2, 64), max_size=2),
-    st.floats(-1e3, 1e3).map(np.float64), st.integers(0, 100).map(np.int64),
 )
+config_values = st.one_of(yaml_values, st.floats(-1e3, 1e3).map(np.float64),
+                          st.integers(0, 100).map(np.int64))
 
 
 def _config_classes() -> dict[type, dict[str, Any]]:
@@ -567,7 +570,7 @@ CONFIG_CLASSES = _config_classes()
 
 @_share(1.0)
 @given(cls=st.sampled_from(sorted(CONFIG_CLASSES, key=lambda c: c.__name__)), data=st.data(),
-       value=yaml_values)
+       value=config_values)
 def test_fuzz_config_classes(cls, data, value):
     """One key of a valid mapping set to any value: the class is built (and reads back from
     its ``to_dict``), or a ``ConfigError`` names that key, whatever the value's type."""
@@ -612,7 +615,7 @@ def _mutated(raw: dict[str, Any], path: tuple, value: Any) -> dict[str, Any]:
 
 
 @_share(0.5)
-@given(kind=st.sampled_from(["biped", "pair"]), data=st.data(), value=yaml_values)
+@given(kind=st.sampled_from(["biped", "pair"]), data=st.data(), value=config_values)
 def test_fuzz_train_configs(kind, data, value):
     """A tiny train config with one key (in the file, or an env option it leaves out) set to
     any value: it loads, its envs built, or the error names the file and that key."""
@@ -637,7 +640,7 @@ BENCH_FILE = yaml.safe_load((Path(ROOT) / "configs" / "bench" / "tiny.yaml").rea
 
 
 @_share(0.5)
-@given(data=st.data(), value=yaml_values)
+@given(data=st.data(), value=config_values)
 def test_fuzz_bench_configs(data, value):
     """The tiny bench config with one key set to any value: it loads, or the error names that key."""
     from agents.config import BenchConfig
@@ -649,6 +652,35 @@ def test_fuzz_bench_configs(data, value):
         check_error(err, (str(path[-1]),))
         return
     assert BenchConfig.load(cfg.to_dict()) == cfg
+
+
+SWEEP_FILE = yaml.safe_load((Path(ROOT) / "configs" / "sweep" / "tiny.yaml").read_text(encoding="utf-8"))
+SWEEP_FILE["train"] = str(Path(ROOT) / "configs" / "train" / "tiny_biped.yaml")
+
+
+@_share(0.3)
+@given(data=st.data(), value=st.one_of(yaml_values, st.dictionaries(
+    st.sampled_from(["uniform", "loguniform", "randint", "choice", "grid", "normal"]),
+    st.one_of(st.lists(st.one_of(st.floats(-1, 2), st.integers(-2, 4), huge_ints), max_size=3), yaml_values),
+    min_size=1, max_size=2)))
+def test_fuzz_sweep_configs(data, value):
+    """The tiny sweep config with one key (a search-space entry included) set to any value:
+    it loads, or the error names the file and that key."""
+    from agents.config import SweepConfig
+
+    paths = sorted({*_leaves(SWEEP_FILE), ("search_space", "env.reward_weights.fall")}, key=str)
+    path = data.draw(st.sampled_from(paths))
+    fd, name = tempfile.mkstemp(suffix=".yaml")
+    try:
+        with os.fdopen(fd, "w", encoding="utf-8") as fh:
+            yaml.safe_dump(_mutated(SWEEP_FILE, path, value), fh)
+        try:
+            SweepConfig.load(name)
+        except ERRORS as err:
+            check_error(err, (str(path[-1]),))
+            assert str(err).startswith(name), err
+    finally:
+        os.unlink(name)
 
 
 # --- CLI flags ----------------------------------------------------------------------------------------------
