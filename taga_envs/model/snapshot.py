@@ -423,6 +423,8 @@ class Record(Spec):
         from ``values`` or (settings) read from ``owner``."""
         out: dict[str, Any] = {"format": FORMAT, "kind": self.kind} if self.kind else {}
         for name, spec in self.fields.items():
+            if name not in values and not spec.readable:
+                raise TypeError(f"{self.kind or 'record'} snapshot: get_state gave no value for {name!r}")
             out[name] = values.pop(name) if name in values else spec.read(owner)
         if values:
             raise TypeError(f"{self.kind or 'record'} snapshot has no field(s) {sorted(values)}")
