@@ -76,7 +76,7 @@ def test_shipped_curricula_are_reachable_by_name_and_a_path_still_works(tmp_path
     with pytest.raises(ValueError, match=rf"^curriculum: 'slope' is neither a file nor a shipped name "
                                          rf"\(shipped: {shipped}\)"):
         gym.make("TagaBiped-v0", curriculum="slope")
-    with pytest.raises(ValueError, match=r"^curriculum: '.*missing\.yaml' is neither a file"):
+    with pytest.raises(ValueError, match=r"^curriculum: cannot read '.*missing\.yaml': no such file"):
         TagaBipedVectorEnv(1, curriculum=str(tmp_path / "missing.yaml"))
 
 
