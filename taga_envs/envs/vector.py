@@ -13,7 +13,6 @@ from typing import Any
 
 import numpy as np
 from gymnasium import spaces
-from gymnasium.utils import seeding
 from gymnasium.vector import AutoresetMode, VectorEnv
 from gymnasium.vector.utils import batch_space
 
@@ -40,6 +39,7 @@ from .core import (
     terrain_spec,
 )
 from .curriculum import load_curriculum
+from .generators import EnvGenerators
 from .snapshot import VECTOR_SNAPSHOT
 
 __all__ = ["AUTORESET_MODES", "INFO_KEYS", "TagaBipedVectorEnv"]
@@ -52,40 +52,6 @@ AUTORESET_MODES = (AutoresetMode.NEXT_STEP, AutoresetMode.DISABLED)
 ``DISABLED`` (the caller resets ended envs with ``options={"reset_mask": mask}``; what
 TorchRL's ``GymWrapper`` asks for)."""
 _OUTCOME_INFO = ("distance", "speed", "energy", "work", "touchdowns", "time", "fell", "diverged")
-
-
-class _Generators:
-    """The envs' generators, each made when first drawn from. ``seeding.np_random(seed)``
-    costs about 25 us, 1.7 s of a seeded reset at N = 65,536 (and of every make, for the
-    unseeded ones), while an env whose reset draws nothing (no noise, a fixed terrain, no
-    curriculum) never needs its generator made. An entry is a ``Generator``, or the seed
-    it will be made from (None: fresh entropy); made later it is the same generator."""
-
-    def __init__(self, n: int) -> None:
-        self._items: list[np.random.Generator | int | None] = [None] * n
-
-    def __len__(self) -> int:
-        return len(self._items)
-
-    def __getitem__(self, i: int) -> np.random.Generator:
-        item = self._items[i]
-        if not isinstance(item, np.random.Generator):
-            item = self._items[i] = seeding.np_random(item)[0]
-        return item
-
-    def __setitem__(self, i: int, generator: np.random.Generator) -> None:
-        self._items[i] = generator
-
-    def __iter__(self) -> Any:
-        return (self[i] for i in range(len(self._items)))
-
-    def seed(self, envs: list[int], seeds: list[int | None]) -> None:
-        """Env ``envs[j]``'s generator becomes ``seeding.np_random(seeds[j])`` (made when
-        first used); a None seed leaves that env's generator going on."""
-        items = self._items
-        for i, seed in zip(envs, seeds, strict=True):
-            if seed is not None:
-                items[i] = seed
 
 
 _NO_DRAWS = np.random.default_rng(0)
@@ -218,7 +184,7 @@ class TagaBipedVectorEnv(VectorEnv):
         self.single_observation_space = spaces.Box(-OBS_BOUND, OBS_BOUND, (OBS_SIZE,), np.float32)
         self.action_space = batch_space(self.single_action_space, self.num_envs)
         self.observation_space = batch_space(self.single_observation_space, self.num_envs)
-        self._rngs = _Generators(self.num_envs)
+        self._rngs = EnvGenerators(self.num_envs)
         self._autoreset = np.zeros(self.num_envs, dtype=bool)  # ended, awaiting their restart
         self._episode_open = np.zeros(self.num_envs, dtype=bool)  # started, not yet ended
         self._obs: np.ndarray | None = None  # the observations last returned (own copy), None: unknown
@@ -237,6 +203,8 @@ class TagaBipedVectorEnv(VectorEnv):
         resolved once for all), then the init noise. Per env only these draws run in
         Python; every write is one batched call over the k envs (``core.reset_bipeds``)."""
         rngs, lanes = self._rngs, envs.tolist()
+        if self.curricula is not None or self.core.init_noise > 0:
+            rngs.make(lanes)  # the seeded ones at once
         if self.curricula is not None:
             drawn = [self.curricula[i].sample(rngs[i]) for i in lanes]
             terrains, pushes = [terrain for terrain, _ in drawn], [push for _, push in drawn]
@@ -267,6 +235,7 @@ class TagaBipedVectorEnv(VectorEnv):
         sources = [self.terrain_sources[i] for i in lanes]
         if len(set(map(id, sources))) == 1 and (not callable(sources[0]) or isinstance(sources[0], Terrain)):
             return [resolve_terrain(sources[0], _NO_DRAWS)] * len(lanes)
+        self._rngs.make(lanes)  # the seeded ones at once, for the callables
         fixed: dict[int, Terrain] = {}
         terrains = []
         for i, source in zip(lanes, sources, strict=True):

@@ -8,13 +8,16 @@ thread pool's hand-offs do not enter the counts.
 
 from __future__ import annotations
 
+import pickle
 import sys
 from collections.abc import Callable
 
 import numpy as np
 import pytest
+from gymnasium.utils import seeding
 
 from taga_envs.envs.biped import TagaBipedEnv
+from taga_envs.envs.generators import seeded_generators
 from taga_envs.envs.vector import TagaBipedVectorEnv
 from taga_envs.model import BipedBatch, Irregular, Slope, parse_terrain
 from taga_envs.model.dispatch import thread_limit
@@ -200,3 +203,21 @@ def test_per_env_tabled_terrains_reuse_their_tables():
     vec.reset(options={"reset_mask": _mask(n, [1, 2])})
     table = len(_irregular(np.random.default_rng(0)).spec().table)
     assert size == len(vec.core.batch.tables) == 2 + n * table
+
+
+def test_bulk_seeded_generators_are_gymnasiums():
+    """``seeded_generators`` (the seeded resets' bulk hashing) gives Gymnasium's
+    ``seeding.np_random(s)`` generators: the same states, draws, pickles and spawns,
+    for one- to four-word seeds and, one by one, larger ones."""
+    rng = np.random.default_rng(3)
+    seeds = [0, 1, 2**32 - 1, 2**32, 2**64 - 1, 2**64, 2**128 - 1, 2**128, 2**200 + 7,
+             *range(2, 300), *(int(s) for s in rng.integers(0, 2**63, 300))]
+    made = seeded_generators(seeds)
+    for seed, generator in zip(seeds, made, strict=True):
+        assert generator.bit_generator.state == seeding.np_random(seed)[0].bit_generator.state, seed
+    mine, theirs = made[3], seeding.np_random(seeds[3])[0]
+    np.testing.assert_array_equal(mine.normal(size=6), theirs.normal(size=6))
+    again = pickle.loads(pickle.dumps(mine))
+    np.testing.assert_array_equal(again.normal(size=6), pickle.loads(pickle.dumps(theirs)).normal(size=6))
+    assert [c.bit_generator.state for c in made[5].spawn(2)] == \
+        [c.bit_generator.state for c in seeding.np_random(seeds[5])[0].spawn(2)]
