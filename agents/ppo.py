@@ -73,6 +73,7 @@ import numpy as np
 import yaml
 
 from agents.config import TrainConfig, eval_env_kwargs
+from taga_envs.config import show
 from taga_envs.console import OneLineParser, one_line
 from taga_envs.envs.config import BipedEnvConfig, PairEnvConfig, env_kwargs
 
@@ -106,8 +107,8 @@ def _params(name: Any) -> Any:
     from taga_envs.model import CORRECTED_1991, NOMINAL
 
     presets = {"nominal": NOMINAL, "corrected1991": CORRECTED_1991, "claim": CORRECTED_1991}
-    if name not in presets:
-        raise ValueError(f"params must be one of {sorted(presets)}, got {name!r}")
+    if not isinstance(name, str) or name not in presets:  # a list or a mapping is no name either
+        raise ValueError(f"params must be one of {sorted(presets)}, got {show(name)}")
     return presets[name]
 
 
