@@ -243,7 +243,8 @@ def env_bench_header(args: argparse.Namespace, **extra: Any) -> tuple[dict[str, 
     seconds = args.seconds if args.seconds is not None else (0.3 if args.quick else 3.0)
     res: dict[str, Any] = {"quick": args.quick, "repeats": args.repeats, "seconds": seconds,
                            "python": platform.python_version(), "numpy": np.__version__, **extra,
-                           "machine": cpu_info(), "provenance": provenance(), "kernel_sha256": kernel_fingerprint(),
+                           "machine": cpu_info(), "provenance": provenance(),
+                           "kernel_sha256": kernel_fingerprint(),
                            "loadavg_1min_start": os.getloadavg()[0]}
     return res, seconds, 20 if args.quick else 100
 
@@ -264,7 +265,8 @@ def main(argv: list[str] | None = None) -> int:
     t_start = time.perf_counter()
     res: dict[str, Any] = {"quick": args.quick, "repeats": args.repeats, "dt": DT,
                            "python": platform.python_version(), "numpy": np.__version__,
-                           "machine": cpu_info(), "provenance": provenance(), "kernel_sha256": kernel_fingerprint(),
+                           "machine": cpu_info(), "provenance": provenance(),
+                           "kernel_sha256": kernel_fingerprint(),
                            "loadavg_1min_start": os.getloadavg()[0]}
     print("compiling / loading kernels ...", file=sys.stderr, flush=True)
     res["taga_batch"] = []
