@@ -63,7 +63,8 @@ def test_bench_and_sweep_configs(tmp_path):
     bad = tmp_path / "sweep.yaml"
     bad.write_text(f"train: {TINY}\nscheduler: {{type: asha, grace_period: 0}}\n")
     with pytest.raises(ValueError,
-                       match=r"sweep\.yaml: scheduler\.grace_period: 0 is outside the allowed range \[1, 1000000000\]"):
+                       match=r"sweep\.yaml: scheduler\.grace_period: 0 is outside the allowed range "
+                             r"\[1, 1000000000\]"):
         SweepConfig.load(bad)
 
 
