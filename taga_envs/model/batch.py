@@ -158,7 +158,7 @@ def _push_row(pushes: Sequence[Push]) -> list[float]:
     return row
 
 INITIAL_HIP_HEIGHT = 1.09
-"""Hip height (m) above the terrain at x = 0 at the start (spec section 5)."""
+"""Hip height (m) above the terrain at x = 0 at the start (docs/model.md)."""
 INITIAL_RIGHT_ANGLE = 0.45 * math.pi
 INITIAL_LEFT_ANGLE = 0.57 * math.pi
 
@@ -561,7 +561,7 @@ class BipedBatch:
         return idx
 
     def initial_states(self, indices: Sequence[int] | np.ndarray | None = None) -> np.ndarray:
-        """``(k, 36)`` the initial condition of spec section 5 of bipeds ``indices``
+        """``(k, 36)`` the initial condition of docs/model.md of bipeds ``indices``
         (default all): at rest, the hip ``INITIAL_HIP_HEIGHT`` above each one's terrain at
         x = 0 (what ``reset`` without ``state`` starts from)."""
         return self._initial_states(self._reset_lanes(indices))

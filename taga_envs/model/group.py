@@ -63,7 +63,7 @@ PULSE_DURATION = 0.4
 """Default pulse duration (s); rounded to whole 2 ms chunks."""
 HIP_FLEXOR_NEURONS = (0, 2)
 """A right (left) touchdown pulses the target's right (left) hip flexor: neuron 1 (3) of
-spec section 4, index 0 (2) of ``extra``."""
+docs/model.md, index 0 (2) of ``extra``."""
 U0_HIP_LIMIT = 1.0
 """u0_hip is kept within +-U0_HIP_LIMIT by default (it adds to u0 on neurons 1-4);
 ``GroupBatch(u0_hip_limit=...)`` and the pair env's ``u0_hip_limit`` set another bound."""
@@ -250,7 +250,7 @@ def character_params(params: BipedParams, character: Mapping[str, float] | None)
 
 
 def initial_state(params: BipedParams, terrain: Terrain) -> np.ndarray:
-    """The initial condition of spec section 5 ``(36,)``, with the hip height scaled by
+    """The initial condition of docs/model.md ``(36,)``, with the hip height scaled by
     the leg length (so that longer legs do not start below the ground)."""
     s = np.zeros(N_STATE)
     legs = params.body.thigh_length + params.body.shank_length
@@ -350,7 +350,7 @@ class GroupBatch:
 
     # --- state ------------------------------------------------------------------------
     def reset(self, states: np.ndarray | None = None, hold: np.ndarray | None = None) -> None:
-        """Start all bipeds at ``states`` ``(MK, 36)`` (default: spec section 5, hip
+        """Start all bipeds at ``states`` ``(MK, 36)`` (default: docs/model.md, hip
         height scaled by leg length) and hold biped i frozen for ``hold[i]`` chunks; the
         group clock (``chunk``) restarts at 0."""
         self.chunk = 0
@@ -381,7 +381,7 @@ class GroupBatch:
     def reset_groups(self, groups: Sequence[int] | np.ndarray, states: np.ndarray | None = None,
                      hold: np.ndarray | None = None) -> None:
         """Start ``groups`` anew now (the others walk on): their bipeds at ``states``
-        ``(M len(groups), 36)`` (default: spec section 5), biped i of them held frozen for
+        ``(M len(groups), 36)`` (default: docs/model.md), biped i of them held frozen for
         ``hold[i]`` chunks; their episode clock (``episode_time``) restarts at 0."""
         idx = self.members(groups)
         if states is None:

@@ -1,7 +1,7 @@
 """The batched Taga biped kernel: derivative, RK4 step, ground and events (numba).
 
 This is the only hot code of the project. It integrates N independent bipeds in the
-6-generalized-coordinate form of the spec's appendix (hip x, hip y, four link angles:
+6-generalized-coordinate form of docs/model.md (hip x, hip y, four link angles:
 joints hold by construction), plus the 12-neuron rhythm generator, with classic RK4 at
 a fixed step.
 
@@ -278,7 +278,7 @@ def terrain_lane(ws: np.ndarray, l: int, x: float, tables: np.ndarray) -> tuple[
 # ---- the derivative, in the order the physics is computed ----------------------------
 # Each helper is inlined into the one lane loop of ``_derivative_block``, so the lane
 # loop stays a single straight-line body that LLVM vectorizes; the expressions are the
-# spec's, written in the operation order that fixes every result bit.
+# model's (docs/model.md), written in the operation order that fixes every result bit.
 
 
 @njit(inline="always", **_JIT)
@@ -331,7 +331,7 @@ def _neural_outputs(ws, n):
 
 @njit(inline="always", **_JIT)
 def _neural_derivative(ws, p, n, v, k, ys, aR, bR, aL, bL, bRd, bLd, sR, sL):
-    """du/dt, dv/dt of the rhythm generator (spec section 4) into the rows at ``k``:
+    """du/dt, dv/dt of the rhythm generator (docs/model.md) into the rows at ``k``:
     mutual inhibition, tonic drive, sensory feedback a1-a8, adaptation."""
     y0, y1, y2, y3, y4, y5, y6, y7, y8, y9, y10, y11 = ys
     a1 = ws[p + (P_A + 0) * L]

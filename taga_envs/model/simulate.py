@@ -85,7 +85,7 @@ class Trajectory:
     ``ankles`` = x right, y right, x left, y left (m); ``contacts`` = right, left
     (ankle below the terrain); ``torques`` = hip R, hip L, knee R, knee L, ankle R,
     ankle L (N m); ``ground_forces`` = Fx R, Fy R, Fx L, Fy L (N); ``u``, ``v``, ``y``
-    the 12 neurons (order of spec section 4). ``work`` and ``double_support_time``
+    the 12 neurons (order of docs/model.md). ``work`` and ``double_support_time``
     are cumulative (J, s).
     """
 
@@ -196,7 +196,7 @@ def simulate_batch(params: Sequence[BipedParams] | BipedParams = NOMINAL,
                    pushes: Sequence[Sequence[Push]] | None = None,
                    record_interval: float = 0.01, n: int | None = None,
                    stop_when_all_done: bool = True) -> list[Trajectory]:
-    """Simulate N bipeds in one batch from the initial condition of spec section 5.
+    """Simulate N bipeds in one batch from the initial condition of docs/model.md.
 
     Args:
         params: one ``BipedParams`` per biped, or one for all (with ``n``).
