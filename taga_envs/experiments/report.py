@@ -208,13 +208,26 @@ def speed_table(results: Results, cases: Sequence[str] | None = None) -> str:
             + _source("speed_*", first, ("taga_envs", "numba", "gymnasium", "pettingzoo")))
 
 
+def resets_table(results: Results) -> str:
+    """The native vector env's reset times against N (``bench_envs.py``'s reset section)."""
+    envs = results.get("speed_envs") or {}
+    rows = envs.get("resets")
+    if not rows:
+        return "(no reset figures in results/speed_envs.json)\n"
+    body = [[f"{r['n']:,}", _num(r["make_s"], 3), _num(r["reset_s"], 3), _num(r["reset_us_per_env"], 1),
+             f"{r['partial_k']:,}", _num(r["partial_reset_s"], 4), _num(r["step_s"], 3)] for r in rows]
+    header = ["N", "make (s)", "full reset (s)", "per env (µs)", "k = 1 %", "reset of k (s)", "one step (s)"]
+    return _table(header, body) + _source("speed_envs", envs, ("taga_envs", "numba", "gymnasium"))
+
+
 # --- the catalogue --------------------------------------------------------------------------
 
 
 def tables(results: Results) -> dict[str, Callable[[], str]]:
     """Table name -> a function that renders it from ``results`` (names as markers use them)."""
     out: dict[str, Callable[[], str]] = {"speed": lambda: speed_table(results),
-                                         "speed.summary": lambda: speed_table(results, SUMMARY_CASES)}
+                                         "speed.summary": lambda: speed_table(results, SUMMARY_CASES),
+                                         "speed.resets": lambda: resets_table(results)}
     for stem, record in results.items():
         if record.get("kind") != "bench":
             continue
