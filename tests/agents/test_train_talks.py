@@ -58,8 +58,12 @@ def test_an_empty_config_is_refused_naming_the_file(tmp_path, capsys, text):
 
 
 def test_the_progress_bar_is_for_a_terminal_or_when_the_config_asks(monkeypatch):
+    import importlib.util
+
+    # SB3's bar needs tqdm and rich (the train extra's SB3 brings them; the Ray virtualenv may not).
+    bar_available = all(importlib.util.find_spec(name) is not None for name in ("tqdm", "rich"))
     monkeypatch.setattr(sys.stderr, "isatty", lambda: True, raising=False)
-    assert ppo._progress_bar_wanted({"progress_bar": False}, verbose=True)
+    assert ppo._progress_bar_wanted({"progress_bar": False}, verbose=True) is bar_available
     assert not ppo._progress_bar_wanted({"progress_bar": False}, verbose=False)  # the library stays quiet
     monkeypatch.setattr(sys.stderr, "isatty", lambda: False, raising=False)
     assert not ppo._progress_bar_wanted({"progress_bar": False}, verbose=True)  # progress lines instead
