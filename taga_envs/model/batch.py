@@ -345,6 +345,13 @@ class BipedBatch:
         self.state = np.zeros((self.n_blocks, N_STATE, LANES))
         self.aux = np.zeros((self.n_blocks, N_AUX, LANES))
         self.params = np.zeros((self.n_blocks, N_PARAM, LANES))
+        # Flat views of the kernel arrays and the kernel's workspaces (one per thread that
+        # takes part in a call; ``dispatch`` adds more), made once: per call they cost
+        # more than a short kernel call's arithmetic.
+        self._flat = (self.state.reshape(-1), self.params.reshape(-1), self.aux.reshape(-1))
+        self._workspaces = [np.zeros(kernel.WORKSPACE_SIZE)]
+        self._probe_out: np.ndarray | None = None
+        self._probe_view = _NO_OUTPUT
         self._pushes: list[list[Push]] = [[] for _ in range(self.n)]
         for p, lanes in _groups(params_list):  # one write per distinct BipedParams
             rows = _body_rows(p)
@@ -628,16 +635,32 @@ class BipedBatch:
         for large batches. Every argument is converted to the one type the kernel is
         compiled for (int64, float64, C-contiguous float64 arrays), so no caller can
         trigger a second compilation."""
-        args = (self.state.reshape(-1), self.params.reshape(-1), self.aux.reshape(-1), self.tables,
-                self.n, int(n_steps), int(n_records), float(self.dt), out_state, out_obs, out_aux)
-        threaded = self.n >= PARALLEL_MIN_BIPEDS and self.n * max(int(n_steps), 1) >= PARALLEL_MIN_WORK
+        state, params, aux = self._flat
+        n_steps, n_records, dt = int(n_steps), int(n_records), float(self.dt)
+        if self.n < PARALLEL_MIN_BIPEDS:  # never threaded: straight to the kernel (an env step)
+            kernel.run_blocks(op, 0, self.n_blocks, state, params, aux, self.tables, self.n, n_steps,
+                              n_records, dt, out_state, out_obs, out_aux, self._workspaces[0])
+            return
+        args = (state, params, aux, self.tables, self.n, n_steps, n_records, dt, out_state, out_obs, out_aux,
+                self._workspaces)
+        threaded = self.n * max(n_steps, 1) >= PARALLEL_MIN_WORK
         run_blocks(op, self.n_blocks, args, threaded=threaded)
 
-    def step(self, n_steps: int) -> None:
-        """Advance every biped by ``n_steps`` (an int; none if <= 0) RK4 steps of ``dt``."""
-        if integer("n_steps", n_steps) <= 0:  # checked: 1.5 would run int(1.5) steps, '3' a TypeError
+    def step(self, n_steps: int, *, probe: np.ndarray | None = None) -> None:
+        """Advance every biped by ``n_steps`` (an int; none if <= 0) RK4 steps of ``dt``.
+
+        ``probe``: a C-contiguous float64 ``(N_OBS, N)`` buffer that receives the
+        observables after the steps (what ``probe()`` returns then), from the same kernel
+        call: an env step is one call instead of two."""
+        n_steps = integer("n_steps", n_steps)  # checked: 1.5 would run int(1.5) steps, '3' a TypeError
+        if n_steps <= 0:
+            if probe is not None:
+                self.probe(probe)
             return
-        self._run(kernel.OP_STEP, n_steps)
+        if probe is None:
+            self._run(kernel.OP_STEP, n_steps)
+        else:
+            self._run(kernel.OP_STEP_PROBE, n_steps, out_obs=self._probe_buffer(probe))
 
     def record(self, steps_per_record: int, n_records: int, *, stop_when_done: bool = True
                ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -658,15 +681,24 @@ class BipedBatch:
             done = int(stopped[0]) + 1 if stopped.size else shape
         return out_state[:done], out_obs[:done], out_aux[:done]
 
+    def _probe_buffer(self, out: np.ndarray) -> np.ndarray:
+        """``out`` checked and viewed as the kernel's ``(1, N_OBS, N)``; the view of the
+        last buffer is kept, since the envs pass the same one every step."""
+        if out is self._probe_out:
+            return self._probe_view
+        if not isinstance(out, np.ndarray) or out.shape != (N_OBS, self.n) or out.dtype != np.float64 \
+                or not out.flags.c_contiguous:
+            raise ValueError(f"out must be a C-contiguous float64 array of shape {(N_OBS, self.n)}")
+        self._probe_out, self._probe_view = out, out.reshape(1, N_OBS, self.n)
+        return self._probe_view
+
     def probe(self, out: np.ndarray | None = None) -> np.ndarray:
         """Observables ``(N_OBS, N)`` at the current state (see ``layout.OBS_*``), into
         ``out`` (a C-contiguous float64 ``(N_OBS, N)`` array, every entry overwritten) if
         given: the envs reuse one buffer per step."""
         if out is None:
             out = np.zeros((N_OBS, self.n))
-        elif out.shape != (N_OBS, self.n) or out.dtype != np.float64 or not out.flags.c_contiguous:
-            raise ValueError(f"out must be a C-contiguous float64 array of shape {(N_OBS, self.n)}")
-        self._run(kernel.OP_PROBE, 0, out_obs=out.reshape(1, N_OBS, self.n))
+        self._run(kernel.OP_PROBE, 0, out_obs=self._probe_buffer(out))
         return out
 
     def terrain_at(self, x: np.ndarray, out: tuple[np.ndarray, np.ndarray] | None = None
@@ -686,7 +718,7 @@ class BipedBatch:
             for a in out:
                 if a.shape != x.shape or a.dtype != np.float64 or not a.flags.c_contiguous:
                     raise ValueError(f"out must be two C-contiguous float64 arrays of shape {x.shape}")
-        kernel.terrain_blocks(self.params.reshape(-1), self.tables, self.n, x, height, slope)
+        kernel.terrain_blocks(self._flat[1], self.tables, self.n, x, height, slope, self._workspaces[0])
         return height, slope
 
     # --- drives and inputs -------------------------------------------------------------
@@ -931,16 +963,19 @@ class BipedBatch:
         self.aux.reshape(-1)[self._columns(self.aux, N_AUX)[idx]] = aux
 
     # --- long runs in interruptible chunks ------------------------------------------------
-    def step_chunked(self, n_steps: int) -> None:
-        """``step(n_steps)`` in kernel calls of at most ``INTERRUPT_WORK`` biped-steps, so
-        that Ctrl-C (seen between calls only) stops it within about 0.3 s; bit-identical
-        to one call (every lane's clock and counters live in the arrays)."""
+    def step_chunked(self, n_steps: int, *, probe: np.ndarray | None = None) -> None:
+        """``step(n_steps, probe=probe)`` in kernel calls of at most ``INTERRUPT_WORK``
+        biped-steps, so that Ctrl-C (seen between calls only) stops it within about 0.3 s;
+        bit-identical to one call (every lane's clock and counters live in the arrays)."""
         per_call = max(1, INTERRUPT_WORK // self.n)
         done = 0
-        while done < n_steps:
+        while True:
             count = min(per_call, n_steps - done)
-            self.step(count)
+            last = done + count >= n_steps
+            self.step(count, probe=probe if last else None)
             done += count
+            if last:
+                return
 
     def record_chunked(self, steps_per_record: int, n_records: int, *, stop_when_done: bool = True
                        ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:

@@ -15,6 +15,7 @@ from collections.abc import Callable, Iterator
 from concurrent.futures import ThreadPoolExecutor, wait
 from contextlib import contextmanager
 
+import numpy as np
 from numba import config
 
 from . import kernel
@@ -89,27 +90,38 @@ one core the free thread takes over the ranges that would have waited for it."""
 def run_blocks(op: int, n_blocks: int, args: tuple, *, threaded: bool) -> None:
     """``kernel.run_blocks(op, first, end, *args)`` over all ``n_blocks`` blocks.
 
+    The last of ``args`` is a list of workspaces (``kernel.WORKSPACE_SIZE`` floats each,
+    kept by the caller so that a call allocates nothing): each thread passes the kernel
+    its own, and the list grows here when more threads take part than it holds.
+
     Threaded, the calling thread and ``n_threads() - 1`` pool threads take block ranges
     from one shared counter until none is left: a call costs one hand-off per helper
     thread (not one per range), and a thread that another process keeps off its core
     holds up only the range it is in."""
-    threads = n_threads()
-    threaded = threaded and threads > 1
-    ranges = block_ranges(n_blocks, CHUNKS_PER_THREAD * threads) if threaded else [(0, n_blocks)]
-    if len(ranges) == 1:  # the common small call: no thread pool
-        kernel.run_blocks(op, 0, n_blocks, *args)
+    *kernel_args, workspaces = args
+    if not threaded or n_blocks == 1:  # the common small call: no thread pool
+        kernel.run_blocks(op, 0, n_blocks, *kernel_args, workspaces[0])
         return
+    threads = n_threads()
+    ranges = block_ranges(n_blocks, CHUNKS_PER_THREAD * threads) if threads > 1 else [(0, n_blocks)]
+    if len(ranges) == 1:
+        kernel.run_blocks(op, 0, n_blocks, *kernel_args, workspaces[0])
+        return
+    n_workers = min(threads, len(ranges))
+    while len(workspaces) < n_workers:
+        workspaces.append(np.zeros(kernel.WORKSPACE_SIZE))
     taken = itertools.count()  # next() on a count is atomic under the GIL
 
-    def work() -> None:
+    def work(worker: int) -> None:
+        workspace = workspaces[worker]
         while (i := next(taken)) < len(ranges):
             first, end = ranges[i]
-            kernel.run_blocks(op, first, end, *args)
+            kernel.run_blocks(op, first, end, *kernel_args, workspace)
 
     pool = _kernel_pool.get()
-    helpers = [pool.submit(work) for _ in range(min(threads, len(ranges)) - 1)]
+    helpers = [pool.submit(work, worker) for worker in range(1, n_workers)]
     try:
-        work()
+        work(0)
     finally:  # never return while a helper may still write into the arrays
         wait(helpers)
     for helper in helpers:

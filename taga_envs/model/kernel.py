@@ -22,8 +22,9 @@ sR, sL      h(Fg2), h(Fg4)             ankle load gates
 Why the code looks the way it does:
 
 * Bipeds are stored in blocks of ``LANES`` lanes (see ``layout``); each block is copied
-  into a private workspace so every lane loop touches one array at constant offsets.
-  LLVM can then prove the loads and stores do not alias and vectorizes the loop.
+  into a workspace so every lane loop touches one array at constant offsets. LLVM can
+  then prove the loads and stores do not alias and vectorizes the loop. The workspace
+  is the caller's (one per thread, kept with the batch), so a call allocates nothing.
 * No branches in the lane loop: contact, knee stop and the gates are selects, and
   sin/cos are a range-reduced polynomial (fdlibm's kernels) that vectorizes, accurate
   to about 1e-16 over the angles that occur.
@@ -167,7 +168,8 @@ below about 30; an integration that blew up passes it within a few steps."""
 
 # Workspace rows (units of LANES values): state at step start, stage input, stage
 # derivative, RK4 accumulator, external force, parameters, auxiliaries, observables of
-# the last derivative evaluation, the per-lane "step accepted" flag.
+# the last derivative evaluation, and where a probe saves the force and auxiliary rows
+# it must leave as they were.
 W_S = 0
 W_Y = W_S + N_STATE
 W_K = W_Y + N_STATE
@@ -176,8 +178,10 @@ W_F = W_ACC + N_STATE
 W_P = W_F + 2
 W_A = W_P + N_PARAM
 W_O = W_A + N_AUX
-W_OK = W_O + N_OBS
-W_ROWS = W_OK + 1
+W_SAVE = W_O + N_OBS
+W_ROWS = W_SAVE + 2 + N_AUX
+WORKSPACE_SIZE = W_ROWS * L
+"""Floats in one workspace: each thread that runs ``run_blocks`` needs its own."""
 
 # The ramp and push sums below are written out for these counts.
 assert N_RAMP == 4 and N_PUSH == 4
@@ -483,15 +487,112 @@ def _schur_solve(MT, KA, KB, JA, JB, KC, rVx, rVy, raR, rbR, raL, rbL, trig):
             d00L * taL + d01L * tbL, d01L * taL + d11L * tbL)
 
 
+@njit(inline="always", **_JIT)
+def _lane_forces(ws, l, y, tables, first, observe, dt, accumulate):
+    """Everything of lane ``l``'s dynamics but the mass-matrix solve, for the state at
+    flat offset ``y``: the neural derivatives into rows ``W_K`` (12-35), with ``first``
+    the once-per-step bookkeeping of ``_begin_step`` (with the ankles computed anyway)
+    and the step's metabolic work (weighted by ``accumulate``: 1, or 0 for a probe),
+    with ``observe`` the observables (torques, ground forces, gates, ankles, contacts)
+    into rows ``W_O``.
+
+    Returns the six velocities, the link sin/cos, the six generalized forces (appendix,
+    velocity-product terms included) and the contact flags and the ankles' vertical
+    velocities (the ground's damping)."""
+    p = W_P * L + l
+    a = W_A * L + l
+    X = ws[y]
+    Y = ws[y + 1 * L]
+    aR = ws[y + 2 * L]
+    bR = ws[y + 3 * L]
+    aL = ws[y + 4 * L]
+    bL = ws[y + 5 * L]
+    Xd = ws[y + 6 * L]
+    Yd = ws[y + 7 * L]
+    aRd = ws[y + 8 * L]
+    bRd = ws[y + 9 * L]
+    aLd = ws[y + 10 * L]
+    bLd = ws[y + 11 * L]
+
+    l1 = ws[p + P_L1 * L]
+    l2 = ws[p + P_L2 * L]
+    g = ws[p + P_G * L]
+    MT = ws[p + P_MT * L]
+    KA = ws[p + P_KA * L]
+    KB = ws[p + P_KB * L]
+    KC = ws[p + P_KC * L]
+
+    trig = _link_trig(ws, y)
+    saR, caR, sbR, cbR, saL, caL, sbL, cbL = trig
+    xR, yR, xL, yL = _ankle_positions(X, Y, l1, l2, saR, caR, sbR, cbR, saL, caL, sbL, cbL)
+    xRd = Xd - l1 * saR * aRd - l2 * sbR * bRd
+    yRd = Yd - l1 * caR * aRd - l2 * cbR * bRd
+    xLd = Xd - l1 * saL * aLd - l2 * sbL * bLd
+    yLd = Yd - l1 * caL * aLd - l2 * cbL * bLd
+    cR, cL = _contacts(ws, l, tables, xR, yR, xL, yL)
+    if first:  # a constant at each call site: the branch folds away
+        _begin_step(ws, l, tables, dt, accumulate, X, Y, xR, yR, xL, yL, cR, cL)
+    FxR, FyR, FxL, FyL = _ground_forces(ws, a, ws[p + P_KG * L], ws[p + P_BG * L], cR, cL,
+                                        xR, yR, xL, yL, xRd, yRd, xLd, yLd)
+    sR = _step(FyR)
+    sL = _step(FyL)
+
+    k = W_K * L + l
+    n = y + 12 * L
+    ys = _neural_outputs(ws, n)
+    _neural_derivative(ws, p, n, y + 24 * L, k, ys, aR, bR, aL, bL, bRd, bLd, sR, sL)
+    TrhR, TrhL, TrkR, TrkL, TraR, TraL = _active_torques(ws, p, ys, sR, sL)
+    ThR, ThL, TkR, TkL = _passive_torques(ws[p + P_B1 * L], ws[p + P_B2 * L], ws[p + P_KK * L],
+                                          ws[p + P_BK * L], aR, bR, aL, bL, aRd, bRd, aLd, bLd)
+
+    # Generalized forces (appendix), velocity-product terms included.
+    fo = W_F * L + l
+    rVx = ws[fo] + FxR + FxL + KA * (caR * aRd * aRd + caL * aLd * aLd)
+    rVx += KB * (cbR * bRd * bRd + cbL * bLd * bLd)
+    rVy = ws[fo + L] + FyR + FyL - MT * g - KA * (saR * aRd * aRd + saL * aLd * aLd)
+    rVy -= KB * (sbR * bRd * bRd + sbL * bLd * bLd)
+    # sin(a - b) from the angle-difference identity (no extra trig).
+    sdR = saR * cbR - caR * sbR
+    sdL = saL * cbL - caL * sbL
+    raR = TrhR + TrkR - ThR - TkR + g * KA * caR + l1 * (-saR * FxR - caR * FyR) - KC * sdR * bRd * bRd
+    rbR = -TrkR - TraR + TkR + g * KB * cbR + l2 * (-sbR * FxR - cbR * FyR) + KC * sdR * aRd * aRd
+    raL = TrhL + TrkL - ThL - TkL + g * KA * caL + l1 * (-saL * FxL - caL * FyL) - KC * sdL * bLd * bLd
+    rbL = -TrkL - TraL + TkL + g * KB * cbL + l2 * (-sbL * FxL - cbL * FyL) + KC * sdL * aLd * aLd
+    if observe:  # observables for probes and records
+        o = W_O * L + l
+        ws[o + (OBS_TORQUE + 0) * L] = TrhR
+        ws[o + (OBS_TORQUE + 1) * L] = TrhL
+        ws[o + (OBS_TORQUE + 2) * L] = TrkR
+        ws[o + (OBS_TORQUE + 3) * L] = TrkL
+        ws[o + (OBS_TORQUE + 4) * L] = TraR
+        ws[o + (OBS_TORQUE + 5) * L] = TraL
+        ws[o + (OBS_GROUND + 0) * L] = FxR
+        ws[o + (OBS_GROUND + 1) * L] = FyR
+        ws[o + (OBS_GROUND + 2) * L] = FxL
+        ws[o + (OBS_GROUND + 3) * L] = FyL
+        ws[o + OBS_GATE_R * L] = sR
+        ws[o + OBS_GATE_L * L] = sL
+        ws[o + (OBS_ANKLE + 0) * L] = xR
+        ws[o + (OBS_ANKLE + 1) * L] = yR
+        ws[o + (OBS_ANKLE + 2) * L] = xL
+        ws[o + (OBS_ANKLE + 3) * L] = yL
+        ws[o + OBS_CONTACT_R * L] = cR
+        ws[o + OBS_CONTACT_L * L] = cL
+    if first:
+        # Metabolic work: sum |torque x joint speed| at the step start (h = dt; 0: probe).
+        power = (abs(TrhR * aRd) + abs(TrhL * aLd) + abs(TrkR * (aRd - bRd)) + abs(TrkL * (aLd - bLd))
+                 + abs(TraR * bRd) + abs(TraL * bLd))
+        ws[a + AUX_WORK * L] += accumulate * dt * power * ws[a + AUX_ACTIVE * L]
+    return ((Xd, Yd, aRd, bRd, aLd, bLd), trig, (rVx, rVy, raR, rbR, raL, rbL), (cR, cL, yRd, yLd))
+
+
 @njit(pipeline_class=NoAliasCompiler, **_JIT)
 def _derivative_block(ws: np.ndarray, nl: int, tables: np.ndarray, first: bool, dt: float,
                       accumulate: float) -> None:
     """Derivative of the ``nl`` live lanes' state into rows ``W_K``: at rows ``W_Y`` (RK4
     stages 2-4), or with ``first`` at rows ``W_S``, a step's first evaluation, which also
-    does the once-per-step bookkeeping of ``_begin_step`` with the ankles it computed
-    anyway, writes the observables (torques, ground forces, gates, ankles, contacts) into
-    rows ``W_O`` and adds the step's metabolic work (weighted by ``accumulate``: 1, or 0
-    for a probe).
+    does the once-per-step bookkeeping, writes the observables into rows ``W_O`` and adds
+    the step's work (``_lane_forces``).
 
     The physics, written once. ``first`` is compiled as a constant (``literally``): two
     specializations, each compiled once and called from every RK4 stage and probe of
@@ -500,68 +601,14 @@ def _derivative_block(ws: np.ndarray, nl: int, tables: np.ndarray, first: bool, 
     literally(first)
     yo = W_S if first else W_Y
     for l in range(nl):
-        y = yo * L + l
         p = W_P * L + l
-        a = W_A * L + l
-        X = ws[y]
-        Y = ws[y + 1 * L]
-        aR = ws[y + 2 * L]
-        bR = ws[y + 3 * L]
-        aL = ws[y + 4 * L]
-        bL = ws[y + 5 * L]
-        Xd = ws[y + 6 * L]
-        Yd = ws[y + 7 * L]
-        aRd = ws[y + 8 * L]
-        bRd = ws[y + 9 * L]
-        aLd = ws[y + 10 * L]
-        bLd = ws[y + 11 * L]
-
-        l1 = ws[p + P_L1 * L]
-        l2 = ws[p + P_L2 * L]
-        g = ws[p + P_G * L]
-        MT = ws[p + P_MT * L]
-        KA = ws[p + P_KA * L]
-        KB = ws[p + P_KB * L]
-        KC = ws[p + P_KC * L]
-
-        trig = _link_trig(ws, y)
-        saR, caR, sbR, cbR, saL, caL, sbL, cbL = trig
-        xR, yR, xL, yL = _ankle_positions(X, Y, l1, l2, saR, caR, sbR, cbR, saL, caL, sbL, cbL)
-        xRd = Xd - l1 * saR * aRd - l2 * sbR * bRd
-        yRd = Yd - l1 * caR * aRd - l2 * cbR * bRd
-        xLd = Xd - l1 * saL * aLd - l2 * sbL * bLd
-        yLd = Yd - l1 * caL * aLd - l2 * cbL * bLd
-        cR, cL = _contacts(ws, l, tables, xR, yR, xL, yL)
-        if first:  # a constant at each call site: the branch folds away
-            _begin_step(ws, l, tables, dt, accumulate, X, Y, xR, yR, xL, yL, cR, cL)
-        FxR, FyR, FxL, FyL = _ground_forces(ws, a, ws[p + P_KG * L], ws[p + P_BG * L], cR, cL,
-                                            xR, yR, xL, yL, xRd, yRd, xLd, yLd)
-        sR = _step(FyR)
-        sL = _step(FyL)
-
-        k = W_K * L + l
-        n = y + 12 * L
-        ys = _neural_outputs(ws, n)
-        _neural_derivative(ws, p, n, y + 24 * L, k, ys, aR, bR, aL, bL, bRd, bLd, sR, sL)
-        TrhR, TrhL, TrkR, TrkL, TraR, TraL = _active_torques(ws, p, ys, sR, sL)
-        ThR, ThL, TkR, TkL = _passive_torques(ws[p + P_B1 * L], ws[p + P_B2 * L], ws[p + P_KK * L],
-                                              ws[p + P_BK * L], aR, bR, aL, bL, aRd, bRd, aLd, bLd)
-
-        # Generalized forces (appendix), velocity-product terms included.
-        fo = W_F * L + l
-        rVx = ws[fo] + FxR + FxL + KA * (caR * aRd * aRd + caL * aLd * aLd)
-        rVx += KB * (cbR * bRd * bRd + cbL * bLd * bLd)
-        rVy = ws[fo + L] + FyR + FyL - MT * g - KA * (saR * aRd * aRd + saL * aLd * aLd)
-        rVy -= KB * (sbR * bRd * bRd + sbL * bLd * bLd)
-        # sin(a - b) from the angle-difference identity (no extra trig).
-        sdR = saR * cbR - caR * sbR
-        sdL = saL * cbL - caL * sbL
-        raR = TrhR + TrkR - ThR - TkR + g * KA * caR + l1 * (-saR * FxR - caR * FyR) - KC * sdR * bRd * bRd
-        rbR = -TrkR - TraR + TkR + g * KB * cbR + l2 * (-sbR * FxR - cbR * FyR) + KC * sdR * aRd * aRd
-        raL = TrhL + TrkL - ThL - TkL + g * KA * caL + l1 * (-saL * FxL - caL * FyL) - KC * sdL * bLd * bLd
-        rbL = -TrkL - TraL + TkL + g * KB * cbL + l2 * (-sbL * FxL - cbL * FyL) + KC * sdL * aLd * aLd
-        Ax, Ay, aRdd, bRdd, aLdd, bLdd = _schur_solve(MT, KA, KB, ws[p + P_JA * L], ws[p + P_JB * L], KC,
+        velocities, trig, forces, _ = _lane_forces(ws, l, yo * L + l, tables, first, first, dt, accumulate)
+        Xd, Yd, aRd, bRd, aLd, bLd = velocities
+        rVx, rVy, raR, rbR, raL, rbL = forces
+        Ax, Ay, aRdd, bRdd, aLdd, bLdd = _schur_solve(ws[p + P_MT * L], ws[p + P_KA * L], ws[p + P_KB * L],
+                                                      ws[p + P_JA * L], ws[p + P_JB * L], ws[p + P_KC * L],
                                                       rVx, rVy, raR, rbR, raL, rbL, trig)
+        k = W_K * L + l
         ws[k] = Xd
         ws[k + 1 * L] = Yd
         ws[k + 2 * L] = aRd
@@ -574,31 +621,6 @@ def _derivative_block(ws: np.ndarray, nl: int, tables: np.ndarray, first: bool, 
         ws[k + 9 * L] = bRdd
         ws[k + 10 * L] = aLdd
         ws[k + 11 * L] = bLdd
-
-        if first:  # observables for probes and records, and the work
-            o = W_O * L + l
-            ws[o + (OBS_TORQUE + 0) * L] = TrhR
-            ws[o + (OBS_TORQUE + 1) * L] = TrhL
-            ws[o + (OBS_TORQUE + 2) * L] = TrkR
-            ws[o + (OBS_TORQUE + 3) * L] = TrkL
-            ws[o + (OBS_TORQUE + 4) * L] = TraR
-            ws[o + (OBS_TORQUE + 5) * L] = TraL
-            ws[o + (OBS_GROUND + 0) * L] = FxR
-            ws[o + (OBS_GROUND + 1) * L] = FyR
-            ws[o + (OBS_GROUND + 2) * L] = FxL
-            ws[o + (OBS_GROUND + 3) * L] = FyL
-            ws[o + OBS_GATE_R * L] = sR
-            ws[o + OBS_GATE_L * L] = sL
-            ws[o + (OBS_ANKLE + 0) * L] = xR
-            ws[o + (OBS_ANKLE + 1) * L] = yR
-            ws[o + (OBS_ANKLE + 2) * L] = xL
-            ws[o + (OBS_ANKLE + 3) * L] = yL
-            ws[o + OBS_CONTACT_R * L] = cR
-            ws[o + OBS_CONTACT_L * L] = cL
-            # Metabolic work: sum |torque x joint speed| at the step start (h = dt; 0: probe).
-            power = (abs(TrhR * aRd) + abs(TrhL * aLd) + abs(TrkR * (aRd - bRd)) + abs(TrkL * (aLd - bLd))
-                     + abs(TraR * bRd) + abs(TraL * bLd))
-            ws[a + AUX_WORK * L] += accumulate * dt * power * ws[a + AUX_ACTIVE * L]
 
 
 @njit(**_JIT)
@@ -676,48 +698,171 @@ def _begin_step(ws, l, tables, dt, accumulate, X, Y, xR, yR, xL, yL, cR, cL):
     ws[a + AUX_ACTIVE * L] = 0.0 if frozen else ws[a + AUX_ACTIVE * L]
 
 
+# ---- RK4 bookkeeping: one pass over the lanes per stage ------------------------------
+# A lone biped takes straight scalar code for lane 0, the 36 state rows written out (six
+# calls of six rows; the helpers are plain functions, which LLVM inlines: numba's own
+# ``inline="always"`` would copy and re-type each of the hundreds of calls, minutes of
+# compilation). Any other block runs all ``LANES`` lanes, in loops of constant length
+# over the rows' contiguous values, which LLVM vectorizes whole. The loops they replace,
+# 36 loops over ``width`` lanes per stage, spent more on their set-up (and, their bound
+# known to be at most 8, on masked loads and stores) than on the arithmetic. A padding
+# lane's ACC and Y rows are scratch, and ``_accept_lane`` never takes its step.
+# Measured (2-core AMD EPYC, thread CPU time, best of 15, ns per biped-step of RK4):
+#
+#   bookkeeping                       1 biped   8 bipeds
+#   36 loops over the lanes/stage       1007        480
+#   one pass per stage (this)            903        416
+
+
+@njit(**_JIT)
+def _stage_row(ws, j, h, first):
+    """ACC (+)= weight * K and Y = S + h * K at flat offset ``j`` (row * LANES + lane)."""
+    kv = ws[W_K * L + j]
+    if first:  # a constant at each call site
+        ws[W_ACC * L + j] = kv
+    else:
+        ws[W_ACC * L + j] += 2.0 * kv
+    ws[W_Y * L + j] = ws[W_S * L + j] + h * kv
+
+
+@njit(**_JIT)
+def _stage_rows(ws, j, h, first):
+    """``_stage_row`` of six consecutive rows from offset ``j``."""
+    _stage_row(ws, j, h, first)
+    _stage_row(ws, j + L, h, first)
+    _stage_row(ws, j + 2 * L, h, first)
+    _stage_row(ws, j + 3 * L, h, first)
+    _stage_row(ws, j + 4 * L, h, first)
+    _stage_row(ws, j + 5 * L, h, first)
+
+
+@njit(**_JIT)
+def _stage_lane(ws, l, h, first):
+    """``_stage_row`` of all 36 rows of lane ``l``."""
+    _stage_rows(ws, l, h, first)
+    _stage_rows(ws, l + 6 * L, h, first)
+    _stage_rows(ws, l + 12 * L, h, first)
+    _stage_rows(ws, l + 18 * L, h, first)
+    _stage_rows(ws, l + 24 * L, h, first)
+    _stage_rows(ws, l + 30 * L, h, first)
+
+
 @njit(inline="always", **_JIT)
 def _rk_stage_update(ws, width, h, first):
-    """ACC (+)= weight * K and Y = S + h * K over ``width`` lanes of every state row."""
-    for i in range(N_STATE):
-        for l in range(width):
-            kv = ws[(W_K + i) * L + l]
-            if first:
-                ws[(W_ACC + i) * L + l] = kv
-            else:
-                ws[(W_ACC + i) * L + l] += 2.0 * kv
-            ws[(W_Y + i) * L + l] = ws[(W_S + i) * L + l] + h * kv
+    """ACC (+)= weight * K and Y = S + h * K for every state row of the block's lanes."""
+    if width == 1:
+        _stage_lane(ws, 0, h, first)
+        return
+    for i in range(N_STATE * L):
+        kv = ws[W_K * L + i]
+        if first:
+            ws[W_ACC * L + i] = kv
+        else:
+            ws[W_ACC * L + i] += 2.0 * kv
+        ws[W_Y * L + i] = ws[W_S * L + i] + h * kv
+
+
+@njit(**_JIT)
+def _final_row(ws, j, sixth, bound):
+    """Candidate Y = S + dt/6 (ACC + K) at offset ``j``; whether it is within ``bound``
+    (False for NaN too)."""
+    new = ws[W_S * L + j] + sixth * (ws[W_ACC * L + j] + ws[W_K * L + j])
+    ws[W_Y * L + j] = new
+    return abs(new) < bound
+
+
+@njit(**_JIT)
+def _final_rows(ws, j, sixth, bound):
+    """``_final_row`` of six consecutive rows from offset ``j``: all within ``bound``."""
+    return (_final_row(ws, j, sixth, bound) & _final_row(ws, j + L, sixth, bound)
+            & _final_row(ws, j + 2 * L, sixth, bound) & _final_row(ws, j + 3 * L, sixth, bound)
+            & _final_row(ws, j + 4 * L, sixth, bound) & _final_row(ws, j + 5 * L, sixth, bound))
+
+
+@njit(**_JIT)
+def _take_row(ws, j, accept):
+    ws[W_S * L + j] = ws[W_Y * L + j] if accept else ws[W_S * L + j]
+
+
+@njit(**_JIT)
+def _take_rows(ws, j, accept):
+    """S = Y (if ``accept``) for six consecutive rows from offset ``j``."""
+    _take_row(ws, j, accept)
+    _take_row(ws, j + L, accept)
+    _take_row(ws, j + 2 * L, accept)
+    _take_row(ws, j + 3 * L, accept)
+    _take_row(ws, j + 4 * L, accept)
+    _take_row(ws, j + 5 * L, accept)
+
+
+@njit(**_JIT)
+def _accept_lane(ws, l, width, ok, dt):
+    """Lane ``l``'s bookkeeping once its candidate state was checked (``ok``): a live lane
+    whose candidate is not finite and bounded is flagged diverged and stops; an accepted
+    step counts; a lane past ``width`` (padding) is never live. Returns whether the
+    candidate is taken."""
+    a = W_A * L + l
+    live = (ws[a + AUX_ACTIVE * L] > 0.0) & (l < width)
+    t = ws[a + AUX_STEPS * L] * dt
+    first_bad = live & (not ok)
+    ws[a + AUX_DIVERGED * L] = 1.0 if first_bad else ws[a + AUX_DIVERGED * L]
+    ws[a + AUX_DIVERGE_TIME * L] = t if first_bad else ws[a + AUX_DIVERGE_TIME * L]
+    accept = live & ok
+    ws[a + AUX_ACTIVE * L] = 1.0 if accept else (0.0 if l < width else ws[a + AUX_ACTIVE * L])
+    ws[a + AUX_STEPS * L] += 1.0 if accept else 0.0
+    return accept
+
+
+@njit(**_JIT)
+def _commit_lane(ws, l, width, ok, dt):
+    """Take lane ``l``'s candidate (rows ``W_Y``) as its state if it is live and ``ok``;
+    else it keeps its state (frozen)."""
+    accept = _accept_lane(ws, l, width, ok, dt)
+    _take_rows(ws, l, accept)
+    _take_rows(ws, l + 6 * L, accept)
+    _take_rows(ws, l + 12 * L, accept)
+    _take_rows(ws, l + 18 * L, accept)
+    _take_rows(ws, l + 24 * L, accept)
+    _take_rows(ws, l + 30 * L, accept)
+
+
+@njit(**_JIT)
+def _finish_lane(ws, l, width, dt):
+    """Lane ``l``'s new state S + dt/6 (ACC + k4) if finite and bounded, else frozen.
+    Positions, angles and neural states are bounded by ``DIVERGENCE_BOUND``, velocities
+    (rows 6-11) by ``VELOCITY_BOUND``."""
+    sixth = dt / 6.0
+    ok = (_final_rows(ws, l, sixth, DIVERGENCE_BOUND) & _final_rows(ws, l + 6 * L, sixth, VELOCITY_BOUND)
+          & _final_rows(ws, l + 12 * L, sixth, DIVERGENCE_BOUND)
+          & _final_rows(ws, l + 18 * L, sixth, DIVERGENCE_BOUND)
+          & _final_rows(ws, l + 24 * L, sixth, DIVERGENCE_BOUND)
+          & _final_rows(ws, l + 30 * L, sixth, DIVERGENCE_BOUND))
+    _commit_lane(ws, l, width, ok, dt)
 
 
 @njit(inline="always", **_JIT)
 def _rk_finish(ws, width, dt):
-    """New state S + dt/6 (ACC + k4) where finite and bounded, per lane; else freeze."""
+    """The RK4 step's new state S + dt/6 (ACC + k4) for every lane of the block whose
+    candidate is finite and bounded (``_finish_lane``); the others freeze."""
+    if width == 1:
+        _finish_lane(ws, 0, 1, dt)
+        return
     sixth = dt / 6.0
-    for l in range(width):
-        ws[W_OK * L + l] = 1.0
+    for i in range(N_STATE * L):
+        ws[W_Y * L + i] = ws[W_S * L + i] + sixth * (ws[W_ACC * L + i] + ws[W_K * L + i])
+    ok = W_SAVE * L  # a row of per-lane flags (the probe's save area is free here)
+    for l in range(L):
+        ws[ok + l] = 1.0
     for i in range(N_STATE):
         bound = VELOCITY_BOUND if (i >= 6) & (i < 12) else DIVERGENCE_BOUND
-        for l in range(width):
-            new = ws[(W_S + i) * L + l] + sixth * (ws[(W_ACC + i) * L + l] + ws[(W_K + i) * L + l])
-            ws[(W_Y + i) * L + l] = new
-            ok = abs(new) < bound  # False for NaN too
-            ws[W_OK * L + l] = ws[W_OK * L + l] if ok else 0.0
-    for l in range(width):
-        a = W_A * L + l
-        ok = ws[W_OK * L + l] > 0.0
-        live = ws[a + AUX_ACTIVE * L] > 0.0
-        t = ws[a + AUX_STEPS * L] * dt
-        first_bad = live & (not ok)
-        ws[a + AUX_DIVERGED * L] = 1.0 if first_bad else ws[a + AUX_DIVERGED * L]
-        ws[a + AUX_DIVERGE_TIME * L] = t if first_bad else ws[a + AUX_DIVERGE_TIME * L]
-        accept = live & ok
-        ws[a + AUX_ACTIVE * L] = 1.0 if accept else 0.0
-        ws[W_OK * L + l] = 1.0 if accept else 0.0
-        ws[a + AUX_STEPS * L] += 1.0 if accept else 0.0
+        for l in range(L):
+            ws[ok + l] = ws[ok + l] if abs(ws[(W_Y + i) * L + l]) < bound else 0.0  # NaN: not ok
+    for l in range(L):
+        ws[ok + l] = 1.0 if _accept_lane(ws, l, width, ws[ok + l] > 0.0, dt) else 0.0
     for i in range(N_STATE):
-        for l in range(width):
-            accept = ws[W_OK * L + l] > 0.0
-            ws[(W_S + i) * L + l] = ws[(W_Y + i) * L + l] if accept else ws[(W_S + i) * L + l]
+        for l in range(L):
+            j = i * L + l
+            ws[W_S * L + j] = ws[W_Y * L + j] if ws[ok + l] > 0.0 else ws[W_S * L + j]
 
 
 @njit(inline="always", **_JIT)
@@ -737,40 +882,51 @@ def _integrate(ws: np.ndarray, nl: int, n_steps: int, dt: float, tables: np.ndar
 
 
 @njit(inline="always", **_JIT)
-def _probe(ws: np.ndarray, scratch: np.ndarray, nl: int, tables: np.ndarray, dt: float) -> None:
+def _probe(ws: np.ndarray, nl: int, tables: np.ndarray, dt: float) -> None:
     """Observables of a loaded workspace's lanes as the next step would see them, into
-    ``scratch``'s rows W_O; a copy, so the step-start bookkeeping the probe performs
-    (rest points, counters) leaves the live workspace untouched."""
-    for i in range(W_ROWS * L):
-        scratch[i] = ws[i]
-    _derivative_block(scratch, nl, tables, True, dt, 0.0)
+    rows ``W_O``. The step-start bookkeeping the evaluation performs (rest points,
+    counters, the push force) is undone from a copy of those rows; the derivative rows
+    it overwrites are rewritten by every step before they are read."""
+    for i in range(2 * L):
+        ws[W_SAVE * L + i] = ws[W_F * L + i]
+    for i in range(N_AUX * L):
+        ws[(W_SAVE + 2) * L + i] = ws[W_A * L + i]
+    _derivative_block(ws, nl, tables, True, dt, 0.0)
+    for i in range(2 * L):
+        ws[W_F * L + i] = ws[W_SAVE * L + i]
+    for i in range(N_AUX * L):
+        ws[W_A * L + i] = ws[(W_SAVE + 2) * L + i]
 
 
 OP_STEP = 0
 OP_PROBE = 1
 OP_RECORD = 2
+OP_STEP_PROBE = 3
 
 
 @njit(**_JIT)
 def run_blocks(op, first_block, end_block, state, params, aux, tables, n_lanes, n_steps,
-               n_records, dt, out_state, out_obs, out_aux):
+               n_records, dt, out_state, out_obs, out_aux, workspace):
     """The kernel's one entry point, for blocks ``[first_block, end_block)``.
 
     ``op``: ``OP_STEP`` advances every biped by ``n_steps`` RK4 steps of ``dt`` s;
     ``OP_PROBE`` writes the observables at the current state into ``out_obs[0]``
-    ``(N_OBS, n_lanes)``; ``OP_RECORD`` steps ``n_records`` times ``n_steps`` steps and
-    samples before and after each (``out_state (R+1, N, 36)``, ``out_obs (R+1, N_OBS, N)``,
-    ``out_aux (R+1, N_AUX, N)``; a block whose bipeds all stopped is not integrated).
+    ``(N_OBS, n_lanes)``; ``OP_STEP_PROBE`` is a step then a probe in one call (an env
+    step); ``OP_RECORD`` steps ``n_records`` times ``n_steps`` steps and samples before
+    and after each (``out_state (R+1, N, 36)``, ``out_obs (R+1, N_OBS, N)``, ``out_aux
+    (R+1, N_AUX, N)``; a block whose bipeds all stopped is not integrated).
 
     ``state``, ``params``, ``aux`` are the flat block arrays of the layout above
     (``state`` and ``aux`` modified in place by a step or a record); ``n_lanes`` is the
-    number of real bipeds; padding lanes of the last block are not integrated. One entry
-    point means one compiled copy of the physics: threads (``nogil``) split the blocks
+    number of real bipeds; padding lanes of the last block are not integrated.
+    ``workspace`` (``WORKSPACE_SIZE`` floats, contents irrelevant) is the caller's, kept
+    between calls so that a call allocates nothing. One entry point means one compiled
+    copy of the physics: threads (``nogil``, one workspace each) split the blocks
     between them for large batches.
     """
-    ws = np.zeros(W_ROWS * L)
-    scratch = np.zeros(W_ROWS * L)
+    ws = workspace
     n_passes = n_records + 1 if op == OP_RECORD else 1
+    steps_first = (op == OP_STEP) | (op == OP_STEP_PROBE)
     for b in range(first_block, end_block):
         nl = min(L, n_lanes - b * L)
         lane0 = b * L
@@ -780,13 +936,14 @@ def run_blocks(op, first_block, end_block, state, params, aux, tables, n_lanes, 
             live = 0.0
             for l in range(nl):
                 live += ws[(W_A + AUX_ACTIVE) * L + l]
-            if op == OP_STEP or (r > 0 and live > 0.0):
+            integrate = steps_first if r == 0 else live > 0.0
+            if integrate:
                 _integrate(ws, nl, n_steps, dt, tables)
             if op != OP_STEP:
-                _probe(ws, scratch, nl, tables, dt)
+                _probe(ws, nl, tables, dt)
                 for k in range(N_OBS):
                     for l in range(nl):
-                        out_obs[r, k, lane0 + l] = scratch[(W_O + k) * L + l]
+                        out_obs[r, k, lane0 + l] = ws[(W_O + k) * L + l]
             if op == OP_RECORD:
                 for l in range(nl):
                     for k in range(N_STATE):
@@ -798,11 +955,12 @@ def run_blocks(op, first_block, end_block, state, params, aux, tables, n_lanes, 
 
 
 @njit(**_JIT)
-def terrain_blocks(params, tables, n_lanes, x, height, slope):
+def terrain_blocks(params, tables, n_lanes, x, height, slope, workspace):
     """Terrain height and slope under each biped at points ``x`` (shape ``(n_lanes, k)``),
-    with the kernel's own evaluation (for observations and tests)."""
+    with the kernel's own evaluation (for observations and tests); ``workspace`` as for
+    ``run_blocks``."""
     n_blocks = (n_lanes + L - 1) // L
-    ws = np.zeros(W_ROWS * L)
+    ws = workspace
     for b in range(n_blocks):
         p0 = b * N_PARAM * L
         for i in range(N_PARAM * L):
