@@ -4,8 +4,9 @@ kernel restructuring changed no bit.
 ``python scripts/golden.py --write`` records ``tests/data/golden.json``;
 ``tests/system/test_golden.py`` recomputes every digest and compares. Each entry hashes the
 float64 bytes of what a user sees: trajectories, batch state after stepping (serial and
-threaded kernels), probes, terrain queries, env episodes (single, vector, pair, every
-action mode: observations, rewards, terminations, truncations, numeric infos).
+threaded kernels), probes, terrain queries, coupled pairs, env episodes (single, vector,
+pair, every action mode: observations, rewards, terminations, truncations, numeric
+infos). The model-layer cases run under both integrators (``*_semi_implicit``).
 """
 
 from __future__ import annotations
@@ -39,34 +40,41 @@ def _numeric_info(info: dict) -> list[np.ndarray]:
     return out
 
 
-def simulate_trajectory() -> str:
+SEMI_IMPLICIT_DT = 1e-3
+"""The semi-implicit integrator's step in its digests (s). It fuses multiplies and adds,
+so its digests hold on CPUs with FMA (every x86-64 since Haswell and Zen, arm64)."""
+
+
+def simulate_trajectory(integrator: str = "rk4") -> str:
     from taga_envs.model import NOMINAL, Push, Slope, simulate
 
-    run = simulate(NOMINAL, Slope(0.05, start=1.0), duration=4.0,
-                   pushes=[Push(150.0, 0.1, 2.0)])
+    dt = 1e-4 if integrator == "rk4" else SEMI_IMPLICIT_DT
+    run = simulate(NOMINAL, Slope(0.05, start=1.0), duration=4.0, dt=dt,
+                   pushes=[Push(150.0, 0.1, 2.0)], integrator=integrator)
     return _digest([run.time, run.state, run.ankles, run.contacts, run.torques, run.ground_forces,
                     run.double_support_time, run.work, run.right_touchdown_times,
                     run.right_touchdown_x, run.left_touchdown_times, run.left_touchdown_x,
                     [run.fell, run.diverged]])
 
 
-def _batch(n: int):
+def _batch(n: int, integrator: str = "rk4"):
     from taga_envs.model import NOMINAL, BipedBatch, Irregular, Sinusoid, Slope
 
     params = [NOMINAL.with_(u0=4.8 + 0.05 * i) for i in range(n)]
     terrains = [(Slope(0.08), Sinusoid(4.0, 0.05), Irregular(seed=i, roughness=0.02))[i % 3]
                 for i in range(n)]
-    return BipedBatch(params, terrains, dt=2e-4)
+    dt = 2e-4 if integrator == "rk4" else SEMI_IMPLICIT_DT
+    return BipedBatch(params, terrains, dt=dt, integrator=integrator)
 
 
-def batch_step(n: int) -> str:
-    batch = _batch(n)
+def batch_step(n: int, integrator: str = "rk4") -> str:
+    batch = _batch(n, integrator)
     batch.step(3000)
     return _digest([batch.state, batch.aux, batch.probe()])
 
 
-def batch_record() -> str:
-    batch = _batch(5)
+def batch_record(integrator: str = "rk4") -> str:
+    batch = _batch(5, integrator)
     state, obs, aux = batch.record(50, 40)
     x = np.linspace(-1.0, 6.0, 5 * 7).reshape(5, 7)
     height, slope = batch.terrain_at(x)
@@ -125,6 +133,20 @@ def pair_episode(action_mode: str) -> str:
     return _digest(out)
 
 
+def pair_batch(integrator: str) -> str:
+    """Two coupled pairs (pulses, speculation, a held start) stepped by ``PairBatch``."""
+    from taga_envs.model import NOMINAL, Flat
+    from taga_envs.model.group import PairBatch
+
+    dt = 2e-4 if integrator == "rk4" else SEMI_IMPLICIT_DT
+    pairs = PairBatch([NOMINAL, NOMINAL.with_(u0=5.2), NOMINAL, NOMINAL.with_(u0=5.6)], Flat(), dt=dt,
+                      pulse_start=1.0, integrator=integrator)
+    pairs.reset(hold=np.array([0, 150, 0, 90]))
+    pairs.advance(2500)
+    return _digest([pairs.batch.state, pairs.batch.aux, pairs.pulses_received,
+                    *(pairs.touchdowns(i) for i in range(4))])
+
+
 def ptc() -> str:
     from taga_envs.analysis.ptc import phase_transition_curve
 
@@ -153,6 +175,12 @@ CASES: dict[str, Callable[[], str]] = {
     **{f"env_{m}": (lambda m=m: env_episode(m)) for m in ("u0", "u0+gains", "u0+gains+hip")},
     **{f"vector_{m}": (lambda m=m: vector_episode(m)) for m in ("u0", "u0+gains", "u0+gains+hip")},
     **{f"pair_{m}": (lambda m=m: pair_episode(m)) for m in ("rate", "level")},
+    "simulate_semi_implicit": lambda: simulate_trajectory("semi_implicit"),
+    "batch_serial_12_semi_implicit": lambda: batch_step(12, "semi_implicit"),
+    "batch_threaded_40_semi_implicit": lambda: batch_step(40, "semi_implicit"),
+    "batch_record_terrain_semi_implicit": lambda: batch_record("semi_implicit"),
+    "pair_batch_rk4": lambda: pair_batch("rk4"),
+    "pair_batch_semi_implicit": lambda: pair_batch("semi_implicit"),
 }
 
 

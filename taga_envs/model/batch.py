@@ -103,8 +103,8 @@ from .layout import (
     STATE_THIGH_R,
     STATE_VEL,
 )
-from .params import DT_MAX, DT_MIN, BipedParams, validate_dt
-from .snapshot import Array, Context, Flag, Instance, Path, Real, Record, Seq, Setting, refuse
+from .params import DT_MAX_SEMI_IMPLICIT, DT_MIN, INTEGRATORS, BipedParams, validate_dt, validate_integrator
+from .snapshot import Array, Context, Flag, Instance, OneOf, Path, Real, Record, Seq, Setting, refuse
 from .terrain import Flat, Terrain
 
 PARALLEL_MIN_BIPEDS = 4 * LANES
@@ -119,6 +119,9 @@ MAX_BIPEDS = 1 << 24
 INTERRUPT_WORK = 200_000
 """Biped RK4 steps per kernel call in ``step_chunked`` / ``record_chunked`` (about 0.3 s
 for one biped on one core): Python sees Ctrl-C only between kernel calls."""
+
+INTEGRATOR_CODES = {"rk4": kernel.INTEGRATOR_RK4, "semi_implicit": kernel.INTEGRATOR_SEMI_IMPLICIT}
+"""The kernel's code of each of ``params.INTEGRATORS``."""
 
 _NO_OUTPUT = np.zeros((1, 1, 1))
 """The kernel's output arguments for an op that writes none (same type as real ones)."""
@@ -308,9 +311,12 @@ class BipedBatch:
     Args:
         params: one ``BipedParams`` per biped (or one for all with ``n``).
         terrains: one ``Terrain`` per biped (or one for all); default flat.
-        dt: RK4 step (s), 0 < dt <= ``params.DT_MAX``.
+        dt: integration step (s), ``params.DT_MIN`` <= dt <= the integrator's largest
+            step (``params.DT_MAX`` for RK4, ``params.DT_MAX_SEMI_IMPLICIT``).
         n: number of bipeds when ``params``/``terrains`` are single objects.
         freeze_on_fall: stop integrating a biped once it fell (it stays where it is).
+        integrator: ``"rk4"`` (classic RK4, the reference) or ``"semi_implicit"``
+            (semi-implicit Euler, the stiff dampers implicit: larger steps).
 
     ``get_state(indices)`` / ``set_state(snapshot, indices)`` save and restore bipeds bit
     for bit (a small picklable dict; a biped's snapshot may be restored into another
@@ -320,8 +326,10 @@ class BipedBatch:
 
     def __init__(self, params: BipedParams | Sequence[BipedParams],
                  terrains: Terrain | Sequence[Terrain] | None = None, *, dt: float = 1e-4,
-                 n: int | None = None, freeze_on_fall: bool = True) -> None:
-        self.dt = validate_dt(dt)
+                 n: int | None = None, freeze_on_fall: bool = True, integrator: str = "rk4") -> None:
+        self.integrator = validate_integrator(integrator)
+        self._integrator_code = INTEGRATOR_CODES[self.integrator]
+        self.dt = validate_dt(dt, self.integrator)
         if n is not None:
             n = integer("n", n, 1, MAX_BIPEDS)
         if n is None and isinstance(params, BipedParams) and terrains is not None \
@@ -639,15 +647,16 @@ class BipedBatch:
         n_steps, n_records, dt = int(n_steps), int(n_records), float(self.dt)
         if self.n < PARALLEL_MIN_BIPEDS:  # never threaded: straight to the kernel (an env step)
             kernel.run_blocks(op, 0, self.n_blocks, state, params, aux, self.tables, self.n, n_steps,
-                              n_records, dt, out_state, out_obs, out_aux, self._workspaces[0])
+                              n_records, dt, self._integrator_code, out_state, out_obs, out_aux,
+                              self._workspaces[0])
             return
-        args = (state, params, aux, self.tables, self.n, n_steps, n_records, dt, out_state, out_obs, out_aux,
-                self._workspaces)
+        args = (state, params, aux, self.tables, self.n, n_steps, n_records, dt, self._integrator_code,
+                out_state, out_obs, out_aux, self._workspaces)
         threaded = self.n * max(n_steps, 1) >= PARALLEL_MIN_WORK
         run_blocks(op, self.n_blocks, args, threaded=threaded)
 
     def step(self, n_steps: int, *, probe: np.ndarray | None = None) -> None:
-        """Advance every biped by ``n_steps`` (an int; none if <= 0) RK4 steps of ``dt``.
+        """Advance every biped by ``n_steps`` (an int; none if <= 0) steps of ``dt``.
 
         ``probe``: a C-contiguous float64 ``(N_OBS, N)`` buffer that receives the
         observables after the steps (what ``probe()`` returns then), from the same kernel
@@ -889,7 +898,7 @@ class BipedBatch:
 
     @property
     def clock(self) -> np.ndarray:
-        """``(N,)`` each biped's own time since its reset (s): RK4 steps integrated x dt
+        """``(N,)`` each biped's own time since its reset (s): steps integrated x dt
         (a frozen biped's clock stands still)."""
         return self._get(self.aux, AUX_STEPS) * self.dt
 
@@ -1035,9 +1044,9 @@ class BipedBatch:
         Holds copies of the kernel arrays (``state (k, 36)``, kernel bookkeeping ``aux
         (k, 20)``: clock, contacts, touchdown counters, work, fall flags; ``drives (k,
         23)``: u0, hip drives, gains, extra inputs), the ``Terrain`` and ``Push`` objects
-        (frozen dataclasses) and the ``BipedParams`` (which give every other parameter
-        row). ``set_state`` restores it; the bipeds then continue bit for bit as from the
-        moment of the snapshot."""
+        (frozen dataclasses), the ``BipedParams`` (which give every other parameter row) and
+        the settings ``dt``, ``integrator``, ``freeze_on_fall``. ``set_state`` restores it;
+        the bipeds then continue bit for bit as from the moment of the snapshot."""
         idx = self._lanes(indices)
         flat = self.state.reshape(-1), self.aux.reshape(-1), self.params.reshape(-1)
         return BATCH_SNAPSHOT.write(
@@ -1051,9 +1060,9 @@ class BipedBatch:
                   checked: bool = False) -> None:
         """Restore a ``get_state`` snapshot into bipeds ``indices`` (default: the ones it
         was taken from). Refused (``SnapshotError``, a ``ValueError`` naming the field)
-        if it comes from another kind of object, another kernel layout or ``dt``, or
-        bipeds with other ``BipedParams``, or any field is malformed; nothing changes
-        then. ``checked``: the caller's ``check_state`` passed this very snapshot for
+        if it comes from another kind of object, another kernel layout, ``dt`` or
+        integrator, or bipeds with other ``BipedParams``, or any field is malformed;
+        nothing changes then. ``checked``: the caller's ``check_state`` passed this very snapshot for
         these indices (an owner checks all its parts first). A biped's terrain table is
         rewritten only if its terrain changed since the snapshot."""
         if not checked:
@@ -1146,7 +1155,8 @@ def _terrains_fit(record: Mapping[str, Any], path: Path, ctx: Context) -> None:
 
 BATCH_SNAPSHOT = Record({
     "layout": Setting(lambda batch: SNAPSHOT_LAYOUT),
-    "dt": Setting(lambda batch: batch.dt, Real(DT_MIN, DT_MAX)),
+    "dt": Setting(lambda batch: batch.dt, Real(DT_MIN, DT_MAX_SEMI_IMPLICIT)),
+    "integrator": Setting(lambda batch: batch.integrator, OneOf(INTEGRATORS)),
     "freeze_on_fall": Setting(lambda batch: batch.freeze_on_fall, Flag()),
     "indices": Array("int64", ("k",), low=0, high=MAX_BIPEDS - 1),
     "state": Array("float64", ("k", N_STATE), low=-_STATE_BOUND, high=_STATE_BOUND),
@@ -1160,7 +1170,7 @@ BATCH_SNAPSHOT = Record({
 came from) with ``state (k, 36)`` within the kernel's divergence bounds, ``aux (k, 20)``
 (``_AUX_LOW`` .. ``_AUX_HIGH``), finite ``drives (k, 23)`` (``DRIVE_COLUMNS``), and per
 biped its terrain, at most ``N_PUSH`` pushes and its ``BipedParams``; ``layout``,
-``dt`` and ``freeze_on_fall`` are the batch's settings. Every other parameter row
+``dt``, ``integrator`` and ``freeze_on_fall`` are the batch's settings. Every other parameter row
 derives from ``biped_params``, ``terrains`` and ``pushes`` and is not stored."""
 
 

@@ -266,8 +266,8 @@ class GroupBatch:
     """K groups of M bipeds in one ``BipedBatch``: biped ``M k + j`` is member j of group k.
 
     Time advances in 2 ms chunks (``advance``). After each chunk new touchdowns are read
-    from the kernel's counters (exact to the RK4 step); a right (left) touchdown of one
-    biped switches on ``pulse_amplitude`` for ``pulse_duration`` on the right (left) hip
+    from the kernel's counters (exact to the integration step); a right (left) touchdown of
+    one biped switches on ``pulse_amplitude`` for ``pulse_duration`` on the right (left) hip
     flexor neuron of each biped ``graph`` routes it to, from the next chunk on. ``hold``
     chunks at the start keep a biped frozen at its initial condition (a phase offset);
     such a biped's own clock lags the group's, and every time reported here is the group's
@@ -279,7 +279,7 @@ class GroupBatch:
         params: M K ``BipedParams``.
         terrains: one ``Terrain`` for all or M K of them.
         graph: the ``CouplingGraph`` of every group (its ``size`` is M).
-        dt: RK4 step (s); ``CHUNK_DT`` must be a whole number of steps.
+        dt: integration step (s); ``CHUNK_DT`` must be a whole number of steps.
         pulse_amplitude: pulse received by each biped: a scalar, ``(MK,)`` (both hip
             flexors alike) or ``(MK, 2)`` (right, left hip flexor; 0 = none on that side).
         pulse_duration: ``(MK,)`` (or scalar) pulse duration (s), rounded to chunks.
@@ -290,6 +290,7 @@ class GroupBatch:
             calls); default: on for at most ``SPECULATIVE_MAX_BIPEDS`` bipeds (with many
             groups some touchdown sends a pulse in almost every span).
         u0_hip_limit: ``set_u0_hip`` keeps every hip drive within +-this.
+        integrator: ``"rk4"`` (the reference) or ``"semi_implicit"`` (``BipedBatch``).
 
     ``get_state()`` / ``set_state(snapshot)`` save and restore the groups bit for bit: the
     kernel arrays and every piece of the bookkeeping above (counts, pulse timers, holds,
@@ -303,7 +304,7 @@ class GroupBatch:
                  pulse_amplitude: np.ndarray | float = PULSE_AMPLITUDE,
                  pulse_duration: np.ndarray | float = PULSE_DURATION,
                  pulse_start: np.ndarray | float = 0.0, speculative: bool | None = None,
-                 u0_hip_limit: float = U0_HIP_LIMIT) -> None:
+                 u0_hip_limit: float = U0_HIP_LIMIT, integrator: str = "rk4") -> None:
         if not isinstance(graph, CouplingGraph):
             raise InputTypeError(f"graph must be a CouplingGraph, got {show(graph)}")
         params = list(params)
@@ -320,7 +321,7 @@ class GroupBatch:
         self._edge_src = np.concatenate([np.full(len(t), i, np.int64) for i, t in enumerate(self.targets)])
         self._edge_dst = np.concatenate([*self.targets, np.zeros(0, np.int64)])
         self.batch = BipedBatch(params, terrains if isinstance(terrains, Terrain) else list(terrains),
-                                dt=dt, n=self.n)
+                                dt=dt, n=self.n, integrator=integrator)
         chunk = CHUNK_DT / self.batch.dt
         if abs(chunk - round(chunk)) > 1e-6:
             raise ValueError(f"dt = {dt!r} must divide the {CHUNK_DT} s chunk")
@@ -442,7 +443,7 @@ class GroupBatch:
         ending, a hold ending, the end of the call) go into one kernel call; if a touchdown
         in them would have started a pulse (or a foot touched down twice), the state is put
         back and the span is redone chunk by chunk around it. Both ways give the same
-        numbers bit for bit: the kernel is the same RK4 step sequence however it is split,
+        numbers bit for bit: the kernel is the same step sequence however it is split,
         and nothing but a pulse depends on the chunk a touchdown is detected in."""
         target = self.chunk + int(n_chunks)
         while self.chunk < target:
@@ -463,7 +464,7 @@ class GroupBatch:
         return edge - self.chunk
 
     def _step_kernel(self, n_chunks: int) -> None:
-        """``n_chunks`` chunks of RK4 steps; bipeds still held stay frozen (inactive)."""
+        """``n_chunks`` chunks of steps; bipeds still held stay frozen (inactive)."""
         batch = self.batch
         held = self.chunk < self.hold
         if held.any():
@@ -645,7 +646,7 @@ class PairBatch(GroupBatch):
                  dt: float = DT_MAX, pulse_amplitude: np.ndarray | float = PULSE_AMPLITUDE,
                  pulse_duration: np.ndarray | float = PULSE_DURATION,
                  pulse_start: np.ndarray | float = 0.0, speculative: bool | None = None,
-                 u0_hip_limit: float = U0_HIP_LIMIT) -> None:
+                 u0_hip_limit: float = U0_HIP_LIMIT, integrator: str = "rk4") -> None:
         params = list(params)
         if len(params) < 2 or len(params) % 2:
             raise ValueError(f"params must hold an even number (2K >= 2) of BipedParams, got {len(params)}")
@@ -653,7 +654,7 @@ class PairBatch(GroupBatch):
         """``(2K,)`` each biped's partner."""
         super().__init__(params, terrains, graph=CouplingGraph.pair(), dt=dt, pulse_amplitude=pulse_amplitude,
                          pulse_duration=pulse_duration, pulse_start=pulse_start, speculative=speculative,
-                         u0_hip_limit=u0_hip_limit)
+                         u0_hip_limit=u0_hip_limit, integrator=integrator)
 
     def reset_pairs(self, pairs: Sequence[int] | np.ndarray, states: np.ndarray | None = None,
                     hold: np.ndarray | None = None) -> None:

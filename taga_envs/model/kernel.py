@@ -1,9 +1,12 @@
-"""The batched Taga biped kernel: derivative, RK4 step, ground and events (numba).
+"""The batched Taga biped kernel: derivative, RK4 and semi-implicit steps, ground and
+events (numba).
 
 This is the only hot code of the project. It integrates N independent bipeds in the
 6-generalized-coordinate form of docs/model.md (hip x, hip y, four link angles:
-joints hold by construction), plus the 12-neuron rhythm generator, with classic RK4 at
-a fixed step.
+joints hold by construction), plus the 12-neuron rhythm generator, at a fixed step:
+classic RK4 (the reference), or semi-implicit Euler with the stiff knee-stop and ground
+dampers implicit (``_semi_implicit_block``), whose step is bounded by accuracy instead
+of RK4's stability edge near 3e-4 s.
 
 Inside this module the paper's names are used; the table maps them:
 
@@ -28,9 +31,12 @@ Why the code looks the way it does:
 * No branches in the lane loop: contact, knee stop and the gates are selects, and
   sin/cos are a range-reduced polynomial (fdlibm's kernels) that vectorizes, accurate
   to about 1e-16 over the angles that occur.
-* No fast-math: the vectorized lanes and the scalar remainder perform the same IEEE
-  operations, so a biped gives bit-identical results alone or in any batch, and the
-  pure-Python path (NUMBA_DISABLE_JIT=1) gives the same numbers.
+* No fast-math in RK4: the vectorized lanes and the scalar remainder perform the same
+  IEEE operations, so a biped gives bit-identical results alone or in any batch, and
+  the pure-Python path (NUMBA_DISABLE_JIT=1) gives the same numbers. The semi-implicit
+  step, a function of its own, lets LLVM fuse multiplies and adds (``contract``): 17 %
+  faster, still the same bits alone or batched (vector and scalar code fuse the same
+  operations), not those of the pure-Python path.
 * The physics compiled once. numba links a callee's optimized LLVM module into every
   caller and optimizes and code-generates it again there, and its ``inline="always"``
   copies and re-types the callee's IR at every call site, so code inlined into several
@@ -38,8 +44,9 @@ Why the code looks the way it does:
   derivative) is therefore a function of its own, specialized on the constant
   ``first`` (two compilations: a step's first evaluation with its bookkeeping, and the
   other three), called from every RK4 stage and probe of the single entry point
-  ``run_blocks``; threads for large batches call the same entry point on disjoint
-  blocks (``nogil``) instead of a second, ``parallel=True`` compilation.
+  ``run_blocks``; the semi-implicit lane loop, ``_semi_implicit_block``, is the third
+  compilation of the physics. Threads for large batches call the same entry point on
+  disjoint blocks (``nogil``) instead of a second, ``parallel=True`` compilation.
 """
 
 from __future__ import annotations
@@ -186,7 +193,11 @@ WORKSPACE_SIZE = W_ROWS * L
 # The ramp and push sums below are written out for these counts.
 assert N_RAMP == 4 and N_PUSH == 4
 
-_JIT = dict(cache=True, nogil=True, error_model="numpy", boundscheck=False)
+_JIT = dict(cache=True, nogil=True, error_model="numpy", boundscheck=False, fastmath=False)
+# ``fastmath=False`` stated, not defaulted: numba compiles a callee with its first caller's
+# fast-math flags unless the callee sets its own, and that one compilation then serves
+# every caller; the semi-implicit step's ``contract`` would reach RK4's sin/cos.
+_JIT_CONTRACT = {**_JIT, "fastmath": {"contract"}}
 
 # fdlibm __kernel_sin / __kernel_cos coefficients on [-pi/4, pi/4].
 _S1 = -1.66666666666666324348e-01
@@ -488,6 +499,64 @@ def _schur_solve(MT, KA, KB, JA, JB, KC, rVx, rVy, raR, rbR, raL, rbL, trig):
 
 
 @njit(inline="always", **_JIT)
+def _leg_implicit(KA, KB, JA, JB, KC, l1, l2, dt, cx, cy, ck, sa, ca, sb, cb):
+    """One leg's blocks of ``M + dt C`` (semi-implicit step): its hip coupling G' (rows
+    x, y; columns thigh, shank) and the inverse of its 2x2 link block D'.
+
+    C is the damping of the ankle's ground contact, ``cx`` and ``cy`` (N s/m, on the
+    ankle velocity V + l1 u'(a) a' + l2 u'(b) b') and of the knee, ``ck`` (N m s/rad, on
+    a' - b'): ``C = P^T diag(cx, cy) P + ck e e^T`` with P the ankle's velocity Jacobian
+    and e = (0, 0, 1, -1); it keeps the legs coupled through the hip only."""
+    gxa = -(KA + dt * cx * l1) * sa
+    gxb = -(KB + dt * cx * l2) * sb
+    gya = -(KA + dt * cy * l1) * ca
+    gyb = -(KB + dt * cy * l2) * cb
+    d00 = JA + dt * (l1 * l1 * (cx * sa * sa + cy * ca * ca) + ck)
+    d01 = KC * (ca * cb + sa * sb) + dt * (l1 * l2 * (cx * sa * sb + cy * ca * cb) - ck)
+    d11 = JB + dt * (l2 * l2 * (cx * sb * sb + cy * cb * cb) + ck)
+    inv = 1.0 / (d00 * d11 - d01 * d01)
+    return gxa, gxb, gya, gyb, d11 * inv, -d01 * inv, d00 * inv
+
+
+@njit(inline="always", **_JIT)
+def _implicit_solve(MT, KA, KB, JA, JB, KC, l1, l2, dt, cxR, cyR, ckR, cxL, cyL, ckL,
+                    rVx, rVy, raR, rbR, raL, rbL, trig):
+    """Accelerations ``(M + dt C)^-1 r`` of the semi-implicit step: the Schur complement of
+    ``_schur_solve`` with each block augmented by the damping matrix C (``_leg_implicit``),
+    ``r`` the generalized forces at the step start. With C = 0 it is ``_schur_solve``.
+
+    Returns hip (x, y) and link (thigh R, shank R, thigh L, shank L) accelerations."""
+    saR, caR, sbR, cbR, saL, caL, sbL, cbL = trig
+    gxaR, gxbR, gyaR, gybR, i00R, i01R, i11R = _leg_implicit(KA, KB, JA, JB, KC, l1, l2, dt, cxR, cyR, ckR,
+                                                             saR, caR, sbR, cbR)
+    gxaL, gxbL, gyaL, gybL, i00L, i01L, i11L = _leg_implicit(KA, KB, JA, JB, KC, l1, l2, dt, cxL, cyL, ckL,
+                                                             saL, caL, sbL, cbL)
+    # W = G' D'^-1 per leg (rows x, y).
+    wxaR = gxaR * i00R + gxbR * i01R
+    wxbR = gxaR * i01R + gxbR * i11R
+    wyaR = gyaR * i00R + gybR * i01R
+    wybR = gyaR * i01R + gybR * i11R
+    wxaL = gxaL * i00L + gxbL * i01L
+    wxbL = gxaL * i01L + gxbL * i11L
+    wyaL = gyaL * i00L + gybL * i01L
+    wybL = gyaL * i01L + gybL * i11L
+    Sxx = MT + dt * (cxR + cxL) - (wxaR * gxaR + wxbR * gxbR) - (wxaL * gxaL + wxbL * gxbL)
+    Syy = MT + dt * (cyR + cyL) - (wyaR * gyaR + wybR * gybR) - (wyaL * gyaL + wybL * gybL)
+    Sxy = -(wxaR * gyaR + wxbR * gybR) - (wxaL * gyaL + wxbL * gybL)
+    bx = rVx - (wxaR * raR + wxbR * rbR) - (wxaL * raL + wxbL * rbL)
+    by = rVy - (wyaR * raR + wybR * rbR) - (wyaL * raL + wybL * rbL)
+    idS = 1.0 / (Sxx * Syy - Sxy * Sxy)
+    Ax = (Syy * bx - Sxy * by) * idS
+    Ay = (Sxx * by - Sxy * bx) * idS
+    taR = raR - (gxaR * Ax + gyaR * Ay)
+    tbR = rbR - (gxbR * Ax + gybR * Ay)
+    taL = raL - (gxaL * Ax + gyaL * Ay)
+    tbL = rbL - (gxbL * Ax + gybL * Ay)
+    return (Ax, Ay, i00R * taR + i01R * tbR, i01R * taR + i11R * tbR,
+            i00L * taL + i01L * tbL, i01L * taL + i11L * tbL)
+
+
+@njit(inline="always", **_JIT)
 def _lane_forces(ws, l, y, tables, first, observe, dt, accumulate):
     """Everything of lane ``l``'s dynamics but the mass-matrix solve, for the state at
     flat offset ``y``: the neural derivatives into rows ``W_K`` (12-35), with ``first``
@@ -497,8 +566,9 @@ def _lane_forces(ws, l, y, tables, first, observe, dt, accumulate):
     into rows ``W_O``.
 
     Returns the six velocities, the link sin/cos, the six generalized forces (appendix,
-    velocity-product terms included) and the contact flags and the ankles' vertical
-    velocities (the ground's damping)."""
+    velocity-product terms and every damper at the current velocities included) and
+    what the semi-implicit step needs to treat the stiff dampers implicitly: the contact
+    flags and the ankles' vertical velocities."""
     p = W_P * L + l
     a = W_A * L + l
     X = ws[y]
@@ -763,20 +833,47 @@ def _rk_stage_update(ws, width, h, first):
 
 
 @njit(**_JIT)
-def _final_row(ws, j, sixth, bound):
-    """Candidate Y = S + dt/6 (ACC + K) at offset ``j``; whether it is within ``bound``
-    (False for NaN too)."""
-    new = ws[W_S * L + j] + sixth * (ws[W_ACC * L + j] + ws[W_K * L + j])
-    ws[W_Y * L + j] = new
-    return abs(new) < bound
+def _candidate_row(ws, j, sixth):
+    """RK4's candidate Y = S + dt/6 (ACC + K) at offset ``j``."""
+    ws[W_Y * L + j] = ws[W_S * L + j] + sixth * (ws[W_ACC * L + j] + ws[W_K * L + j])
 
 
 @njit(**_JIT)
-def _final_rows(ws, j, sixth, bound):
-    """``_final_row`` of six consecutive rows from offset ``j``: all within ``bound``."""
-    return (_final_row(ws, j, sixth, bound) & _final_row(ws, j + L, sixth, bound)
-            & _final_row(ws, j + 2 * L, sixth, bound) & _final_row(ws, j + 3 * L, sixth, bound)
-            & _final_row(ws, j + 4 * L, sixth, bound) & _final_row(ws, j + 5 * L, sixth, bound))
+def _candidate_rows(ws, j, sixth):
+    _candidate_row(ws, j, sixth)
+    _candidate_row(ws, j + L, sixth)
+    _candidate_row(ws, j + 2 * L, sixth)
+    _candidate_row(ws, j + 3 * L, sixth)
+    _candidate_row(ws, j + 4 * L, sixth)
+    _candidate_row(ws, j + 5 * L, sixth)
+
+
+@njit(**_JIT)
+def _euler_row(ws, j, dt):
+    """Explicit Euler's candidate Y = S + dt K at offset ``j``."""
+    ws[W_Y * L + j] = ws[W_S * L + j] + dt * ws[W_K * L + j]
+
+
+@njit(**_JIT)
+def _euler_rows(ws, j, dt):
+    _euler_row(ws, j, dt)
+    _euler_row(ws, j + L, dt)
+    _euler_row(ws, j + 2 * L, dt)
+    _euler_row(ws, j + 3 * L, dt)
+    _euler_row(ws, j + 4 * L, dt)
+    _euler_row(ws, j + 5 * L, dt)
+
+
+@njit(**_JIT)
+def _bounded(ws, j, bound):
+    """Whether the candidate at offset ``j`` is within ``bound`` (False for NaN too)."""
+    return abs(ws[W_Y * L + j]) < bound
+
+
+@njit(**_JIT)
+def _bounded_rows(ws, j, bound):
+    return (_bounded(ws, j, bound) & _bounded(ws, j + L, bound) & _bounded(ws, j + 2 * L, bound)
+            & _bounded(ws, j + 3 * L, bound) & _bounded(ws, j + 4 * L, bound) & _bounded(ws, j + 5 * L, bound))
 
 
 @njit(**_JIT)
@@ -814,42 +911,29 @@ def _accept_lane(ws, l, width, ok, dt):
 
 
 @njit(**_JIT)
-def _commit_lane(ws, l, width, ok, dt):
-    """Take lane ``l``'s candidate (rows ``W_Y``) as its state if it is live and ``ok``;
-    else it keeps its state (frozen)."""
-    accept = _accept_lane(ws, l, width, ok, dt)
-    _take_rows(ws, l, accept)
-    _take_rows(ws, l + 6 * L, accept)
-    _take_rows(ws, l + 12 * L, accept)
-    _take_rows(ws, l + 18 * L, accept)
-    _take_rows(ws, l + 24 * L, accept)
-    _take_rows(ws, l + 30 * L, accept)
-
-
-@njit(**_JIT)
-def _finish_lane(ws, l, width, dt):
-    """Lane ``l``'s new state S + dt/6 (ACC + k4) if finite and bounded, else frozen.
-    Positions, angles and neural states are bounded by ``DIVERGENCE_BOUND``, velocities
-    (rows 6-11) by ``VELOCITY_BOUND``."""
-    sixth = dt / 6.0
-    ok = (_final_rows(ws, l, sixth, DIVERGENCE_BOUND) & _final_rows(ws, l + 6 * L, sixth, VELOCITY_BOUND)
-          & _final_rows(ws, l + 12 * L, sixth, DIVERGENCE_BOUND)
-          & _final_rows(ws, l + 18 * L, sixth, DIVERGENCE_BOUND)
-          & _final_rows(ws, l + 24 * L, sixth, DIVERGENCE_BOUND)
-          & _final_rows(ws, l + 30 * L, sixth, DIVERGENCE_BOUND))
-    _commit_lane(ws, l, width, ok, dt)
+def _commit_lane_zero(ws, dt):
+    """``_commit`` of a lone biped: lane 0, rows written out."""
+    ok = (_bounded_rows(ws, 0, DIVERGENCE_BOUND) & _bounded_rows(ws, 6 * L, VELOCITY_BOUND)
+          & _bounded_rows(ws, 12 * L, DIVERGENCE_BOUND) & _bounded_rows(ws, 18 * L, DIVERGENCE_BOUND)
+          & _bounded_rows(ws, 24 * L, DIVERGENCE_BOUND) & _bounded_rows(ws, 30 * L, DIVERGENCE_BOUND))
+    accept = _accept_lane(ws, 0, 1, ok, dt)
+    _take_rows(ws, 0, accept)
+    _take_rows(ws, 6 * L, accept)
+    _take_rows(ws, 12 * L, accept)
+    _take_rows(ws, 18 * L, accept)
+    _take_rows(ws, 24 * L, accept)
+    _take_rows(ws, 30 * L, accept)
 
 
 @njit(inline="always", **_JIT)
-def _rk_finish(ws, width, dt):
-    """The RK4 step's new state S + dt/6 (ACC + k4) for every lane of the block whose
-    candidate is finite and bounded (``_finish_lane``); the others freeze."""
+def _commit(ws, width, dt):
+    """The step's end for the block's lanes: S = the candidate state (rows ``W_Y``) for
+    each live lane whose candidate is finite and bounded; the others keep S (frozen), a
+    live one flagged diverged. Positions, angles and neural states are bounded by
+    ``DIVERGENCE_BOUND``, velocities (rows 6-11) by ``VELOCITY_BOUND``."""
     if width == 1:
-        _finish_lane(ws, 0, 1, dt)
+        _commit_lane_zero(ws, dt)
         return
-    sixth = dt / 6.0
-    for i in range(N_STATE * L):
-        ws[W_Y * L + i] = ws[W_S * L + i] + sixth * (ws[W_ACC * L + i] + ws[W_K * L + i])
     ok = W_SAVE * L  # a row of per-lane flags (the probe's save area is free here)
     for l in range(L):
         ws[ok + l] = 1.0
@@ -866,9 +950,94 @@ def _rk_finish(ws, width, dt):
 
 
 @njit(inline="always", **_JIT)
-def _integrate(ws: np.ndarray, nl: int, n_steps: int, dt: float, tables: np.ndarray) -> None:
-    """``n_steps`` steps of classic RK4 (ACC collects k1 + 2 k2 + 2 k3 + k4) of the
-    ``nl`` live lanes of a loaded workspace."""
+def _rk_finish(ws, width, dt):
+    """The RK4 step's candidate S + dt/6 (ACC + k4), then ``_commit``."""
+    sixth = dt / 6.0
+    if width == 1:
+        for r in range(0, N_STATE, 6):
+            _candidate_rows(ws, r * L, sixth)
+    else:
+        for i in range(N_STATE * L):
+            ws[W_Y * L + i] = ws[W_S * L + i] + sixth * (ws[W_ACC * L + i] + ws[W_K * L + i])
+    _commit(ws, width, dt)
+
+
+# ---- the semi-implicit step -------------------------------------------------------------
+
+
+@njit(pipeline_class=NoAliasCompiler, **_JIT_CONTRACT)
+def _semi_implicit_block(ws: np.ndarray, nl: int, tables: np.ndarray, dt: float) -> None:
+    """Candidate mechanical state of one semi-implicit Euler step of ``dt`` s into rows
+    ``W_Y`` 0-11 and the neural derivatives into rows ``W_K`` 12-35, for the ``nl`` live
+    lanes, in one pass (``_si_finish`` completes the step).
+
+    Velocities from ``(M + dt C) (v' - v) = dt r(q, v)``: the knee dampers (b2 and the
+    knee stop's bk) and the ground dampers (bg; the vertical one while the ankle moves
+    down) are implicit, through C; everything else, the springs included, is explicit.
+    Positions and angles from the new velocities (symplectic Euler). The step-start
+    bookkeeping and the work are RK4's (``_lane_forces``)."""
+    for l in range(nl):
+        y = W_S * L + l
+        p = W_P * L + l
+        velocities, trig, forces, contact = _lane_forces(ws, l, y, tables, True, False, dt, 1.0)
+        Xd, Yd, aRd, bRd, aLd, bLd = velocities
+        rVx, rVy, raR, rbR, raL, rbL = forces
+        cR, cL, yRd, yLd = contact
+        bg = ws[p + P_BG * L]
+        b2 = ws[p + P_B2 * L]
+        bk = ws[p + P_BK * L]
+        cxR = bg * cR
+        cxL = bg * cL
+        cyR = cxR if yRd < 0.0 else 0.0
+        cyL = cxL if yLd < 0.0 else 0.0
+        ckR = b2 + bk * _step(ws[y + 2 * L] - ws[y + 3 * L])
+        ckL = b2 + bk * _step(ws[y + 4 * L] - ws[y + 5 * L])
+        Ax, Ay, aRdd, bRdd, aLdd, bLdd = _implicit_solve(
+            ws[p + P_MT * L], ws[p + P_KA * L], ws[p + P_KB * L], ws[p + P_JA * L], ws[p + P_JB * L],
+            ws[p + P_KC * L], ws[p + P_L1 * L], ws[p + P_L2 * L], dt, cxR, cyR, ckR, cxL, cyL, ckL,
+            rVx, rVy, raR, rbR, raL, rbL, trig)
+        c = W_Y * L + l
+        ws[c + 6 * L] = Xd + dt * Ax
+        ws[c + 7 * L] = Yd + dt * Ay
+        ws[c + 8 * L] = aRd + dt * aRdd
+        ws[c + 9 * L] = bRd + dt * bRdd
+        ws[c + 10 * L] = aLd + dt * aLdd
+        ws[c + 11 * L] = bLd + dt * bLdd
+        ws[c] = ws[y] + dt * ws[c + 6 * L]
+        ws[c + 1 * L] = ws[y + 1 * L] + dt * ws[c + 7 * L]
+        ws[c + 2 * L] = ws[y + 2 * L] + dt * ws[c + 8 * L]
+        ws[c + 3 * L] = ws[y + 3 * L] + dt * ws[c + 9 * L]
+        ws[c + 4 * L] = ws[y + 4 * L] + dt * ws[c + 10 * L]
+        ws[c + 5 * L] = ws[y + 5 * L] + dt * ws[c + 11 * L]
+
+
+@njit(inline="always", **_JIT)
+def _si_finish(ws, width, dt):
+    """The semi-implicit step's neural candidate (explicit Euler, S + dt K on rows 12-35),
+    then ``_commit``."""
+    if width == 1:
+        for r in range(12, N_STATE, 6):
+            _euler_rows(ws, r * L, dt)
+    else:
+        for i in range(12 * L, N_STATE * L):
+            ws[W_Y * L + i] = ws[W_S * L + i] + dt * ws[W_K * L + i]
+    _commit(ws, width, dt)
+
+
+INTEGRATOR_RK4 = 0
+INTEGRATOR_SEMI_IMPLICIT = 1
+
+
+@njit(inline="always", **_JIT)
+def _integrate(ws: np.ndarray, nl: int, n_steps: int, dt: float, tables: np.ndarray,
+               integrator: int) -> None:
+    """``n_steps`` steps of the ``nl`` live lanes of a loaded workspace: classic RK4 (ACC
+    collects k1 + 2 k2 + 2 k3 + k4), or semi-implicit Euler (``_semi_implicit_block``)."""
+    if integrator == INTEGRATOR_SEMI_IMPLICIT:
+        for _ in range(n_steps):
+            _semi_implicit_block(ws, nl, tables, dt)
+            _si_finish(ws, nl, dt)
+        return
     half = 0.5 * dt
     for _ in range(n_steps):
         _derivative_block(ws, nl, tables, True, dt, 1.0)
@@ -906,10 +1075,11 @@ OP_STEP_PROBE = 3
 
 @njit(**_JIT)
 def run_blocks(op, first_block, end_block, state, params, aux, tables, n_lanes, n_steps,
-               n_records, dt, out_state, out_obs, out_aux, workspace):
+               n_records, dt, integrator, out_state, out_obs, out_aux, workspace):
     """The kernel's one entry point, for blocks ``[first_block, end_block)``.
 
-    ``op``: ``OP_STEP`` advances every biped by ``n_steps`` RK4 steps of ``dt`` s;
+    ``op``: ``OP_STEP`` advances every biped by ``n_steps`` steps of ``dt`` s of the
+    ``integrator`` (``INTEGRATOR_RK4``, ``INTEGRATOR_SEMI_IMPLICIT``);
     ``OP_PROBE`` writes the observables at the current state into ``out_obs[0]``
     ``(N_OBS, n_lanes)``; ``OP_STEP_PROBE`` is a step then a probe in one call (an env
     step); ``OP_RECORD`` steps ``n_records`` times ``n_steps`` steps and samples before
@@ -938,7 +1108,7 @@ def run_blocks(op, first_block, end_block, state, params, aux, tables, n_lanes, 
                 live += ws[(W_A + AUX_ACTIVE) * L + l]
             integrate = steps_first if r == 0 else live > 0.0
             if integrate:
-                _integrate(ws, nl, n_steps, dt, tables)
+                _integrate(ws, nl, n_steps, dt, tables, integrator)
             if op != OP_STEP:
                 _probe(ws, nl, tables, dt)
                 for k in range(N_OBS):

@@ -22,10 +22,32 @@ from dataclasses import asdict, dataclass, fields, replace
 from typing import Any
 
 from ..config import Config, ConfigError, build, nested, number
-from ..validation import real
+from ..validation import choice, real
 
 DT_MAX = 2.0e-4
 """Largest stable RK4 step with the knee stop of docs/model.md (s)."""
+DT_MAX_SEMI_IMPLICIT = 2.0e-3
+"""Largest step of the semi-implicit integrator (s): the largest at which its gait stays
+within 1 % (docs/model.md's rule) of the RK4 reference (dt 5e-5 s; 20 s on flat ground,
+NOMINAL):
+
+==========  ==========  ==============
+dt (s)      period      stride length
+==========  ==========  ==============
+5e-4        -0.09 %     +0.16 %
+1e-3        -0.12 %     +0.28 %
+2e-3        -0.41 %     +0.75 %
+3e-3        -0.48 %     +0.90 %
+==========  ==========  ==============
+
+It never diverged (up to 2e-2 s), but from 7e-3 s bipeds fall that walk at the
+reference step. Every value divides the pair engine's 2 ms chunk. The figures for every
+terrain, the push threshold and both integrators: ``results/integrator_accuracy.json``."""
+INTEGRATORS = ("rk4", "semi_implicit")
+"""The kernel's integrators: ``rk4`` (classic RK4, the reference: every figure of
+docs/model.md) and ``semi_implicit`` (semi-implicit Euler with the stiff dampers
+implicit; ``results/integrator_accuracy.json`` holds its accuracy against RK4)."""
+_DT_MAX = {"rk4": DT_MAX, "semi_implicit": DT_MAX_SEMI_IMPLICIT}
 DT_MIN = 1.0e-6
 """Smallest RK4 step (s): 1/100 of the reference step 1e-4 s, already far below the
 integration error that matters, and the bound that keeps one second of simulated time
@@ -166,13 +188,23 @@ class BipedParams(Config):
             raise err.for_argument("BipedParams") from None
 
 
-def validate_dt(dt: float) -> float:
-    """Return ``dt`` (s) as float if ``DT_MIN <= dt <= DT_MAX``, else raise ``ValueError``
-    (an ``InputTypeError`` for non-numbers)."""
+def validate_integrator(integrator: str) -> str:
+    """``integrator`` if it is one of ``INTEGRATORS``, else ``ValueError`` naming them."""
+    return choice("integrator", integrator, INTEGRATORS)
+
+
+def validate_dt(dt: float, integrator: str = "rk4") -> float:
+    """Return ``dt`` (s) as float if ``DT_MIN <= dt <=`` the integrator's largest step
+    (``DT_MAX`` for RK4, ``DT_MAX_SEMI_IMPLICIT``), else raise ``ValueError`` (an
+    ``InputTypeError`` for non-numbers)."""
+    integrator = validate_integrator(integrator)
     value = real("dt", dt)
-    if not DT_MIN <= value <= DT_MAX:
-        raise ValueError(f"dt = {value!r} is outside the allowed range [{DT_MIN}, {DT_MAX}] s "
-                         "(RK4 with the knee stop is unstable above it; below it a run only takes longer)")
+    high = _DT_MAX[integrator]
+    if not DT_MIN <= value <= high:
+        why = ("RK4 with the knee stop is unstable above it" if integrator == "rk4"
+               else "the semi-implicit step is unstable or inaccurate above it")
+        raise ValueError(f"dt = {value!r} is outside the allowed range [{DT_MIN}, {high}] s for the "
+                         f"{integrator} integrator ({why}; below it a run only takes longer)")
     return value
 
 

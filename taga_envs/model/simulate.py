@@ -110,6 +110,7 @@ class Trajectory:
     dt: float
     pushes: tuple[Push, ...] = ()
     wall_time: float = field(default=0.0)
+    integrator: str = "rk4"
 
     @property
     def hip_x(self) -> np.ndarray:
@@ -195,22 +196,24 @@ def simulate_batch(params: Sequence[BipedParams] | BipedParams = NOMINAL,
                    duration: float = 20.0, dt: float = 1e-4,
                    pushes: Sequence[Sequence[Push]] | None = None,
                    record_interval: float = 0.01, n: int | None = None,
-                   stop_when_all_done: bool = True) -> list[Trajectory]:
+                   stop_when_all_done: bool = True, integrator: str = "rk4") -> list[Trajectory]:
     """Simulate N bipeds in one batch from the initial condition of docs/model.md.
 
     Args:
         params: one ``BipedParams`` per biped, or one for all (with ``n``).
         terrains: one ``Terrain`` per biped, or one for all; default flat.
         duration: simulated time (s).
-        dt: RK4 step (s).
+        dt: integration step (s).
         pushes: per biped, a list of ``Push`` (external forces on the hip).
         record_interval: time between recorded samples (s), rounded to whole steps.
         stop_when_all_done: end early once every biped fell or diverged.
+        integrator: ``"rk4"`` (the reference) or ``"semi_implicit"`` (``BipedBatch``).
 
     Returns one ``Trajectory`` per biped. A biped whose state stops being finite is
     frozen at its last finite state and flagged ``diverged`` (with a warning).
     """
-    batch = BipedBatch(params, terrains if terrains is not None else Flat(), dt=dt, n=n)
+    batch = BipedBatch(params, terrains if terrains is not None else Flat(), dt=dt, n=n,
+                       integrator=integrator)
     if pushes is not None:
         if not isinstance(pushes, (list, tuple)) or len(pushes) != batch.n:
             raise ValueError(f"pushes must hold one list per biped ({batch.n}), got {show(pushes)}")
@@ -247,16 +250,17 @@ def simulate_batch(params: Sequence[BipedParams] | BipedParams = NOMINAL,
             fell=bool(fell[i]), fall_time=float(fall_t[i]) if fell[i] else None,
             diverged=bool(div[i]), diverge_time=float(div_t[i]) if div[i] else None,
             params=batch.params_list[i], terrain=batch.terrains[i], dt=batch.dt,
-            pushes=tuple(pushes[i]) if pushes is not None else (), wall_time=wall))
+            pushes=tuple(pushes[i]) if pushes is not None else (), wall_time=wall,
+            integrator=batch.integrator))
     return trajectories
 
 
 def simulate(params: BipedParams = NOMINAL, terrain: Terrain | None = None, *,
              duration: float = 20.0, dt: float = 1e-4, pushes: Sequence[Push] = (),
-             record_interval: float = 0.01) -> Trajectory:
+             record_interval: float = 0.01, integrator: str = "rk4") -> Trajectory:
     """Simulate one biped (a batch of one; see ``simulate_batch``)."""
     if not isinstance(params, BipedParams):
         raise ValueError("params must be a BipedParams (see taga_envs.model.params)")
     return simulate_batch([params], [terrain if terrain is not None else Flat()], duration=duration,
                           dt=dt, pushes=[check_pushes("pushes", pushes, N_PUSH)],
-                          record_interval=record_interval)[0]
+                          record_interval=record_interval, integrator=integrator)[0]
