@@ -2,7 +2,7 @@
 """Accuracy of the integrators against the RK4 reference (dt 5e-5 s), as data.
 
 For each integrator and step of ``CASES`` (and the reference itself) the NOMINAL biped
-walks every terrain family of ``TERRAINS`` from the initial condition of spec section 5;
+walks every terrain family of ``TERRAINS`` from the initial condition of docs/model.md;
 over the last half of the run the script measures the gait:
 
 ================  ==========================================================================
@@ -62,7 +62,7 @@ TERRAINS = {
     "sinusoid_8m_16cm": Sinusoid(8.0, 0.16),
     "irregular_5cm": Irregular(seed=0, roughness=0.05),
 }
-"""The seed paper's terrain families (spec section 3), each starting 3 m ahead."""
+"""The seed paper's terrain families (docs/model.md), each starting 3 m ahead."""
 GAIT_FIGURES = ("period", "stride_length", "speed", "duty_factor", "double_support")
 HALF_STEP_FIGURES = ("period", "stride_length", "speed")
 QUALIFY = 0.005

@@ -608,7 +608,7 @@ class BipedBatch:
         if len(lanes):
             state, params, aux = (self._compact(a, lanes) for a in (self.state, self.params, self.aux))
             args = (state.reshape(-1), params.reshape(-1), aux.reshape(-1), self.tables, len(lanes), 0, 0,
-                    float(self.dt), _NO_OUTPUT, out, _NO_OUTPUT)
+                    float(self.dt), self._integrator_code, _NO_OUTPUT, out, _NO_OUTPUT, self._workspaces)
             run_blocks(kernel.OP_PROBE, len(state), args, threaded=False)
         return out[0]
 
@@ -625,7 +625,7 @@ class BipedBatch:
         height, slope = np.empty_like(x), np.empty_like(x)
         if len(lanes):
             kernel.terrain_blocks(self._compact(self.params, lanes).reshape(-1), self.tables, len(lanes), x,
-                                  height, slope)
+                                  height, slope, self._workspaces[0])
         return height, slope
 
     def _terrain_heights(self, lanes: np.ndarray, x: np.ndarray) -> np.ndarray:

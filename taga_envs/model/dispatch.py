@@ -99,12 +99,10 @@ def run_blocks(op: int, n_blocks: int, args: tuple, *, threaded: bool) -> None:
     thread (not one per range), and a thread that another process keeps off its core
     holds up only the range it is in."""
     *kernel_args, workspaces = args
-    if not threaded or n_blocks == 1:  # the common small call: no thread pool
-        kernel.run_blocks(op, 0, n_blocks, *kernel_args, workspaces[0])
-        return
     threads = n_threads()
-    ranges = block_ranges(n_blocks, CHUNKS_PER_THREAD * threads) if threads > 1 else [(0, n_blocks)]
-    if len(ranges) == 1:
+    threaded = threaded and threads > 1
+    ranges = block_ranges(n_blocks, CHUNKS_PER_THREAD * threads) if threaded else [(0, n_blocks)]
+    if len(ranges) == 1:  # the common small call: no thread pool
         kernel.run_blocks(op, 0, n_blocks, *kernel_args, workspaces[0])
         return
     n_workers = min(threads, len(ranges))

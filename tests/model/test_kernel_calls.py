@@ -70,3 +70,17 @@ def test_threads_take_a_workspace_each_and_give_the_serial_bits(monkeypatch):
         serial.step(200)
     assert len(serial._workspaces) == 1
     assert np.array_equal(threaded.state, serial.state) and np.array_equal(threaded.aux, serial.aux)
+
+
+@pytest.mark.parametrize(("integrator", "dt"), [("rk4", 2e-4), ("semi_implicit", 1e-3)])
+def test_probes_and_terrain_of_some_lanes_are_those_of_the_whole_batch(integrator, dt):
+    kinds = (Slope(0.05), Sinusoid(4.0, 0.05), Irregular(seed=3, roughness=0.02))
+    batch = BipedBatch([NOMINAL.with_(u0=4.9 + 0.04 * i) for i in range(13)],
+                       [kinds[i % 3] for i in range(13)], dt=dt, integrator=integrator)
+    batch.step(int(round(0.6 / dt)))
+    lanes = [11, 2, 7]
+    assert np.array_equal(batch.probe_lanes(lanes), batch.probe()[:, lanes])
+    x = np.linspace(0.0, 9.0, 13 * 4).reshape(13, 4)
+    height, slope = batch.terrain_at(x)
+    some = batch.terrain_at_lanes(lanes, x[lanes])
+    assert np.array_equal(some[0], height[lanes]) and np.array_equal(some[1], slope[lanes])
