@@ -34,9 +34,9 @@ Why the code looks the way it does:
 * No fast-math in RK4: the vectorized lanes and the scalar remainder perform the same
   IEEE operations, so a biped gives bit-identical results alone or in any batch, and
   the pure-Python path (NUMBA_DISABLE_JIT=1) gives the same numbers. The semi-implicit
-  step, a function of its own, lets LLVM fuse multiplies and adds (``contract``): 17 %
-  faster, still the same bits alone or batched (vector and scalar code fuse the same
-  operations), not those of the pure-Python path.
+  step keeps that rule too: fusing its multiplies and adds (``fastmath={"contract"}``)
+  measured 17 % faster, but which operations LLVM fuses depends on the
+  CPU it compiles for, and its golden digests must hold on every machine.
 * The physics compiled once. numba links a callee's optimized LLVM module into every
   caller and optimizes and code-generates it again there, and its ``inline="always"``
   copies and re-types the callee's IR at every call site, so code inlined into several
@@ -196,8 +196,7 @@ assert N_RAMP == 4 and N_PUSH == 4
 _JIT = dict(cache=True, nogil=True, error_model="numpy", boundscheck=False, fastmath=False)
 # ``fastmath=False`` stated, not defaulted: numba compiles a callee with its first caller's
 # fast-math flags unless the callee sets its own, and that one compilation then serves
-# every caller; the semi-implicit step's ``contract`` would reach RK4's sin/cos.
-_JIT_CONTRACT = {**_JIT, "fastmath": {"contract"}}
+# every caller, so a caller that asked for fast math would change RK4's sin/cos bits.
 
 # fdlibm __kernel_sin / __kernel_cos coefficients on [-pi/4, pi/4].
 _S1 = -1.66666666666666324348e-01
@@ -965,7 +964,7 @@ def _rk_finish(ws, width, dt):
 # ---- the semi-implicit step -------------------------------------------------------------
 
 
-@njit(pipeline_class=NoAliasCompiler, **_JIT_CONTRACT)
+@njit(pipeline_class=NoAliasCompiler, **_JIT)
 def _semi_implicit_block(ws: np.ndarray, nl: int, tables: np.ndarray, dt: float) -> None:
     """Candidate mechanical state of one semi-implicit Euler step of ``dt`` s into rows
     ``W_Y`` 0-11 and the neural derivatives into rows ``W_K`` 12-35, for the ``nl`` live
