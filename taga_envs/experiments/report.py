@@ -177,10 +177,13 @@ def _speed_rows(results: Results) -> list[tuple[str, float, float, str]]:
     core = results.get("speed_core")
     if core:
         peer = core["bipedal_walker"]["rtf"]
-        for row in core["taga_batch"]:
-            threads = "" if not row.get("parallel") else ", threaded"
-            out.append((f"kernel, {row['n']} biped{'s' if row['n'] > 1 else ''}{threads}", row["rtf"], peer,
-                        "realtime factor vs BipedalWalker-v3"))
+        integrators = [("", "RK4", core.get("dt", 1e-4)),
+                       ("_semi_implicit", "semi-implicit", core.get("semi_implicit_dt"))]
+        for key, name, dt in integrators:
+            for row in core.get(f"taga_batch{key}", []):
+                threads = "" if not row.get("parallel") else ", threaded"
+                out.append((f"kernel, {row['n']} biped{'s' if row['n'] > 1 else ''}{threads}, {name} "
+                            f"dt {dt:g} s", row["rtf"], peer, "realtime factor vs BipedalWalker-v3"))
     pair = results.get("speed_pair")
     if pair:
         peer = pair["multiwalker"]["steps_per_s"]
@@ -190,8 +193,10 @@ def _speed_rows(results: Results) -> list[tuple[str, float, float, str]]:
     return out
 
 
-SUMMARY_CASES = ('`gym.make("TagaBiped-v0")`', "`make_vec N=256`", "kernel, 1 biped",
-                 "kernel, 1024 bipeds, threaded", "`pair_v0.parallel_env()`", "`PairBatchSB3VecEnv(K=64)`")
+SUMMARY_CASES = ('`gym.make("TagaBiped-v0")`', "`make_vec N=256`", "kernel, 1 biped, RK4 dt 0.0001 s",
+                 "kernel, 1 biped, semi-implicit dt 0.001 s",
+                 "kernel, 1024 bipeds, threaded, RK4 dt 0.0001 s", "`pair_v0.parallel_env()`",
+                 "`PairBatchSB3VecEnv(K=64)`")
 """The cases of the short speed table (``speed.summary``): one env, a large batch, the pair."""
 
 
@@ -220,6 +225,37 @@ def resets_table(results: Results) -> str:
     return _table(header, body) + _source("speed_envs", envs, ("taga_envs", "numba", "gymnasium"))
 
 
+def integrators_table(results: Results) -> str:
+    """Each integrator and step against the RK4 reference (``scripts/integrator_accuracy.py``):
+    the largest relative difference of period, stride length and speed on flat ground and over
+    the terrain families, flat double support, and the push-to-fall threshold."""
+    record = results.get("integrator_accuracy")
+    if not record:
+        return "(no results/integrator_accuracy.json)\n"
+    ref = record["reference"]
+    tol = record["qualify_tolerance"]
+    body = [["RK4 (reference)", f"{ref['dt']:g}", "-", "-", "-",
+             _num((ref.get("push_threshold") or {}).get("force"), 0), "-"]]
+    for case in record["cases"]:
+        push = case.get("push_threshold") or {}
+        flat = case["gait"]["flat"].get("difference", {})
+        terrain = case.get("terrain_worst")
+        body.append([
+            "RK4" if case["integrator"] == "rk4" else "semi-implicit",
+            f"{case['dt']:g}",
+            _num(case.get("flat_worst"), 2, 100, " %"),
+            _num(terrain, 2, 100, " %"),
+            _num(flat.get("double_support"), 1, 100, " %"),
+            f"{_num(push.get('force'), 0)} ({_num(push.get('difference'), 1, 100, ' %')})",
+            "every terrain" if terrain is not None and terrain <= tol
+            else ("flat only" if case.get("qualifies") else "no"),
+        ])
+    header = ["integrator", "dt (s)", "gait, flat", "gait, terrains", "double support, flat",
+              "push-to-fall (N)", f"within {100 * tol:g} %"]
+    return _table(header, body, ["---", "---:", "---:", "---:", "---:", "---:", "---"]) + _source(
+        "integrator_accuracy", record, ("taga_envs", "numba"))
+
+
 # --- the catalogue --------------------------------------------------------------------------
 
 
@@ -227,7 +263,8 @@ def tables(results: Results) -> dict[str, Callable[[], str]]:
     """Table name -> a function that renders it from ``results`` (names as markers use them)."""
     out: dict[str, Callable[[], str]] = {"speed": lambda: speed_table(results),
                                          "speed.summary": lambda: speed_table(results, SUMMARY_CASES),
-                                         "speed.resets": lambda: resets_table(results)}
+                                         "speed.resets": lambda: resets_table(results),
+                                         "integrators": lambda: integrators_table(results)}
     for stem, record in results.items():
         if record.get("kind") != "bench":
             continue
