@@ -105,9 +105,11 @@ def _rows(record: Mapping[str, Any], suite: str, contender: str) -> list[Mapping
     return [r for r in record["rows"] if r["suite"] == suite and r["contender"] == contender]
 
 
-def _mean(values: Iterable[Any]) -> float | None:
-    vals = [float(v) for v in values if v is not None and math.isfinite(float(v))]
-    return sum(vals) / len(vals) if vals else None
+def _summaries(record: Mapping[str, Any], suite: str) -> dict[str, Mapping[str, Any]]:
+    """``agents.benchmark.summarize`` of the record's rows (the summary ``bench.md`` shows), by contender."""
+    from agents.benchmark import summarize
+
+    return {s["contender"]: s for s in summarize(record["rows"]) if s["suite"] == suite}
 
 
 def _model_note(record: Mapping[str, Any], suite: str) -> str:
@@ -119,17 +121,18 @@ def biped_table(stem: str, record: Mapping[str, Any]) -> str:
     """One row per biped contender: runs walked, distance, speed, cost of transport, and the
     runs only it or only the fixed CPG walks."""
     h2h = {h["contender"]: h for h in record.get("head_to_head", []) if h["suite"] == "biped"}
+    summaries = _summaries(record, "biped")
     body = []
     for name in _contenders(record, "biped"):
         rows = _rows(record, "biped", name)
         walked = sum(bool(r["success"]) for r in rows)
-        h = h2h.get(name)
+        h, summary = h2h.get(name), summaries[name]
         body.append([
             CONTENDER_TEXT.get(name, name),
             f"{walked}/{len(rows)}",
-            _num(_mean(r["distance"] for r in rows), 1),
-            _num(_mean(r["speed"] for r in rows), 3),
-            _num(_mean(r["cost_of_transport"] for r in rows), 3),
+            _num(summary["distance"], 1),
+            _num(summary["speed"], 3),
+            _num(summary["cost_of_transport"], 3),
             f"{h['wins']} / {h['losses']}" if h else "-",
         ])
     header = ["contender", "walks", "distance (m)", "speed (m/s)", "cost of transport",
@@ -143,18 +146,18 @@ def pair_table(stem: str, record: Mapping[str, Any]) -> str:
     (mean and largest), falls, and on the runs both lock, how often it is not later than
     equation (5)."""
     h2h = {h["contender"]: h for h in record.get("head_to_head", []) if h["suite"] == "pair"}
+    summaries = _summaries(record, "pair")
     body = []
     for name in _contenders(record, "pair"):
         rows = _rows(record, "pair", name)
-        diffs = [abs(r["step_length_difference"]) for r in rows if r["step_length_difference"] is not None]
-        h = h2h.get(name)
+        h, summary = h2h.get(name), summaries[name]
         body.append([
             CONTENDER_TEXT.get(name, name),
             f"{sum(bool(r['locked']) for r in rows)}/{len(rows)}",
-            _num(_mean(r["time_to_lock"] for r in rows if r["locked"]), 1),
-            _num(_mean(diffs), 3, 100, " %"),
-            _num(max(diffs) if diffs else None, 3, 100, " %"),
-            str(sum(int(r["falls"]) for r in rows)),
+            _num(summary["time_to_lock"], 1),
+            _num(summary["abs_step_length_difference"], 3, 100, " %"),
+            _num(summary["max_abs_step_length_difference"], 3, 100, " %"),
+            str(summary["falls"]),
             f"{h['not_later']}/{h['both_lock']}" if h else "-",
         ])
     header = ["contender", "locked", "time to lock (s)", "step-length difference", "largest",
@@ -297,19 +300,20 @@ def render(text: str, results: Results, where: str = "<text>") -> str:
 
 
 def documents(root: str | Path) -> list[Path]:
-    """The Markdown files of ``DOCUMENTS`` under ``root`` that hold at least one marker."""
+    """The Markdown files of ``DOCUMENTS`` under ``root`` (a built site's copies left out)."""
     root = Path(root)
     paths: list[Path] = []
     for entry in DOCUMENTS:
         path = root / entry
         found = sorted(p for p in path.rglob("*.md") if "_build" not in p.parts) if path.is_dir() else [path]
-        paths += [p for p in found if p.is_file() and MARKER.search(p.read_text())]
+        paths += [p for p in found if p.is_file()]
     return paths
 
 
 def report(root: str | Path = ".", check: bool = False) -> list[Path]:
-    """Regenerate the marked tables of every document under ``root`` from ``root/results``.
-    Returns the documents that changed (``check=True``: that would change; nothing written)."""
+    """Regenerate the marked tables of every document under ``root`` from ``root/results``
+    (a document without markers renders to itself). Returns the documents that changed
+    (``check=True``: that would change; nothing written)."""
     root = Path(root)
     results = load_results(root / RESULTS_DIR)
     changed = []
